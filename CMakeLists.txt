@@ -16,6 +16,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 
 add_compile_options(-Wall -Wextra)
 # Same bits for any thread count and run: no fused multiply-add contraction differences
@@ -26,11 +28,12 @@ if(BUOY_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp
+file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
      src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/app/commands/*.cpp)
 add_library(buoy STATIC ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
-target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
+                      PRIVATE PkgConfig::BULLET)
 
 add_executable(buoy_cli src/app/main.cpp)
 set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)

@@ -105,7 +105,8 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
                       "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"speed\": -1}], \"fluid\""),
          "emitters[0].speed: must be > 0 (got -1)"},
         {"[1, 2]", "bad.json: (top level): must be an object"},
-        {R"({"container": {"min": [0,0,0], "max": [1,1,1]}})", "the scene has no fluid"},
+        {R"({"container": {"min": [0,0,0], "max": [1,1,1]}})",
+         "the scene has neither fluid nor bodies"},
     };
     for (const auto& c : cases) {
         const std::string msg = error_of(c.text);

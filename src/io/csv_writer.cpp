@@ -20,7 +20,12 @@ CsvWriter::~CsvWriter() {
 }
 
 void CsvWriter::row(double time, const std::vector<double>& values) {
+    row(time, "", values);
+}
+
+void CsvWriter::row(double time, const std::string& label, const std::vector<double>& values) {
     std::fprintf(file_, "%.9g", time);
+    if (!label.empty()) std::fprintf(file_, ",%s", label.c_str());
     for (double v : values) std::fprintf(file_, ",%.9g", v);
     std::fprintf(file_, "\n");
     if (std::fflush(file_) != 0)

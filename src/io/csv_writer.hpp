@@ -15,6 +15,8 @@ class CsvWriter {
     CsvWriter& operator=(const CsvWriter&) = delete;
 
     void row(double time, const std::vector<double>& values);
+    // time, then a label (no commas or quotes), then the values.
+    void row(double time, const std::string& label, const std::vector<double>& values);
 
   private:
     std::string path_;

@@ -38,7 +38,49 @@ std::string array_tag(const char* type, const char* name, int components, size_t
     return buf;
 }
 
+const char* kVtuHeader =
+    "<?xml version=\"1.0\"?>\n"
+    "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+    "header_type=\"UInt64\">\n"
+    "  <UnstructuredGrid>\n";
+
+std::string piece_tag(size_t points, size_t cells) {
+    return "    <Piece NumberOfPoints=\"" + std::to_string(points) + "\" NumberOfCells=\"" +
+           std::to_string(cells) + "\">\n";
+}
+
+std::string vtu_footer(const AppendedData& data) {
+    return "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
+           "  <AppendedData encoding=\"raw\">\n   _" +
+           data.bytes() + "\n  </AppendedData>\n</VTKFile>\n";
+}
+
 }  // namespace
+
+std::string mesh_to_vtu(const TriangleMesh& mesh) {
+    const size_t n = mesh.vertices.size(), cells = mesh.triangle_body.size();
+    std::vector<float> xyz(3 * n), vel(3 * n);
+    for (size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a)
+            xyz[3 * i + a] = mesh.vertices[i][a], vel[3 * i + a] = mesh.velocity[i][a];
+    std::vector<int32_t> connectivity(mesh.triangles.begin(), mesh.triangles.end()), offsets(cells);
+    std::vector<uint8_t> types(cells, 5);  // VTK_TRIANGLE
+    for (size_t c = 0; c < cells; ++c) offsets[c] = int32_t(3 * (c + 1));
+    AppendedData data;
+    std::string xml = kVtuHeader + piece_tag(n, cells);
+    xml += "      <PointData Vectors=\"velocity\">\n";
+    xml += array_tag("Float32", "velocity", 3, data.add(vel.data(), vel.size()));
+    xml += "      </PointData>\n      <CellData Scalars=\"body\">\n";
+    xml += array_tag("Int32", "body", 1, data.add(mesh.triangle_body.data(), cells));
+    xml += "      </CellData>\n      <Points>\n";
+    xml += array_tag("Float32", "Points", 3, data.add(xyz.data(), xyz.size()));
+    xml += "      </Points>\n      <Cells>\n";
+    xml +=
+        array_tag("Int32", "connectivity", 1, data.add(connectivity.data(), connectivity.size()));
+    xml += array_tag("Int32", "offsets", 1, data.add(offsets.data(), cells));
+    xml += array_tag("UInt8", "types", 1, data.add(types.data(), cells));
+    return xml + vtu_footer(data);
+}
 
 std::string fluid_to_vtu(const FluidState& fluid) {
     const size_t n = fluid.size();
@@ -52,14 +94,7 @@ std::string fluid_to_vtu(const FluidState& fluid) {
     for (size_t i = 0; i < n; ++i) connectivity[i] = int32_t(i), offsets[i] = int32_t(i + 1);
 
     AppendedData data;
-    std::string xml;
-    xml += "<?xml version=\"1.0\"?>\n";
-    xml +=
-        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-        "header_type=\"UInt64\">\n";
-    xml += "  <UnstructuredGrid>\n";
-    xml += "    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" +
-           std::to_string(n) + "\">\n";
+    std::string xml = kVtuHeader + piece_tag(n, n);
     xml += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n";
     xml += array_tag("Float32", "velocity", 3, data.add(vel.data(), vel.size()));
     xml += array_tag("Float32", "density", 1, data.add(fluid.density.data(), n));
@@ -71,11 +106,7 @@ std::string fluid_to_vtu(const FluidState& fluid) {
     xml += array_tag("Int32", "connectivity", 1, data.add(connectivity.data(), n));
     xml += array_tag("Int32", "offsets", 1, data.add(offsets.data(), n));
     xml += array_tag("UInt8", "types", 1, data.add(types.data(), n));
-    xml += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n";
-    xml += "  <AppendedData encoding=\"raw\">\n   _";
-    xml += data.bytes();
-    xml += "\n  </AppendedData>\n</VTKFile>\n";
-    return xml;
+    return xml + vtu_footer(data);
 }
 
 PvdSeries::PvdSeries(std::string dir, std::string stem)

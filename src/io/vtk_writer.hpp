@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "bodies/body_surface.hpp"
 #include "sph/fluid_state.hpp"
 
 namespace buoy {
@@ -11,6 +12,9 @@ namespace buoy {
 // The .vtu document for the fluid particles: points, point data velocity, density, pressure
 // and id.
 std::string fluid_to_vtu(const FluidState& fluid);
+
+// The .vtu document for body surfaces: triangles with point data velocity and cell data body.
+std::string mesh_to_vtu(const TriangleMesh& mesh);
 
 class PvdSeries {
   public:

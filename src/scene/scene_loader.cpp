@@ -124,6 +124,93 @@ ContainerDef read_container(const JsonReader& r) {
     return c;
 }
 
+// Every corner of the body (its bounding box for a sphere) within the container, or the
+// space above an open top.
+bool body_inside(const BodyDef& b, const ContainerDef& c) {
+    Aabb reach = c.box;
+    if (c.open_top) reach.max.y += c.box.extent().y;
+    const float eps = 1e-6f;
+    const Aabb grown{reach.min - eps, reach.max + eps};
+    if (b.shape == BodyShape::Sphere)
+        return grown.contains(b.position - b.radius) && grown.contains(b.position + b.radius);
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec3 local(corner & 1 ? 0.5f : -0.5f, corner & 2 ? 0.5f : -0.5f,
+                              corner & 4 ? 0.5f : -0.5f);
+        if (!grown.contains(b.position + b.orientation * (local * b.size))) return false;
+    }
+    return true;
+}
+
+std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container) {
+    std::vector<BodyDef> bodies;
+    std::set<std::string> names;
+    for (size_t i = 0; i < list.array_size(); ++i) {
+        const JsonReader r = list.element(i);
+        r.expect_object({"name", "shape", "radius", "size", "density", "mass", "position",
+                         "orientation", "velocity", "angular_velocity", "dynamic", "hold_until",
+                         "friction", "restitution"});
+        BodyDef b;
+        b.name = r.string("name", "body" + std::to_string(i));
+        if (b.name.empty() || b.name.find_first_of(",\"\n\r") != std::string::npos)
+            r.fail("name", "must be a non-empty name without commas or quotes");
+        if (!names.insert(b.name).second) r.fail("name", "is used by another body");
+        const std::string where = "body \"" + b.name + "\": ";
+        const std::string shape = r.required_string("shape");
+        if (shape == "sphere") {
+            b.shape = BodyShape::Sphere;
+            b.radius = float(r.required_number("radius"));
+            if (!(b.radius > 0.0f)) r.fail("radius", where + "must be > 0");
+            if (r.has("size")) r.fail("size", where + "a sphere takes \"radius\", not \"size\"");
+        } else if (shape == "box") {
+            b.shape = BodyShape::Box;
+            b.size = r.required_vec3("size");
+            if (!(b.size.x > 0.0f && b.size.y > 0.0f && b.size.z > 0.0f))
+                r.fail("size", where + "every edge must be > 0");
+            if (r.has("radius")) r.fail("radius", where + "a box takes \"size\", not \"radius\"");
+        } else {
+            r.fail("shape", where + "must be \"sphere\" or \"box\"");
+        }
+        if (r.has("density") == r.has("mass"))
+            r.fail("density", where + "give exactly one of \"density\" and \"mass\"");
+        if (r.has("density")) {
+            b.density = float(r.required_number("density"));
+            if (!(b.density > 0.0f)) r.fail("density", where + "must be > 0");
+        } else {
+            const double mass = r.required_number("mass");
+            if (!(mass > 0.0)) r.fail("mass", where + "must be > 0");
+            b.density = float(mass / double(b.volume()));
+        }
+        b.position = r.required_vec3("position");
+        if (r.has("orientation")) {
+            const JsonReader o = r.child("orientation");
+            if (o.array_size() != 4) o.fail_here(where + "must be a quaternion [w, x, y, z]");
+            float q[4];
+            for (size_t k = 0; k < 4; ++k) {
+                const auto& v = o.value()[k];
+                if (!v.is_number()) o.fail_here(where + "must hold numbers");
+                q[k] = v.get<float>();
+            }
+            const float len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            if (!(len > 1e-6f)) o.fail_here(where + "must not be the zero quaternion");
+            b.orientation = glm::quat(q[0] / len, q[1] / len, q[2] / len, q[3] / len);
+        }
+        b.velocity = r.vec3("velocity", b.velocity);
+        b.angular_velocity = r.vec3("angular_velocity", b.angular_velocity);
+        b.dynamic = r.boolean("dynamic", b.dynamic);
+        b.hold_until = r.number("hold_until", b.hold_until);
+        non_negative(r, "hold_until", b.hold_until);
+        b.friction = float(r.number("friction", b.friction));
+        non_negative(r, "friction", b.friction);
+        b.restitution = float(r.number("restitution", b.restitution));
+        if (!(b.restitution >= 0.0f && b.restitution <= 1.0f))
+            r.fail("restitution", where + "must be between 0 and 1");
+        if (!body_inside(b, container))
+            r.fail("position", where + "the body lies (partly) outside the container");
+        bodies.push_back(b);
+    }
+    return bodies;
+}
+
 }  // namespace
 
 WorldDef parse_scene(const std::string& text, const std::string& file) {
@@ -147,7 +234,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     }
     const JsonReader top(root, file);
     top.expect_object({"name", "description", "duration", "solver", "container", "fluid",
-                       "emitters", "obstacles", "probes", "output"});
+                       "emitters", "obstacles", "probes", "bodies", "coupling", "output"});
     WorldDef w;
     w.source = file;
     w.duration = top.number("duration", w.duration);
@@ -256,6 +343,28 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             w.probes.push_back(probe);
         }
     }
+    if (top.has("bodies")) w.bodies = read_bodies(top.child("bodies"), w.container);
+    if (top.has("coupling")) {
+        const JsonReader c = top.child("coupling");
+        c.expect_object({"method", "slip", "restitution"});
+        const std::string method = c.string("method", "pressure");
+        if (method == "pressure")
+            w.coupling.method = CouplingMethod::Pressure;
+        else if (method == "impulse")
+            w.coupling.method = CouplingMethod::Impulse;
+        else
+            c.fail("method", "must be \"pressure\" or \"impulse\"");
+        const std::string slip = c.string("slip", "no-slip");
+        if (slip == "no-slip")
+            w.coupling.slip = Slip::NoSlip;
+        else if (slip == "free")
+            w.coupling.slip = Slip::Free;
+        else
+            c.fail("slip", "must be \"no-slip\" or \"free\"");
+        w.coupling.restitution = float(c.number("restitution", w.coupling.restitution));
+        if (!(w.coupling.restitution >= 0.0f && w.coupling.restitution <= 1.0f))
+            c.fail("restitution", "must be between 0 and 1");
+    }
     if (top.has("output")) {
         const JsonReader o = top.child("output");
         o.expect_object({"fps", "particles"});
@@ -269,9 +378,10 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         else
             o.fail("particles", "must be \"vtk\" or \"none\"");
     }
-    if (w.fluid.empty() && w.emitters.empty())
+    if (w.fluid.empty() && w.emitters.empty() && w.bodies.empty())
         top.fail("fluid",
-                 "the scene has no fluid: give a \"fluid\" block or an \"emitters\" entry");
+                 "the scene has neither fluid nor bodies: give a \"fluid\" block, an "
+                 "\"emitters\" entry or a \"bodies\" entry");
     return w;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 // Plain description of a simulation, as read from a scene file (docs/scene-format.md).
 // Units are SI, y is up. Nothing here allocates particles; sim/world.cpp builds from it.
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
 #include "sph/kernel_pairs.hpp"
@@ -87,6 +89,50 @@ struct ProbeDef {
     glm::vec3 position{0.0f};  // height probes use (x, z) = (position.x, position.z)
 };
 
+enum class BodyShape { Sphere, Box };
+
+// A rigid body (docs/scene-format.md, "bodies"). Exactly one of density and mass is given;
+// the other follows from the shape's volume.
+struct BodyDef {
+    std::string name;
+    BodyShape shape = BodyShape::Sphere;
+    float radius = 0.0f;                            // sphere [m]
+    glm::vec3 size{0.0f};                           // box edge lengths in the body frame [m]
+    float density = 0.0f;                           // [kg/m^3]
+    glm::vec3 position{0.0f};                       // centre of mass [m]
+    glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  // body to world
+    glm::vec3 velocity{0.0f};                       // [m/s]
+    glm::vec3 angular_velocity{0.0f};               // [rad/s]
+    bool dynamic = true;       // false: fixed in place (the fluid flows around it)
+    double hold_until = 0.0;   // held in place (but coupled) until this time [s]
+    float friction = 0.5f;     // contact friction with bodies and walls (Bullet)
+    float restitution = 0.2f;  // contact restitution with bodies and walls (Bullet)
+
+    float volume() const {
+        return shape == BodyShape::Sphere ? 4.18879020f * radius * radius * radius
+                                          : size.x * size.y * size.z;
+    }
+    // True when the world point p lies inside the body grown by pad.
+    bool contains(glm::vec3 p, float pad = 0.0f) const {
+        const glm::vec3 local = glm::inverse(orientation) * (p - position);
+        if (shape == BodyShape::Sphere) {
+            const float r = radius + pad;
+            return local.x * local.x + local.y * local.y + local.z * local.z <= r * r;
+        }
+        const glm::vec3 half = 0.5f * size + glm::vec3(pad);
+        return std::abs(local.x) <= half.x && std::abs(local.y) <= half.y &&
+               std::abs(local.z) <= half.z;
+    }
+};
+
+enum class CouplingMethod { Pressure, Impulse };
+
+struct CouplingDef {
+    CouplingMethod method = CouplingMethod::Pressure;
+    Slip slip = Slip::NoSlip;  // pressure coupling: fluid viscosity against body surfaces
+    float restitution = 0.0f;  // impulse coupling: normal restitution of a particle hit
+};
+
 struct OutputDef {
     double fps = 30.0;
     bool particles = true;  // "vtk" or "none"
@@ -101,6 +147,8 @@ struct WorldDef {
     std::vector<EmitterDef> emitters;
     std::vector<ObstacleDef> obstacles;
     std::vector<ProbeDef> probes;
+    std::vector<BodyDef> bodies;
+    CouplingDef coupling;
     OutputDef output;
 };
 

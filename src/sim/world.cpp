@@ -178,6 +178,8 @@ World::World(const WorldDef& def) : def_(def) {
     for (const auto& o : def.obstacles)
         sample_box_obstacle(o.box, s, layers, params_.mass, boundary_);
     sort_boundary(grid_, boundary_, boundary_cells_);
+    bodies_ = std::make_unique<RigidBodies>(def, params_, layers);
+    bodies_->place_particles(grid_);
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
@@ -197,6 +199,11 @@ World::World(const WorldDef& def) : def_(def) {
                         block.box.min +
                         glm::vec3(float(i) + 0.5f, float(j) + 0.5f, float(k) + 0.5f) * s;
                     if (inside_any(def.obstacles, p, 0.5f * s)) continue;
+                    // Fluid where a body starts is not created (it would be squeezed out).
+                    bool in_body = false;
+                    for (const BodyDef& body : def.bodies)
+                        in_body = in_body || body.contains(p, 0.5f * s);
+                    if (in_body) continue;
                     bool earlier = false;
                     for (size_t e = 0; e < bi; ++e)
                         earlier = earlier || def.fluid[e].box.contains(p);
@@ -233,7 +240,13 @@ long World::emitted_particles() const {
 }
 
 NeighbourSets World::neighbour_sets() const {
-    return {grid_, fluid_cells_, boundary_, boundary_cells_};
+    return {grid_,
+            fluid_cells_,
+            boundary_,
+            boundary_cells_,
+            &bodies_->particles(),
+            &bodies_->cells(),
+            def_.coupling.slip == Slip::NoSlip};
 }
 
 void World::sort_fluid() {
@@ -262,11 +275,17 @@ void World::update_density_and_pressure() {
     StageClock clock;
     sort_fluid();
     t.grid += clock.lap();
-    const DensityStats d = compute_density(neighbour_sets(), params_, fluid_);
-    compute_boundary_density(neighbour_sets(), params_, fluid_, boundary_);
+    bodies_->place_particles(grid_);
+    t.coupling += clock.lap();
+    const NeighbourSets sets = neighbour_sets();
+    const DensityStats d = compute_density(sets, params_, fluid_);
+    compute_boundary_density(sets, params_, fluid_, boundary_);
+    BoundaryParticles& body_particles = bodies_->particles_to_update();
+    compute_boundary_density(sets, params_, fluid_, body_particles);
     t.density += clock.lap();
     compute_pressure(params_, fluid_.density, fluid_.pressure);
     compute_pressure(params_, boundary_.density, boundary_.pressure);
+    compute_pressure(params_, body_particles.density, body_particles.pressure);
     t.pressure += clock.lap();
     stats_.last_density = d;
     ++stats_.density_evaluations;
@@ -298,8 +317,11 @@ void World::step(double dt_limit) {
     StageClock clock;
     compute_accelerations(neighbour_sets(), params_, fluid_);
     stats_.stage_seconds.forces += clock.lap();
-    const MotionStats motion = measure_motion(fluid_);
+    bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_);
+    stats_.stage_seconds.coupling += clock.lap();
+    MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);
+    motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     const float dt =
         float(std::min<double>(choose_time_step(def_.solver, params_, motion), dt_limit));
     // Checked before anything can leave the domain: diverging particles must not simply be
@@ -309,6 +331,8 @@ void World::step(double dt_limit) {
         keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
     for (auto& e : emitters_) e.emit(time_, dt, fluid_);
     stats_.stage_seconds.integrate += clock.lap();
+    bodies_->advance(time_, dt, fluid_, params_.spacing);
+    stats_.stage_seconds.coupling += clock.lap();
     time_ += dt;
     last_dt_ = dt;
     ++stats_.steps;

@@ -2,10 +2,12 @@
 // The simulated world: fluid particles, static boundary particles and the neighbour grid,
 // built from a WorldDef, advanced by step().
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bodies/rigid_bodies.hpp"
 #include "scene/world_def.hpp"
 #include "sph/emitter.hpp"
 #include "sph/fluid_params.hpp"
@@ -33,6 +35,7 @@ struct StageSeconds {
     double density = 0.0;    // fluid and wall density sums
     double pressure = 0.0;   // equation of state
     double forces = 0.0;     // accelerations
+    double coupling = 0.0;   // rigid bodies: placing their particles, fluid forces, Bullet
     double integrate = 0.0;  // time step, integration, containment, emitters
 };
 
@@ -67,6 +70,7 @@ class World {
     float last_time_step() const { return last_dt_; }
     const FluidState& fluid() const { return fluid_; }
     const BoundaryParticles& boundary() const { return boundary_; }
+    const RigidBodies& bodies() const { return *bodies_; }
     const FluidParams& params() const { return params_; }
     const WorldDef& def() const { return def_; }
     const GridGeometry& grid() const { return grid_; }
@@ -96,6 +100,7 @@ class World {
     CellRanges fluid_cells_, boundary_cells_;
     SortPlan plan_;
     std::vector<Emitter> emitters_;
+    std::unique_ptr<RigidBodies> bodies_;
     RunStatistics stats_;
     size_t initial_particles_ = 0;
     double time_ = 0.0;

@@ -59,4 +59,15 @@ struct BoundaryParticles {
     size_t size() const { return x.size(); }
 };
 
+// Boundary particles of the rigid bodies (Akinci et al. 2012, sec. 4): like the static ones,
+// plus the velocity of the body's surface at each particle and the body it belongs to.
+// Re-sorted by cell every step, as the bodies move.
+struct BodyBoundary {
+    BoundaryParticles particles;
+    std::vector<float> vx, vy, vz;  // [m/s]
+    std::vector<uint32_t> body;     // index into WorldDef::bodies
+
+    size_t size() const { return particles.size(); }
+};
+
 }  // namespace buoy

@@ -20,6 +20,8 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
     const float* psi = sets.boundary.psi.data();
     float* rho = fluid.density.data();
     uint16_t* count_out = fluid.neighbours.data();
+    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    const float* body_psi = body ? body->psi.data() : nullptr;
 
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -37,6 +39,14 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
                                boundary_sum += psi[b] * Kernels::density(k, r2);
                                ++count;
                            });
+        if (body) {
+            for_each_neighbour(sets.grid, *sets.body_cells, body->x.data(), body->y.data(),
+                               body->z.data(), xi, yi, zi, k.h2,
+                               [&](uint32_t b, float, float, float, float r2) {
+                                   boundary_sum += body_psi[b] * Kernels::density(k, r2);
+                                   ++count;
+                               });
+        }
         rho[i] = fluid.mass * fluid_sum + boundary_sum;
         count_out[i] = uint16_t(std::min(count - 1, 65535));  // self is not a neighbour
     }
@@ -72,21 +82,25 @@ namespace {
 
 template <class Kernels>
 void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, BoundaryParticles& boundary) {
+                          const FluidState& fluid, BoundaryParticles& target) {
     const KernelConstants& k = params.kernel;
-    const long n = long(boundary.size());
+    const long n = long(target.size());
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
-    const float* bx = boundary.x.data();
-    const float* by = boundary.y.data();
-    const float* bz = boundary.z.data();
-    const float* psi = boundary.psi.data();
-    float* rho = boundary.density.data();
+    const float* bx = sets.boundary.x.data();
+    const float* by = sets.boundary.y.data();
+    const float* bz = sets.boundary.z.data();
+    const float* psi = sets.boundary.psi.data();
+    const float* tx = target.x.data();
+    const float* ty = target.y.data();
+    const float* tz = target.z.data();
+    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    float* rho = target.density.data();
 #pragma omp parallel for schedule(static)
     for (long bl = 0; bl < n; ++bl) {
         const size_t b = size_t(bl);
-        const float xb = bx[b], yb = by[b], zb = bz[b];
+        const float xb = tx[b], yb = ty[b], zb = tz[b];
         float fluid_sum = 0.0f, boundary_sum = 0.0f;
         bool reached = false;
         for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xb, yb, zb, k.h2,
@@ -102,6 +116,14 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
                            [&](uint32_t c, float, float, float, float r2) {
                                boundary_sum += psi[c] * Kernels::density(k, r2);
                            });
+        if (body) {
+            const float* body_psi = body->psi.data();
+            for_each_neighbour(sets.grid, *sets.body_cells, body->x.data(), body->y.data(),
+                               body->z.data(), xb, yb, zb, k.h2,
+                               [&](uint32_t c, float, float, float, float r2) {
+                                   boundary_sum += body_psi[c] * Kernels::density(k, r2);
+                               });
+        }
         rho[b] = fluid.mass * fluid_sum + boundary_sum;
     }
 }
@@ -109,9 +131,9 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
 }  // namespace
 
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                              const FluidState& fluid, BoundaryParticles& boundary) {
+                              const FluidState& fluid, BoundaryParticles& target) {
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        sum_boundary_density<decltype(kernels)>(sets, params, fluid, boundary);
+        sum_boundary_density<decltype(kernels)>(sets, params, fluid, target);
     });
 }
 
@@ -172,6 +194,8 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
     float* ax = fluid.ax.data();
     float* ay = fluid.ay.data();
     float* az = fluid.az.data();
+    const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
+    const bool body_no_slip = sets.body_no_slip;
 
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -246,6 +270,32 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
                                    avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
                                }
                            });
+        // Rigid bodies' particles: the same pressure term, and viscosity against the velocity
+        // of the body's surface (Akinci et al. 2012, eqs. 10 and 11). The bodies receive the
+        // opposite forces (bodies/pressure_coupling.cpp).
+        if (body) {
+            const float* qpsi = body->particles.psi.data();
+            const float* qp = body->particles.pressure.data();
+            const float* qrho = body->particles.density.data();
+            const float* qvx = body->vx.data();
+            const float* qvy = body->vy.data();
+            const float* qvz = body->vz.data();
+            for_each_neighbour(
+                sets.grid, *sets.body_cells, body->particles.x.data(), body->particles.y.data(),
+                body->particles.z.data(), xi, yi, zi, k.h2,
+                [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                    if (r2 < r2_min) return;
+                    const float r = std::sqrt(r2);
+                    const float fp = -qpsi[b] * (pi_over_rho2 + qp[b] / (qrho[b] * qrho[b])) *
+                                     Kernels::grad_over_r(k, r);
+                    apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                    if (body_no_slip) {
+                        const float fv = qpsi[b] * mu / (rhoi * rho0) * k.visc_lap * (k.h - r);
+                        avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
+                            avz -= fv * (vzi - qvz[b]);
+                    }
+                });
+        }
 
         float asx = 0.0f, asy = 0.0f, asz = 0.0f;
         if (tension) {

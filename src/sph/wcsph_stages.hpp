@@ -10,8 +10,14 @@ namespace buoy {
 struct NeighbourSets {
     const GridGeometry& grid;
     const CellRanges& fluid_cells;
-    const BoundaryParticles& boundary;
+    const BoundaryParticles& boundary;  // static walls and obstacles
     const CellRanges& boundary_cells;
+    const BodyBoundary* bodies = nullptr;  // the rigid bodies' particles, when there are any
+    const CellRanges* body_cells = nullptr;
+    // Fluid viscosity against the bodies' surfaces (no-slip coupling).
+    bool body_no_slip = false;
+
+    bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }
 };
 
 struct DensityStats {
@@ -25,9 +31,10 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
                              FluidState& fluid);
 
 // rho_b = sum_j m W(x_bj) + sum_k psi_k W(x_bk) for every boundary particle with fluid in
-// reach (the others keep rho0 and zero pressure: they exert no force).
+// reach, k over the walls and the bodies (the others keep rho0 and zero pressure: they exert
+// no force). `target` is sets.boundary or sets.bodies->particles.
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                              const FluidState& fluid, BoundaryParticles& boundary);
+                              const FluidState& fluid, BoundaryParticles& target);
 
 // Equation of state, negative pressures clamped to zero (no tensile instability at the free
 // surface). Tait: p = B ((rho/rho0)^gamma - 1); linear: p = k (rho - rho0).

@@ -94,12 +94,10 @@ int bench_command(const BenchOptions& o) {
         j["steps_per_s"] = steps_per_s;
         j["steps_per_s_min"] = *std::min_element(rates.begin(), rates.end());
         j["steps_per_s_max"] = *std::max_element(rates.begin(), rates.end());
-        j["ms_per_stage"] = {{"grid", ms(&StageSeconds::grid)},
-                             {"density", ms(&StageSeconds::density)},
-                             {"pressure", ms(&StageSeconds::pressure)},
-                             {"forces", ms(&StageSeconds::forces)},
-                             {"coupling", 0.0},
-                             {"integrate", ms(&StageSeconds::integrate)}};
+        j["ms_per_stage"] = {
+            {"grid", ms(&StageSeconds::grid)},         {"density", ms(&StageSeconds::density)},
+            {"pressure", ms(&StageSeconds::pressure)}, {"forces", ms(&StageSeconds::forces)},
+            {"coupling", ms(&StageSeconds::coupling)}, {"integrate", ms(&StageSeconds::integrate)}};
         j["mean_neighbours"] = mean_neighbours;
         j["mean_density_error"] = mean_density_error;
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
@@ -114,9 +112,9 @@ int bench_command(const BenchOptions& o) {
                     o.repeats, o.steps, double(j["steps_per_s_min"]), double(j["steps_per_s_max"]));
         std::printf(
             "  ms per step: grid %.2f, density %.2f, pressure %.2f, forces %.2f, "
-            "coupling 0, integrate %.2f\n",
+            "coupling %.2f, integrate %.2f\n",
             ms(&StageSeconds::grid), ms(&StageSeconds::density), ms(&StageSeconds::pressure),
-            ms(&StageSeconds::forces), ms(&StageSeconds::integrate));
+            ms(&StageSeconds::forces), ms(&StageSeconds::coupling), ms(&StageSeconds::integrate));
         std::printf(
             "  mean neighbours %.1f, mean density error %.4f %%, %.4f simulated s per wall s, "
             "%.0f bytes per particle\n",

@@ -72,6 +72,25 @@ void write_summary(const std::string& path, const World& world, const std::strin
     j["particle_mass"] = world.params().mass;
     j["speed_of_sound"] = world.params().speed_of_sound;
     j["support_radius"] = world.params().kernel.h;
+    const RigidBodies& bodies = world.bodies();
+    if (!bodies.empty()) {
+        j["coupling"] = bodies.method() == CouplingMethod::Pressure ? "pressure" : "impulse";
+        j["body_particles"] = bodies.sampled_particles();
+        nlohmann::ordered_json list = nlohmann::json::array();
+        for (size_t k = 0; k < bodies.size(); ++k) {
+            const BodyState& b = bodies.state(k);
+            nlohmann::ordered_json e;
+            e["name"] = bodies.def(k).name;
+            e["mass"] = bodies.mass(k);
+            e["position"] = {b.position.x, b.position.y, b.position.z};
+            e["velocity"] = {b.velocity.x, b.velocity.y, b.velocity.z};
+            e["speed"] = std::sqrt(glm::dot(b.velocity, b.velocity));
+            const glm::dvec3 f = bodies.fluid_force(k);
+            e["fluid_force"] = {f.x, f.y, f.z};
+            list.push_back(e);
+        }
+        j["bodies"] = list;
+    }
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
@@ -109,7 +128,8 @@ int run_command(const RunOptions& options) {
     // Frames of an earlier run in the same folder would mix with ours in ParaView.
     for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtu")
+        if ((name.rfind("particles_", 0) == 0 || name.rfind("bodies_", 0) == 0) &&
+            entry.path().extension() == ".vtu")
             std::filesystem::remove(entry.path(), ec);
     }
 
@@ -128,12 +148,35 @@ int run_command(const RunOptions& options) {
         std::vector<std::string> header{"time"};
         for (const auto& p : def.probes) header.push_back(p.name);
         CsvWriter probes(out + "/probes.csv", header);
+        const RigidBodies& bodies = world->bodies();
+        std::optional<CsvWriter> body_rows;
+        std::optional<PvdSeries> body_series;
+        if (!bodies.empty()) {
+            body_rows.emplace(
+                out + "/bodies.csv",
+                std::vector<std::string>{"time", "name", "x", "y", "z", "qw", "qx", "qy", "qz",
+                                         "vx", "vy", "vz", "wx", "wy", "wz"});
+            body_series.emplace(out, "bodies");
+        }
         Progress progress(Progress::detect(options.quiet), def.duration);
 
         auto write_frame = [&] {
             const std::vector<double> values = world->probe_values();  // refreshes density
             probes.row(world->time(), values);
             if (def.output.particles) series.add_frame(world->time(), fluid_to_vtu(world->fluid()));
+            if (!bodies.empty()) {
+                TriangleMesh mesh;
+                for (size_t k = 0; k < bodies.size(); ++k) {
+                    const BodyState& b = bodies.state(k);
+                    body_rows->row(
+                        world->time(), bodies.def(k).name,
+                        {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
+                         b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z,
+                         b.angular_velocity.x, b.angular_velocity.y, b.angular_velocity.z});
+                    mesh.append(bodies.def(k), b, int32_t(k));
+                }
+                body_series->add_frame(world->time(), mesh_to_vtu(mesh));
+            }
             ++frames;
         };
 

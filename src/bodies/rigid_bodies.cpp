@@ -1,0 +1,106 @@
+#include "bodies/rigid_bodies.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bodies/pressure_coupling.hpp"
+
+namespace buoy {
+
+RigidBodies::RigidBodies(const WorldDef& def, const FluidParams& params, int layers)
+    : defs_(def.bodies), coupling_(def.coupling), rigid_(def) {
+    for (size_t k = 0; k < defs_.size(); ++k) {
+        const BodyDef& b = defs_[k];
+        bounding_radius_.push_back(
+            b.shape == BodyShape::Sphere ? b.radius : 0.5f * std::sqrt(glm::dot(b.size, b.size)));
+        if (coupling_.method != CouplingMethod::Pressure) continue;
+        const BodySamples s = sample_body(b, params.spacing, layers, params.mass);
+        local_.insert(local_.end(), s.local.begin(), s.local.end());
+        local_psi_.insert(local_psi_.end(), s.psi.begin(), s.psi.end());
+        owner_.insert(owner_.end(), s.local.size(), uint32_t(k));
+    }
+    force_.assign(defs_.size(), glm::dvec3(0.0));
+    torque_.assign(defs_.size(), glm::dvec3(0.0));
+    const size_t n = local_.size();
+    for (auto* a : {&wx_, &wy_, &wz_, &sorted_.vx, &sorted_.vy, &sorted_.vz, &fx_, &fy_, &fz_})
+        a->reserve(n);
+}
+
+void RigidBodies::place_particles(const GridGeometry& grid) {
+    const size_t n = local_.size();
+    wx_.resize(n), wy_.resize(n), wz_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const BodyState& s = rigid_.state(owner_[i]);
+        const glm::vec3 p = s.position + s.orientation * local_[i];
+        wx_[i] = p.x, wy_[i] = p.y, wz_[i] = p.z;
+    }
+    // Particles outside the domain (a body above an open top's headroom) are left out.
+    plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_);
+    const auto& order = plan_.new_to_old;
+    BoundaryParticles& q = sorted_.particles;
+    gather(order, wx_, q.x);
+    gather(order, wy_, q.y);
+    gather(order, wz_, q.z);
+    gather(order, local_psi_, q.psi);
+    gather(order, owner_, sorted_.body);
+    const size_t m = order.size();
+    q.density.resize(m), q.pressure.resize(m);
+    sorted_.vx.resize(m), sorted_.vy.resize(m), sorted_.vz.resize(m);
+    for (size_t i = 0; i < m; ++i) {
+        const BodyState& s = rigid_.state(sorted_.body[i]);
+        const glm::vec3 v = s.velocity_at(glm::vec3(q.x[i], q.y[i], q.z[i]));
+        sorted_.vx[i] = v.x, sorted_.vy[i] = v.y, sorted_.vz[i] = v.z;
+    }
+}
+
+void RigidBodies::sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
+                                   const FluidState& fluid) {
+    if (coupling_.method != CouplingMethod::Pressure) return;
+    body_particle_forces(sets, params, fluid, fx_, fy_, fz_);
+    // Per body, in the particles' sorted order (fixed by their positions, not by threads).
+    std::fill(force_.begin(), force_.end(), glm::dvec3(0.0));
+    std::fill(torque_.begin(), torque_.end(), glm::dvec3(0.0));
+    const BoundaryParticles& q = sorted_.particles;
+    for (size_t i = 0; i < sorted_.size(); ++i) {
+        const uint32_t k = sorted_.body[i];
+        const glm::dvec3 f(fx_[i], fy_[i], fz_[i]);
+        const glm::dvec3 r =
+            glm::dvec3(q.x[i], q.y[i], q.z[i]) - glm::dvec3(rigid_.state(k).position);
+        force_[k] += f;
+        torque_[k] += glm::cross(r, f);
+    }
+}
+
+float RigidBodies::max_surface_speed() const {
+    float v = 0.0f;
+    for (size_t k = 0; k < defs_.size(); ++k) {
+        const BodyState& s = rigid_.state(k);
+        v = std::max(v, std::sqrt(glm::dot(s.velocity, s.velocity)) +
+                            bounding_radius_[k] *
+                                std::sqrt(glm::dot(s.angular_velocity, s.angular_velocity)));
+    }
+    return v;
+}
+
+void RigidBodies::advance(double time, float dt, FluidState& fluid, float spacing) {
+    if (coupling_.method == CouplingMethod::Pressure)
+        for (size_t k = 0; k < defs_.size(); ++k) rigid_.add_force(k, force_[k], torque_[k]);
+    rigid_.step(time, dt);
+    if (coupling_.method != CouplingMethod::Impulse) return;
+    const double after = time + double(dt);
+    // A particle's radius: half a spacing.
+    const float contact = 0.5f * spacing;
+    for (size_t k = 0; k < defs_.size(); ++k) {
+        const bool moves = rigid_.moves(k, after);
+        const float inverse_mass = moves ? 1.0f / rigid_.mass(k) : 0.0f;
+        glm::dvec3 linear, angular;
+        resolve_particle_contacts(defs_[k], rigid_.state(k), inverse_mass,
+                                  rigid_.inverse_inertia(k, after), contact, coupling_.restitution,
+                                  fluid, impulse_scratch_, linear, angular);
+        rigid_.add_impulse(k, linear, angular, after);
+        force_[k] = linear / double(dt);
+        torque_[k] = angular / double(dt);
+    }
+}
+
+}  // namespace buoy

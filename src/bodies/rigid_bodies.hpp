@@ -1,0 +1,72 @@
+#pragma once
+// The rigid bodies of a world and their coupling to the fluid: Bullet for the bodies'
+// motion, boundary particles on their surfaces (pressure coupling) or particle impulses
+// (impulse coupling), and the per-body force, torque and impulse of each step.
+#include <memory>
+#include <vector>
+
+#include "bodies/body_sampling.hpp"
+#include "bodies/impulse_coupling.hpp"
+#include "bodies/rigid_world.hpp"
+#include "scene/world_def.hpp"
+#include "sph/fluid_params.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/grid.hpp"
+#include "sph/wcsph_stages.hpp"
+
+namespace buoy {
+
+class RigidBodies {
+  public:
+    // `layers` and `lattice_mass` as for the walls (box_sampling.hpp).
+    RigidBodies(const WorldDef& def, const FluidParams& params, int layers);
+
+    size_t size() const { return defs_.size(); }
+    bool empty() const { return defs_.empty(); }
+    const BodyDef& def(size_t body) const { return defs_[body]; }
+    const BodyState& state(size_t body) const { return rigid_.state(body); }
+    float mass(size_t body) const { return defs_[body].density * defs_[body].volume(); }
+    // Force and torque the fluid exerted in the last step (pressure coupling), or the
+    // impulses of the last step divided by its length (impulse coupling).
+    glm::dvec3 fluid_force(size_t body) const { return force_[body]; }
+    glm::dvec3 fluid_torque(size_t body) const { return torque_[body]; }
+    CouplingMethod method() const { return coupling_.method; }
+
+    // Boundary particles, sorted into `grid` by place_particles (empty for impulse coupling).
+    const BodyBoundary& particles() const { return sorted_; }
+    const CellRanges& cells() const { return cells_; }
+    // The same particles, for the density and pressure stages to fill in.
+    BoundaryParticles& particles_to_update() { return sorted_.particles; }
+    size_t sampled_particles() const { return local_.size(); }
+    // Moves the particles to the bodies' current poses and sorts them into the grid.
+    void place_particles(const GridGeometry& grid);
+
+    // Pressure coupling: the fluid's force and torque on each body for the current state.
+    void sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
+                          const FluidState& fluid);
+    // Largest speed of any body surface point (for the time step).
+    float max_surface_speed() const;
+    // Advances the bodies by dt from `time` (gravity, fluid forces, contacts); with impulse
+    // coupling then resolves the fluid particles' contacts with the bodies' new poses.
+    void advance(double time, float dt, FluidState& fluid, float spacing);
+
+  private:
+    std::vector<BodyDef> defs_;
+    CouplingDef coupling_;
+    RigidWorld rigid_;
+    // Samples in body order: body-frame offset, psi and owner.
+    std::vector<glm::vec3> local_;
+    std::vector<float> local_psi_;
+    std::vector<uint32_t> owner_;
+    std::vector<float> bounding_radius_;
+    // World positions and velocities in body order (the sort's input), then sorted by cell.
+    std::vector<float> wx_, wy_, wz_;
+    BodyBoundary sorted_;
+    CellRanges cells_;
+    SortPlan plan_;
+    std::vector<float> fx_, fy_, fz_;  // fluid force on each sorted particle
+    std::vector<glm::dvec3> force_, torque_;
+    ImpulseScratch impulse_scratch_;
+};
+
+}  // namespace buoy

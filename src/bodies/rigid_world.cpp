@@ -1,0 +1,186 @@
+#include "bodies/rigid_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+
+namespace buoy {
+namespace {
+
+btVector3 bt(glm::vec3 v) {
+    return btVector3(v.x, v.y, v.z);
+}
+glm::vec3 to_glm(const btVector3& v) {
+    return glm::vec3(v.x(), v.y(), v.z());
+}
+
+}  // namespace
+
+glm::vec3 BodyState::velocity_at(glm::vec3 p) const {
+    return velocity + glm::cross(angular_velocity, p - position);
+}
+
+struct RigidWorld::Bullet {
+    btDefaultCollisionConfiguration configuration;
+    btCollisionDispatcher dispatcher{&configuration};
+    btDbvtBroadphase broadphase;
+    btSequentialImpulseConstraintSolver solver;
+    btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+    std::vector<std::unique_ptr<btCollisionShape>> shapes;
+    std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
+    std::vector<std::unique_ptr<btRigidBody>> statics;
+    std::vector<std::unique_ptr<btRigidBody>> bodies;
+
+    ~Bullet() {
+        for (auto& b : bodies) world.removeRigidBody(b.get());
+        for (auto& b : statics) world.removeRigidBody(b.get());
+    }
+
+    void add_static_box(glm::vec3 lo, glm::vec3 hi) {
+        shapes.push_back(std::make_unique<btBoxShape>(bt(0.5f * (hi - lo))));
+        btTransform t;
+        t.setIdentity();
+        t.setOrigin(bt(0.5f * (hi + lo)));
+        btRigidBody::btRigidBodyConstructionInfo info(0.0f, nullptr, shapes.back().get());
+        info.m_startWorldTransform = t;
+        info.m_friction = 0.5f;
+        info.m_restitution = 0.2f;
+        statics.push_back(std::make_unique<btRigidBody>(info));
+        world.addRigidBody(statics.back().get());
+    }
+};
+
+RigidWorld::RigidWorld(const WorldDef& def)
+    : bullet_(std::make_unique<Bullet>()), defs_(def.bodies) {
+    btDiscreteDynamicsWorld& world = bullet_->world;
+    world.setGravity(bt(def.solver.gravity));
+
+    // The container as thick static slabs around its box (no lid on an open top), and the
+    // obstacles as static boxes.
+    const Aabb& c = def.container.box;
+    const float t = std::max({c.extent().x, c.extent().y, c.extent().z});
+    const glm::vec3 lo = c.min, hi = c.max;
+    const float top = def.container.open_top ? hi.y + c.extent().y : hi.y + t;
+    bullet_->add_static_box({lo.x - t, lo.y - t, lo.z - t}, {hi.x + t, lo.y, hi.z + t});  // floor
+    bullet_->add_static_box({lo.x - t, lo.y, lo.z - t}, {lo.x, top, hi.z + t});
+    bullet_->add_static_box({hi.x, lo.y, lo.z - t}, {hi.x + t, top, hi.z + t});
+    bullet_->add_static_box({lo.x, lo.y, lo.z - t}, {hi.x, top, lo.z});
+    bullet_->add_static_box({lo.x, lo.y, hi.z}, {hi.x, top, hi.z + t});
+    if (!def.container.open_top)
+        bullet_->add_static_box({lo.x - t, hi.y, lo.z - t}, {hi.x + t, hi.y + t, hi.z + t});
+    for (const auto& o : def.obstacles) bullet_->add_static_box(o.box.min, o.box.max);
+
+    for (const BodyDef& b : defs_) {
+        std::unique_ptr<btCollisionShape> shape;
+        if (b.shape == BodyShape::Sphere)
+            shape = std::make_unique<btSphereShape>(b.radius);
+        else
+            shape = std::make_unique<btBoxShape>(bt(0.5f * b.size));
+        const float mass = b.dynamic ? b.density * b.volume() : 0.0f;
+        btVector3 inertia(0, 0, 0);
+        if (mass > 0.0f) shape->calculateLocalInertia(mass, inertia);
+        btTransform start;
+        start.setIdentity();
+        start.setOrigin(bt(b.position));
+        start.setRotation(
+            btQuaternion(b.orientation.x, b.orientation.y, b.orientation.z, b.orientation.w));
+        bullet_->motion_states.push_back(std::make_unique<btDefaultMotionState>(start));
+        btRigidBody::btRigidBodyConstructionInfo info(mass, bullet_->motion_states.back().get(),
+                                                      shape.get(), inertia);
+        info.m_friction = b.friction;
+        info.m_restitution = b.restitution;
+        auto body = std::make_unique<btRigidBody>(info);
+        // Floating bodies move slowly for long stretches; Bullet must not put them to sleep.
+        body->setActivationState(DISABLE_DEACTIVATION);
+        if (mass > 0.0f) {
+            body->setLinearVelocity(bt(b.velocity));
+            body->setAngularVelocity(bt(b.angular_velocity));
+            // Continuous collision detection against the walls for fast bodies.
+            const float r = b.shape == BodyShape::Sphere
+                                ? b.radius
+                                : 0.5f * std::min({b.size.x, b.size.y, b.size.z});
+            body->setCcdMotionThreshold(0.5f * r);
+            body->setCcdSweptSphereRadius(0.5f * r);
+        }
+        world.addRigidBody(body.get());
+        bullet_->shapes.push_back(std::move(shape));
+        bullet_->bodies.push_back(std::move(body));
+    }
+    read_states();
+}
+
+RigidWorld::~RigidWorld() = default;
+
+size_t RigidWorld::size() const {
+    return defs_.size();
+}
+
+float RigidWorld::mass(size_t body) const {
+    const float inv = bullet_->bodies[body]->getInvMass();
+    return inv > 0.0f ? 1.0f / inv : 0.0f;
+}
+
+bool RigidWorld::moves(size_t body, double time) const {
+    return defs_[body].dynamic && time >= defs_[body].hold_until;
+}
+
+glm::mat3 RigidWorld::inverse_inertia(size_t body, double time) const {
+    if (!moves(body, time)) return glm::mat3(0.0f);
+    const btMatrix3x3& m = bullet_->bodies[body]->getInvInertiaTensorWorld();
+    glm::mat3 out;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) out[c][r] = m[r][c];  // glm is column-major
+    return out;
+}
+
+void RigidWorld::add_force(size_t body, glm::dvec3 force, glm::dvec3 torque) {
+    btRigidBody& b = *bullet_->bodies[body];
+    b.applyCentralForce(bt(glm::vec3(force)));
+    b.applyTorque(bt(glm::vec3(torque)));
+}
+
+void RigidWorld::add_impulse(size_t body, glm::dvec3 linear, glm::dvec3 angular, double time) {
+    btRigidBody& b = *bullet_->bodies[body];
+    if (!moves(body, time)) return;
+    b.applyCentralImpulse(bt(glm::vec3(linear)));
+    b.applyTorqueImpulse(bt(glm::vec3(angular)));
+    const btVector3 v = b.getLinearVelocity(), w = b.getAngularVelocity();
+    states_[body].velocity = to_glm(v);
+    states_[body].angular_velocity = to_glm(w);
+}
+
+void RigidWorld::step(double time, float dt) {
+    // One Bullet step of exactly dt (maxSubSteps = 0: no fixed-step interpolation).
+    bullet_->world.stepSimulation(dt, 0);
+    for (size_t i = 0; i < defs_.size(); ++i) {
+        if (moves(i, time) || !defs_[i].dynamic) continue;
+        // Held: back to the start pose, at rest, whatever pushed it.
+        btRigidBody& b = *bullet_->bodies[i];
+        btTransform start;
+        start.setIdentity();
+        start.setOrigin(bt(defs_[i].position));
+        start.setRotation(btQuaternion(defs_[i].orientation.x, defs_[i].orientation.y,
+                                       defs_[i].orientation.z, defs_[i].orientation.w));
+        b.setWorldTransform(start);
+        b.getMotionState()->setWorldTransform(start);
+        b.setLinearVelocity(btVector3(0, 0, 0));
+        b.setAngularVelocity(btVector3(0, 0, 0));
+        b.clearForces();
+    }
+    read_states();
+}
+
+void RigidWorld::read_states() {
+    states_.resize(defs_.size());
+    for (size_t i = 0; i < defs_.size(); ++i) {
+        const btRigidBody& b = *bullet_->bodies[i];
+        const btTransform& t = b.getWorldTransform();
+        const btQuaternion q = t.getRotation();
+        states_[i].position = to_glm(t.getOrigin());
+        states_[i].orientation = glm::quat(q.w(), q.x(), q.y(), q.z());
+        states_[i].velocity = to_glm(b.getLinearVelocity());
+        states_[i].angular_velocity = to_glm(b.getAngularVelocity());
+    }
+}
+
+}  // namespace buoy

@@ -1,0 +1,59 @@
+#pragma once
+// Rigid-body dynamics through Bullet: integration, rotation and contacts between bodies and
+// with the container and the obstacles. The fluid enters only as a force and torque per
+// body per step (pressure coupling) or as impulses (impulse coupling). Bullet's headers stay
+// in rigid_world.cpp.
+#include <memory>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "scene/world_def.hpp"
+
+namespace buoy {
+
+struct BodyState {
+    glm::vec3 position{0.0f};  // centre of mass
+    glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 velocity{0.0f};
+    glm::vec3 angular_velocity{0.0f};
+
+    // Velocity of the body's material point at world position p.
+    glm::vec3 velocity_at(glm::vec3 p) const;
+};
+
+class RigidWorld {
+  public:
+    explicit RigidWorld(const WorldDef& def);
+    ~RigidWorld();
+    RigidWorld(const RigidWorld&) = delete;
+    RigidWorld& operator=(const RigidWorld&) = delete;
+
+    size_t size() const;
+    const BodyState& state(size_t body) const { return states_[body]; }
+    float mass(size_t body) const;  // 0 for a fixed body
+    // Dynamic and no longer held in a step that starts at `time`.
+    bool moves(size_t body, double time) const;
+    // World-frame inverse inertia tensor (zero for a fixed or held body).
+    glm::mat3 inverse_inertia(size_t body, double time) const;
+
+    // Force and torque (about the centre of mass) acting during the next step only.
+    void add_force(size_t body, glm::dvec3 force, glm::dvec3 torque);
+    // Changes the body's velocities now by a linear impulse and an angular impulse about the
+    // centre of mass (nothing for a fixed or held body).
+    void add_impulse(size_t body, glm::dvec3 linear, glm::dvec3 angular, double time);
+
+    // Advances the bodies from `time` by dt (gravity, the forces added, contacts).
+    void step(double time, float dt);
+
+  private:
+    struct Bullet;
+    std::unique_ptr<Bullet> bullet_;
+    std::vector<BodyDef> defs_;
+    std::vector<BodyState> states_;
+    void read_states();
+};
+
+}  // namespace buoy

@@ -1,0 +1,191 @@
+// Rigid bodies: Bullet's motion without fluid, momentum exchange with the fluid, the
+// bodies' scene keys and their errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "scene/scene_error.hpp"
+#include "scene/scene_loader.hpp"
+#include "sim/world.hpp"
+
+namespace buoy {
+namespace {
+
+World world_from(const std::string& json) {
+    return World(parse_scene(json, "bodies-test"));
+}
+
+void run_until(World& world, double t) {
+    while (world.time() < t - 1e-12) world.step(t - world.time());
+}
+
+TEST(Bodies, FreeFallMatchesHalfGTSquared) {
+    // No fluid; fixed dt 0.5 ms. Symplectic Euler falls g dt^2 n(n + 1) / 2 after n steps:
+    // 1/2 g t^2 (1 + dt / t), 0.06 % long at t = 0.8 s.
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.05, "time_step": {"mode": "fixed", "fixed": 0.0005}},
+      "container": {"min": [0, 0, 0], "max": [1, 5, 1]},
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.05, "density": 800,
+                  "position": [0.5, 4.5, 0.5]},
+                 {"name": "crate", "shape": "box", "size": [0.1, 0.2, 0.1], "density": 300,
+                  "position": [0.25, 4.0, 0.25]}]
+    })");
+    ASSERT_EQ(w.bodies().size(), 2u);
+    EXPECT_EQ(w.fluid().size(), 0u);
+    const double t = 0.8;
+    run_until(w, t);
+    const double expected = 0.5 * 9.81 * t * t;
+    for (size_t k = 0; k < 2; ++k) {
+        const double start = w.def().bodies[k].position.y;
+        const double fallen = start - w.bodies().state(k).position.y;
+        std::printf("free fall %s: %.6f m, 1/2 g t^2 = %.6f m (%+.3f %%)\n",
+                    w.bodies().def(k).name.c_str(), fallen, expected,
+                    100 * (fallen / expected - 1));
+        EXPECT_NEAR(fallen, expected, 0.001 * expected);
+        EXPECT_NEAR(w.bodies().state(k).velocity.y, -9.81 * t, 0.001 * 9.81 * t);
+        EXPECT_FLOAT_EQ(w.bodies().state(k).position.x, w.def().bodies[k].position.x);
+    }
+}
+
+TEST(Bodies, ABodyRestingOnTheFloorStaysPut) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.05},
+      "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.1, "density": 800,
+                  "position": [0.3, 0.1, 0.5]},
+                 {"name": "crate", "shape": "box", "size": [0.2, 0.1, 0.2], "density": 600,
+                  "position": [0.7, 0.05, 0.5]}]
+    })");
+    run_until(w, 1.0);
+    for (size_t k = 0; k < 2; ++k) {
+        const BodyState& s = w.bodies().state(k);
+        const glm::vec3 moved = s.position - w.def().bodies[k].position;
+        EXPECT_LT(std::sqrt(glm::dot(moved, moved)), 1e-3) << w.bodies().def(k).name;
+        EXPECT_LT(std::sqrt(glm::dot(s.velocity, s.velocity)), 1e-2) << w.bodies().def(k).name;
+    }
+}
+
+TEST(Bodies, AHeldBodyWaitsAndThenFalls) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.05, "time_step": {"mode": "fixed", "fixed": 0.0005}},
+      "container": {"min": [0, 0, 0], "max": [1, 2, 1]},
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.05, "density": 800,
+                  "position": [0.5, 1.5, 0.5], "hold_until": 0.2}]
+    })");
+    run_until(w, 0.2);
+    EXPECT_FLOAT_EQ(w.bodies().state(0).position.y, 1.5f);
+    run_until(w, 0.5);
+    EXPECT_NEAR(1.5 - w.bodies().state(0).position.y, 0.5 * 9.81 * 0.3 * 0.3, 0.005);
+}
+
+// Total linear momentum of fluid and bodies.
+glm::dvec3 momentum(const World& w) {
+    const FluidState& f = w.fluid();
+    glm::dvec3 p(0.0);
+    for (size_t i = 0; i < f.size(); ++i)
+        p += double(f.mass) * glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
+    for (size_t k = 0; k < w.bodies().size(); ++k)
+        p += double(w.bodies().mass(k)) * glm::dvec3(w.bodies().state(k).velocity);
+    return p;
+}
+
+// A blob of fluid shot at a ball, gravity off, far from the walls: the ball takes momentum
+// and the total is conserved.
+void check_momentum_exchange(const std::string& method, double tolerance) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0], "speed_of_sound": 20},
+      "container": {"min": [0, 0, 0], "max": [2, 2, 2]},
+      "fluid": [{"box": {"min": [0.56, 0.9, 0.9], "max": [0.76, 1.1, 1.1]},
+                 "velocity": [1.5, 0, 0]}],
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.08, "density": 500,
+                  "position": [1.0, 1.02, 1.01]}],
+      "coupling": {"method": ")" +
+                         method + R"("}
+    })");
+    ASSERT_EQ(w.fluid().size(), 1000u);
+    const glm::dvec3 p0 = momentum(w);
+    const double scale = std::sqrt(glm::dot(p0, p0));
+    double worst = 0.0;
+    for (double t = 0.02; t <= 0.3 + 1e-9; t += 0.02) {
+        run_until(w, t);
+        const glm::dvec3 d = momentum(w) - p0;
+        worst = std::max(worst, std::sqrt(glm::dot(d, d)) / scale);
+    }
+    const double ball = w.bodies().mass(0) * double(w.bodies().state(0).velocity.x);
+    std::printf("%s coupling: ball took %.1f %% of the momentum; worst drift %.2e relative\n",
+                method.c_str(), 100 * ball / scale, worst);
+    EXPECT_GT(ball, 0.05 * scale);  // the blob did hit the ball
+    EXPECT_LT(worst, tolerance);
+    EXPECT_EQ(w.stats().particles_lost, 0);
+}
+
+TEST(Bodies, ImpulseCouplingConservesMomentum) {
+    check_momentum_exchange("impulse", 1e-4);
+}
+TEST(Bodies, PressureCouplingConservesMomentum) {
+    check_momentum_exchange("pressure", 1e-4);
+}
+
+TEST(Bodies, FluidIsNotCreatedInsideABody) {
+    World w = world_from(R"({
+      "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
+      "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.2, 0.4]}}],
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.1, "density": 500,
+                  "position": [0.2, 0.2, 0.2]}]
+    })");
+    const FluidState& f = w.fluid();
+    EXPECT_LT(f.size(), 20u * 10u * 20u);
+    for (size_t i = 0; i < f.size(); ++i)
+        EXPECT_FALSE(w.def().bodies[0].contains({f.x[i], f.y[i], f.z[i]})) << i;
+    // And the pressure-coupled ball carries boundary particles in two shells.
+    EXPECT_GT(w.bodies().sampled_particles(), 200u);
+}
+
+std::string scene_error(const std::string& bodies, const std::string& extra = "") {
+    try {
+        parse_scene(R"({"container": {"min": [0, 0, 0], "max": [1, 1, 1], "open_top": false},
+                        "bodies": )" +
+                        bodies + extra + "}",
+                    "bodies.json");
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+TEST(Bodies, BadBodiesNameTheBodyAndTheKey) {
+    const std::pair<std::string, std::string> cases[] = {
+        {R"([{"name": "b", "shape": "cone", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies.json: bodies[0].shape: body \"b\": must be \"sphere\" or \"box\" (got \"cone\")"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].radius: body \"b\": must be > 0 (got 0)"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": -5, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].density: body \"b\": must be > 0 (got -5)"},
+        {R"([{"name": "b", "shape": "box", "size": [0.1, 0, 0.1], "mass": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].size: body \"b\": every edge must be > 0"},
+        {R"([{"name": "b", "shape": "box", "size": [0.1, 0.1, 0.1], "mass": 0, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].mass: body \"b\": must be > 0 (got 0)"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.95, 0.5, 0.5]}])",
+         "bodies[0].position: body \"b\": the body lies (partly) outside the container"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].density: body \"b\": give exactly one of \"density\" and \"mass\""},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]},
+             {"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.2, 0.5, 0.5]}])",
+         "bodies[1].name: is used by another body"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5], "colour": 1}])",
+         "bodies[0].colour: unknown key"},
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "coupling.method: must be \"pressure\" or \"impulse\" (got \"glue\")"},
+    };
+    for (size_t c = 0; c < std::size(cases); ++c) {
+        const std::string extra =
+            c + 1 == std::size(cases) ? R"(, "coupling": {"method": "glue"})" : "";
+        const std::string msg = scene_error(cases[c].first, extra);
+        EXPECT_NE(msg.find(cases[c].second), std::string::npos)
+            << "message: " << msg << "\nexpected: " << cases[c].second;
+    }
+}
+
+}  // namespace
+}  // namespace buoy
