@@ -5,7 +5,7 @@ DEPS := cmake g++ make pkg-config libbullet-dev libgtest-dev libbenchmark-dev nl
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
-SCENE ?= scenes/dam_break.json
+SCENE ?= scenes/ball_drop.json
 OUT ?= out/$(basename $(notdir $(SCENE)))
 
 .PHONY: all deps build asan run test test-fast format clean

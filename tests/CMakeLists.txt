@@ -15,10 +15,14 @@ gtest_discover_tests(buoy_unit_tests PROPERTIES LABELS sanitize ENVIRONMENT ${BU
 # Physics validation against experiment and textbook values: Release only (minutes under ASan).
 if(NOT BUOY_SANITIZE)
   add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp
-                 surface_tension_test.cpp)
+                 surface_tension_test.cpp archimedes_test.cpp)
   target_link_libraries(buoy_validation_tests PRIVATE buoy GTest::gtest_main)
   target_compile_definitions(buoy_validation_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(buoy_validation_tests PROPERTIES LABELS validation ENVIRONMENT ${BUOY_TEST_ENV} DISCOVERY_TIMEOUT 60)
+  # One thread each (so no wait policy is needed): ctest runs two of these long tests side by
+  # side on the two cores, and two teams of two threads on two cores spend their time in
+  # barriers (results are the same for any thread count, tests/reproducibility_test.cpp).
+  gtest_discover_tests(buoy_validation_tests PROPERTIES LABELS validation
+                       ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endif()
 
 # The command itself: exit codes and messages, Ctrl-C, output read back by VTK's own reader.
@@ -29,6 +33,7 @@ add_test(NAME cli.vtk_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_reader.
 add_test(NAME cli.blow_up COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/blow_up.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 add_test(NAME cli.progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/progress.sh $<TARGET_FILE:buoy_cli>)
 add_test(NAME cli.bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+add_test(NAME cli.bodies_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bodies_output.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 add_test(NAME cli.threads_bitwise COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/threads_bitwise.sh $<TARGET_FILE:buoy_cli>)
-set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise
+set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
                      PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "scene/scene_loader.hpp"
@@ -16,15 +17,27 @@ struct Snapshot {
     std::vector<float> x, y, z, vx, vy, vz, density;
     std::vector<uint32_t> id;
     double time = 0.0;
+    std::vector<float> bodies;  // position, orientation, velocities of each body
 };
 
-Snapshot run(int threads, int steps) {
+Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json",
+             const std::string& coupling = "") {
     omp_set_num_threads(threads);
-    World world(load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json"));
+    WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
+    if (coupling == "impulse") def.coupling.method = CouplingMethod::Impulse;
+    World world(def);
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
     const FluidState& f = world.fluid();
-    return {f.x, f.y, f.z, f.vx, f.vy, f.vz, f.density, f.id, world.time()};
+    Snapshot s{f.x, f.y, f.z, f.vx, f.vy, f.vz, f.density, f.id, world.time(), {}};
+    for (size_t k = 0; k < world.bodies().size(); ++k) {
+        const BodyState& b = world.bodies().state(k);
+        for (float v : {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
+                        b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z,
+                        b.angular_velocity.x, b.angular_velocity.y, b.angular_velocity.z})
+            s.bodies.push_back(v);
+    }
+    return s;
 }
 
 template <class T>
@@ -42,6 +55,7 @@ void expect_identical(const Snapshot& a, const Snapshot& b) {
     EXPECT_TRUE(bitwise_equal(a.vy, b.vy));
     EXPECT_TRUE(bitwise_equal(a.vz, b.vz));
     EXPECT_TRUE(bitwise_equal(a.density, b.density));
+    EXPECT_TRUE(bitwise_equal(a.bodies, b.bodies));
 }
 
 TEST(Reproducibility, SameSceneTwiceAndAnyThreadCount) {
@@ -54,6 +68,20 @@ TEST(Reproducibility, SameSceneTwiceAndAnyThreadCount) {
     // And it did move: this is not a frozen state.
     const Snapshot start = run(1, 0);
     EXPECT_FALSE(bitwise_equal(start.x, one.x));
+}
+
+// Bodies: the per-body force and torque sums and Bullet must not depend on the threads either.
+TEST(Reproducibility, BodiesAnyThreadCountBothCouplings) {
+    for (const std::string coupling : {"pressure", "impulse"}) {
+        SCOPED_TRACE(coupling);
+        const int steps = 200;
+        const Snapshot one = run(1, steps, "small_bodies.json", coupling);
+        ASSERT_EQ(one.bodies.size(), 2u * 13u);
+        expect_identical(one, run(2, steps, "small_bodies.json", coupling));
+        expect_identical(one, run(3, steps, "small_bodies.json", coupling));
+        const Snapshot start = run(1, 0, "small_bodies.json", coupling);
+        EXPECT_FALSE(bitwise_equal(start.bodies, one.bodies));
+    }
 }
 
 }  // namespace

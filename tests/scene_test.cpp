@@ -1,6 +1,7 @@
 // Scene files: defaults, and one-line errors naming the file, the key path and the value.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "scene/scene_error.hpp"
@@ -114,6 +115,19 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
             << "message: " << msg << "\nexpected: " << c.expected;
         EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
     }
+}
+
+TEST(Scene, EveryShippedSceneLoadsAndBuilds) {
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(BUOY_SOURCE_DIR "/scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        SCOPED_TRACE(entry.path().string());
+        const WorldDef def = load_scene(entry.path().string());
+        const World world(def);
+        EXPECT_GT(world.fluid().size() + world.bodies().size(), 0u);
+        ++scenes;
+    }
+    EXPECT_GE(scenes, 5);
 }
 
 TEST(Scene, MissingFileIsAnError) {

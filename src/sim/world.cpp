@@ -344,18 +344,22 @@ void World::step(double dt_limit) {
 std::vector<double> World::probe_values() {
     refresh();
     std::vector<double> values;
-    const Aabb& tank = def_.container.box;
-    const float top = def_.container.open_top ? grid_.upper().y : tank.max.y;
     for (const ProbeDef& p : def_.probes) {
         if (p.type == ProbeType::Pressure)
             values.push_back(interpolate_pressure(grid_, fluid_cells_, fluid_, params_.kernel,
                                                   p.position.x, p.position.y, p.position.z));
         else
-            values.push_back(surface_height(grid_, fluid_cells_, fluid_, params_.kernel,
-                                            p.position.x, p.position.z, tank.min.y, top,
-                                            params_.spacing));
+            values.push_back(surface_height_at(p.position.x, p.position.z));
     }
     return values;
+}
+
+double World::surface_height_at(float x, float z) {
+    refresh();
+    const Aabb& tank = def_.container.box;
+    const float top = def_.container.open_top ? grid_.upper().y : tank.max.y;
+    return surface_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, top,
+                          params_.spacing);
 }
 
 }  // namespace buoy

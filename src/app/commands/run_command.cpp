@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands/progress.hpp"
+#include "bodies/equilibrium.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
@@ -41,7 +42,7 @@ std::string default_out_dir(const std::string& scene) {
     return "out/" + std::filesystem::path(scene).stem().string();
 }
 
-void write_summary(const std::string& path, const World& world, const std::string& status,
+void write_summary(const std::string& path, World& world, const std::string& status,
                    const std::string& message, double wall_seconds, size_t frames, int threads) {
     const RunStatistics& s = world.stats();
     const double evals = std::max<double>(1.0, double(s.density_evaluations));
@@ -87,6 +88,26 @@ void write_summary(const std::string& path, const World& world, const std::strin
             e["speed"] = std::sqrt(glm::dot(b.velocity, b.velocity));
             const glm::dvec3 f = bodies.fluid_force(k);
             e["fluid_force"] = {f.x, f.y, f.z};
+            // Draft: free surface, at the tank corner farthest from the body, minus the
+            // body's lowest point; beside what Archimedes predicts for a floating body.
+            const BodyDef& def = bodies.def(k);
+            const Aabb& tank = world.def().container.box;
+            const float inset = 1.5f * world.params().spacing;
+            const float cx = b.position.x - tank.min.x < tank.max.x - b.position.x
+                                 ? tank.max.x - inset
+                                 : tank.min.x + inset;
+            const float cz = b.position.z - tank.min.z < tank.max.z - b.position.z
+                                 ? tank.max.z - inset
+                                 : tank.min.z + inset;
+            const double lowest =
+                def.shape == BodyShape::Sphere
+                    ? double(b.position.y - def.radius)
+                    : double(b.position.y) - 0.5 * double(def.size.y);  // upright box
+            e["draft"] = world.surface_height_at(cx, cz) - lowest;
+            if (const auto d = floating_draft(def, world.params().rest_density))
+                e["expected_draft"] = *d;
+            else
+                e["expected_draft"] = "sinks";
             list.push_back(e);
         }
         j["bodies"] = list;
