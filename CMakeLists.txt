@@ -18,6 +18,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(tinyobjloader REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 # Same bits for any thread count and run: no fused multiply-add contraction differences
@@ -33,7 +34,7 @@ file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/
 add_library(buoy STATIC ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
 target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
-                      PRIVATE PkgConfig::BULLET)
+                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader)
 
 add_executable(buoy_cli src/app/main.cpp)
 set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)

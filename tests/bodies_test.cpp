@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "scene/mesh_shape.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
@@ -142,6 +143,102 @@ TEST(Bodies, FluidIsNotCreatedInsideABody) {
     EXPECT_GT(w.bodies().sampled_particles(), 200u);
 }
 
+TEST(MeshBodies, AnObjBoxHasTheBoxsVolumeCentreAndInertia) {
+    std::string error;
+    const auto mesh = load_obj_mesh(BUOY_SOURCE_DIR "/tests/data/box_150x75x150.obj", 1.0f, error);
+    ASSERT_TRUE(mesh) << error;
+    const double a = 0.15, b = 0.075, c = 0.15;
+    EXPECT_NEAR(mesh->volume, a * b * c, 1e-5 * a * b * c);  // float vertices
+    EXPECT_NEAR(mesh->obj_centre.x, 1.075, 1e-5);
+    EXPECT_NEAR(mesh->obj_centre.y, 2.0375, 1e-5);
+    EXPECT_NEAR(mesh->obj_centre.z, 3.075, 1e-5);
+    // Unit density: I_xx = V (b^2 + c^2) / 12, no products of inertia.
+    const double v = a * b * c;
+    EXPECT_NEAR(mesh->unit_inertia[0][0], v * (b * b + c * c) / 12,
+                1e-4 * v * (b * b + c * c) / 12);
+    EXPECT_NEAR(mesh->unit_inertia[1][1], v * (a * a + c * c) / 12,
+                1e-4 * v * (a * a + c * c) / 12);
+    EXPECT_NEAR(mesh->unit_inertia[2][2], v * (a * a + b * b) / 12,
+                1e-4 * v * (a * a + b * b) / 12);
+    EXPECT_NEAR(mesh->unit_inertia[1][0], 0.0, 1e-9);
+    // Inside, outside, and the distance to the nearest face.
+    glm::vec3 normal;
+    EXPECT_NEAR(mesh->signed_distance({0.0f, 0.0f, 0.0f}, normal), -0.0375, 1e-6);
+    EXPECT_NEAR(normal.y * normal.y, 1.0, 1e-6);
+    EXPECT_NEAR(mesh->signed_distance({0.0f, 0.1f, 0.0f}, normal), 0.1 - 0.0375, 1e-6);
+    EXPECT_NEAR(normal.y, 1.0, 1e-6);
+    // Scaled: volume by the cube of the scale.
+    const auto big = load_obj_mesh(BUOY_SOURCE_DIR "/tests/data/box_150x75x150.obj", 2.0f, error);
+    ASSERT_TRUE(big);
+    EXPECT_NEAR(big->volume, 8 * a * b * c, 1e-5 * a * b * c);
+}
+
+TEST(MeshBodies, InsideOutAndOpenMeshes) {
+    std::vector<glm::vec3> v;
+    for (int k = 0; k < 8; ++k) v.push_back(glm::vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+    // The unit cube's 12 triangles, wound inward.
+    std::vector<uint32_t> inward = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
+                                    2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+    std::string error;
+    const auto flipped = make_mesh_shape(v, inward, error);
+    ASSERT_TRUE(flipped) << error;
+    EXPECT_NEAR(flipped->volume, 1.0, 1e-6);
+    EXPECT_NEAR(flipped->winding_number({0.0f, 0.0f, 0.0f}), 1.0, 1e-4);
+    EXPECT_NEAR(flipped->winding_number({2.0f, 0.0f, 0.0f}), 0.0, 1e-4);
+    // A flat sheet encloses nothing.
+    std::vector<glm::vec3> flat = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {1, 0, 1}};
+    EXPECT_FALSE(make_mesh_shape(flat, {0, 1, 2, 1, 3, 2, 0, 2, 1, 1, 2, 3}, error));
+    EXPECT_NE(error.find("not a closed surface"), std::string::npos) << error;
+}
+
+TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBox) {
+    // The same box as a primitive and as an OBJ mesh, let go in still water: the same
+    // boundary lattice, so the same fluid force and motion (to float rounding). Placed off
+    // the fluid lattice, so that no fluid point lies exactly half a spacing from a face
+    // (where float rounding would decide whether it is created).
+    auto run = [](const std::string& shape) {
+        World w = world_from(R"({
+          "solver": {"particle_spacing": 0.025, "speed_of_sound": 20, "viscosity": 0.05},
+          "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]},
+          "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.15, 0.3]}}],
+          "bodies": [{"name": "box", )" +
+                             shape + R"(, "density": 600,
+                      "position": [0.153, 0.165, 0.153], "hold_until": 0.05}]
+        })");
+        run_until(w, 0.25);
+        return std::make_pair(w.bodies().state(0), w.bodies().sampled_particles());
+    };
+    const auto [primitive, n_box] = run(R"("shape": "box", "size": [0.15, 0.075, 0.15])");
+    const auto [mesh, n_mesh] =
+        run(R"("shape": "mesh", "mesh": ")" BUOY_SOURCE_DIR R"(/tests/data/box_150x75x150.obj")");
+    EXPECT_EQ(n_box, n_mesh);
+    EXPECT_LT(primitive.position.y, 0.165f - 0.005f);  // it did move (down into the water)
+    EXPECT_NEAR(mesh.position.y, primitive.position.y, 1e-4);
+    EXPECT_NEAR(mesh.velocity.y, primitive.velocity.y,
+                0.02 * std::abs(primitive.velocity.y) + 1e-4);
+}
+
+TEST(MeshBodies, ATiltedMeshBoxFallsFlatOnTheFloor) {
+    // The OBJ box is tilted 30 degrees in its own file, so its principal axes are not the
+    // file's axes; dropped on the floor it tips over and lies on its largest face.
+    World w =
+        world_from(R"({
+      "solver": {"particle_spacing": 0.05},
+      "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+      "bodies": [{"name": "slab", "shape": "mesh", "mesh": ")" BUOY_SOURCE_DIR
+                   R"(/tests/data/tilted_box.obj", "density": 500, "position": [0.5, 0.3, 0.5]}]
+    })");
+    run_until(w, 2.0);
+    const BodyState& s = w.bodies().state(0);
+    // Lowest vertex on the floor, centre half the thinnest edge above it, at rest.
+    float lowest = 1e9f;
+    for (const glm::vec3& v : w.bodies().def(0).mesh->vertices)
+        lowest = std::min(lowest, (s.position + s.orientation * v).y);
+    EXPECT_NEAR(lowest, 0.0, 0.003);
+    EXPECT_NEAR(s.position.y, 0.025, 0.003);
+    EXPECT_LT(std::sqrt(glm::dot(s.velocity, s.velocity)), 0.01);
+}
+
 std::string scene_error(const std::string& bodies, const std::string& extra = "") {
     try {
         parse_scene(R"({"container": {"min": [0, 0, 0], "max": [1, 1, 1], "open_top": false},
@@ -157,7 +254,8 @@ std::string scene_error(const std::string& bodies, const std::string& extra = ""
 TEST(Bodies, BadBodiesNameTheBodyAndTheKey) {
     const std::pair<std::string, std::string> cases[] = {
         {R"([{"name": "b", "shape": "cone", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
-         "bodies.json: bodies[0].shape: body \"b\": must be \"sphere\" or \"box\" (got \"cone\")"},
+         "bodies.json: bodies[0].shape: body \"b\": must be \"sphere\", \"box\" or \"mesh\" (got "
+         "\"cone\")"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0, "density": 1, "position": [0.5, 0.5, 0.5]}])",
          "bodies[0].radius: body \"b\": must be > 0 (got 0)"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": -5, "position": [0.5, 0.5, 0.5]}])",
@@ -173,6 +271,10 @@ TEST(Bodies, BadBodiesNameTheBodyAndTheKey) {
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]},
              {"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.2, 0.5, 0.5]}])",
          "bodies[1].name: is used by another body"},
+        {R"([{"name": "duck", "shape": "mesh", "mesh": "no/such/duck.obj", "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].mesh: body \"duck\": cannot read OBJ file 'no/such/duck.obj'"},
+        {R"([{"name": "b", "shape": "sphere", "mesh": "x.obj", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].mesh: body \"b\": only a \"mesh\" body takes it"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5], "colour": 1}])",
          "bodies[0].colour: unknown key"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "boundary/box_sampling.hpp"
 
@@ -50,14 +51,41 @@ void sample_box(glm::vec3 size, float spacing, int layers, float lattice_mass, B
     }
 }
 
+// The points of a lattice of one spacing (aligned with the mesh's bounding box) inside the
+// mesh and less than `layers` spacings deep.
+void sample_mesh(const MeshShape& mesh, float spacing, int layers, float lattice_mass,
+                 BodySamples& out) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : mesh.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+    int n[3];
+    for (int a = 0; a < 3; ++a)  // a whole number of spacings when the extent is one
+        n[a] = std::max(1, int(std::ceil((hi[a] - lo[a]) / spacing - 1e-3f)));
+    const glm::vec3 start =
+        0.5f * (lo + hi) - 0.5f * spacing * glm::vec3(n[0] - 1, n[1] - 1, n[2] - 1);
+    const float depth = float(layers) * spacing;
+    for (int i = 0; i < n[0]; ++i)
+        for (int j = 0; j < n[1]; ++j)
+            for (int k = 0; k < n[2]; ++k) {
+                const glm::vec3 p = start + spacing * glm::vec3(float(i), float(j), float(k));
+                glm::vec3 normal;
+                const float d = mesh.signed_distance(p, normal);
+                if (d <= 0.0f && d > -depth) {
+                    out.local.push_back(p);
+                    out.psi.push_back(lattice_mass);
+                }
+            }
+}
+
 }  // namespace
 
 BodySamples sample_body(const BodyDef& body, float spacing, int layers, float lattice_mass) {
     BodySamples out;
     if (body.shape == BodyShape::Sphere)
         sample_sphere(body.radius, spacing, layers, lattice_mass, out);
-    else
+    else if (body.shape == BodyShape::Box)
         sample_box(body.size, spacing, layers, lattice_mass, out);
+    else
+        sample_mesh(*body.mesh, spacing, layers, lattice_mass, out);
     return out;
 }
 

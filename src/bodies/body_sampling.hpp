@@ -20,7 +20,8 @@ struct BodySamples {
 
 // Sphere: concentric shells at R - (l + 1/2) s, each evenly covered by a Fibonacci lattice of
 // about area / s^2 points. Box: the outer layers of a lattice of about one spacing fitted to
-// the edges (as for obstacles).
+// the edges (as for obstacles). Mesh: the points of a lattice of one spacing inside the
+// surface and less than `layers` spacings deep.
 BodySamples sample_body(const BodyDef& body, float spacing, int layers, float lattice_mass);
 
 }  // namespace buoy

@@ -32,6 +32,9 @@ void TriangleMesh::append(const BodyDef& shape, const BodyState& state, int32_t 
                                          ring(r + 1, s + 1), ring(r + 1, s)});
             tris.insert(tris.end(), {south, ring(rings - 1, s), ring(rings - 1, s + 1)});
         }
+    } else if (shape.shape == BodyShape::Mesh) {
+        local = shape.mesh->vertices;
+        tris = shape.mesh->triangles;
     } else {
         for (int c = 0; c < 8; ++c)
             local.push_back(

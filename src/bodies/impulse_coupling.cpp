@@ -16,6 +16,12 @@ float signed_distance(const BodyDef& shape, const BodyState& state, glm::vec3 p,
         return len - shape.radius;
     }
     const glm::vec3 local = glm::inverse(state.orientation) * d;
+    if (shape.shape == BodyShape::Mesh) {
+        glm::vec3 n_local;
+        const float dist = shape.mesh->signed_distance(local, n_local);
+        normal = state.orientation * n_local;
+        return dist;
+    }
     const glm::vec3 half = 0.5f * shape.size;
     const glm::vec3 q = glm::abs(local) - half;
     glm::vec3 n_local(0.0f);

@@ -1,5 +1,6 @@
 #include "bodies/rigid_world.hpp"
 
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -12,6 +13,16 @@ btVector3 bt(glm::vec3 v) {
 }
 glm::vec3 to_glm(const btVector3& v) {
     return glm::vec3(v.x(), v.y(), v.z());
+}
+
+// Bullet's pose of a body at its start: Bullet's body frame is the principal one.
+btTransform start_transform(const BodyDef& b, glm::quat principal) {
+    const glm::quat q = b.orientation * principal;
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(bt(b.position));
+    t.setRotation(btQuaternion(q.x, q.y, q.z, q.w));
+    return t;
 }
 
 }  // namespace
@@ -72,18 +83,37 @@ RigidWorld::RigidWorld(const WorldDef& def)
 
     for (const BodyDef& b : defs_) {
         std::unique_ptr<btCollisionShape> shape;
-        if (b.shape == BodyShape::Sphere)
-            shape = std::make_unique<btSphereShape>(b.radius);
-        else
-            shape = std::make_unique<btBoxShape>(bt(0.5f * b.size));
         const float mass = b.dynamic ? b.density * b.volume() : 0.0f;
         btVector3 inertia(0, 0, 0);
-        if (mass > 0.0f) shape->calculateLocalInertia(mass, inertia);
-        btTransform start;
-        start.setIdentity();
-        start.setOrigin(bt(b.position));
-        start.setRotation(
-            btQuaternion(b.orientation.x, b.orientation.y, b.orientation.z, b.orientation.w));
+        glm::quat principal(1.0f, 0.0f, 0.0f, 0.0f);
+        if (b.shape == BodyShape::Mesh) {
+            // Bullet wants the inertia diagonal: its body frame is the mesh's principal axes.
+            // Contacts use the convex hull of the mesh.
+            btMatrix3x3 tensor;
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c) tensor[r][c] = b.mesh->unit_inertia[c][r];
+            btMatrix3x3 rot;
+            tensor.diagonalize(rot, 1e-9f, 50);  // old tensor = rot * diagonal * rot^T
+            btQuaternion q;
+            rot.getRotation(q);
+            principal = glm::quat(q.w(), q.x(), q.y(), q.z());
+            auto hull = std::make_unique<btConvexHullShape>();
+            const glm::quat to_principal = glm::conjugate(principal);
+            for (const glm::vec3& v : b.mesh->vertices) hull->addPoint(bt(to_principal * v), false);
+            hull->recalcLocalAabb();
+            hull->setMargin(0.001f);  // Bullet grows hulls by the margin: keep it small
+            if (mass > 0.0f)
+                inertia = btVector3(tensor[0][0], tensor[1][1], tensor[2][2]) * b.density;
+            shape = std::move(hull);
+        } else {
+            if (b.shape == BodyShape::Sphere)
+                shape = std::make_unique<btSphereShape>(b.radius);
+            else
+                shape = std::make_unique<btBoxShape>(bt(0.5f * b.size));
+            if (mass > 0.0f) shape->calculateLocalInertia(mass, inertia);
+        }
+        principal_.push_back(principal);
+        const btTransform start = start_transform(b, principal);
         bullet_->motion_states.push_back(std::make_unique<btDefaultMotionState>(start));
         btRigidBody::btRigidBodyConstructionInfo info(mass, bullet_->motion_states.back().get(),
                                                       shape.get(), inertia);
@@ -96,9 +126,9 @@ RigidWorld::RigidWorld(const WorldDef& def)
             body->setLinearVelocity(bt(b.velocity));
             body->setAngularVelocity(bt(b.angular_velocity));
             // Continuous collision detection against the walls for fast bodies.
-            const float r = b.shape == BodyShape::Sphere
-                                ? b.radius
-                                : 0.5f * std::min({b.size.x, b.size.y, b.size.z});
+            float r = b.radius;
+            if (b.shape == BodyShape::Box) r = 0.5f * std::min({b.size.x, b.size.y, b.size.z});
+            if (b.shape == BodyShape::Mesh) r = 0.25f * b.bounding_radius();
             body->setCcdMotionThreshold(0.5f * r);
             body->setCcdSweptSphereRadius(0.5f * r);
         }
@@ -156,11 +186,7 @@ void RigidWorld::step(double time, float dt) {
         if (moves(i, time) || !defs_[i].dynamic) continue;
         // Held: back to the start pose, at rest, whatever pushed it.
         btRigidBody& b = *bullet_->bodies[i];
-        btTransform start;
-        start.setIdentity();
-        start.setOrigin(bt(defs_[i].position));
-        start.setRotation(btQuaternion(defs_[i].orientation.x, defs_[i].orientation.y,
-                                       defs_[i].orientation.z, defs_[i].orientation.w));
+        const btTransform start = start_transform(defs_[i], principal_[i]);
         b.setWorldTransform(start);
         b.getMotionState()->setWorldTransform(start);
         b.setLinearVelocity(btVector3(0, 0, 0));
@@ -177,7 +203,8 @@ void RigidWorld::read_states() {
         const btTransform& t = b.getWorldTransform();
         const btQuaternion q = t.getRotation();
         states_[i].position = to_glm(t.getOrigin());
-        states_[i].orientation = glm::quat(q.w(), q.x(), q.y(), q.z());
+        states_[i].orientation =
+            glm::quat(q.w(), q.x(), q.y(), q.z()) * glm::conjugate(principal_[i]);
         states_[i].velocity = to_glm(b.getLinearVelocity());
         states_[i].angular_velocity = to_glm(b.getAngularVelocity());
     }

@@ -53,6 +53,9 @@ class RigidWorld {
     std::unique_ptr<Bullet> bullet_;
     std::vector<BodyDef> defs_;
     std::vector<BodyState> states_;
+    // Rotation from each body's principal axes (Bullet's body frame) to the scene's body
+    // frame; identity for spheres and boxes.
+    std::vector<glm::quat> principal_;
     void read_states();
 };
 

@@ -1,6 +1,7 @@
 #include "scene/scene_loader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -133,6 +134,11 @@ bool body_inside(const BodyDef& b, const ContainerDef& c) {
     const Aabb grown{reach.min - eps, reach.max + eps};
     if (b.shape == BodyShape::Sphere)
         return grown.contains(b.position - b.radius) && grown.contains(b.position + b.radius);
+    if (b.shape == BodyShape::Mesh) {
+        for (const glm::vec3& v : b.mesh->vertices)
+            if (!grown.contains(b.position + b.orientation * v)) return false;
+        return true;
+    }
     for (int corner = 0; corner < 8; ++corner) {
         const glm::vec3 local(corner & 1 ? 0.5f : -0.5f, corner & 2 ? 0.5f : -0.5f,
                               corner & 4 ? 0.5f : -0.5f);
@@ -141,14 +147,15 @@ bool body_inside(const BodyDef& b, const ContainerDef& c) {
     return true;
 }
 
-std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container) {
+std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container,
+                                 const std::string& file) {
     std::vector<BodyDef> bodies;
     std::set<std::string> names;
     for (size_t i = 0; i < list.array_size(); ++i) {
         const JsonReader r = list.element(i);
-        r.expect_object({"name", "shape", "radius", "size", "density", "mass", "position",
-                         "orientation", "velocity", "angular_velocity", "dynamic", "hold_until",
-                         "friction", "restitution"});
+        r.expect_object({"name", "shape", "radius", "size", "mesh", "scale", "density", "mass",
+                         "position", "orientation", "velocity", "angular_velocity", "dynamic",
+                         "hold_until", "friction", "restitution"});
         BodyDef b;
         b.name = r.string("name", "body" + std::to_string(i));
         if (b.name.empty() || b.name.find_first_of(",\"\n\r") != std::string::npos)
@@ -167,9 +174,22 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
             if (!(b.size.x > 0.0f && b.size.y > 0.0f && b.size.z > 0.0f))
                 r.fail("size", where + "every edge must be > 0");
             if (r.has("radius")) r.fail("radius", where + "a box takes \"size\", not \"radius\"");
+        } else if (shape == "mesh") {
+            b.shape = BodyShape::Mesh;
+            b.mesh_file = r.required_string("mesh");
+            const float scale = float(r.number("scale", 1.0));
+            if (!(scale > 0.0f)) r.fail("scale", where + "must be > 0");
+            // Relative to the scene file's folder.
+            std::filesystem::path path(b.mesh_file);
+            if (path.is_relative()) path = std::filesystem::path(file).parent_path() / path;
+            std::string error;
+            b.mesh = load_obj_mesh(path.string(), scale, error);
+            if (!b.mesh) r.fail("mesh", where + error);
         } else {
-            r.fail("shape", where + "must be \"sphere\" or \"box\"");
+            r.fail("shape", where + "must be \"sphere\", \"box\" or \"mesh\"");
         }
+        if (b.shape != BodyShape::Mesh && (r.has("mesh") || r.has("scale")))
+            r.fail(r.has("mesh") ? "mesh" : "scale", where + "only a \"mesh\" body takes it");
         if (r.has("density") == r.has("mass"))
             r.fail("density", where + "give exactly one of \"density\" and \"mass\"");
         if (r.has("density")) {
@@ -343,7 +363,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             w.probes.push_back(probe);
         }
     }
-    if (top.has("bodies")) w.bodies = read_bodies(top.child("bodies"), w.container);
+    if (top.has("bodies")) w.bodies = read_bodies(top.child("bodies"), w.container, file);
     if (top.has("coupling")) {
         const JsonReader c = top.child("coupling");
         c.expect_object({"method", "slip", "restitution"});

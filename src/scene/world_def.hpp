@@ -3,6 +3,7 @@
 // Units are SI, y is up. Nothing here allocates particles; sim/world.cpp builds from it.
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "scene/mesh_shape.hpp"
 #include "sph/kernel_pairs.hpp"
 
 namespace buoy {
@@ -89,17 +91,19 @@ struct ProbeDef {
     glm::vec3 position{0.0f};  // height probes use (x, z) = (position.x, position.z)
 };
 
-enum class BodyShape { Sphere, Box };
+enum class BodyShape { Sphere, Box, Mesh };
 
 // A rigid body (docs/scene-format.md, "bodies"). Exactly one of density and mass is given;
 // the other follows from the shape's volume.
 struct BodyDef {
     std::string name;
     BodyShape shape = BodyShape::Sphere;
-    float radius = 0.0f;                            // sphere [m]
-    glm::vec3 size{0.0f};                           // box edge lengths in the body frame [m]
-    float density = 0.0f;                           // [kg/m^3]
-    glm::vec3 position{0.0f};                       // centre of mass [m]
+    float radius = 0.0f;                    // sphere [m]
+    glm::vec3 size{0.0f};                   // box edge lengths in the body frame [m]
+    std::shared_ptr<const MeshShape> mesh;  // mesh: the closed surface read from the OBJ file
+    std::string mesh_file;                  // mesh: the file as the scene names it
+    float density = 0.0f;                   // [kg/m^3]
+    glm::vec3 position{0.0f};               // centre of mass [m]
     glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  // body to world
     glm::vec3 velocity{0.0f};                       // [m/s]
     glm::vec3 angular_velocity{0.0f};               // [rad/s]
@@ -109,19 +113,32 @@ struct BodyDef {
     float restitution = 0.2f;  // contact restitution with bodies and walls (Bullet)
 
     float volume() const {
+        if (shape == BodyShape::Mesh) return mesh->volume;
         return shape == BodyShape::Sphere ? 4.18879020f * radius * radius * radius
                                           : size.x * size.y * size.z;
     }
+    // Radius of a sphere about the centre of mass that holds the whole body.
+    float bounding_radius() const {
+        if (shape == BodyShape::Mesh) return mesh->bounding_radius;
+        return shape == BodyShape::Sphere ? radius : 0.5f * std::sqrt(glm::dot(size, size));
+    }
     // True when the world point p lies inside the body grown by pad.
     bool contains(glm::vec3 p, float pad = 0.0f) const {
-        const glm::vec3 local = glm::inverse(orientation) * (p - position);
+        const glm::vec3 d = p - position;
+        const float reach = bounding_radius() + pad;
+        if (glm::dot(d, d) > reach * reach) return false;
+        const glm::vec3 local = glm::inverse(orientation) * d;
+        if (shape == BodyShape::Mesh) {
+            glm::vec3 normal;
+            return mesh->signed_distance(local, normal) <= pad;
+        }
         if (shape == BodyShape::Sphere) {
             const float r = radius + pad;
             return local.x * local.x + local.y * local.y + local.z * local.z <= r * r;
         }
-        const glm::vec3 half = 0.5f * size + glm::vec3(pad);
-        return std::abs(local.x) <= half.x && std::abs(local.y) <= half.y &&
-               std::abs(local.z) <= half.z;
+        // Box: within pad of it (Euclidean, as for a mesh).
+        const glm::vec3 q = glm::max(glm::abs(local) - 0.5f * size, glm::vec3(0.0f));
+        return glm::dot(q, q) <= pad * pad;
     }
 };
 

@@ -35,7 +35,7 @@ printf '{%s, "bodies": [{"name": "ball", "shape": "cone", "radius": 0.1, "densit
 printf '{%s, "bodies": [{"name": "ball", "shape": "sphere", "radius": -0.1, "density": 500, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/radius.json"
 printf '{%s, "bodies": [{"name": "crate", "shape": "box", "size": [0.1, 0.1, 0.1], "density": 0, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/density.json"
 printf '{%s, "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.1, "density": 500, "position": [1.5, 0.5, 0.25]}]}' "$ok" > "$dir/body_outside.json"
-expect body_shape "$dir/shape.json: bodies[0].shape: body \"ball\": must be \"sphere\" or \"box\" (got \"cone\")" -- run "$dir/shape.json" --out "$dir/o"
+expect body_shape "$dir/shape.json: bodies[0].shape: body \"ball\": must be \"sphere\", \"box\" or \"mesh\" (got \"cone\")" -- run "$dir/shape.json" --out "$dir/o"
 expect body_radius "bodies[0].radius: body \"ball\": must be > 0 (got -0.1)" -- run "$dir/radius.json" --out "$dir/o"
 expect body_density "bodies[0].density: body \"crate\": must be > 0 (got 0)" -- run "$dir/density.json" --out "$dir/o"
 expect body_outside "bodies[0].position: body \"ball\": the body lies (partly) outside the container" -- run "$dir/body_outside.json" --out "$dir/o"

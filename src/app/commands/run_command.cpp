@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <omp.h>
 #include <nlohmann/json.hpp>
@@ -99,15 +100,19 @@ void write_summary(const std::string& path, World& world, const std::string& sta
             const float cz = b.position.z - tank.min.z < tank.max.z - b.position.z
                                  ? tank.max.z - inset
                                  : tank.min.z + inset;
-            const double lowest =
-                def.shape == BodyShape::Sphere
-                    ? double(b.position.y - def.radius)
-                    : double(b.position.y) - 0.5 * double(def.size.y);  // upright box
+            // Lowest point: of the sphere, or of the surface's vertices (box corners, mesh).
+            double lowest = double(b.position.y - def.radius);
+            if (def.shape != BodyShape::Sphere) {
+                TriangleMesh surface;
+                surface.append(def, b, 0);
+                lowest = std::numeric_limits<double>::infinity();
+                for (const glm::vec3& v : surface.vertices) lowest = std::min(lowest, double(v.y));
+            }
             e["draft"] = world.surface_height_at(cx, cz) - lowest;
-            if (const auto d = floating_draft(def, world.params().rest_density))
-                e["expected_draft"] = *d;
-            else
+            if (def.density >= world.params().rest_density)
                 e["expected_draft"] = "sinks";
+            else if (const auto d = floating_draft(def, world.params().rest_density))
+                e["expected_draft"] = *d;
             list.push_back(e);
         }
         j["bodies"] = list;
