@@ -128,6 +128,52 @@ TEST(Bodies, PressureCouplingConservesMomentum) {
     check_momentum_exchange("pressure", 1e-4);
 }
 
+// A ball thrown into shallow water at 4 m/s (faster than it reaches when dropped from the
+// scenes' heights) and onto the floor: no fluid particle gets into it as far as its outer
+// layer of boundary particles (half a spacing under the surface; a particle squeezed against
+// the floor may touch the surface), and the ball does not pass through the floor.
+void check_no_tunnelling(const std::string& method) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.02, "speed_of_sound": 40, "artificial_viscosity": 0.05},
+      "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
+      "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.12, 0.4]}}],
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.06, "density": 900,
+                  "position": [0.2, 0.2, 0.2], "velocity": [0, -4, 0]}],
+      "coupling": {"method": ")" +
+                         method + R"("}
+    })");
+    const float r = w.def().bodies[0].radius;
+    const float layer = r - 0.5f * w.params().spacing;
+    size_t worst_inside = 0;
+    float lowest = 1.0f, min_distance = 1.0f;
+    for (double t = 0.005; t <= 0.1 + 1e-9; t += 0.005) {  // on the floor by 0.035 s
+        run_until(w, t);
+        const FluidState& f = w.fluid();
+        const glm::vec3 c = w.bodies().state(0).position;
+        size_t inside = 0;
+        for (size_t i = 0; i < f.size(); ++i) {
+            const float d = glm::length(glm::vec3(f.x[i], f.y[i], f.z[i]) - c);
+            min_distance = std::min(min_distance, d);
+            inside += d < layer;
+        }
+        worst_inside = std::max(worst_inside, inside);
+        lowest = std::min(lowest, c.y);
+    }
+    std::printf(
+        "%s coupling: closest fluid particle %.4f m from the centre (radius %.3f), "
+        "lowest centre %.4f m\n",
+        method.c_str(), min_distance, r, lowest);
+    EXPECT_EQ(worst_inside, 0u);
+    EXPECT_GT(lowest, r - 0.002f);  // on the floor at worst
+}
+
+TEST(Bodies, AFastBallDoesNotTunnelPressureCoupling) {
+    check_no_tunnelling("pressure");
+}
+TEST(Bodies, AFastBallDoesNotTunnelImpulseCoupling) {
+    check_no_tunnelling("impulse");
+}
+
 TEST(Bodies, FluidIsNotCreatedInsideABody) {
     World w = world_from(R"({
       "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},

@@ -6,8 +6,9 @@ namespace buoy {
 namespace {
 
 // seed20k: the design's measurement, a dam break of about 20,000 particles (18 x 36 x 30 =
-// 19,440) in a 1 x 1 x 0.5 m tank, WCSPH, fixed dt, support radius 2 x spacing. (The design
-// also had one ball; rigid bodies come with the coupling work.)
+// 19,440) in a 1 x 1 x 0.5 m tank and one ball (half as dense as water, on the floor in
+// front of the column, which sweeps it away), WCSPH, fixed dt, support radius 2 x spacing,
+// pressure coupling.
 const char* kSeed20k = R"({
   "name": "seed20k",
   "duration": 0.2,
@@ -16,6 +17,8 @@ const char* kSeed20k = R"({
              "time_step": {"mode": "fixed", "fixed": 0.0002, "max": 0.0002}},
   "container": {"min": [0, 0, 0], "max": [1, 1, 0.5]},
   "fluid": [{"box": {"min": [0, 0, 0], "max": [0.297, 0.594, 0.495]}}],
+  "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.08, "density": 500,
+              "position": [0.38, 0.08, 0.25]}],
   "output": {"fps": 10, "particles": "none"}
 })";
 
