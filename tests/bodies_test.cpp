@@ -174,6 +174,29 @@ TEST(Bodies, AFastBallDoesNotTunnelImpulseCoupling) {
     check_no_tunnelling("impulse");
 }
 
+TEST(Bodies, AFixedBodyStaysAndTheFluidFlowsAroundIt) {
+    // The blob of the momentum tests hits a fixed ball: the ball does not move, and the
+    // fluid loses forward momentum to it without entering it.
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0], "speed_of_sound": 20},
+      "container": {"min": [0, 0, 0], "max": [2, 2, 2]},
+      "fluid": [{"box": {"min": [0.56, 0.9, 0.9], "max": [0.76, 1.1, 1.1]},
+                 "velocity": [1.5, 0, 0]}],
+      "bodies": [{"name": "post", "shape": "sphere", "radius": 0.08, "density": 500,
+                  "position": [1.0, 1.02, 1.01], "dynamic": false}]
+    })");
+    const glm::dvec3 p0 = momentum(w);
+    run_until(w, 0.3);
+    const BodyState& s = w.bodies().state(0);
+    EXPECT_EQ(s.position, w.def().bodies[0].position);
+    EXPECT_EQ(s.velocity, glm::vec3(0.0f));
+    EXPECT_LT(momentum(w).x, 0.9 * p0.x);  // it did hit the ball
+    const FluidState& f = w.fluid();
+    for (size_t i = 0; i < f.size(); ++i)
+        ASSERT_GT(glm::length(glm::vec3(f.x[i], f.y[i], f.z[i]) - s.position),
+                  0.08f - 0.5f * 0.02f);
+}
+
 TEST(Bodies, FluidIsNotCreatedInsideABody) {
     World w = world_from(R"({
       "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},

@@ -91,7 +91,7 @@ RigidWorld::RigidWorld(const WorldDef& def)
             // Contacts use the convex hull of the mesh.
             btMatrix3x3 tensor;
             for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c) tensor[r][c] = b.mesh->unit_inertia[c][r];
+                for (int col = 0; col < 3; ++col) tensor[r][col] = b.mesh->unit_inertia[col][r];
             btMatrix3x3 rot;
             tensor.diagonalize(rot, 1e-9f, 50);  // old tensor = rot * diagonal * rot^T
             btQuaternion q;
