@@ -25,7 +25,7 @@ asan: deps
 
 run: build
 	./$(BUILD)/buoy run $(SCENE) --out $(OUT)
-	@echo "buoy: output in $(OUT)/ (open $(OUT)/particles.pvd in ParaView)"
+	@echo "buoy: output in $(OUT)/ (open $(OUT)/particles.pvd, and bodies.pvd when the scene has bodies, in ParaView)"
 
 # The whole suite: Release (everything, validation included), then the unit tests and the
 # command tests again under AddressSanitizer + UBSan so memory errors fail CI.
