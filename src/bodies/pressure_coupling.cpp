@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sph/boundary_terms.hpp"
+
 namespace buoy {
 namespace {
 
@@ -39,13 +41,13 @@ void sum_forces(const NeighbourSets& sets, const FluidParams& params, const Flui
                                if (r2 < r2_min) return;
                                const float r = std::sqrt(r2);
                                const float rhoi = rho[i];
-                               const float fp = -psi * (p[i] / (rhoi * rhoi) + pb_over_rho2) *
-                                                Kernels::grad_over_r(k, r);
+                               const float fp = boundary_pressure_factor<Kernels>(
+                                   k, r, psi, p[i] / (rhoi * rhoi), pb_over_rho2);
                                // The fluid particle gets m fp (x_i - x_b); the body the opposite.
                                sx += m * fp * dx, sy += m * fp * dy, sz += m * fp * dz;
                                if (no_slip) {
                                    const float fv =
-                                       psi * mu / (rhoi * rho0) * k.visc_lap * (k.h - r);
+                                       boundary_viscous_factor(k, r, psi, mu, rhoi, rho0);
                                    sx += m * fv * (vx[i] - ubx), sy += m * fv * (vy[i] - uby),
                                        sz += m * fv * (vz[i] - ubz);
                                }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sph/boundary_terms.hpp"
 #include "sph/reduce.hpp"
 
 namespace buoy {
@@ -258,15 +259,12 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
                            [&](uint32_t b, float dx, float dy, float dz, float r2) {
                                if (r2 < r2_min) return;
                                const float r = std::sqrt(r2);
-                               const float d = k.h - r;
-                               const float fp = -psi[b] *
-                                                (pi_over_rho2 + pb[b] / (rhob[b] * rhob[b])) *
-                                                Kernels::grad_over_r(k, r);
+                               const float fp = boundary_pressure_factor<Kernels>(
+                                   k, r, psi[b], pi_over_rho2, pb[b] / (rhob[b] * rhob[b]));
                                apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                               if (no_slip) {
-                                   // Static wall: u_b = 0, rho_b = rho0 (Akinci et al. 2012, eq.
-                                   // 11).
-                                   const float fv = psi[b] * mu / (rhoi * rho0) * k.visc_lap * d;
+                               if (no_slip) {  // static wall: u_b = 0
+                                   const float fv =
+                                       boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
                                    avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
                                }
                            });
@@ -280,21 +278,21 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
             const float* qvx = body->vx.data();
             const float* qvy = body->vy.data();
             const float* qvz = body->vz.data();
-            for_each_neighbour(
-                sets.grid, *sets.body_cells, body->particles.x.data(), body->particles.y.data(),
-                body->particles.z.data(), xi, yi, zi, k.h2,
-                [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                    if (r2 < r2_min) return;
-                    const float r = std::sqrt(r2);
-                    const float fp = -qpsi[b] * (pi_over_rho2 + qp[b] / (qrho[b] * qrho[b])) *
-                                     Kernels::grad_over_r(k, r);
-                    apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                    if (body_no_slip) {
-                        const float fv = qpsi[b] * mu / (rhoi * rho0) * k.visc_lap * (k.h - r);
-                        avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
-                            avz -= fv * (vzi - qvz[b]);
-                    }
-                });
+            for_each_neighbour(sets.grid, *sets.body_cells, body->particles.x.data(),
+                               body->particles.y.data(), body->particles.z.data(), xi, yi, zi, k.h2,
+                               [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                                   if (r2 < r2_min) return;
+                                   const float r = std::sqrt(r2);
+                                   const float fp = boundary_pressure_factor<Kernels>(
+                                       k, r, qpsi[b], pi_over_rho2, qp[b] / (qrho[b] * qrho[b]));
+                                   apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                                   if (body_no_slip) {
+                                       const float fv =
+                                           boundary_viscous_factor(k, r, qpsi[b], mu, rhoi, rho0);
+                                       avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
+                                           avz -= fv * (vzi - qvz[b]);
+                                   }
+                               });
         }
 
         float asx = 0.0f, asy = 0.0f, asz = 0.0f;
