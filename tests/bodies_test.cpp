@@ -260,19 +260,21 @@ TEST(MeshBodies, InsideOutAndOpenMeshes) {
     EXPECT_NE(error.find("not a closed surface"), std::string::npos) << error;
 }
 
-TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBox) {
+void check_mesh_box_like_box(const std::string& method) {
     // The same box as a primitive and as an OBJ mesh, let go in still water: the same
     // boundary lattice, so the same fluid force and motion (to float rounding). Placed off
     // the fluid lattice, so that no fluid point lies exactly half a spacing from a face
     // (where float rounding would decide whether it is created).
-    auto run = [](const std::string& shape) {
+    auto run = [&](const std::string& shape) {
         World w = world_from(R"({
           "solver": {"particle_spacing": 0.025, "speed_of_sound": 20, "viscosity": 0.05},
           "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]},
           "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.15, 0.3]}}],
           "bodies": [{"name": "box", )" +
                              shape + R"(, "density": 600,
-                      "position": [0.153, 0.165, 0.153], "hold_until": 0.05}]
+                      "position": [0.153, 0.165, 0.153], "hold_until": 0.05}],
+          "coupling": {"method": ")" +
+                             method + R"("}
         })");
         run_until(w, 0.25);
         return std::make_pair(w.bodies().state(0), w.bodies().sampled_particles());
@@ -280,11 +282,18 @@ TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBox) {
     const auto [primitive, n_box] = run(R"("shape": "box", "size": [0.15, 0.075, 0.15])");
     const auto [mesh, n_mesh] =
         run(R"("shape": "mesh", "mesh": ")" BUOY_SOURCE_DIR R"(/tests/data/box_150x75x150.obj")");
-    EXPECT_EQ(n_box, n_mesh);
+    EXPECT_EQ(n_box, n_mesh);                          // (none for impulse coupling)
     EXPECT_LT(primitive.position.y, 0.165f - 0.005f);  // it did move (down into the water)
     EXPECT_NEAR(mesh.position.y, primitive.position.y, 1e-4);
     EXPECT_NEAR(mesh.velocity.y, primitive.velocity.y,
                 0.02 * std::abs(primitive.velocity.y) + 1e-4);
+}
+
+TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBoxPressureCoupling) {
+    check_mesh_box_like_box("pressure");
+}
+TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBoxImpulseCoupling) {
+    check_mesh_box_like_box("impulse");
 }
 
 TEST(MeshBodies, ATiltedMeshBoxFallsFlatOnTheFloor) {

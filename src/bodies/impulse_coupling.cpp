@@ -52,21 +52,17 @@ void resolve_particle_contacts(const BodyDef& shape, const BodyState& state, flo
         a->assign(n, 0.0f);
     const float inv_m = 1.0f / fluid.mass;
     // Bodies are small next to the fluid: test the particles near the body's bounding sphere.
-    const float reach =
-        (shape.shape == BodyShape::Sphere ? shape.radius
-                                          : 0.5f * std::sqrt(glm::dot(shape.size, shape.size))) +
-        contact_distance;
+    const float reach = shape.bounding_radius() + contact_distance;
     const long ln = long(n);
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < ln; ++il) {
         const size_t i = size_t(il);
         const glm::vec3 p(fluid.x[i], fluid.y[i], fluid.z[i]);
-        const glm::vec3 d = p - state.position;
-        if (glm::dot(d, d) > reach * reach) continue;
+        const glm::vec3 r = p - state.position;  // contact point from the centre of mass
+        if (glm::dot(r, r) > reach * reach) continue;
         glm::vec3 normal;
         const float dist = signed_distance(shape, state, p, normal);
         if (dist >= contact_distance) continue;
-        const glm::vec3 r = p - state.position;
         const glm::vec3 v(fluid.vx[i], fluid.vy[i], fluid.vz[i]);
         const float vn = glm::dot(v - state.velocity_at(p), normal);
         if (vn < 0.0f) {

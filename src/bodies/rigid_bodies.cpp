@@ -11,8 +11,6 @@ RigidBodies::RigidBodies(const WorldDef& def, const FluidParams& params, int lay
     : defs_(def.bodies), coupling_(def.coupling), rigid_(def) {
     for (size_t k = 0; k < defs_.size(); ++k) {
         const BodyDef& b = defs_[k];
-        bounding_radius_.push_back(
-            b.shape == BodyShape::Sphere ? b.radius : 0.5f * std::sqrt(glm::dot(b.size, b.size)));
         if (coupling_.method != CouplingMethod::Pressure) continue;
         const BodySamples s = sample_body(b, params.spacing, layers, params.mass);
         local_.insert(local_.end(), s.local.begin(), s.local.end());
@@ -76,7 +74,7 @@ float RigidBodies::max_surface_speed() const {
     for (size_t k = 0; k < defs_.size(); ++k) {
         const BodyState& s = rigid_.state(k);
         v = std::max(v, std::sqrt(glm::dot(s.velocity, s.velocity)) +
-                            bounding_radius_[k] *
+                            defs_[k].bounding_radius() *
                                 std::sqrt(glm::dot(s.angular_velocity, s.angular_velocity)));
     }
     return v;

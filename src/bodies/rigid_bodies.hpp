@@ -58,7 +58,6 @@ class RigidBodies {
     std::vector<glm::vec3> local_;
     std::vector<float> local_psi_;
     std::vector<uint32_t> owner_;
-    std::vector<float> bounding_radius_;
     // World positions and velocities in body order (the sort's input), then sorted by cell.
     std::vector<float> wx_, wy_, wz_;
     BodyBoundary sorted_;
