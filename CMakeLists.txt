@@ -19,13 +19,16 @@ find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(tinyobjloader REQUIRED)
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
 
 add_compile_options(-Wall -Wextra)
 # Same bits for any thread count and run: no fused multiply-add contraction differences
 # between code paths, no fast-math reassociation.
 add_compile_options(-ffp-contract=off)
 if(BUOY_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -O1: the SIMD code at -O0 calls a function per vector operation and runs the sanitizer
+  # suite several times slower; -O1 keeps every check and the stack traces usable.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -34,7 +37,10 @@ file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/
 add_library(buoy STATIC ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
 target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
-                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader)
+                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader PkgConfig::HWY)
+# SIMD targets compiled (and chosen among at run time): AVX-512, AVX2, SSE4 and the portable
+# fallback. SSSE3 and AVX3_DL add compile time and nothing for these float loops.
+target_compile_definitions(buoy PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL)")
 
 add_executable(buoy_cli src/app/main.cpp)
 set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)

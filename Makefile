@@ -1,6 +1,6 @@
 # One-command set-up on Debian 12: `make run` and `make test` install what is missing,
 # configure and build, then run the default scene or the whole test suite.
-DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
+DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
         libglm-dev python3 python3-vtk9 gnuplot-nox
 JOBS ?= $(shell nproc)
 BUILD ?= build

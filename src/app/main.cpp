@@ -1,11 +1,14 @@
 // The `buoy` command: `buoy run SCENE` (headless simulation with output files) and
 // `buoy bench` (steps per second of a built-in or given scene).
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "app/commands/bench_command.hpp"
 #include "app/commands/run_command.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"Buoy: SPH fluid simulation with rigid-body coupling"};
@@ -23,6 +26,12 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     run_cmd->add_flag("--quiet", run.quiet, "No progress output");
+    // The neighbour sums' implementation: the scalar reference, the best SIMD target of this
+    // CPU (auto), or one named target. The environment variable BUOY_SIMD sets the default.
+    const char* simd_env = std::getenv("BUOY_SIMD");
+    std::string simd = simd_env ? simd_env : "auto";
+    const std::string simd_help = "Neighbour sums: " + buoy::simd_choices() + " (default auto)";
+    run_cmd->add_option("--simd", simd, simd_help);
 
     buoy::BenchOptions bench;
     CLI::App* bench_cmd =
@@ -40,6 +49,7 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--threads", bench.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object");
+    bench_cmd->add_option("--simd", simd, simd_help);
 
     try {
         app.parse(argc, argv);
@@ -53,6 +63,12 @@ int main(int argc, char** argv) {
         return buoy::kExitBadInput;
     }
     if (duration > 0.0) run.duration = duration;
+    if (!buoy::select_simd(simd)) {
+        const bool from_env = simd_env && simd == simd_env;
+        std::fprintf(stderr, "buoy: %s: '%s' is not one of: %s\n",
+                     from_env ? "BUOY_SIMD" : "--simd", simd.c_str(), buoy::simd_choices().c_str());
+        return buoy::kExitBadInput;
+    }
     if (*run_cmd) return buoy::run_command(run);
     if (*bench_cmd) return buoy::bench_command(bench);
     return buoy::kExitBadInput;

@@ -170,7 +170,7 @@ World::World(const WorldDef& def) : def_(def) {
     const glm::vec3 pad(float(layers + 1) * s);
     glm::vec3 lo = def.container.box.min - pad, hi = def.container.box.max + pad;
     if (def.container.open_top) hi.y += def.container.box.extent().y;
-    grid_ = GridGeometry::covering(lo, hi, h);
+    grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
     check_size(def, grid_, layers);
 
     // Boundary particles, sorted once.
@@ -180,6 +180,11 @@ World::World(const WorldDef& def) : def_(def) {
     sort_boundary(grid_, boundary_, boundary_cells_);
     bodies_ = std::make_unique<RigidBodies>(def, params_, layers);
     bodies_->place_particles(grid_);
+    {
+        const CellRanges none;
+        const NeighbourSets walls_only{grid_, none, boundary_, boundary_cells_};
+        compute_wall_share(walls_only, params_, wall_share_);
+    }
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
@@ -279,7 +284,7 @@ void World::update_density_and_pressure() {
     t.coupling += clock.lap();
     const NeighbourSets sets = neighbour_sets();
     const DensityStats d = compute_density(sets, params_, fluid_);
-    compute_boundary_density(sets, params_, fluid_, boundary_);
+    compute_boundary_density(sets, params_, fluid_, boundary_, &wall_share_);
     BoundaryParticles& body_particles = bodies_->particles_to_update();
     compute_boundary_density(sets, params_, fluid_, body_particles);
     t.density += clock.lap();

@@ -25,9 +25,14 @@ class SimulationBlowUp : public std::runtime_error {
 
 // Memory a World holds per particle: for a fluid particle its state, the re-sort buffers (6
 // floats and the id) and the sort plan (key and order); for a wall particle its position,
-// psi, density and pressure. Used by the memory check and reported by `buoy bench`.
+// psi, density, pressure and own share of density. Used by the memory check and reported by `buoy
+// bench`.
 constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 2 * 4;
-constexpr size_t kBytesPerWallParticle = 6 * 4;
+constexpr size_t kBytesPerWallParticle = 7 * 4;
+
+// z-cells per support radius of the neighbour grid (grid.hpp): measured fastest for the
+// SIMD sums on seed20k (docs/performance.md).
+constexpr int kGridZSplit = 4;
 
 // Wall-clock seconds spent in each stage of the step, summed over the run.
 struct StageSeconds {
@@ -81,12 +86,14 @@ class World {
     const RunStatistics& stats() const { return stats_; }
     size_t initial_particles() const { return initial_particles_; }
     long emitted_particles() const;
+    // The particle sets the neighbour sums run over, as of the last refresh().
+    NeighbourSets neighbour_sets() const;
+    const std::vector<float>& wall_share() const { return wall_share_; }
 
   private:
     void sort_fluid();
     void throw_if_diverged(const MotionStats& motion) const;
     void update_density_and_pressure();
-    NeighbourSets neighbour_sets() const;
 
     WorldDef def_;
     FluidParams params_;
@@ -99,6 +106,7 @@ class World {
         std::vector<uint32_t> id;
     } scratch_;
     BoundaryParticles boundary_;
+    std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;
     SortPlan plan_;
     std::vector<Emitter> emitters_;

@@ -4,22 +4,24 @@
 
 namespace buoy {
 
-GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float cell_size) {
+GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, int z_split) {
     GridGeometry g;
     g.origin = lo;
-    g.cell = cell_size;
-    g.inv_cell = 1.0f / cell_size;
+    g.cell = support;
+    g.inv_cell = 1.0f / support;
+    g.z_split = std::max(1, z_split);
+    g.inv_cell_z = float(g.z_split) / support;
     const glm::vec3 extent = hi - lo;
-    g.nx = std::max(1, int(std::ceil(extent.x / cell_size)));
-    g.ny = std::max(1, int(std::ceil(extent.y / cell_size)));
-    g.nz = std::max(1, int(std::ceil(extent.z / cell_size)));
+    g.nx = std::max(1, int(std::ceil(extent.x / support)));
+    g.ny = std::max(1, int(std::ceil(extent.y / support)));
+    g.nz = std::max(1, int(std::ceil(extent.z * g.inv_cell_z)));
     return g;
 }
 
 bool GridGeometry::key_of(float x, float y, float z, uint32_t& out) const {
     const float fx = (x - origin.x) * inv_cell;
     const float fy = (y - origin.y) * inv_cell;
-    const float fz = (z - origin.z) * inv_cell;
+    const float fz = (z - origin.z) * inv_cell_z;
     // Written so that NaN fails every comparison and is reported as outside.
     if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f)) return false;
     if (!(fx < float(nx) && fy < float(ny) && fz < float(nz))) return false;

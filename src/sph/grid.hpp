@@ -1,7 +1,10 @@
 #pragma once
-// Uniform neighbour grid over a bounded domain: cell size = support radius, linear key
-// i*NY*NZ + j*NZ + k (the design's formula), particles counting-sorted by key so that each
-// cell, and each run of consecutive z-cells, is a contiguous index range.
+// Uniform neighbour grid over a bounded domain: cells of the support radius h across x and y
+// and of h / z_split along z, linear key i*NY*NZ + j*NZ + k (the design's formula), particles
+// counting-sorted by key so that each cell, and each run of consecutive z-cells, is a
+// contiguous index range. The neighbours of a particle lie in 9 such runs (3 x 3 columns),
+// each 2 h + h / z_split long: thinner z-cells trim the candidates at the runs' ends (27 h^3
+// of candidate volume at z_split = 1, 20.25 h^3 at 4, for a sphere of 4.19 h^3).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,23 +16,29 @@ namespace buoy {
 
 struct GridGeometry {
     glm::vec3 origin{0.0f};
-    float cell = 1.0f;
+    float cell = 1.0f;  // across x and y: the support radius
     float inv_cell = 1.0f;
+    int z_split = 1;  // z-cells per support radius
+    float inv_cell_z = 1.0f;
     int nx = 1, ny = 1, nz = 1;
 
-    static GridGeometry covering(glm::vec3 lo, glm::vec3 hi, float cell_size);
+    static GridGeometry covering(glm::vec3 lo, glm::vec3 hi, float support, int z_split = 1);
 
     size_t cell_count() const { return size_t(nx) * size_t(ny) * size_t(nz); }
     uint32_t key(int i, int j, int k) const { return uint32_t((i * ny + j) * nz + k); }
+    float cell_z() const { return cell / float(z_split); }
     // Cell coordinate along one axis, clamped into the grid (for queries); NaN gives 0.
-    int clamped_coord(float v, float o, int n) const {
-        const float c = std::floor((v - o) * inv_cell);
+    // (Truncation is the floor here: negative values have returned already.)
+    static int clamped_coord(float v, float o, float inv, int n) {
+        const float c = (v - o) * inv;
         if (!(c >= 0.0f)) return 0;
         return c >= float(n) ? n - 1 : int(c);
     }
     // True and the key when the point lies inside the domain (NaN is outside).
     bool key_of(float x, float y, float z, uint32_t& out) const;
-    glm::vec3 upper() const { return origin + cell * glm::vec3(float(nx), float(ny), float(nz)); }
+    glm::vec3 upper() const {
+        return origin + glm::vec3(cell * float(nx), cell * float(ny), cell_z() * float(nz));
+    }
 };
 
 // Prefix array over cells: cell c holds sorted indices [start[c], start[c + 1]).
@@ -61,25 +70,47 @@ void gather(const std::vector<uint32_t>& new_to_old, const std::vector<T>& in,
     for (long i = 0; i < n; ++i) out[size_t(i)] = in[new_to_old[size_t(i)]];
 }
 
-// Calls run(begin, end) for the 9 contiguous index ranges (rows of 3 z-cells) that cover the
-// 27 cells around the cell containing (px, py, pz); queries outside the grid are clamped.
-template <class Run>
-inline void for_each_neighbour_run(const GridGeometry& g, const CellRanges& ranges, float px,
-                                   float py, float pz, Run&& run) {
-    const int ci = g.clamped_coord(px, g.origin.x, g.nx);
-    const int cj = g.clamped_coord(py, g.origin.y, g.ny);
-    const int ck = g.clamped_coord(pz, g.origin.z, g.nz);
+// The up to 9 contiguous index ranges (columns of 2 z_split + 1 z-cells) that cover the
+// cells within one support radius of the cell containing (px, py, pz), empty ones left out;
+// queries outside the grid are clamped.
+struct NeighbourRuns {
+    uint32_t begin[9];
+    uint32_t end[9];
+    int count = 0;
+};
+
+// Always inlined: it runs once per particle and set in every neighbour loop.
+__attribute__((always_inline)) inline NeighbourRuns neighbour_runs(const GridGeometry& g,
+                                                                   const CellRanges& ranges,
+                                                                   float px, float py, float pz) {
+    const int ci = GridGeometry::clamped_coord(px, g.origin.x, g.inv_cell, g.nx);
+    const int cj = GridGeometry::clamped_coord(py, g.origin.y, g.inv_cell, g.ny);
+    const int ck = GridGeometry::clamped_coord(pz, g.origin.z, g.inv_cell_z, g.nz);
     const int i0 = std::max(ci - 1, 0), i1 = std::min(ci + 1, g.nx - 1);
     const int j0 = std::max(cj - 1, 0), j1 = std::min(cj + 1, g.ny - 1);
-    const int k0 = std::max(ck - 1, 0), k1 = std::min(ck + 1, g.nz - 1);
+    const int k0 = std::max(ck - g.z_split, 0), k1 = std::min(ck + g.z_split, g.nz - 1);
     const uint32_t* start = ranges.start.data();
+    NeighbourRuns runs;
     for (int i = i0; i <= i1; ++i) {
         for (int j = j0; j <= j1; ++j) {
             const uint32_t begin = start[g.key(i, j, k0)];
             const uint32_t end = start[g.key(i, j, k1) + 1];
-            if (begin < end) run(begin, end);
+            if (begin < end) {
+                runs.begin[runs.count] = begin;
+                runs.end[runs.count] = end;
+                ++runs.count;
+            }
         }
     }
+    return runs;
+}
+
+// Calls run(begin, end) for each of the neighbour_runs around (px, py, pz), in order.
+template <class Run>
+inline void for_each_neighbour_run(const GridGeometry& g, const CellRanges& ranges, float px,
+                                   float py, float pz, Run&& run) {
+    const NeighbourRuns runs = neighbour_runs(g, ranges, px, py, pz);
+    for (int r = 0; r < runs.count; ++r) run(runs.begin[r], runs.end[r]);
 }
 
 // Calls visit(j, dx, dy, dz, r2) for every particle j of a cell-sorted set (positions x, y, z)

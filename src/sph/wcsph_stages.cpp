@@ -4,6 +4,8 @@
 
 #include "sph/boundary_terms.hpp"
 #include "sph/reduce.hpp"
+#include "sph/simd/neighbour_sums_simd.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 
@@ -57,9 +59,12 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
 
 DensityStats compute_density(const NeighbourSets& sets, const FluidParams& params,
                              FluidState& fluid) {
-    with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        sum_density<decltype(kernels)>(sets, params.kernel, fluid);
-    });
+    if (simd_mode() == SimdMode::Scalar)
+        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+            sum_density<decltype(kernels)>(sets, params.kernel, fluid);
+        });
+    else
+        simd_sum_density(sets, params, fluid);
     const long n = long(fluid.size());
     const float* rho = fluid.density.data();
     const uint16_t* count_out = fluid.neighbours.data();
@@ -83,7 +88,8 @@ namespace {
 
 template <class Kernels>
 void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, BoundaryParticles& target) {
+                          const FluidState& fluid, BoundaryParticles& target,
+                          const float* wall_share) {
     const KernelConstants& k = params.kernel;
     const long n = long(target.size());
     const float* x = fluid.x.data();
@@ -113,10 +119,13 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
             rho[b] = params.rest_density;  // zero pressure; no fluid feels it anyway
             continue;
         }
-        for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xb, yb, zb, k.h2,
-                           [&](uint32_t c, float, float, float, float r2) {
-                               boundary_sum += psi[c] * Kernels::density(k, r2);
-                           });
+        if (wall_share)
+            boundary_sum = wall_share[b];
+        else
+            for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xb, yb, zb, k.h2,
+                               [&](uint32_t c, float, float, float, float r2) {
+                                   boundary_sum += psi[c] * Kernels::density(k, r2);
+                               });
         if (body) {
             const float* body_psi = body->psi.data();
             for_each_neighbour(sets.grid, *sets.body_cells, body->x.data(), body->y.data(),
@@ -132,9 +141,36 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
 }  // namespace
 
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                              const FluidState& fluid, BoundaryParticles& target) {
+                              const FluidState& fluid, BoundaryParticles& target,
+                              const std::vector<float>* wall_share) {
+    const float* share = wall_share ? wall_share->data() : nullptr;
+    if (simd_mode() == SimdMode::Scalar)
+        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+            sum_boundary_density<decltype(kernels)>(sets, params, fluid, target, share);
+        });
+    else
+        simd_sum_boundary_density(sets, params, fluid, target, share);
+}
+
+void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
+                        std::vector<float>& share) {
+    const BoundaryParticles& walls = sets.boundary;
+    const KernelConstants& k = params.kernel;
+    const long n = long(walls.size());
+    share.assign(size_t(n), 0.0f);
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        sum_boundary_density<decltype(kernels)>(sets, params, fluid, target);
+        using Kernels = decltype(kernels);
+#pragma omp parallel for schedule(static)
+        for (long bl = 0; bl < n; ++bl) {
+            const size_t b = size_t(bl);
+            float sum = 0.0f;
+            for_each_neighbour(sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(),
+                               walls.z.data(), walls.x[b], walls.y[b], walls.z[b], k.h2,
+                               [&](uint32_t c, float, float, float, float r2) {
+                                   sum += walls.psi[c] * Kernels::density(k, r2);
+                               });
+            share[b] = sum;
+        }
     });
 }
 
@@ -314,8 +350,11 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
 
 void compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
                            FluidState& fluid) {
-    with_kernel_pair(params.kernel_pair,
-                     [&](auto kernels) { accelerate<decltype(kernels)>(sets, params, fluid); });
+    if (simd_mode() == SimdMode::Scalar)
+        with_kernel_pair(params.kernel_pair,
+                         [&](auto kernels) { accelerate<decltype(kernels)>(sets, params, fluid); });
+    else
+        simd_accelerate(sets, params, fluid);
 }
 
 MotionStats measure_motion(const FluidState& fluid) {

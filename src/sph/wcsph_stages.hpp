@@ -5,6 +5,8 @@
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
 
+#include <vector>
+
 namespace buoy {
 
 struct NeighbourSets {
@@ -33,8 +35,15 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
 // rho_b = sum_j m W(x_bj) + sum_k psi_k W(x_bk) for every boundary particle with fluid in
 // reach, k over the walls and the bodies (the others keep rho0 and zero pressure: they exert
 // no force). `target` is sets.boundary or sets.bodies->particles.
+// The walls' share, sum_k psi_k W(x_bk) over the walls, is constant for particles that do not
+// move: pass it as wall_share (from compute_wall_share, once) and it is not summed again.
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                              const FluidState& fluid, BoundaryParticles& target);
+                              const FluidState& fluid, BoundaryParticles& target,
+                              const std::vector<float>* wall_share = nullptr);
+
+// share[b] = sum_k psi_k W(x_bk) over the walls, for every wall particle b.
+void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
+                        std::vector<float>& share);
 
 // Equation of state, negative pressures clamped to zero (no tensile instability at the free
 // surface). Tait: p = B ((rho/rho0)^gamma - 1); linear: p = k (rho - rho0).

@@ -14,6 +14,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 namespace {
@@ -86,7 +87,7 @@ int bench_command(const BenchOptions& o) {
         j["particles"] = fluid;
         j["boundary_particles"] = wall;
         j["threads"] = threads;
-        j["simd"] = "scalar";
+        j["simd"] = active_simd_name();
         const std::string cpu = cpu_name();
         j["cpu"] = cpu;
         j["steps_per_repeat"] = o.steps;
@@ -106,8 +107,8 @@ int bench_command(const BenchOptions& o) {
             std::printf("%s\n", j.dump().c_str());
             return kExitOk;
         }
-        std::printf("buoy bench: %s, %zu fluid + %zu wall particles, %d threads, scalar, %s\n",
-                    o.scene.c_str(), fluid, wall, threads, cpu.c_str());
+        std::printf("buoy bench: %s, %zu fluid + %zu wall particles, %d threads, SIMD %s, %s\n",
+                    o.scene.c_str(), fluid, wall, threads, active_simd_name().c_str(), cpu.c_str());
         std::printf("  steps/s: %.1f (median of %d x %d steps; min %.1f, max %.1f)\n", steps_per_s,
                     o.repeats, o.steps, double(j["steps_per_s_min"]), double(j["steps_per_s_max"]));
         std::printf(

@@ -20,6 +20,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 namespace {
@@ -62,6 +63,7 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     j["wall_seconds"] = wall_seconds;
     j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
     j["threads"] = threads;
+    j["simd"] = active_simd_name();
     j["mean_neighbours"] = s.sum_mean_neighbours / evals;
     j["max_density_error"] = s.max_density_error;
     j["mean_density_error"] = s.sum_mean_density_error / evals;

@@ -1,0 +1,25 @@
+#pragma once
+// SIMD (Google Highway, dynamic dispatch) versions of the neighbour sums of wcsph_stages.cpp:
+// the same formulas, many candidate neighbours per instruction over the contiguous, cell-
+// sorted particle runs. Each writes exactly what its scalar twin writes.
+#include <cstdint>
+
+#include "sph/fluid_params.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/wcsph_stages.hpp"
+
+namespace buoy {
+
+// fluid.density and fluid.neighbours (as sum_density in wcsph_stages.cpp).
+void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid);
+// target.density (as sum_boundary_density); wall_share may be null.
+void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
+                               const FluidState& fluid, BoundaryParticles& target,
+                               const float* wall_share);
+// fluid.ax, ay, az (as accelerate).
+void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid);
+
+// HWY_TARGET of the target the calls above dispatch to now.
+int64_t simd_dispatched_target();
+
+}  // namespace buoy

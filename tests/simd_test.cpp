@@ -1,0 +1,160 @@
+// The SIMD neighbour sums agree with the scalar reference on every target this CPU runs:
+// the same state in, density, boundary density and accelerations out within 1e-5 relative.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "scene/scene_loader.hpp"
+#include "sim/world.hpp"
+#include "sph/simd/simd_mode.hpp"
+
+namespace buoy {
+namespace {
+
+constexpr double kTolerance = 1e-5;
+
+// Restores the automatic choice whatever a test did.
+struct SimdGuard {
+    ~SimdGuard() { select_simd("auto"); }
+};
+
+// A world in motion with every term on: surface tension, artificial viscosity, no-slip walls
+// and bodies, a ball and a box; stepped with the scalar reference.
+World moving_world(KernelPair pair, const std::string& scene = "small_bodies.json",
+                   int steps = 60) {
+    WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
+    def.solver.kernel = pair;
+    def.solver.surface_tension = 0.0728f;
+    def.solver.viscosity = 0.01f;
+    def.container.slip = Slip::NoSlip;
+    def.coupling.slip = Slip::NoSlip;
+    World world(def);
+    set_simd_mode(SimdMode::Scalar);
+    for (int i = 0; i < steps; ++i) world.step();
+    world.refresh();
+    return world;
+}
+
+// max_i |a_i - b_i| / |b_i| over the array (b_i is never near zero for densities).
+double max_relative(const std::vector<float>& a, const std::vector<float>& b) {
+    double worst = 0.0;
+    for (size_t i = 0; i < b.size(); ++i)
+        worst = std::max(worst, std::abs(double(a[i]) - double(b[i])) / std::abs(double(b[i])));
+    return worst;
+}
+
+// max_i |a_i - b_i| / max_i |b_i| for the accelerations: the error relative to the field.
+// Not per particle: a particle's acceleration is the near-cancellation of about 30 pressure
+// terms each some 50 times larger than the sum (in a settled tank), so float rounding alone,
+// whatever the order of summation, moves a small sum by 1e-5 of itself or more.
+double max_relative_vector(const FluidState& a, const FluidState& b) {
+    double worst = 0.0, scale = 0.0;
+    for (size_t i = 0; i < b.size(); ++i) {
+        const double dx = double(a.ax[i]) - b.ax[i], dy = double(a.ay[i]) - b.ay[i],
+                     dz = double(a.az[i]) - b.az[i];
+        worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
+        scale = std::max(scale, std::sqrt(double(b.ax[i]) * b.ax[i] + double(b.ay[i]) * b.ay[i] +
+                                          double(b.az[i]) * b.az[i]));
+    }
+    return worst / scale;
+}
+
+struct Outputs {
+    FluidState fluid;
+    BoundaryParticles walls, bodies;
+};
+
+// Density, boundary densities and accelerations of the world's current state; the
+// accelerations are computed from the reference's densities and pressures (given) so that
+// each stage is compared on the same input.
+Outputs evaluate(const World& world, const FluidParams& params, const Outputs* reference) {
+    Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles};
+    const NeighbourSets sets = world.neighbour_sets();
+    compute_density(sets, params, out.fluid);
+    compute_boundary_density(sets, params, out.fluid, out.walls, &world.wall_share());
+    compute_boundary_density(sets, params, out.fluid, out.bodies);
+    FluidState forces_in = world.fluid();
+    if (reference) {
+        forces_in.density = reference->fluid.density;
+        forces_in.pressure = reference->fluid.pressure;
+    } else {
+        compute_pressure(params, out.fluid.density, forces_in.pressure);
+        forces_in.density = out.fluid.density;
+    }
+    compute_accelerations(sets, params, forces_in);
+    out.fluid.ax = forces_in.ax, out.fluid.ay = forces_in.ay, out.fluid.az = forces_in.az;
+    out.fluid.pressure = forces_in.pressure;
+    return out;
+}
+
+void expect_every_target_agrees(const World& world) {
+    SimdGuard guard;
+    const FluidParams& params = world.params();
+    set_simd_mode(SimdMode::Scalar);
+    const Outputs scalar = evaluate(world, params, nullptr);
+    const std::vector<int64_t> targets = simd_targets();
+    ASSERT_FALSE(targets.empty());
+    for (int64_t target : targets) {
+        const std::string name = simd_target_name(target);
+        SCOPED_TRACE(name);
+        ASSERT_TRUE(select_simd(name));
+        ASSERT_EQ(active_simd_name(), name);
+        const Outputs simd = evaluate(world, params, &scalar);
+        EXPECT_LT(max_relative(simd.fluid.density, scalar.fluid.density), kTolerance);
+        EXPECT_EQ(simd.fluid.neighbours, scalar.fluid.neighbours);
+        EXPECT_LT(max_relative(simd.walls.density, scalar.walls.density), kTolerance);
+        EXPECT_LT(max_relative(simd.bodies.density, scalar.bodies.density), kTolerance);
+        EXPECT_LT(max_relative_vector(simd.fluid, scalar.fluid), kTolerance);
+        std::printf("  %s: density %.2e, walls %.2e, bodies %.2e, acceleration %.2e\n",
+                    name.c_str(), max_relative(simd.fluid.density, scalar.fluid.density),
+                    max_relative(simd.walls.density, scalar.walls.density),
+                    max_relative(simd.bodies.density, scalar.bodies.density),
+                    max_relative_vector(simd.fluid, scalar.fluid));
+    }
+}
+
+TEST(Simd, EveryTargetAgreesWithScalarCubic) {
+    const World world = moving_world(KernelPair::Cubic);
+    ASSERT_GT(world.fluid().size(), 1000u);
+    ASSERT_GT(world.bodies().particles().size(), 40u);
+    expect_every_target_agrees(world);
+}
+
+TEST(Simd, EveryTargetAgreesWithScalarSpikyAndPoly6Spiky) {
+    for (KernelPair pair : {KernelPair::Spiky, KernelPair::Poly6Spiky}) {
+        SCOPED_TRACE(int(pair));
+        expect_every_target_agrees(moving_world(pair));
+    }
+}
+
+// Fewer fluid particles than one vector holds: the one-lane path.
+TEST(Simd, SetsSmallerThanAVectorAgree) {
+    SimdGuard guard;
+    WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
+    def.fluid[0].box.max = def.fluid[0].box.min + glm::vec3(0.04f, 0.04f, 0.04f);  // 2 x 2 x 2
+    def.emitters.clear();
+    World world(def);
+    set_simd_mode(SimdMode::Scalar);
+    for (int i = 0; i < 20; ++i) world.step();
+    world.refresh();
+    ASSERT_EQ(world.fluid().size(), 8u);
+    expect_every_target_agrees(world);
+}
+
+TEST(Simd, ChoicesAndNames) {
+    SimdGuard guard;
+    EXPECT_TRUE(select_simd("scalar"));
+    EXPECT_EQ(active_simd_name(), "scalar");
+    EXPECT_TRUE(select_simd("auto"));
+    EXPECT_EQ(active_simd_name(), simd_target_name(simd_targets().front()));  // the best
+    EXPECT_FALSE(select_simd("avx9000"));
+    EXPECT_EQ(active_simd_name(), simd_target_name(simd_targets().front()));  // unchanged
+    EXPECT_NE(simd_choices().find("scalar, auto"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace buoy
