@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include "boundary/box_sampling.hpp"
@@ -80,9 +81,10 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
         for (const auto& o : def.obstacles) boundary += double(lattice_count(o.box, s));
     }
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
-    // Plus, per cell, the two range arrays.
+    // Plus, per cell, the range array and the sort's per-thread cursors.
     const double bytes = fluid * double(kBytesPerFluidParticle) +
-                         boundary * double(kBytesPerWallParticle) + cells * 8.0;
+                         boundary * double(kBytesPerWallParticle) +
+                         cells * 4.0 * double(1 + omp_get_max_threads());
     const double available = available_memory_bytes();
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);

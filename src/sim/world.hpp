@@ -32,7 +32,7 @@ constexpr size_t kBytesPerWallParticle = 7 * 4;
 
 // z-cells per support radius of the neighbour grid (grid.hpp): measured fastest for the
 // SIMD sums on seed20k (docs/performance.md).
-constexpr int kGridZSplit = 4;
+constexpr int kGridZSplit = 2;
 
 // Wall-clock seconds spent in each stage of the step, summed over the run.
 struct StageSeconds {

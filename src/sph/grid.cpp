@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include <omp.h>
+
 namespace buoy {
 
 GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, int z_split) {
@@ -38,31 +40,63 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     plan.keys.resize(n);
-    const long ln = long(n);
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < ln; ++i) {
-        uint32_t k;
-        plan.keys[size_t(i)] =
-            grid.key_of(x[size_t(i)], y[size_t(i)], z[size_t(i)], k) ? k : outside;
-    }
-
-    // Histogram, exclusive prefix sum, stable scatter.
-    ranges.start.assign(cells + 1, 0u);
+    ranges.start.resize(cells + 1);
+    // Small sets (a body's particles) on one thread: the team costs more than it saves.
+    const int threads = n >= 8192 ? omp_get_max_threads() : 1;
+    plan.cursor.resize(size_t(threads) * cells);
     size_t kept = 0;
-    for (size_t i = 0; i < n; ++i) {
-        if (plan.keys[i] != outside) {
-            ++ranges.start[plan.keys[i] + 1];
-            ++kept;
+    // One parallel region: the barriers order the phases, the thread count is fixed inside.
+#pragma omp parallel num_threads(threads) reduction(+ : kept)
+    {
+        const size_t team = size_t(omp_get_num_threads());
+        const size_t t = size_t(omp_get_thread_num());
+        // This thread's share of the particles and of the cells.
+        const size_t begin = n * t / team, end = n * (t + 1) / team;
+        const size_t cell_begin = cells * t / team, cell_end = cells * (t + 1) / team;
+        uint32_t* count = plan.cursor.data() + t * cells;
+        std::fill(count, count + cells, 0u);
+        for (size_t i = begin; i < end; ++i) {
+            uint32_t k;
+            if (grid.key_of(x[i], y[i], z[i], k)) {
+                plan.keys[i] = k;
+                ++count[k];
+                ++kept;
+            } else {
+                plan.keys[i] = outside;
+            }
+        }
+#pragma omp barrier
+        // Cell totals over the threads, for this thread's cells.
+        for (size_t c = cell_begin; c < cell_end; ++c) {
+            uint32_t total = 0;
+            for (size_t u = 0; u < team; ++u) total += plan.cursor[u * cells + c];
+            ranges.start[c + 1] = total;
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            ranges.start[0] = 0;
+            for (size_t c = 0; c < cells; ++c) ranges.start[c + 1] += ranges.start[c];
+        }
+        // Each thread's insertion point in each of its cells: after the cell's start and the
+        // earlier threads' shares.
+        for (size_t c = cell_begin; c < cell_end; ++c) {
+            uint32_t at = ranges.start[c];
+            for (size_t u = 0; u < team; ++u) {
+                const uint32_t share = plan.cursor[u * cells + c];
+                plan.cursor[u * cells + c] = at;
+                at += share;
+            }
+        }
+#pragma omp barrier
+#pragma omp single
+        plan.new_to_old.resize(ranges.start[cells]);
+        for (size_t i = begin; i < end; ++i) {
+            const uint32_t k = plan.keys[i];
+            if (k != outside) plan.new_to_old[count[k]++] = uint32_t(i);
         }
     }
-    for (size_t c = 0; c < cells; ++c) ranges.start[c + 1] += ranges.start[c];
     plan.removed = n - kept;
-    plan.new_to_old.resize(kept);
-    plan.cursor.assign(ranges.start.begin(), ranges.start.end() - 1);
-    for (size_t i = 0; i < n; ++i) {
-        const uint32_t k = plan.keys[i];
-        if (k != outside) plan.new_to_old[plan.cursor[k]++] = uint32_t(i);
-    }
 }
 
 }  // namespace buoy

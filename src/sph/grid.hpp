@@ -4,7 +4,7 @@
 // counting-sorted by key so that each cell, and each run of consecutive z-cells, is a
 // contiguous index range. The neighbours of a particle lie in 9 such runs (3 x 3 columns),
 // each 2 h + h / z_split long: thinner z-cells trim the candidates at the runs' ends (27 h^3
-// of candidate volume at z_split = 1, 20.25 h^3 at 4, for a sphere of 4.19 h^3).
+// of candidate volume at z_split = 1, 22.5 h^3 at 2, for a sphere of 4.19 h^3).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -50,12 +50,16 @@ struct CellRanges {
 struct SortPlan {
     std::vector<uint32_t> keys;        // per old particle; UINT32_MAX when outside
     std::vector<uint32_t> new_to_old;  // size = particles kept
-    std::vector<uint32_t> cursor;      // per-cell insertion point while scattering
+    // Per thread and cell: the thread's count, then its insertion point while scattering.
+    std::vector<uint32_t> cursor;
     size_t removed = 0;
 };
 
-// Counting sort of particles by cell (stable, O(n + cells), no allocation once warm).
-// Particles outside the domain are dropped from new_to_old and counted in removed.
+// Counting sort of particles by cell (stable, O(n + cells), no allocation once warm), on all
+// threads: each thread counts and scatters one contiguous share of the particles, and the
+// shares of a cell are laid out in thread order, so the order is the serial stable one for
+// any thread count. Particles outside the domain are dropped from new_to_old and counted in
+// removed.
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges);

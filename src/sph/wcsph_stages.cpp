@@ -183,9 +183,18 @@ void compute_pressure(const FluidParams& params, const std::vector<float>& densi
     const float* rho = density.data();
     if (params.eos == EquationOfState::Tait) {
         const float b = params.tait_b, gamma = params.tait_gamma;
+        if (gamma == 7.0f) {
+            // The usual exponent (Becker & Teschner 2007) by multiplication: a tenth of powf.
 #pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i)
-            p[i] = std::max(0.0f, b * (std::pow(rho[i] * inv_rho0, gamma) - 1.0f));
+            for (long i = 0; i < n; ++i) {
+                const float x = rho[i] * inv_rho0, x2 = x * x, x4 = x2 * x2;
+                p[i] = std::max(0.0f, b * (x4 * x2 * x - 1.0f));
+            }
+        } else {
+#pragma omp parallel for schedule(static)
+            for (long i = 0; i < n; ++i)
+                p[i] = std::max(0.0f, b * (std::pow(rho[i] * inv_rho0, gamma) - 1.0f));
+        }
     } else {
         const float kk = params.stiffness;
 #pragma omp parallel for schedule(static)

@@ -77,10 +77,12 @@ int bench_command(const BenchOptions& o) {
         const double mean_density_error =
             (after.sum_mean_density_error - before.sum_mean_density_error) / evals;
         const size_t fluid = world->fluid().size(), wall = world->boundary().size();
-        // A fluid particle's own bytes plus its share of the walls'.
+        // A fluid particle's own bytes plus its share of the walls' and of the grid's (the
+        // cell ranges and the sort's per-thread cursors).
+        const double grid_bytes = 4.0 * double(world->grid().cell_count()) * double(1 + threads);
         const double bytes_per_particle =
             double(kBytesPerFluidParticle) +
-            double(kBytesPerWallParticle) * double(wall) / double(fluid);
+            (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
 
         nlohmann::ordered_json j;
         j["scene"] = o.scene;

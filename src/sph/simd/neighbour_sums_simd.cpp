@@ -52,12 +52,20 @@ HWY_INLINE V reciprocal(D d, V x) {
 }
 #endif
 
+// dx^2 + dy^2 + dz^2 rounded exactly as the scalar reference rounds it (no fused
+// multiply-add), so that both find the very same pairs within h.
+template <class V>
+HWY_INLINE V squared_norm(V dx, V dy, V dz) {
+    return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+}
+
 // The kernel constants of sph/kernels.hpp, broadcast once per particle block.
 template <class D>
 struct KernelVectors {
     using V = hn::Vec<D>;
     V zero, one, half, h, inv_h, h2, tiny;
-    V cubic, cubic_dw_inner, cubic_dw_outer;  // 8/(pi h^3); 6 cubic / h^2; -6 cubic / h
+    V cubic, cubic2, cubic6;           // 8/(pi h^3) and 2 and 6 times it
+    V cubic_dw_inner, cubic_dw_outer;  // 6 cubic / h^2; -6 cubic / h
     V spiky, spiky_grad, poly6, poly6_grad;
 
     KernelVectors(D d, const KernelConstants& k)
@@ -69,6 +77,8 @@ struct KernelVectors {
           h2(hn::Set(d, k.h2)),
           tiny(hn::Set(d, 1e-30f)),
           cubic(hn::Set(d, k.cubic)),
+          cubic2(hn::Set(d, 2.0f * k.cubic)),
+          cubic6(hn::Set(d, 6.0f * k.cubic)),
           cubic_dw_inner(hn::Set(d, 6.0f * k.cubic / k.h2)),
           cubic_dw_outer(hn::Set(d, -6.0f * k.cubic / k.h)),
           spiky(hn::Set(d, k.spiky)),
@@ -91,11 +101,10 @@ struct CubicSimd {
     template <class D, class V>
     static V density(const KernelVectors<D>& k, V r2) {
         const V q = hn::Mul(distance(k, r2), k.inv_h);
-        const V q2 = hn::Mul(q, q);
-        const V inner = hn::MulAdd(hn::Mul(hn::Set(D(), 6.0f), q2), hn::Sub(q, k.one), k.one);
+        const V inner = hn::MulAdd(hn::Mul(k.cubic6, hn::Mul(q, q)), hn::Sub(q, k.one), k.cubic);
         const V d = hn::Max(hn::Sub(k.one, q), k.zero);
-        const V outer = hn::Mul(hn::Set(D(), 2.0f), hn::Mul(d, hn::Mul(d, d)));
-        return hn::Mul(k.cubic, hn::IfThenElse(hn::Le(q, k.half), inner, outer));
+        const V outer = hn::Mul(k.cubic2, hn::Mul(d, hn::Mul(d, d)));
+        return hn::IfThenElse(hn::Le(q, k.half), inner, outer);
     }
     // W'(r) / r: 6 cubic (3 q - 2) / h^2 for q <= 1/2 (r cancels), -6 cubic (1 - q)^2 / (h r).
     template <class D, class V>
@@ -193,7 +202,7 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
             const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
             const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
             const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-            const V r2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
+            const V r2 = squared_norm(dx, dy, dz);
             const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
             if (hn::AllFalse(d, near)) return;
             V w = Kernels::density(k, r2);
@@ -347,7 +356,7 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
                 const V dx = hn::Sub(xi, hn::LoadU(d, x + j));
                 const V dy = hn::Sub(yi, hn::LoadU(d, y + j));
                 const V dz = hn::Sub(zi, hn::LoadU(d, z + j));
-                const V r2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
+                const V r2 = squared_norm(dx, dy, dz);
                 const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, r2_min)));
                 if (hn::AllFalse(d, pair)) return;
                 const V inv_r = reciprocal_sqrt(d, r2);
@@ -422,7 +431,7 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
             const V dx = hn::Sub(xi, hn::LoadU(d, x + j));
             const V dy = hn::Sub(yi, hn::LoadU(d, y + j));
             const V dz = hn::Sub(zi, hn::LoadU(d, z + j));
-            const V r2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
+            const V r2 = squared_norm(dx, dy, dz);
             const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, r2_min)));
             if (hn::AllFalse(d, pair)) return;
             const V inv_r = reciprocal_sqrt(d, r2);
