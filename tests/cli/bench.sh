@@ -21,3 +21,23 @@ PY
 err=$("$buoy" bench --scene no/such.json 2>&1 >/dev/null)
 code=$?
 [ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }
+
+# --simd: the scalar reference by name, the default is a SIMD target, a bad value is exit 2
+# with the accepted values named (from the option or from BUOY_SIMD).
+simd_of() { "$python" -c 'import json,sys; print(json.loads(sys.argv[1])["simd"])' "$1"; }
+scalar=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --simd scalar --json) || { echo "FAIL: --simd scalar: exit $?"; exit 1; }
+[ "$(simd_of "$scalar")" = scalar ] || { echo "FAIL: --simd scalar reported '$(simd_of "$scalar")'"; exit 1; }
+best=$(simd_of "$out")
+[ -n "$best" ] && [ "$best" != scalar ] || { echo "FAIL: default SIMD is '$best'"; exit 1; }
+env_scalar=$(BUOY_SIMD=scalar "$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --json)
+[ "$(simd_of "$env_scalar")" = scalar ] || { echo "FAIL: BUOY_SIMD=scalar ignored"; exit 1; }
+for bad in "--simd avx9000" "BUOY_SIMD"; do
+    if [ "$bad" = BUOY_SIMD ]; then
+        err=$(BUOY_SIMD=avx9000 "$buoy" bench --steps 1 2>&1 >/dev/null); code=$?; key=BUOY_SIMD
+    else
+        err=$("$buoy" bench $bad --steps 1 2>&1 >/dev/null); code=$?; key=--simd
+    fi
+    [ $code -eq 2 ] && grep -qF -- "$key: 'avx9000' is not one of: scalar, auto, $best" <<<"$err" \
+        || { echo "FAIL: $bad: exit $code, '$err'"; exit 1; }
+done
+echo "ok: SIMD $best by default; scalar by --simd and BUOY_SIMD; bad values rejected"
