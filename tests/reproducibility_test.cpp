@@ -25,6 +25,10 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
     omp_set_num_threads(threads);
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
     if (coupling == "impulse") def.coupling.method = CouplingMethod::Impulse;
+    if (coupling == "dfsph") {  // the divergence-free solver, pressure coupling
+        def.solver.method = "dfsph";
+        def.solver.time_step_max = 0.003f;
+    }
     World world(def);
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
@@ -83,6 +87,16 @@ TEST(Reproducibility, BodiesAnyThreadCountBothCouplings) {
         const Snapshot start = run(1, 0, "small_bodies.json", coupling);
         EXPECT_FALSE(bitwise_equal(start.bodies, one.bodies));
     }
+}
+
+// DFSPH: its iterations are Jacobi sweeps (each reads the last sweep's values only) and its
+// error sums fixed-chunk reductions, so the thread count changes nothing either.
+TEST(Reproducibility, DfsphAnyThreadCount) {
+    const int steps = 40;
+    const Snapshot one = run(1, steps, "small_bodies.json", "dfsph");
+    expect_identical(one, run(2, steps, "small_bodies.json", "dfsph"));
+    expect_identical(one, run(3, steps, "small_bodies.json", "dfsph"));
+    EXPECT_FALSE(bitwise_equal(run(1, 0, "small_bodies.json", "dfsph").x, one.x));
 }
 
 }  // namespace

@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object");
     bench_cmd->add_option("--simd", simd, simd_help);
+    bench_cmd
+        ->add_option(
+            "--method", bench.method,
+            "Solver: wcsph or dfsph (default: the scene's; dfsph takes CFL steps up to 5 ms)")
+        ->check(CLI::IsMember({"wcsph", "dfsph"}));
 
     try {
         app.parse(argc, argv);

@@ -37,10 +37,31 @@ bool inside(const Aabb& inner, const Aabb& outer, float tolerance) {
 SolverDef read_solver(const JsonReader& r) {
     r.expect_object({"method", "particle_spacing", "support_factor", "rest_density", "gravity",
                      "kernel", "viscosity", "artificial_viscosity", "surface_tension",
-                     "surface_threshold", "speed_of_sound", "equation_of_state", "time_step"});
+                     "surface_threshold", "speed_of_sound", "equation_of_state", "time_step",
+                     "dfsph"});
     SolverDef s;
     s.method = r.string("method", s.method);
-    if (s.method != "wcsph") r.fail("method", "must be \"wcsph\"");
+    if (s.method != "wcsph" && s.method != "dfsph")
+        r.fail("method", "must be \"wcsph\" or \"dfsph\"");
+    if (r.has("dfsph")) {
+        const JsonReader d = r.child("dfsph");
+        d.expect_object({"density_error", "divergence_error", "min_iterations", "max_iterations",
+                         "warm_start"});
+        DfsphDef& f = s.dfsph;
+        f.density_tolerance = float(d.number("density_error", f.density_tolerance));
+        if (!(f.density_tolerance > 0.0f && f.density_tolerance < 0.1f))
+            d.fail("density_error", "must be in (0, 0.1)");
+        f.divergence_tolerance = float(d.number("divergence_error", f.divergence_tolerance));
+        if (!(f.divergence_tolerance > 0.0f && f.divergence_tolerance < 0.1f))
+            d.fail("divergence_error", "must be in (0, 0.1)");
+        f.max_iterations = int(d.number("max_iterations", f.max_iterations));
+        if (!(f.max_iterations >= 1 && f.max_iterations <= 10000))
+            d.fail("max_iterations", "must be between 1 and 10000");
+        f.min_iterations = int(d.number("min_iterations", f.min_iterations));
+        if (!(f.min_iterations >= 0 && f.min_iterations <= f.max_iterations))
+            d.fail("min_iterations", "must be between 0 and max_iterations");
+        f.warm_start = d.boolean("warm_start", f.warm_start);
+    }
     s.particle_spacing = float(r.number("particle_spacing", s.particle_spacing));
     positive(r, "particle_spacing", s.particle_spacing);
     s.support_factor = float(r.number("support_factor", s.support_factor));

@@ -30,8 +30,17 @@ enum class EquationOfState { Tait, Linear };
 enum class TimeStepMode { Fixed, Cfl };
 enum class Slip { Free, NoSlip };
 
+// The divergence-free solver's settings (sph/dfsph_stages.hpp).
+struct DfsphDef {
+    float density_tolerance = 0.0005f;    // mean (rho - rho0) / rho0 at which the solve stops
+    float divergence_tolerance = 0.001f;  // mean dt (D rho / Dt) / rho0 at which it stops
+    int min_iterations = 2;               // of the density solver
+    int max_iterations = 100;             // of each solver
+    bool warm_start = true;  // start from last step's kappa (Bender & Koschier 2017, sec. 4.3)
+};
+
 struct SolverDef {
-    std::string method = "wcsph";
+    std::string method = "wcsph";  // "wcsph" or "dfsph"
     float particle_spacing = 0.02f;
     float support_factor = 2.0f;
     KernelPair kernel = KernelPair::Cubic;
@@ -49,6 +58,8 @@ struct SolverDef {
     float cfl = 0.4f;
     float time_step_max = 0.001f;     // [s]
     float time_step_fixed = 0.0005f;  // [s], mode "fixed"
+    DfsphDef dfsph;
+    bool is_dfsph() const { return method == "dfsph"; }
 };
 
 struct ContainerDef {

@@ -274,6 +274,18 @@ void World::sort_fluid() {
     std::swap(fluid_.vz, scratch_.vz);
     std::swap(fluid_.id, scratch_.id);
     fluid_.resize(order.size());  // the derived arrays (a, rho, p) are recomputed
+    if (def_.solver.is_dfsph()) {
+        // The solvers' kappa travel with their particles (warm start); alpha is recomputed.
+        dfsph_.resize(plan_.keys.size());
+        for (auto [carried, buffer] :
+             {std::pair{&dfsph_.kappa_density, &scratch_.kappa_density},
+              std::pair{&dfsph_.kappa_divergence, &scratch_.kappa_divergence},
+              std::pair{&dfsph_.applied, &scratch_.applied}}) {
+            gather(order, *carried, *buffer);
+            std::swap(*carried, *buffer);
+        }
+        dfsph_.resize(order.size());
+    }
     stats_.particles_lost += long(plan_.removed);
 }
 
@@ -286,13 +298,19 @@ void World::update_density_and_pressure() {
     t.coupling += clock.lap();
     const NeighbourSets sets = neighbour_sets();
     const DensityStats d = compute_density(sets, params_, fluid_);
-    compute_boundary_density(sets, params_, fluid_, boundary_, &wall_share_);
     BoundaryParticles& body_particles = bodies_->particles_to_update();
-    compute_boundary_density(sets, params_, fluid_, body_particles);
-    t.density += clock.lap();
-    compute_pressure(params_, fluid_.density, fluid_.pressure);
-    compute_pressure(params_, boundary_.density, boundary_.pressure);
-    compute_pressure(params_, body_particles.density, body_particles.pressure);
+    if (def_.solver.is_dfsph()) {
+        compute_dfsph_factor(sets, params_, fluid_, dfsph_);
+        t.density += clock.lap();
+        set_dfsph_pressures();  // the last step's, for output and probes
+    } else {
+        compute_boundary_density(sets, params_, fluid_, boundary_, &wall_share_);
+        compute_boundary_density(sets, params_, fluid_, body_particles);
+        t.density += clock.lap();
+        compute_pressure(params_, fluid_.density, fluid_.pressure);
+        compute_pressure(params_, boundary_.density, boundary_.pressure);
+        compute_pressure(params_, body_particles.density, body_particles.pressure);
+    }
     t.pressure += clock.lap();
     stats_.last_density = d;
     ++stats_.density_evaluations;
@@ -320,6 +338,15 @@ void World::throw_if_diverged(const MotionStats& motion) const {
 }
 
 void World::step(double dt_limit) {
+    if (def_.solver.is_dfsph())
+        step_dfsph(dt_limit);
+    else
+        step_wcsph(dt_limit);
+}
+
+// Müller et al. 2003 / Becker & Teschner 2007: forces from the equation of state, symplectic
+// Euler.
+void World::step_wcsph(double dt_limit) {
     refresh();
     StageClock clock;
     compute_accelerations(neighbour_sets(), params_, fluid_);
@@ -334,9 +361,78 @@ void World::step(double dt_limit) {
     // Checked before anything can leave the domain: diverging particles must not simply be
     // counted as lost.
     throw_if_diverged(integrate(dt, fluid_));
+    stats_.stage_seconds.integrate += clock.lap();
+    finish_step(dt);
+}
+
+// Bender & Koschier 2017, Algorithm 2: the divergence-free solve of the velocities (at the
+// start of the step here, after the neighbour search), the non-pressure forces, the time
+// step, the constant-density solve of the predicted velocities, then the positions.
+void World::step_dfsph(double dt_limit) {
+    // A limit of almost nothing is the rounding of earlier steps' float dt against the target
+    // time: arrive there without a step (a density solve within it would have to remove the
+    // present density error in no time).
+    if (dt_limit < 1e-6 * double(def_.solver.time_step_max)) {
+        time_ += dt_limit;
+        return;
+    }
+    refresh();
+    StageSeconds& t = stats_.stage_seconds;
+    StageClock clock;
+    const NeighbourSets sets = neighbour_sets();
+    const DfsphDef& settings = def_.solver.dfsph;
+    const float dt_before = last_dt_ > 0.0f ? last_dt_ : def_.solver.time_step_max;
+    stats_.last_divergence_solve =
+        solve_divergence(sets, params_, dt_before, settings, fluid_, dfsph_);
+    stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
+    t.pressure += clock.lap();
+    // Non-pressure accelerations: the WCSPH force loop with every pressure zero.
+    std::fill(fluid_.pressure.begin(), fluid_.pressure.end(), 0.0f);
+    compute_accelerations(sets, params_, fluid_);
+    t.forces += clock.lap();
+    MotionStats motion = measure_motion(fluid_);
+    throw_if_diverged(motion);
+    motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
+    // Equal steps up to the limit (the next frame), never a sliver: a step of almost nothing
+    // would have to remove the whole present density error within it.
+    double step = choose_time_step(def_.solver, params_, motion);
+    if (dt_limit < 1e30) step = dt_limit / std::max(1.0, std::ceil(dt_limit / step - 1e-6));
+    const float dt = float(step);
+    add_accelerations(dt, fluid_);
+    t.integrate += clock.lap();
+    const SolveStats density = solve_density(sets, params_, dt, settings, fluid_, dfsph_);
+    stats_.last_density_solve = density;
+    stats_.density_iterations += density.iterations;
+    stats_.max_solver_density_error = std::max(stats_.max_solver_density_error, density.mean_error);
+    set_dfsph_pressures();
+    t.pressure += clock.lap();
+    bodies_->sum_fluid_forces(sets, params_, fluid_);
+    t.coupling += clock.lap();
+    throw_if_diverged(advance_positions(dt, fluid_));
+    t.integrate += clock.lap();
+    finish_step(dt);
+}
+
+// p = kappa rho^2 from the kappa the solvers applied this step; the boundary particles get
+// rho0 and zero pressure, so that the pressure coupling's term, p_i / rho_i^2 + p_b / rho_b^2,
+// is kappa_i: the bodies feel the opposite of the boundary impulses.
+void World::set_dfsph_pressures() {
+    for (size_t i = 0; i < fluid_.size(); ++i)
+        fluid_.pressure[i] = dfsph_.applied[i] * fluid_.density[i] * fluid_.density[i];
+    for (BoundaryParticles* b : {&boundary_, &bodies_->particles_to_update()}) {
+        std::fill(b->pressure.begin(), b->pressure.end(), 0.0f);
+        std::fill(b->density.begin(), b->density.end(), params_.rest_density);
+    }
+}
+
+// What both methods do after the fluid has moved: the safety net, the emitters, the bodies,
+// the clock.
+void World::finish_step(float dt) {
+    StageClock clock;
     stats_.wall_corrections +=
         keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
     for (auto& e : emitters_) e.emit(time_, dt, fluid_);
+    if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0
     stats_.stage_seconds.integrate += clock.lap();
     bodies_->advance(time_, dt, fluid_, params_.spacing);
     stats_.stage_seconds.coupling += clock.lap();

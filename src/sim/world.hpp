@@ -9,6 +9,7 @@
 
 #include "bodies/rigid_bodies.hpp"
 #include "scene/world_def.hpp"
+#include "sph/dfsph_stages.hpp"
 #include "sph/emitter.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
@@ -38,7 +39,7 @@ constexpr int kGridZSplit = 2;
 struct StageSeconds {
     double grid = 0.0;       // re-sort by cell
     double density = 0.0;    // fluid and wall density sums
-    double pressure = 0.0;   // equation of state
+    double pressure = 0.0;   // equation of state (WCSPH), the two solvers (DFSPH)
     double forces = 0.0;     // accelerations
     double coupling = 0.0;   // rigid bodies: placing their particles, fluid forces, Bullet
     double integrate = 0.0;  // time step, integration, containment, emitters
@@ -56,6 +57,12 @@ struct RunStatistics {
     double dt_max = 0.0;
     DensityStats last_density;
     StageSeconds stage_seconds;
+    // DFSPH: iterations of the two solvers, summed, and their last results.
+    long density_iterations = 0;
+    long divergence_iterations = 0;
+    SolveStats last_density_solve;
+    SolveStats last_divergence_solve;
+    double max_solver_density_error = 0.0;  // largest mean error a density solve ended with
 };
 
 class World {
@@ -84,6 +91,7 @@ class World {
     const CellRanges& fluid_cells() const { return fluid_cells_; }
     const CellRanges& boundary_cells() const { return boundary_cells_; }
     const RunStatistics& stats() const { return stats_; }
+    const DfsphState& dfsph() const { return dfsph_; }
     size_t initial_particles() const { return initial_particles_; }
     long emitted_particles() const;
     // The particle sets the neighbour sums run over, as of the last refresh().
@@ -92,6 +100,10 @@ class World {
 
   private:
     void sort_fluid();
+    void step_wcsph(double dt_limit);
+    void step_dfsph(double dt_limit);
+    void finish_step(float dt);
+    void set_dfsph_pressures();
     void throw_if_diverged(const MotionStats& motion) const;
     void update_density_and_pressure();
 
@@ -104,7 +116,9 @@ class World {
     struct ResortBuffers {
         std::vector<float> x, y, z, vx, vy, vz;
         std::vector<uint32_t> id;
+        std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only
     } scratch_;
+    DfsphState dfsph_;  // DFSPH only
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;

@@ -43,6 +43,14 @@ int bench_command(const BenchOptions& o) {
         else
             def = load_scene(o.scene);
         if (o.particles > 0) rescale_to_particles(def, o.particles);
+        if (!o.method.empty() && o.method != def.solver.method) {
+            def.solver.method = o.method;
+            if (def.solver.is_dfsph()) {
+                // DFSPH's point is the large step: the CFL bound without a speed of sound.
+                def.solver.time_step_mode = TimeStepMode::Cfl;
+                def.solver.time_step_max = std::max(def.solver.time_step_max, 0.005f);
+            }
+        }
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
@@ -105,6 +113,14 @@ int bench_command(const BenchOptions& o) {
         j["mean_density_error"] = mean_density_error;
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
         j["bytes_per_particle"] = bytes_per_particle;
+        j["method"] = def.solver.method;
+        j["mean_time_step"] = sim_per_step;
+        if (def.solver.is_dfsph()) {
+            j["density_iterations_per_step"] =
+                double(after.density_iterations - before.density_iterations) / measured;
+            j["divergence_iterations_per_step"] =
+                double(after.divergence_iterations - before.divergence_iterations) / measured;
+        }
         if (o.json) {
             std::printf("%s\n", j.dump().c_str());
             return kExitOk;
@@ -123,6 +139,11 @@ int bench_command(const BenchOptions& o) {
             "%.0f bytes per particle\n",
             mean_neighbours, 100.0 * mean_density_error, steps_per_s * sim_per_step,
             bytes_per_particle);
+        if (def.solver.is_dfsph())
+            std::printf(
+                "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step\n",
+                1e3 * sim_per_step, double(j["density_iterations_per_step"]),
+                double(j["divergence_iterations_per_step"]));
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;

@@ -10,6 +10,7 @@ struct BenchOptions {
     int warmup = 50;
     int repeats = 5;
     int threads = 0;
+    std::string method;  // empty: the scene's; "wcsph" or "dfsph"
     bool json = false;
 };
 

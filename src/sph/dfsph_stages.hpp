@@ -1,0 +1,63 @@
+#pragma once
+// The stages of a divergence-free SPH step (Bender & Koschier 2015, 2017): the factor alpha_i,
+// the divergence-free solver and the constant-density solver. Both solvers correct the
+// velocities directly with pressure impulses and iterate (Jacobi) until the mean error is
+// below a tolerance. Fluid arrays must be sorted by the grid's cells; walls and bodies enter
+// as Akinci et al. 2012 boundary particles (psi_b) that mirror the fluid particle's kappa.
+//
+// Written in the mass form of this project's WCSPH: kappa_i is p_i / rho_i^2, so the velocity
+// update of an iteration is the symmetric pressure acceleration times dt,
+//   v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib],
+// and kappa_i rho_i^2 is a pressure in pascal (the one the output and the bodies see).
+#include <vector>
+
+#include "sph/fluid_params.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/wcsph_stages.hpp"
+
+namespace buoy {
+
+// Per-particle arrays of the solvers, kept in the fluid's (cell-sorted) order.
+struct DfsphState {
+    std::vector<float> alpha;  // 1 / (|sum m grad W|^2 + sum |m grad W|^2) [m^8/kg^2]
+    // p / rho^2 that each solver's iterations added this step [m^5/(kg s^2)]: the next step's
+    // warm start (as in Bender & Koschier's implementation, the warm start itself is not
+    // carried on, so a kappa that overshot is not applied again and again).
+    std::vector<float> kappa_density;
+    std::vector<float> kappa_divergence;
+    std::vector<float> applied;  // p / rho^2 of all the impulses of the step, warm start included
+    std::vector<float> source;   // scratch: excess density or density rate, then kappa
+
+    void resize(size_t n) {
+        alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
+        applied.resize(n, 0.0f), source.resize(n);
+    }
+    static constexpr size_t bytes_per_particle = 5 * sizeof(float);
+};
+
+struct SolveStats {
+    int iterations = 0;
+    double mean_error = 0.0;  // relative, as the tolerance
+};
+
+// alpha_i (Bender & Koschier 2017, eq. 11, with the boundary's share of the gradient sum).
+void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
+                          const FluidState& fluid, DfsphState& state);
+
+// Makes the velocity field divergence-free: D rho_i / Dt = 0 where the fluid is compressing
+// (Bender & Koschier 2017, sec. 4.1). dt converts the stored kappa to impulses.
+SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params, float dt,
+                            const DfsphDef& settings, FluidState& fluid, DfsphState& state);
+
+// Corrects the velocities so that the density predicted after dt is rho0 wherever it would
+// be above (Bender & Koschier 2017, sec. 4.2).
+SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, float dt,
+                         const DfsphDef& settings, FluidState& fluid, DfsphState& state);
+
+// v += dt a: the velocities predicted from the non-pressure accelerations.
+void add_accelerations(float dt, FluidState& fluid);
+
+// x += dt v (the velocities are final). Returns the speed maximum and finiteness.
+MotionStats advance_positions(float dt, FluidState& fluid);
+
+}  // namespace buoy
