@@ -18,10 +18,17 @@
 namespace buoy {
 namespace {
 
-std::string tank_with(const std::string& body, const std::string& method) {
+const char* kWcsph = R"({"particle_spacing": 0.0125, "viscosity": 0.05, "speed_of_sound": 20,
+                 "artificial_viscosity": 0.05})";
+// DFSPH: steps up to 4 ms (WCSPH's here: 0.25 ms), no speed of sound, no artificial viscosity.
+const char* kDfsph = R"({"method": "dfsph", "particle_spacing": 0.0125, "viscosity": 0.05,
+                 "time_step": {"max": 0.004}})";
+
+std::string tank_with(const std::string& body, const std::string& method,
+                      const std::string& solver = kWcsph) {
     return R"({
-      "solver": {"particle_spacing": 0.0125, "viscosity": 0.05, "speed_of_sound": 20,
-                 "artificial_viscosity": 0.05},
+      "solver": )" +
+           solver + R"(,
       "container": {"min": [0, 0, 0], "max": [0.3, 0.4, 0.3]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.2, 0.3]}}],
       "bodies": [)" +
@@ -137,6 +144,21 @@ TEST(AddedMass, ASinkingBallStartsAtTheAddedMassAcceleration) {
         a, expected, g * 0.5, v0);
     EXPECT_EQ(v0, 0.0);
     EXPECT_NEAR(a, expected, 0.15 * expected);
+}
+
+// DFSPH with pressure coupling: the bodies feel the solvers' pressure impulses.
+TEST(ArchimedesDfsph, HalfDensitySphereFloatsAtDraftOneRadius) {
+    const double r = 0.06;
+    const Settled s = settle(tank_with(R"({"name": "ball", "shape": "sphere", "radius": 0.06,
+        "density": 500, "position": [0.15, 0.218, 0.15], "hold_until": 0.2})",
+                                       "pressure", kDfsph),
+                             r, r);
+    std::printf(
+        "dfsph, pressure coupling: sphere rho_s/rho_f = 0.5: draft d/R = %.3f (expected 1.000), "
+        "max speed over the last 0.5 s %.4f m/s\n",
+        s.draft, s.max_speed);
+    EXPECT_NEAR(s.draft, 1.0, 0.10);
+    EXPECT_LT(s.max_speed, kRestSpeed);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "validation_support.hpp"
 
@@ -22,6 +23,17 @@ const char* kTank = R"({
              {"name": "P_bottom", "type": "pressure", "position": [0.1, 0.00625, 0.05]},
              {"name": "P_mid", "type": "pressure", "position": [0.1, 0.1, 0.05]}]
 })";
+
+// The largest (rho - rho0) / rho0 and the largest speed over the particles.
+std::pair<double, double> densest_and_fastest(const FluidState& f, double rho0) {
+    double worst = 0, fastest = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+        worst = std::max(worst, (f.density[i] - rho0) / rho0);
+        fastest = std::max(
+            fastest, double(std::sqrt(f.vx[i] * f.vx[i] + f.vy[i] * f.vy[i] + f.vz[i] * f.vz[i])));
+    }
+    return {worst, fastest};
+}
 
 struct Settled {
     double height = 0, p_bottom = 0, p_mid = 0;
@@ -51,13 +63,7 @@ TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
     const RunStatistics& st = world.stats();
     world.refresh();
     const FluidState& f = world.fluid();
-    double worst = 0, max_speed = 0;
-    for (size_t i = 0; i < f.size(); ++i) {
-        worst = std::max(worst, (f.density[i] - rho0) / rho0);
-        max_speed =
-            std::max(max_speed,
-                     double(std::sqrt(f.vx[i] * f.vx[i] + f.vy[i] * f.vy[i] + f.vz[i] * f.vz[i])));
-    }
+    const auto [worst, max_speed] = densest_and_fastest(f, rho0);
     const double mean_dt = st.steps > 0 ? world.time() / double(st.steps) : 0.0;
     std::printf(
         "dfsph tank: H = %.4f m, p_mid = %.1f Pa (rho0 g (H - y) = %.1f, %+.2f %%), p_bottom = "
@@ -89,13 +95,7 @@ TEST(Dfsph, DISABLED_StillTankBottomPressureAndPeakDensity) {
     const double expect_bottom = rho0 * g * (s.height - 0.00625);
     world.refresh();
     const FluidState& f = world.fluid();
-    double worst = 0, max_speed = 0;
-    for (size_t i = 0; i < f.size(); ++i) {
-        worst = std::max(worst, (f.density[i] - rho0) / rho0);
-        max_speed =
-            std::max(max_speed,
-                     double(std::sqrt(f.vx[i] * f.vx[i] + f.vy[i] * f.vy[i] + f.vz[i] * f.vz[i])));
-    }
+    const auto [worst, max_speed] = densest_and_fastest(f, rho0);
     EXPECT_NEAR(s.p_bottom, expect_bottom, 0.01 * expect_bottom);
     EXPECT_LT(worst, 0.001);
     EXPECT_LT(max_speed, 0.05);

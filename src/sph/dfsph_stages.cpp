@@ -232,33 +232,4 @@ SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, f
     });
 }
 
-void add_accelerations(float dt, FluidState& fluid) {
-    const long n = long(fluid.size());
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-        fluid.vx[i] += dt * fluid.ax[i];
-        fluid.vy[i] += dt * fluid.ay[i];
-        fluid.vz[i] += dt * fluid.az[i];
-    }
-}
-
-MotionStats advance_positions(float dt, FluidState& fluid) {
-    const long n = long(fluid.size());
-    float v2max = 0.0f;
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
-    for (long i = 0; i < n; ++i) {
-        fluid.x[i] += dt * fluid.vx[i];
-        fluid.y[i] += dt * fluid.vy[i];
-        fluid.z[i] += dt * fluid.vz[i];
-        const float v2 =
-            fluid.vx[i] * fluid.vx[i] + fluid.vy[i] * fluid.vy[i] + fluid.vz[i] * fluid.vz[i];
-        if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
-            bad = 1;
-        else
-            v2max = std::max(v2max, v2);
-    }
-    return {std::sqrt(v2max), 0.0f, bad == 0};
-}
-
 }  // namespace buoy

@@ -54,10 +54,4 @@ SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params
 SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, float dt,
                          const DfsphDef& settings, FluidState& fluid, DfsphState& state);
 
-// v += dt a: the velocities predicted from the non-pressure accelerations.
-void add_accelerations(float dt, FluidState& fluid);
-
-// x += dt v (the velocities are final). Returns the speed maximum and finiteness.
-MotionStats advance_positions(float dt, FluidState& fluid);
-
 }  // namespace buoy

@@ -385,15 +385,22 @@ MotionStats measure_motion(const FluidState& fluid) {
     return {std::sqrt(v2max), std::sqrt(a2max), bad == 0};
 }
 
-MotionStats integrate(float dt, FluidState& fluid) {
+void add_accelerations(float dt, FluidState& fluid) {
+    const long n = long(fluid.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+        fluid.vx[i] += dt * fluid.ax[i];
+        fluid.vy[i] += dt * fluid.ay[i];
+        fluid.vz[i] += dt * fluid.az[i];
+    }
+}
+
+MotionStats advance_positions(float dt, FluidState& fluid) {
     const long n = long(fluid.size());
     float v2max = 0.0f;
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
     for (long i = 0; i < n; ++i) {
-        fluid.vx[i] += dt * fluid.ax[i];
-        fluid.vy[i] += dt * fluid.ay[i];
-        fluid.vz[i] += dt * fluid.az[i];
         fluid.x[i] += dt * fluid.vx[i];
         fluid.y[i] += dt * fluid.vy[i];
         fluid.z[i] += dt * fluid.vz[i];
@@ -405,6 +412,11 @@ MotionStats integrate(float dt, FluidState& fluid) {
             v2max = std::max(v2max, v2);
     }
     return {std::sqrt(v2max), 0.0f, bad == 0};
+}
+
+MotionStats integrate(float dt, FluidState& fluid) {
+    add_accelerations(dt, fluid);
+    return advance_positions(dt, fluid);
 }
 
 }  // namespace buoy

@@ -65,4 +65,9 @@ MotionStats measure_motion(const FluidState& fluid);
 // whether every new position and velocity is finite (max_acceleration is left 0).
 MotionStats integrate(float dt, FluidState& fluid);
 
+// Its two halves, for solvers that correct the velocities in between (DFSPH): v += dt a, and
+// x += dt v with the same report as integrate.
+void add_accelerations(float dt, FluidState& fluid);
+MotionStats advance_positions(float dt, FluidState& fluid);
+
 }  // namespace buoy
