@@ -86,8 +86,8 @@ TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
 
 // The remaining bounds, not met yet (docs/validation.md has the figures): the first
 // layer's pressure is 38 % above rho0 g (H - y) with the boundary mirroring kappa_i, the
-// densest particle 0.34 % above rest (the solver bounds the mean at 0.05 %), and the column
-// still moves at 0.065 m/s after 2 s.
+// densest particle 0.35 % above rest (the solver bounds the mean at 0.05 %), and the column
+// still moves at 0.09 m/s after 2 s.
 TEST(Dfsph, DISABLED_StillTankBottomPressureAndPeakDensity) {
     World world = testing::world_from(kTank);
     const Settled s = settle(world);

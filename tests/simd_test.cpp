@@ -145,6 +145,67 @@ TEST(Simd, SetsSmallerThanAVectorAgree) {
     expect_every_target_agrees(world);
 }
 
+// DFSPH's passes: the factor alpha and one density-solve iteration (its density rates and
+// pressure impulses), on the same state, against the scalar reference.
+TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
+    SimdGuard guard;
+    const World world = moving_world(KernelPair::Cubic);
+    const NeighbourSets sets = world.neighbour_sets();
+    const FluidParams& params = world.params();
+    DfsphDef one_iteration;
+    one_iteration.min_iterations = one_iteration.max_iterations = 1;
+    one_iteration.warm_start = false;
+    const float dt = 0.002f;
+    struct Result {
+        std::vector<float> alpha, dvx, dvy, dvz;
+        double error = 0.0;
+    };
+    auto evaluate = [&] {
+        FluidState fluid = world.fluid();
+        DfsphState state;
+        compute_dfsph_factor(sets, params, fluid, state);
+        Result r{state.alpha, {}, {}, {}, 0.0};
+        r.error = solve_density(sets, params, dt, one_iteration, fluid, state).mean_error;
+        for (size_t i = 0; i < fluid.size(); ++i) {
+            r.dvx.push_back(fluid.vx[i] - world.fluid().vx[i]);
+            r.dvy.push_back(fluid.vy[i] - world.fluid().vy[i]);
+            r.dvz.push_back(fluid.vz[i] - world.fluid().vz[i]);
+        }
+        return r;
+    };
+    set_simd_mode(SimdMode::Scalar);
+    const Result scalar = evaluate();
+    double largest = 0.0;  // the correction field's scale
+    for (size_t i = 0; i < scalar.dvx.size(); ++i)
+        largest = std::max(largest, std::sqrt(double(scalar.dvx[i]) * scalar.dvx[i] +
+                                              double(scalar.dvy[i]) * scalar.dvy[i] +
+                                              double(scalar.dvz[i]) * scalar.dvz[i]));
+    ASSERT_GT(largest, 0.0);
+    ASSERT_GT(scalar.error, 0.0);
+    for (int64_t target : simd_targets()) {
+        const std::string name = simd_target_name(target);
+        SCOPED_TRACE(name);
+        ASSERT_TRUE(select_simd(name));
+        const Result simd = evaluate();
+        double worst_alpha = 0.0, worst_dv = 0.0;
+        for (size_t i = 0; i < scalar.alpha.size(); ++i) {
+            if (scalar.alpha[i] > 0.0f)
+                worst_alpha =
+                    std::max(worst_alpha,
+                             std::abs(double(simd.alpha[i]) - scalar.alpha[i]) / scalar.alpha[i]);
+            const double dx = double(simd.dvx[i]) - scalar.dvx[i],
+                         dy = double(simd.dvy[i]) - scalar.dvy[i],
+                         dz = double(simd.dvz[i]) - scalar.dvz[i];
+            worst_dv = std::max(worst_dv, std::sqrt(dx * dx + dy * dy + dz * dz) / largest);
+        }
+        std::printf("  %s: dfsph alpha %.2e, correction %.2e, error %.2e\n", name.c_str(),
+                    worst_alpha, worst_dv, std::abs(simd.error / scalar.error - 1.0));
+        EXPECT_LT(worst_alpha, kTolerance);
+        EXPECT_LT(worst_dv, kTolerance);
+        EXPECT_NEAR(simd.error, scalar.error, kTolerance * scalar.error);
+    }
+}
+
 TEST(Simd, ChoicesAndNames) {
     SimdGuard guard;
     EXPECT_TRUE(select_simd("scalar"));

@@ -5,6 +5,8 @@
 
 #include "sph/kernel_pairs.hpp"
 #include "sph/reduce.hpp"
+#include "sph/simd/dfsph_sums_simd.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 namespace {
@@ -126,13 +128,32 @@ void apply_impulses(const NeighbourSets& sets, const KernelConstants& k, float d
     }
 }
 
+// The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp).
+template <class Kernels>
+void impulses(const NeighbourSets& sets, const FluidParams& params, float dt, const float* kappa,
+              FluidState& fluid) {
+    if (simd_mode() == SimdMode::Scalar)
+        apply_impulses<Kernels>(sets, params.kernel, dt, kappa, fluid);
+    else
+        simd_pressure_impulses(sets, params, dt, kappa, fluid);
+}
+
+template <class Kernels>
+void density_rates(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                   float* rate) {
+    if (simd_mode() != SimdMode::Scalar) return simd_density_rate(sets, params, fluid, rate);
+    const long n = long(fluid.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i)
+        rate[i] = density_rate<Kernels>(sets, params.kernel, fluid, size_t(i));
+}
+
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
 // rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total.
 template <class Kernels, class Measure>
 SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float dt, float tolerance,
                    int min_iterations, int max_iterations, std::vector<float>& total,
                    FluidState& fluid, DfsphState& state, Measure&& measure) {
-    const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const double rho0 = params.rest_density;
     SolveStats stats;
@@ -152,7 +173,7 @@ SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float d
             total[i] += state.source[i];
             state.applied[i] += state.source[i];
         }
-        apply_impulses<Kernels>(sets, k, dt, state.source.data(), fluid);
+        impulses<Kernels>(sets, params, dt, state.source.data(), fluid);
         stats.mean_error = error();
         ++stats.iterations;
     }
@@ -164,6 +185,8 @@ SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float d
 void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid, DfsphState& state) {
     state.resize(fluid.size());
+    if (simd_mode() != SimdMode::Scalar)
+        return simd_dfsph_factor(sets, params, fluid, state.alpha.data());
     with_kernel_pair(params.kernel_pair,
                      [&](auto kernels) { factor<decltype(kernels)>(sets, params, fluid, state); });
 }
@@ -172,7 +195,6 @@ SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params
                             const DfsphDef& settings, FluidState& fluid, DfsphState& state) {
     return with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         using Kernels = decltype(kernels);
-        const KernelConstants& k = params.kernel;
         const long n = long(fluid.size());
         std::vector<float>& total = state.kappa_divergence;
         // The divergence solve opens the step: what it applies starts the step's pressure.
@@ -181,20 +203,18 @@ SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params
             // one overshoots where the flow has changed.
 #pragma omp parallel for schedule(static)
             for (long i = 0; i < n; ++i) state.applied[i] = 0.5f * total[i];
-            apply_impulses<Kernels>(sets, k, dt, state.applied.data(), fluid);
+            impulses<Kernels>(sets, params, dt, state.applied.data(), fluid);
         } else {
             std::fill(state.applied.begin(), state.applied.end(), 0.0f);
         }
         std::fill(total.begin(), total.end(), 0.0f);
         // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
         auto measure = [&] {
+            density_rates<Kernels>(sets, params, fluid, state.source.data());
 #pragma omp parallel for schedule(static)
-            for (long il = 0; il < n; ++il) {
-                const size_t i = size_t(il);
-                const float rate = fluid.neighbours[i] >= kSurfaceNeighbours
-                                       ? std::max(0.0f, density_rate<Kernels>(sets, k, fluid, i))
-                                       : 0.0f;
-                state.source[i] = dt * rate;
+            for (long i = 0; i < n; ++i) {
+                const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
+                state.source[i] = inside ? dt * std::max(0.0f, state.source[i]) : 0.0f;
             }
         };
         return iterate<Kernels>(sets, params, dt, settings.divergence_tolerance, 1,
@@ -206,23 +226,21 @@ SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, f
                          const DfsphDef& settings, FluidState& fluid, DfsphState& state) {
     return with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         using Kernels = decltype(kernels);
-        const KernelConstants& k = params.kernel;
         const long n = long(fluid.size());
         const float rho0 = params.rest_density;
         std::vector<float>& total = state.kappa_density;
         if (settings.warm_start) {
-            apply_impulses<Kernels>(sets, k, dt, total.data(), fluid);
+            impulses<Kernels>(sets, params, dt, total.data(), fluid);
 #pragma omp parallel for schedule(static)
             for (long i = 0; i < n; ++i) state.applied[i] += total[i];
         }
         std::fill(total.begin(), total.end(), 0.0f);
         // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
         auto measure = [&] {
+            density_rates<Kernels>(sets, params, fluid, state.source.data());
 #pragma omp parallel for schedule(static)
-            for (long il = 0; il < n; ++il) {
-                const size_t i = size_t(il);
-                const float predicted =
-                    fluid.density[i] + dt * density_rate<Kernels>(sets, k, fluid, i);
+            for (long i = 0; i < n; ++i) {
+                const float predicted = fluid.density[i] + dt * state.source[i];
                 state.source[i] = std::max(0.0f, predicted - rho0);
             }
         };

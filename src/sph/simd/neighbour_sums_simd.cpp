@@ -1,13 +1,10 @@
-// SIMD neighbour sums, compiled once per Highway target (foreach_target.h re-includes this
-// file) and dispatched at run time to the best one the CPU has. The formulas, and the
-// papers they come from, are those of the scalar reference in sph/wcsph_stages.cpp; here
-// each instruction handles Lanes(d) candidate neighbours of one particle at once. The
-// candidates of a particle are the 9 contiguous index runs of the cell-sorted arrays that
-// cover its 27 cells (grid.hpp), so every load is a plain contiguous load, no gather.
-//
-// A run's last, partial vector is loaded so that it ends at the run's end (its leading lanes
-// repeat particles already summed and are masked off), so no load leaves the arrays; sets
-// smaller than one vector are summed one lane at a time.
+// SIMD neighbour sums of WCSPH, compiled once per Highway target (foreach_target.h
+// re-includes this file) and dispatched at run time to the best one the CPU has. The
+// formulas, and the papers they come from, are those of the scalar reference in
+// sph/wcsph_stages.cpp; here each instruction handles Lanes(d) candidate neighbours of one
+// particle at once. The candidates of a particle are the 9 contiguous index runs of the
+// cell-sorted arrays around it (grid.hpp), so every load is a plain contiguous load, no
+// gather (sph/simd/simd_kernels-inl.h).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "sph/simd/neighbour_sums_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -17,173 +14,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sph/grid.hpp"
-#include "sph/kernel_pairs.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
+#include "sph/simd/particle_blocks.hpp"
+#include "sph/simd/simd_kernels-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-// 1 / sqrt(x) and 1 / x to about float precision: the hardware estimate and one Newton step
-// (the estimates alone have 12 to 14 bits), much cheaper than sqrt and div on wide vectors.
-// The portable targets' estimates are coarser, and they have no wide units: exact there.
-#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
-template <class D, class V>
-HWY_INLINE V reciprocal_sqrt(D d, V x) {
-    return hn::Div(hn::Set(d, 1.0f), hn::Sqrt(x));
-}
-template <class D, class V>
-HWY_INLINE V reciprocal(D d, V x) {
-    return hn::Div(hn::Set(d, 1.0f), x);
-}
-#else
-template <class D, class V>
-HWY_INLINE V reciprocal_sqrt(D d, V x) {
-    const V y = hn::ApproximateReciprocalSqrt(x);
-    // y (3 - x y^2) / 2
-    return hn::Mul(hn::Mul(hn::Set(d, 0.5f), y), hn::NegMulAdd(hn::Mul(x, y), y, hn::Set(d, 3.0f)));
-}
-template <class D, class V>
-HWY_INLINE V reciprocal(D d, V x) {
-    const V y = hn::ApproximateReciprocal(x);
-    return hn::Mul(y, hn::NegMulAdd(x, y, hn::Set(d, 2.0f)));  // y (2 - x y)
-}
-#endif
-
-// dx^2 + dy^2 + dz^2 rounded exactly as the scalar reference rounds it (no fused
-// multiply-add), so that both find the very same pairs within h.
-template <class V>
-HWY_INLINE V squared_norm(V dx, V dy, V dz) {
-    return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
-}
-
-// The kernel constants of sph/kernels.hpp, broadcast once per particle block.
-template <class D>
-struct KernelVectors {
-    using V = hn::Vec<D>;
-    V zero, one, half, h, inv_h, h2, tiny;
-    V cubic, cubic2, cubic6;           // 8/(pi h^3) and 2 and 6 times it
-    V cubic_dw_inner, cubic_dw_outer;  // 6 cubic / h^2; -6 cubic / h
-    V spiky, spiky_grad, poly6, poly6_grad;
-
-    KernelVectors(D d, const KernelConstants& k)
-        : zero(hn::Zero(d)),
-          one(hn::Set(d, 1.0f)),
-          half(hn::Set(d, 0.5f)),
-          h(hn::Set(d, k.h)),
-          inv_h(hn::Set(d, 1.0f / k.h)),
-          h2(hn::Set(d, k.h2)),
-          tiny(hn::Set(d, 1e-30f)),
-          cubic(hn::Set(d, k.cubic)),
-          cubic2(hn::Set(d, 2.0f * k.cubic)),
-          cubic6(hn::Set(d, 6.0f * k.cubic)),
-          cubic_dw_inner(hn::Set(d, 6.0f * k.cubic / k.h2)),
-          cubic_dw_outer(hn::Set(d, -6.0f * k.cubic / k.h)),
-          spiky(hn::Set(d, k.spiky)),
-          spiky_grad(hn::Set(d, k.spiky_grad)),
-          poly6(hn::Set(d, k.poly6)),
-          poly6_grad(hn::Set(d, k.poly6_grad)) {}
-};
-
-// |x| from |x|^2, 0 at 0.
-template <class D, class V>
-HWY_INLINE V distance(const KernelVectors<D>& k, V r2) {
-    return hn::Mul(r2, reciprocal_sqrt(D(), hn::Max(r2, k.tiny)));
-}
-
-// The kernel pairs of sph/kernel_pairs.hpp, lane-wise; grad_over_r takes r and 1 / r. Lanes
-// outside the support give values that the callers mask off; none traps (no FP exceptions
-// are enabled).
-struct CubicSimd {
-    // W = cubic (6 (q^3 - q^2) + 1) for q <= 1/2, 2 cubic (1 - q)^3 up to q = 1.
-    template <class D, class V>
-    static V density(const KernelVectors<D>& k, V r2) {
-        const V q = hn::Mul(distance(k, r2), k.inv_h);
-        const V inner = hn::MulAdd(hn::Mul(k.cubic6, hn::Mul(q, q)), hn::Sub(q, k.one), k.cubic);
-        const V d = hn::Max(hn::Sub(k.one, q), k.zero);
-        const V outer = hn::Mul(k.cubic2, hn::Mul(d, hn::Mul(d, d)));
-        return hn::IfThenElse(hn::Le(q, k.half), inner, outer);
-    }
-    // W'(r) / r: 6 cubic (3 q - 2) / h^2 for q <= 1/2 (r cancels), -6 cubic (1 - q)^2 / (h r).
-    template <class D, class V>
-    static V grad_over_r(const KernelVectors<D>& k, V r, V inv_r) {
-        const V q = hn::Mul(r, k.inv_h);
-        const V inner =
-            hn::Mul(k.cubic_dw_inner, hn::MulSub(hn::Set(D(), 3.0f), q, hn::Set(D(), 2.0f)));
-        const V d = hn::Max(hn::Sub(k.one, q), k.zero);
-        const V outer = hn::Mul(hn::Mul(k.cubic_dw_outer, hn::Mul(d, d)), inv_r);
-        return hn::IfThenElse(hn::Le(q, k.half), inner, outer);
-    }
-};
-
-struct SpikySimd {
-    template <class D, class V>
-    static V density(const KernelVectors<D>& k, V r2) {
-        const V d = hn::Max(hn::Sub(k.h, distance(k, r2)), k.zero);
-        return hn::Mul(k.spiky, hn::Mul(d, hn::Mul(d, d)));
-    }
-    template <class D, class V>
-    static V grad_over_r(const KernelVectors<D>& k, V r, V inv_r) {
-        const V d = hn::Max(hn::Sub(k.h, r), k.zero);
-        return hn::Mul(hn::Mul(k.spiky_grad, hn::Mul(d, d)), inv_r);
-    }
-};
-
-struct Poly6SpikySimd {
-    template <class D, class V>
-    static V density(const KernelVectors<D>& k, V r2) {
-        const V d = hn::Max(hn::Sub(k.h2, r2), k.zero);
-        return hn::Mul(k.poly6, hn::Mul(d, hn::Mul(d, d)));
-    }
-    template <class D, class V>
-    static V grad_over_r(const KernelVectors<D>& k, V r, V inv_r) {
-        return SpikySimd::grad_over_r(k, r, inv_r);
-    }
-};
-
-template <class F>
-HWY_INLINE void with_simd_kernels(KernelPair pair, F&& f) {
-    switch (pair) {
-        case KernelPair::Spiky:
-            return f(SpikySimd{});
-        case KernelPair::Poly6Spiky:
-            return f(Poly6SpikySimd{});
-        case KernelPair::Cubic:
-            break;
-    }
-    f(CubicSimd{});
-}
-
-// Calls visit(start, lanes) for vectors of candidates [start, start + Lanes(d)) covering the
-// runs of the 27 cells around p; `lanes` masks off the lanes outside the current run. A run's
-// last vector ends at the run's end (or starts at 0 when the run ends before one vector), so
-// no load leaves the arrays; the set must hold at least Lanes(d) particles. One call site of
-// visit, so that it is inlined and the sums stay in registers.
-template <class D, class Visit>
-HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const CellRanges& cells,
-                                          float px, float py, float pz, Visit&& visit) {
-    const size_t n = hn::Lanes(d);
-    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
-    for (int r = 0; r < runs.count; ++r) {
-        const size_t end = runs.end[r];
-        for (size_t j = runs.begin[r]; j < end; j += n) {
-            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
-            visit(start, hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, end - start)));
-        }
-    }
-}
-
-// Calls f(d) with full vectors when the set holds at least one, else with one lane.
-template <class F>
-HWY_INLINE void with_lanes_for(size_t set_size, F&& f) {
-    const hn::ScalableTag<float> d;
-    if (set_size >= hn::Lanes(d))
-        f(d);
-    else
-        f(hn::CappedTag<float, 1>());
-}
 
 // Adds sum_j W(x_pj) (weight null) or sum_j w_j W(x_pj) over the set's particles within h
 // of p to sum, and how many there were to count.
@@ -214,10 +52,6 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
         count += found;
     });
 }
-
-// Particles are handled in blocks of this many, one dispatch per block (the blocks are
-// shared out to threads by the caller; a particle's sums do not depend on its block).
-constexpr size_t kBlock = 64;
 
 template <class Kernels>
 void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
@@ -540,25 +374,9 @@ int64_t simd_dispatched_target() {
     return HWY_DYNAMIC_DISPATCH(DispatchedTarget)();
 }
 
-namespace {
-
-// Calls block(begin, end) over [0, n) in blocks of kBlock particles, shared out to threads.
-template <class Block>
-void for_each_block(size_t n, Block&& block) {
-    const size_t block_size = HWY_NAMESPACE::kBlock;
-    const long blocks = long((n + block_size - 1) / block_size);
-#pragma omp parallel for schedule(static)
-    for (long b = 0; b < blocks; ++b) {
-        const size_t begin = size_t(b) * block_size;
-        block(begin, std::min(n, begin + block_size));
-    }
-}
-
-}  // namespace
-
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
-    for_each_block(fluid.size(), [&](size_t begin, size_t end) {
+    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, begin, end);
     });
 }
@@ -567,7 +385,7 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
                                const FluidState& fluid, BoundaryParticles& target,
                                const float* wall_share) {
     simd_dispatched_target();
-    for_each_block(target.size(), [&](size_t begin, size_t end) {
+    for_each_particle_block(target.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(BoundaryDensityBlock)
         (sets, params, fluid, target, wall_share, begin, end);
     });
@@ -575,7 +393,7 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
 
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
     simd_dispatched_target();
-    for_each_block(fluid.size(), [&](size_t begin, size_t end) {
+    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, begin, end);
     });
 }
