@@ -64,6 +64,12 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
     j["threads"] = threads;
     j["simd"] = active_simd_name();
+    j["method"] = world.def().solver.method;
+    if (world.def().solver.is_dfsph() && s.steps > 0)
+        j["dfsph"] = {
+            {"density_iterations_per_step", double(s.density_iterations) / double(s.steps)},
+            {"divergence_iterations_per_step", double(s.divergence_iterations) / double(s.steps)},
+            {"worst_solve_mean_density_error", s.max_solver_density_error}};
     j["mean_neighbours"] = s.sum_mean_neighbours / evals;
     j["max_density_error"] = s.max_density_error;
     j["mean_density_error"] = s.sum_mean_density_error / evals;
