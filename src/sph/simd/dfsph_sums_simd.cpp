@@ -68,6 +68,27 @@ HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, F&& f) {
     }
 }
 
+// Adds sum_b psi_b grad W(p - x_b) over the walls' and bodies' particles to out.
+template <class Kernels>
+HWY_INLINE void add_boundary_gradients(const NeighbourSets& sets, const KernelConstants& kc,
+                                       float px, float py, float pz, float r2_min, float out[3]) {
+    for_each_boundary_set(sets, [&](const SetRef& set) {
+        with_lanes_for(set.size, [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            V sx = hn::Zero(d), sy = sx, sz = sx;
+            for_each_gradient_vector<Kernels>(
+                d, k, sets.grid, *set.cells, set.x, set.y, set.z, px, py, pz, r2_min,
+                [&](size_t j, auto, V gx, V gy, V gz) {
+                    const V psi = hn::LoadU(d, set.psi + j);
+                    sx = hn::MulAdd(psi, gx, sx), sy = hn::MulAdd(psi, gy, sy);
+                    sz = hn::MulAdd(psi, gz, sz);
+                });
+            out[0] += sum_lanes(d, sx), out[1] += sum_lanes(d, sy), out[2] += sum_lanes(d, sz);
+        });
+    });
+}
+
 template <class Kernels>
 void factor_block(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
                   float* alpha, size_t begin, size_t end) {
@@ -89,21 +110,7 @@ void factor_block(const NeighbourSets& sets, const FluidParams& params, const Fl
                 g[2] += m * sum_lanes(d, sz);
             squares += m * m * sum_lanes(d, sq);
         });
-        for_each_boundary_set(sets, [&](const SetRef& set) {
-            with_lanes_for(set.size, [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                const KernelVectors<decltype(d)> k(d, kc);
-                V sx = hn::Zero(d), sy = sx, sz = sx;
-                for_each_gradient_vector<Kernels>(
-                    d, k, sets.grid, *set.cells, set.x, set.y, set.z, fluid.x[i], fluid.y[i],
-                    fluid.z[i], r2_min, [&](size_t j, auto, V gx, V gy, V gz) {
-                        const V psi = hn::LoadU(d, set.psi + j);
-                        sx = hn::MulAdd(psi, gx, sx), sy = hn::MulAdd(psi, gy, sy);
-                        sz = hn::MulAdd(psi, gz, sz);
-                    });
-                g[0] += sum_lanes(d, sx), g[1] += sum_lanes(d, sy), g[2] += sum_lanes(d, sz);
-            });
-        });
+        add_boundary_gradients<Kernels>(sets, kc, fluid.x[i], fluid.y[i], fluid.z[i], r2_min, g);
         const float denominator = g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + squares;
         alpha[i] = denominator > 0.0f ? 1.0f / denominator : 0.0f;
     }
@@ -181,22 +188,9 @@ void impulse_block(const NeighbourSets& sets, const FluidParams& params, float d
                 s[2] += m * sum_lanes(d, sz);
         });
         // The boundary mirrors kappa_i (sph/dfsph_stages.cpp).
-        for_each_boundary_set(sets, [&](const SetRef& set) {
-            with_lanes_for(set.size, [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                const KernelVectors<decltype(d)> k(d, kc);
-                V sx = hn::Zero(d), sy = sx, sz = sx;
-                for_each_gradient_vector<Kernels>(
-                    d, k, sets.grid, *set.cells, set.x, set.y, set.z, fluid.x[i], fluid.y[i],
-                    fluid.z[i], r2_min, [&](size_t j, auto, V gx, V gy, V gz) {
-                        const V psi = hn::LoadU(d, set.psi + j);
-                        sx = hn::MulAdd(psi, gx, sx), sy = hn::MulAdd(psi, gy, sy);
-                        sz = hn::MulAdd(psi, gz, sz);
-                    });
-                s[0] += ki * sum_lanes(d, sx), s[1] += ki * sum_lanes(d, sy);
-                s[2] += ki * sum_lanes(d, sz);
-            });
-        });
+        float b[3] = {0, 0, 0};
+        add_boundary_gradients<Kernels>(sets, kc, fluid.x[i], fluid.y[i], fluid.z[i], r2_min, b);
+        s[0] += ki * b[0], s[1] += ki * b[1], s[2] += ki * b[2];
         fluid.vx[i] -= dt * s[0], fluid.vy[i] -= dt * s[1], fluid.vz[i] -= dt * s[2];
     }
 }
