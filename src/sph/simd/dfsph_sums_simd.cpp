@@ -26,20 +26,12 @@ HWY_INLINE void for_each_gradient_vector(D d, const KernelVectors<D>& k, const G
                                          const float* z, float px, float py, float pz, float r2_min,
                                          Visit&& visit) {
     using V = hn::Vec<D>;
-    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
-    const V vmin = hn::Set(d, r2_min);
-    for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
-        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-        const V r2 = squared_norm(dx, dy, dz);
-        const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, vmin)));
-        if (hn::AllFalse(d, pair)) return;
-        const V inv_r = reciprocal_sqrt(d, hn::Max(r2, vmin));
-        const V grad = hn::IfThenElseZero(
-            pair, Kernels::grad_over_r(k, hn::Mul(hn::Max(r2, vmin), inv_r), inv_r));
-        visit(j, pair, hn::Mul(grad, dx), hn::Mul(grad, dy), hn::Mul(grad, dz));
-    });
+    for_each_pair_vector(
+        d, k, g, cells, x, y, z, px, py, pz, r2_min,
+        [&](size_t j, auto pair, V dx, V dy, V dz, V, V r, V inv_r) {
+            const V grad = hn::IfThenElseZero(pair, Kernels::grad_over_r(k, r, inv_r));
+            visit(j, pair, hn::Mul(grad, dx), hn::Mul(grad, dy), hn::Mul(grad, dz));
+        });
 }
 
 template <class D>

@@ -173,7 +173,6 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
     with_lanes_for(fluid.size(), [&](auto d) {
         using V = hn::Vec<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        const V xi = hn::Set(d, pi.x), yi = hn::Set(d, pi.y), zi = hn::Set(d, pi.z);
         const V vxi = hn::Set(d, pi.vx), vyi = hn::Set(d, pi.vy), vzi = hn::Set(d, pi.vz);
         const V rhoi = hn::Set(d, pi.rho);
         const V pi_over_rho2 = hn::Set(d, pi.p_over_rho2);
@@ -181,20 +180,12 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
         const V visc_i = hn::Set(d, c.m * c.mu * kc.visc_lap / pi.rho);  // times (h - r)/rho_j
         const V m_alpha_hc2 = hn::Set(d, c.m * c.alpha_hc2);
         const V eps_h2 = hn::Set(d, c.eps_h2);
-        const V r2_min = hn::Set(d, c.r2_min);
         const V m = hn::Set(d, c.m);
         const V three_h2 = hn::Set(d, 3.0f * kc.h2), seven = hn::Set(d, 7.0f);
         ForceSums<decltype(d)> s(d);
-        for_each_candidate_vector(
-            d, sets.grid, sets.fluid_cells, pi.x, pi.y, pi.z, [&](size_t j, auto lanes) {
-                const V dx = hn::Sub(xi, hn::LoadU(d, x + j));
-                const V dy = hn::Sub(yi, hn::LoadU(d, y + j));
-                const V dz = hn::Sub(zi, hn::LoadU(d, z + j));
-                const V r2 = squared_norm(dx, dy, dz);
-                const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, r2_min)));
-                if (hn::AllFalse(d, pair)) return;
-                const V inv_r = reciprocal_sqrt(d, r2);
-                const V r = hn::Mul(r2, inv_r);
+        for_each_pair_vector(
+            d, k, sets.grid, sets.fluid_cells, x, y, z, pi.x, pi.y, pi.z, c.r2_min,
+            [&](size_t j, auto pair, V dx, V dy, V dz, V r2, V r, V inv_r) {
                 const V rhoj = hn::LoadU(d, rho + j);
                 const V inv_rhoj = reciprocal(d, rhoj);
                 const V grad = Kernels::grad_over_r(k, r, inv_r);
@@ -255,46 +246,38 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
     with_lanes_for(b.size(), [&](auto d) {
         using V = hn::Vec<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        const V xi = hn::Set(d, pi.x), yi = hn::Set(d, pi.y), zi = hn::Set(d, pi.z);
         const V vxi = hn::Set(d, pi.vx), vyi = hn::Set(d, pi.vy), vzi = hn::Set(d, pi.vz);
         const V pi_over_rho2 = hn::Set(d, pi.p_over_rho2);
         const V visc_i = hn::Set(d, c.mu / (pi.rho * c.rho0) * kc.visc_lap);  // times psi (h - r)
-        const V r2_min = hn::Set(d, c.r2_min);
         ForceSums<decltype(d)> s(d);
-        for_each_candidate_vector(d, grid, cells, pi.x, pi.y, pi.z, [&](size_t j, auto lanes) {
-            const V dx = hn::Sub(xi, hn::LoadU(d, x + j));
-            const V dy = hn::Sub(yi, hn::LoadU(d, y + j));
-            const V dz = hn::Sub(zi, hn::LoadU(d, z + j));
-            const V r2 = squared_norm(dx, dy, dz);
-            const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, r2_min)));
-            if (hn::AllFalse(d, pair)) return;
-            const V inv_r = reciprocal_sqrt(d, r2);
-            const V r = hn::Mul(r2, inv_r);
-            const V psib = hn::LoadU(d, psi + j);
-            const V inv_rhob = reciprocal(d, hn::LoadU(d, rhob + j));
-            const V pb_over_rho2 = hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob));
-            // a_i += -psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib (boundary_terms.hpp).
-            const V f = hn::IfThenElseZero(
-                pair, hn::Neg(hn::Mul(psib, hn::Mul(hn::Add(pi_over_rho2, pb_over_rho2),
-                                                    Kernels::grad_over_r(k, r, inv_r)))));
-            s.ax = hn::MulAdd(f, dx, s.ax);
-            s.ay = hn::MulAdd(f, dy, s.ay);
-            s.az = hn::MulAdd(f, dz, s.az);
-            if (no_slip) {
-                // a_i -= psi_b mu / (rho_i rho0) lap W_ib (u_i - u_b).
-                const V fv =
-                    hn::IfThenElseZero(pair, hn::Mul(visc_i, hn::Mul(psib, hn::Sub(k.h, r))));
-                V ux = vxi, uy = vyi, uz = vzi;
-                if (bvx) {
-                    ux = hn::Sub(ux, hn::LoadU(d, bvx + j));
-                    uy = hn::Sub(uy, hn::LoadU(d, bvy + j));
-                    uz = hn::Sub(uz, hn::LoadU(d, bvz + j));
+        for_each_pair_vector(
+            d, k, grid, cells, x, y, z, pi.x, pi.y, pi.z, c.r2_min,
+            [&](size_t j, auto pair, V dx, V dy, V dz, V, V r, V inv_r) {
+                const V psib = hn::LoadU(d, psi + j);
+                const V inv_rhob = reciprocal(d, hn::LoadU(d, rhob + j));
+                const V pb_over_rho2 = hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob));
+                // a_i += -psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib (boundary_terms.hpp).
+                const V f = hn::IfThenElseZero(
+                    pair, hn::Neg(hn::Mul(psib, hn::Mul(hn::Add(pi_over_rho2, pb_over_rho2),
+                                                        Kernels::grad_over_r(k, r, inv_r)))));
+                s.ax = hn::MulAdd(f, dx, s.ax);
+                s.ay = hn::MulAdd(f, dy, s.ay);
+                s.az = hn::MulAdd(f, dz, s.az);
+                if (no_slip) {
+                    // a_i -= psi_b mu / (rho_i rho0) lap W_ib (u_i - u_b).
+                    const V fv =
+                        hn::IfThenElseZero(pair, hn::Mul(visc_i, hn::Mul(psib, hn::Sub(k.h, r))));
+                    V ux = vxi, uy = vyi, uz = vzi;
+                    if (bvx) {
+                        ux = hn::Sub(ux, hn::LoadU(d, bvx + j));
+                        uy = hn::Sub(uy, hn::LoadU(d, bvy + j));
+                        uz = hn::Sub(uz, hn::LoadU(d, bvz + j));
+                    }
+                    s.ax = hn::NegMulAdd(fv, ux, s.ax);
+                    s.ay = hn::NegMulAdd(fv, uy, s.ay);
+                    s.az = hn::NegMulAdd(fv, uz, s.az);
                 }
-                s.ax = hn::NegMulAdd(fv, ux, s.ax);
-                s.ay = hn::NegMulAdd(fv, uy, s.ay);
-                s.az = hn::NegMulAdd(fv, uz, s.az);
-            }
-        });
+            });
         s.add_to(d, out);
     });
 }

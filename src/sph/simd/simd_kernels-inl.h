@@ -171,6 +171,31 @@ HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const Cell
     }
 }
 
+// Calls visit(j, pair, dx, dy, dz, r2, r, inv_r) for the candidate vectors of one set around p
+// that hold a pair: (dx, dy, dz) = p - x_j, r^2, and r and 1 / r (finite in every lane), with
+// `pair` the lanes within h and not closer than r2_min (no direction there). The prologue of
+// every force-like sum.
+template <class D, class Visit>
+HWY_INLINE void for_each_pair_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
+                                     const CellRanges& cells, const float* x, const float* y,
+                                     const float* z, float px, float py, float pz, float r2_min,
+                                     Visit&& visit) {
+    using V = hn::Vec<D>;
+    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+    const V vmin = hn::Set(d, r2_min);
+    for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
+        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
+        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
+        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
+        const V r2 = squared_norm(dx, dy, dz);
+        const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, vmin)));
+        if (hn::AllFalse(d, pair)) return;
+        const V safe_r2 = hn::Max(r2, vmin);  // the same in the lanes of `pair`
+        const V inv_r = reciprocal_sqrt(d, safe_r2);
+        visit(j, pair, dx, dy, dz, r2, hn::Mul(safe_r2, inv_r), inv_r);
+    });
+}
+
 // Calls f(d) with full vectors when the set holds at least one, else with one lane.
 template <class F>
 HWY_INLINE void with_lanes_for(size_t set_size, F&& f) {
