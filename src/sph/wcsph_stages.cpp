@@ -86,6 +86,18 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
 
 namespace {
 
+// sum += sum_b psi_b W(p - x_b) over one set of boundary particles (walls or bodies).
+template <class Kernels>
+inline void add_boundary_share(const GridGeometry& grid, const CellRanges& cells,
+                               const BoundaryParticles& set, const KernelConstants& k, float px,
+                               float py, float pz, float& sum) {
+    const float* psi = set.psi.data();
+    for_each_neighbour(grid, cells, set.x.data(), set.y.data(), set.z.data(), px, py, pz, k.h2,
+                       [&](uint32_t c, float, float, float, float r2) {
+                           sum += psi[c] * Kernels::density(k, r2);
+                       });
+}
+
 template <class Kernels>
 void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid, BoundaryParticles& target,
@@ -95,10 +107,6 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
-    const float* bx = sets.boundary.x.data();
-    const float* by = sets.boundary.y.data();
-    const float* bz = sets.boundary.z.data();
-    const float* psi = sets.boundary.psi.data();
     const float* tx = target.x.data();
     const float* ty = target.y.data();
     const float* tz = target.z.data();
@@ -122,18 +130,11 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
         if (wall_share)
             boundary_sum = wall_share[b];
         else
-            for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xb, yb, zb, k.h2,
-                               [&](uint32_t c, float, float, float, float r2) {
-                                   boundary_sum += psi[c] * Kernels::density(k, r2);
-                               });
-        if (body) {
-            const float* body_psi = body->psi.data();
-            for_each_neighbour(sets.grid, *sets.body_cells, body->x.data(), body->y.data(),
-                               body->z.data(), xb, yb, zb, k.h2,
-                               [&](uint32_t c, float, float, float, float r2) {
-                                   boundary_sum += body_psi[c] * Kernels::density(k, r2);
-                               });
-        }
+            add_boundary_share<Kernels>(sets.grid, sets.boundary_cells, sets.boundary, k, xb, yb,
+                                        zb, boundary_sum);
+        if (body)
+            add_boundary_share<Kernels>(sets.grid, *sets.body_cells, *body, k, xb, yb, zb,
+                                        boundary_sum);
         rho[b] = fluid.mass * fluid_sum + boundary_sum;
     }
 }
@@ -164,11 +165,8 @@ void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
         for (long bl = 0; bl < n; ++bl) {
             const size_t b = size_t(bl);
             float sum = 0.0f;
-            for_each_neighbour(sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(),
-                               walls.z.data(), walls.x[b], walls.y[b], walls.z[b], k.h2,
-                               [&](uint32_t c, float, float, float, float r2) {
-                                   sum += walls.psi[c] * Kernels::density(k, r2);
-                               });
+            add_boundary_share<Kernels>(sets.grid, sets.boundary_cells, walls, k, walls.x[b],
+                                        walls.y[b], walls.z[b], sum);
             share[b] = sum;
         }
     });
