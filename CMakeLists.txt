@@ -20,6 +20,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(tinyobjloader REQUIRED)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
+# Rendering: OpenGL through libepoxy, offscreen through EGL, windows through GLFW, the panel
+# through Dear ImGui (Debian's static library with its GLFW and OpenGL 3 backends), PNGs
+# through stb.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_compile_options(-Wall -Wextra)
 # Same bits for any thread count and run: no fused multiply-add contraction differences
@@ -33,11 +41,12 @@ if(BUOY_SANITIZE)
 endif()
 
 file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
-     src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/app/commands/*.cpp)
+     src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/app/commands/*.cpp)
 add_library(buoy STATIC ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
 target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
-                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader PkgConfig::HWY)
+                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader PkgConfig::HWY
+                      PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW PkgConfig::IMGUI PkgConfig::STB)
 # SIMD targets compiled (and chosen among at run time): AVX-512, AVX2, SSE4 and the portable
 # fallback. SSSE3 and AVX3_DL add compile time and nothing for these float loops.
 target_compile_definitions(buoy PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL)")

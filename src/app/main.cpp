@@ -26,6 +26,16 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     run_cmd->add_flag("--quiet", run.quiet, "No progress output");
+    std::string render_target, render_size = "1280x720", render_view = "full", camera;
+    run_cmd->add_option("--render", render_target,
+                        "Render every output frame offscreen: PNG frames into a folder, or a "
+                        "video when the name ends in .mp4 (needs ffmpeg)");
+    run_cmd->add_option("--render-size", render_size, "Rendered frame size WxH (default 1280x720)");
+    run_cmd->add_option("--render-view", render_view,
+                        "full, normals, depth, or particles coloured by speed, density, pressure");
+    run_cmd->add_option("--camera", camera,
+                        "YAW,PITCH[,DISTANCE]: degrees about the container's centre, metres "
+                        "(default: framing the container)");
     // The neighbour sums' implementation: the scalar reference, the best SIMD target of this
     // CPU (auto), or one named target. The environment variable BUOY_SIMD sets the default.
     const char* simd_env = std::getenv("BUOY_SIMD");
@@ -68,6 +78,13 @@ int main(int argc, char** argv) {
         return buoy::kExitBadInput;
     }
     if (duration > 0.0) run.duration = duration;
+    if (!render_target.empty()) {
+        if (const auto error = buoy::parse_recording_options(render_target, render_size,
+                                                             render_view, camera, run.render)) {
+            std::fprintf(stderr, "buoy: %s\n", error->c_str());
+            return buoy::kExitBadInput;
+        }
+    }
     if (!buoy::select_simd(simd)) {
         const bool from_env = simd_env && simd == simd_env;
         std::fprintf(stderr, "buoy: %s: '%s' is not one of: %s\n",

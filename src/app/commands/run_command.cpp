@@ -17,6 +17,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/vtk_writer.hpp"
+#include "render/render_error.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
@@ -167,6 +168,18 @@ int run_command(const RunOptions& options) {
             std::filesystem::remove(entry.path(), ec);
     }
 
+    // The renderer first: a missing ffmpeg or OpenGL fails before any simulation time.
+    std::optional<OffscreenRecorder> recorder;
+    if (options.render) {
+        try {
+            recorder.emplace(*options.render, def.container.box, def.output.fps);
+        } catch (const std::runtime_error& e) {
+            std::fprintf(stderr, "buoy: --render %s: %s\n", options.render->target.c_str(),
+                         e.what());
+            return kExitFailure;
+        }
+    }
+
     g_interrupts = 0;
     install_interrupt_handler();
     const auto wall_start = std::chrono::steady_clock::now();
@@ -211,6 +224,7 @@ int run_command(const RunOptions& options) {
                 }
                 body_series->add_frame(world->time(), mesh_to_vtu(mesh));
             }
+            if (recorder) recorder->record(*world);
             ++frames;
         };
 
@@ -235,6 +249,7 @@ int run_command(const RunOptions& options) {
             code = kExitBlewUp;
         }
         progress.finish(world->time(), world->stats().steps, world->fluid().size());
+        if (recorder) recorder->finish();
         if (code == kExitOk && g_interrupts.load() > 0) {
             status = "interrupted";
             message = "stopped by a signal at t = " + std::to_string(world->time()) + " s";
@@ -256,6 +271,11 @@ int run_command(const RunOptions& options) {
             "%zu frames in %s\n",
             status.c_str(), world->fluid().size(), s.steps, world->time(), wall(),
             wall() > 0 ? double(s.steps) / wall() : 0.0, threads, frames, out.c_str());
+    if (recorder && (!options.quiet || code != kExitOk))
+        std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
+                    recorder->frames(), options.render->width, options.render->height,
+                    render_view_name(options.render->view), recorder->mean_ms_per_frame(),
+                    recorder->target().c_str());
     return code;
 }
 

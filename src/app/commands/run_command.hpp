@@ -2,6 +2,8 @@
 #include <optional>
 #include <string>
 
+#include "render/offscreen_recorder.hpp"
+
 namespace buoy {
 
 // Exit statuses of the `buoy` command.
@@ -19,6 +21,8 @@ struct RunOptions {
     std::string out_dir;  // empty: out/<scene name>
     int threads = 0;      // 0: OpenMP's default
     bool quiet = false;
+    // --render: PNG frames into a folder or an MP4, drawn offscreen at each output frame.
+    std::optional<RecordingOptions> render;
 };
 
 int run_command(const RunOptions& options);

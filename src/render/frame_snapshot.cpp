@@ -1,0 +1,39 @@
+#include "render/frame_snapshot.hpp"
+
+#include <cmath>
+
+#include "bodies/body_surface.hpp"
+#include "sim/world.hpp"
+
+namespace buoy {
+
+void capture_snapshot(const World& world, FrameSnapshot& out) {
+    const FluidState& f = world.fluid();
+    const size_t n = f.size();
+    out.particles.resize(n * FrameSnapshot::kFloatsPerParticle);
+    for (size_t i = 0; i < n; ++i) {
+        float* p = &out.particles[i * FrameSnapshot::kFloatsPerParticle];
+        p[0] = f.x[i];
+        p[1] = f.y[i];
+        p[2] = f.z[i];
+        p[3] = std::sqrt(f.vx[i] * f.vx[i] + f.vy[i] * f.vy[i] + f.vz[i] * f.vz[i]);
+        p[4] = f.density[i];
+        p[5] = f.pressure[i];
+    }
+    TriangleMesh mesh;
+    const RigidBodies& bodies = world.bodies();
+    for (size_t k = 0; k < bodies.size(); ++k) mesh.append(bodies.def(k), bodies.state(k), int(k));
+    out.body_vertices = std::move(mesh.vertices);
+    out.body_triangles = std::move(mesh.triangles);
+    out.container = world.def().container.box;
+    out.open_top = world.def().container.open_top;
+    out.obstacles.clear();
+    for (const ObstacleDef& o : world.def().obstacles) out.obstacles.push_back(o.box);
+    out.particle_radius = 0.5f * world.params().spacing;
+    out.rest_density = world.params().rest_density;
+    out.time = world.time();
+    out.steps = world.stats().steps;
+    out.mean_density_error = world.stats().last_density.mean_density_error;
+}
+
+}  // namespace buoy

@@ -1,0 +1,37 @@
+#pragma once
+// What the renderer draws of one moment of a world, copied out of it so that the solver
+// can go on while the copy is drawn (the viewer double-buffers these).
+#include <cstddef>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "scene/world_def.hpp"
+
+namespace buoy {
+
+class World;
+
+struct FrameSnapshot {
+    // Per particle, interleaved for the vertex buffer: x, y, z, speed, density, pressure.
+    static constexpr int kFloatsPerParticle = 6;
+    std::vector<float> particles;
+    // The bodies' surfaces at their poses.
+    std::vector<glm::vec3> body_vertices;
+    std::vector<unsigned> body_triangles;
+    Aabb container;
+    bool open_top = true;
+    std::vector<Aabb> obstacles;
+    float particle_radius = 0.01f;  // half the spacing [m]
+    float rest_density = 1000.0f;
+    double time = 0.0;
+    long steps = 0;
+    double mean_density_error = 0.0;
+
+    size_t particle_count() const { return particles.size() / kFloatsPerParticle; }
+};
+
+// Copies the world's current state into `out`, reusing its memory.
+void capture_snapshot(const World& world, FrameSnapshot& out);
+
+}  // namespace buoy

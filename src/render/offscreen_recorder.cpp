@@ -1,0 +1,102 @@
+#include "render/offscreen_recorder.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "render/png_image.hpp"
+
+namespace buoy {
+
+bool is_video_target(const std::string& target) {
+    return std::filesystem::path(target).extension() == ".mp4";
+}
+
+OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb& container,
+                                     double fps)
+    : options_(options),
+      output_(options.width, options.height),
+      camera_(OrbitCamera::framing(container)) {
+    if (options.yaw) camera_.yaw_degrees = *options.yaw;
+    if (options.pitch) camera_.pitch_degrees = *options.pitch;
+    if (options.distance) camera_.distance = *options.distance;
+    pixels_.resize(size_t(options.width) * size_t(options.height) * 4);
+    if (is_video_target(options.target)) {
+        video_ = std::make_unique<VideoWriter>(options.target, options.width, options.height, fps);
+        return;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(options.target, ec);
+    if (ec || !std::filesystem::is_directory(options.target))
+        throw std::runtime_error("--render " + options.target +
+                                 ": cannot create the folder: " + ec.message());
+    // Frames of an earlier, longer run would look like part of this one.
+    for (const auto& entry : std::filesystem::directory_iterator(options.target, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png")
+            std::filesystem::remove(entry.path(), ec);
+    }
+}
+
+void OffscreenRecorder::record(const World& world) {
+    const auto start = std::chrono::steady_clock::now();
+    capture_snapshot(world, snapshot_);
+    renderer_.upload(snapshot_);
+    renderer_.render(camera_, options_.view, options_.width, options_.height,
+                     output_.framebuffer());
+    output_.read_pixels(pixels_.data());
+    render_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (video_) {
+        video_->add_frame(pixels_.data());
+    } else {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame_%05d.png", frames_);
+        write_png(options_.target + name, pixels_.data(), options_.width, options_.height);
+    }
+    ++frames_;
+}
+
+void OffscreenRecorder::finish() {
+    if (video_) video_->close();
+}
+
+}  // namespace buoy
+
+namespace buoy {
+
+std::optional<std::string> parse_recording_options(const std::string& target,
+                                                   const std::string& size, const std::string& view,
+                                                   const std::string& camera,
+                                                   std::optional<RecordingOptions>& out) {
+    RecordingOptions o;
+    o.target = target;
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 ||
+        h > 8192)
+        return "--render-size: '" + size + "' is not WIDTHxHEIGHT between 16 and 8192";
+    if (is_video_target(target) && (w % 2 || h % 2))
+        return "--render-size: '" + size + "' must be even in both directions for an MP4";
+    o.width = w;
+    o.height = h;
+    const auto v = parse_render_view(view);
+    if (!v)
+        return "--render-view: '" + view +
+               "' is not one of: full, normals, depth, speed, density, pressure";
+    o.view = *v;
+    if (!camera.empty()) {
+        float yaw = 0, pitch = 0, distance = 0;
+        const int n = std::sscanf(camera.c_str(), "%f,%f,%f%c", &yaw, &pitch, &distance, &tail);
+        if (n < 2 || n > 3 || pitch < -89.0f || pitch > 89.0f || (n == 3 && !(distance > 0.0f)))
+            return "--camera: '" + camera +
+                   "' is not YAW,PITCH[,DISTANCE] (degrees, pitch within +-89, metres > 0)";
+        o.yaw = yaw;
+        o.pitch = pitch;
+        if (n == 3) o.distance = distance;
+    }
+    out = o;
+    return std::nullopt;
+}
+
+}  // namespace buoy
