@@ -41,7 +41,8 @@ if(BUOY_SANITIZE)
 endif()
 
 file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
-     src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/app/commands/*.cpp)
+     src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/viewer/*.cpp
+     src/app/commands/*.cpp)
 add_library(buoy STATIC ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
 target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11

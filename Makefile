@@ -24,9 +24,16 @@ asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DBUOY_SANITIZE=ON > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 
+# With a display: the real-time viewer. Without one: the headless run, with a video of it.
 run: build
-	./$(BUILD)/buoy run $(SCENE) --out $(OUT)
-	@echo "buoy: output in $(OUT)/ (open $(OUT)/particles.pvd, and bodies.pvd when the scene has bodies, in ParaView)"
+	@if [ -n "$${DISPLAY:-}$${WAYLAND_DISPLAY:-}" ]; then \
+		echo "./$(BUILD)/buoy view $(SCENE)   (H in the window lists the keys)"; \
+		./$(BUILD)/buoy view $(SCENE); \
+	else \
+		echo "buoy: no display, so no viewer window: running headless and rendering a video"; \
+		./$(BUILD)/buoy run $(SCENE) --out $(OUT) --render $(OUT)/video.mp4 && \
+		echo "buoy: video in $(OUT)/video.mp4; output in $(OUT)/ (open $(OUT)/particles.pvd, and bodies.pvd when the scene has bodies, in ParaView)"; \
+	fi
 
 # The whole suite: Release (everything, validation included), then the unit tests and the
 # command tests again under AddressSanitizer + UBSan so memory errors fail CI.

@@ -43,3 +43,11 @@ set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli
 # at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression
 # can name: leak checks are off for the rendering test alone; ASan's memory checks stay on.
 set_tests_properties(cli.render PROPERTIES ENVIRONMENT "${BUOY_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
+
+# The viewer under Xvfb: Release only (the solver and Mesa are too slow under the sanitizers
+# for the keys' effects to show in reasonable time).
+if(NOT BUOY_SANITIZE)
+  add_test(NAME cli.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+endif()

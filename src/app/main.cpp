@@ -4,11 +4,13 @@
 #include <cstdlib>
 #include <string>
 
+#include <omp.h>
 #include <CLI/CLI.hpp>
 
 #include "app/commands/bench_command.hpp"
 #include "app/commands/run_command.hpp"
 #include "sph/simd/simd_mode.hpp"
+#include "viewer/viewer_app.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"Buoy: SPH fluid simulation with rigid-body coupling"};
@@ -66,6 +68,30 @@ int main(int argc, char** argv) {
             "Solver: wcsph or dfsph (default: the scene's; dfsph takes CFL steps up to 5 ms)")
         ->check(CLI::IsMember({"wcsph", "dfsph"}));
 
+    buoy::ViewerOptions view;
+    view.scene = "scenes/ball_drop.json";
+    std::string view_size = "1280x720", view_mode = "full";
+    int view_threads = 0;
+    double screenshot_after = -1.0;
+    CLI::App* view_cmd =
+        app.add_subcommand("view", "Open the real-time viewer (H in the window lists the keys)");
+    view_cmd->add_option("scene", view.scene, "Scene file (default scenes/ball_drop.json)");
+    view_cmd->add_option("--size", view_size, "Window size WxH (default 1280x720)");
+    view_cmd->add_option("--view", view_mode,
+                         "Start view: full, normals, depth, speed, density, pressure");
+    view_cmd->add_option("--threads", view_threads, "Solver threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    view_cmd->add_option("--capture-dir", view.capture_dir,
+                         "Where S (screenshots) and V (recordings) write (default out/view)");
+    view_cmd->add_option("--status-file", view.status_file,
+                         "Rewrite this JSON file with the viewer's state four times a second");
+    view_cmd
+        ->add_option("--screenshot-after", screenshot_after,
+                     "Take a screenshot once this many seconds are simulated, then quit")
+        ->check(CLI::NonNegativeNumber);
+    view_cmd->add_flag("--paused", view.paused, "Start paused (Space resumes)");
+    view_cmd->add_option("--simd", simd, simd_help);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -93,5 +119,29 @@ int main(int argc, char** argv) {
     }
     if (*run_cmd) return buoy::run_command(run);
     if (*bench_cmd) return buoy::bench_command(bench);
+    if (*view_cmd) {
+        int w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(view_size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 64 || h < 64 ||
+            w > 8192 || h > 8192) {
+            std::fprintf(stderr, "buoy: --size: '%s' is not WIDTHxHEIGHT between 64 and 8192\n",
+                         view_size.c_str());
+            return buoy::kExitBadInput;
+        }
+        const auto mode = buoy::parse_render_view(view_mode);
+        if (!mode) {
+            std::fprintf(stderr,
+                         "buoy: --view: '%s' is not one of: full, normals, depth, speed, density, "
+                         "pressure\n",
+                         view_mode.c_str());
+            return buoy::kExitBadInput;
+        }
+        view.width = w;
+        view.height = h;
+        view.view = *mode;
+        if (screenshot_after >= 0.0) view.screenshot_after = screenshot_after;
+        if (view_threads > 0) omp_set_num_threads(view_threads);
+        return buoy::run_viewer(view);
+    }
     return buoy::kExitBadInput;
 }

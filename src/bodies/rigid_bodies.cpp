@@ -102,3 +102,11 @@ void RigidBodies::advance(double time, float dt, FluidState& fluid, float spacin
 }
 
 }  // namespace buoy
+
+namespace buoy {
+
+void RigidBodies::teleport(size_t body, glm::vec3 position, double time) {
+    rigid_.teleport(body, position, time);
+}
+
+}  // namespace buoy

@@ -49,6 +49,8 @@ class RigidBodies {
     // Advances the bodies by dt from `time` (gravity, fluid forces, contacts); with impulse
     // coupling then resolves the fluid particles' contacts with the bodies' new poses.
     void advance(double time, float dt, FluidState& fluid, float spacing);
+    // Moves a body to `position`, at rest (the viewer's "drop the ball").
+    void teleport(size_t body, glm::vec3 position, double time);
 
   private:
     std::vector<BodyDef> defs_;

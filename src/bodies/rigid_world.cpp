@@ -179,6 +179,20 @@ void RigidWorld::add_impulse(size_t body, glm::dvec3 linear, glm::dvec3 angular,
     states_[body].angular_velocity = to_glm(w);
 }
 
+void RigidWorld::teleport(size_t body, glm::vec3 position, double time) {
+    btRigidBody& b = *bullet_->bodies[body];
+    btTransform t = b.getWorldTransform();
+    t.setOrigin(bt(position));
+    b.setWorldTransform(t);
+    b.getMotionState()->setWorldTransform(t);
+    b.setLinearVelocity(btVector3(0, 0, 0));
+    b.setAngularVelocity(btVector3(0, 0, 0));
+    b.clearForces();
+    b.activate(true);
+    defs_[body].hold_until = std::min(defs_[body].hold_until, time);
+    read_states();
+}
+
 void RigidWorld::step(double time, float dt) {
     // One Bullet step of exactly dt (maxSubSteps = 0: no fixed-step interpolation).
     bullet_->world.stepSimulation(dt, 0);

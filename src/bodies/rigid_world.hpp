@@ -45,6 +45,10 @@ class RigidWorld {
     // centre of mass (nothing for a fixed or held body).
     void add_impulse(size_t body, glm::dvec3 linear, glm::dvec3 angular, double time);
 
+    // Puts a body at `position` with its orientation kept and no velocity; a held body is
+    // released from `time` on.
+    void teleport(size_t body, glm::vec3 position, double time);
+
     // Advances the bodies from `time` by dt (gravity, the forces added, contacts).
     void step(double time, float dt);
 

@@ -240,6 +240,31 @@ World::World(const WorldDef& def) : def_(def) {
     }
 }
 
+void World::add_emitter(EmitterDef emitter) {
+    emitter.start = time_;
+    emitters_.emplace_back(emitter, params_.spacing, def_.obstacles);
+}
+
+void World::drop_body(size_t body, glm::vec3 position) {
+    bodies_->teleport(body, position, time_);
+    fresh_ = false;
+}
+
+void World::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change) {
+    const size_t n = fluid_.size();
+    const float inv_radius = 1.0f / radius;
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; ++i) {
+        const glm::vec3 d = glm::vec3(fluid_.x[i], fluid_.y[i], fluid_.z[i]) - centre;
+        const float q = 1.0f - glm::length(d) * inv_radius;
+        if (q <= 0.0f) continue;
+        const float w = q * q;
+        fluid_.vx[i] += w * velocity_change.x;
+        fluid_.vy[i] += w * velocity_change.y;
+        fluid_.vz[i] += w * velocity_change.z;
+    }
+}
+
 long World::emitted_particles() const {
     long n = 0;
     for (const auto& e : emitters_) n += e.emitted();

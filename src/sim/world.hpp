@@ -98,6 +98,18 @@ class World {
     NeighbourSets neighbour_sets() const;
     const std::vector<float>& wall_share() const { return wall_share_; }
 
+    // Live changes (the viewer's controls), in effect from the next step.
+    void set_viscosity(float mu) { params_.viscosity = mu; }
+    void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
+    void set_max_time_step(float dt) { def_.solver.time_step_max = dt; }
+    // Starts pouring from a nozzle now (its start is taken as the current time).
+    void add_emitter(EmitterDef emitter);
+    // Puts a body at `position`, at rest, with its orientation kept.
+    void drop_body(size_t body, glm::vec3 position);
+    // Adds `velocity_change`, weighted by (1 - r/radius)^2, to the fluid within `radius` of
+    // `centre` (the viewer's grab tool).
+    void push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change);
+
   private:
     void sort_fluid();
     void step_wcsph(double dt_limit);

@@ -4,6 +4,8 @@ and MP4s read back by ffprobe.
   check_render.py png DIR VIEW MIN_FRAMES   frames of VIEW (full, depth, normals, speed)
   check_render.py mp4 FILE MIN_SECONDS MAX_SECONDS
   check_render.py compare A.png B.png MIN_CHANGED   at least this fraction of pixels differs
+  check_render.py same A.png B.png MAX_CHANGED      at most this fraction of pixels differs
+  check_render.py image FILE VIEW                   one frame of VIEW
 """
 import glob
 import json
@@ -73,14 +75,17 @@ def check_speed(path, pixels):
     return f"coloured {coloured:.1%}"
 
 
+CHECKS = {"full": check_full, "depth": check_depth, "normals": check_normals,
+          "speed": check_speed}
+
+
 def main():
     mode = sys.argv[1]
     if mode == "png":
         folder, view, min_frames = sys.argv[2], sys.argv[3], int(sys.argv[4])
         frames = sorted(glob.glob(folder + "/frame_*.png"))
         assert len(frames) >= min_frames, f"{folder}: {len(frames)} frames, expected {min_frames}"
-        check = {"full": check_full, "depth": check_depth, "normals": check_normals,
-                 "speed": check_speed}[view]
+        check = CHECKS[view]
         for path in (frames[len(frames) // 2], frames[-1]):
             w, h, pixels = read_png(path)
             print(f"{path}: {w}x{h}, {check(path, pixels)}")
@@ -94,12 +99,20 @@ def main():
         assert lo <= duration <= hi, f"{path}: duration {duration} s, expected {lo}..{hi}"
         assert info["streams"][0]["codec_name"] == "h264", info
         print(f"{path}: {duration} s, {info['streams'][0]['nb_frames']} frames")
-    elif mode == "compare":
+    elif mode == "image":
+        path, view = sys.argv[2], sys.argv[3]
+        w, h, pixels = read_png(path)
+        print(f"{path}: {w}x{h}, {CHECKS[view](path, pixels)}")
+    elif mode in ("compare", "same"):
         _, _, a = read_png(sys.argv[2])
         _, _, b = read_png(sys.argv[3])
+        assert len(a) == len(b), "the images differ in size"
         changed = sum(1 for p, q in zip(a, b) if max(abs(x - y) for x, y in zip(p, q)) > 8)
         fraction = changed / len(a)
-        assert fraction >= float(sys.argv[4]), f"only {fraction:.2%} of the pixels changed"
+        if mode == "compare":
+            assert fraction >= float(sys.argv[4]), f"only {fraction:.2%} of the pixels changed"
+        else:
+            assert fraction <= float(sys.argv[4]), f"{fraction:.2%} of the pixels changed"
         print(f"{fraction:.2%} of the pixels changed")
     else:
         sys.exit(f"unknown mode {mode}")

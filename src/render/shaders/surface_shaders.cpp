@@ -42,15 +42,18 @@ out float o_depth;
 void main() {
     float d0 = texture(u_depth, v_uv).r;
     if (d0 <= 0.0) { o_depth = 0.0; return; }
-    float radius = clamp(u_world_radius * u_pixels_per_metre / d0, 1.0, 20.0);
-    int taps = int(ceil(radius));
+    float radius = clamp(u_world_radius * u_pixels_per_metre / d0, 1.0, 24.0);
+    // At most 8 taps a side, spread over the radius: the cost stays bounded up close.
+    int taps = min(int(ceil(radius)), 8);
+    float spacing = radius / float(taps);
     float sigma = 0.5 * radius;
     float sum = 0.0, weights = 0.0;
     for (int i = -taps; i <= taps; ++i) {
-        float d = texture(u_depth, v_uv + float(i) * u_step).r;
+        float x = float(i) * spacing;
+        float d = texture(u_depth, v_uv + x * u_step).r;
         if (d <= 0.0) continue;
         float dz = (d - d0) * u_depth_falloff;
-        float w = exp(-float(i * i) / (2.0 * sigma * sigma) - dz * dz);
+        float w = exp(-x * x / (2.0 * sigma * sigma) - dz * dz);
         sum += d * w;
         weights += w;
     }

@@ -1,0 +1,250 @@
+#include "viewer/simulation_runner.hpp"
+
+#include <chrono>
+#include <deque>
+#include <utility>
+
+#include "render/frame_snapshot.hpp"
+#include "scene/scene_error.hpp"
+#include "sim/world.hpp"
+
+namespace buoy {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Particles one press of Up pours.
+constexpr long kPourBudget = 1000;
+
+}  // namespace
+
+SimulationRunner::SimulationRunner(const WorldDef& def)
+    : def_(def),
+      world_(std::make_unique<World>(def)),
+      back_(std::make_unique<FrameSnapshot>()),
+      middle_(std::make_unique<FrameSnapshot>()) {
+    settings_ = {world_->params().viscosity, world_->params().surface_tension,
+                 def.solver.time_step_max};
+    publish();
+    thread_ = std::thread([this] { run(); });
+}
+
+SimulationRunner::~SimulationRunner() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+}
+
+void SimulationRunner::set_paused(bool paused) {
+    paused_ = paused;
+}
+
+void SimulationRunner::pour() {
+    std::lock_guard lock(commands_mutex_);
+    ++commands_.pours;
+}
+
+void SimulationRunner::drop_ball() {
+    std::lock_guard lock(commands_mutex_);
+    commands_.drop = true;
+}
+
+void SimulationRunner::reset() {
+    std::lock_guard lock(commands_mutex_);
+    commands_.reset = true;
+}
+
+void SimulationRunner::set_method(const std::string& method) {
+    std::lock_guard lock(commands_mutex_);
+    commands_.method = method;
+    commands_.reset = true;
+}
+
+void SimulationRunner::set_live(const LiveSettings& settings) {
+    std::lock_guard lock(commands_mutex_);
+    commands_.settings = settings;
+    commands_.settings_changed = true;
+    settings_ = settings;
+}
+
+LiveSettings SimulationRunner::live() const {
+    std::lock_guard lock(commands_mutex_);
+    return settings_;
+}
+
+void SimulationRunner::push(glm::vec3 centre, float radius, glm::vec3 velocity_change) {
+    std::lock_guard lock(commands_mutex_);
+    if (commands_.push) {
+        commands_.push_velocity += velocity_change;  // several drags before the next step
+    } else {
+        commands_.push = true;
+        commands_.push_velocity = velocity_change;
+    }
+    commands_.push_centre = centre;
+    commands_.push_radius = radius;
+}
+
+bool SimulationRunner::take_snapshot(std::unique_ptr<FrameSnapshot>& front) {
+    std::lock_guard lock(snapshot_mutex_);
+    if (!middle_is_new_) return false;
+    std::swap(front, middle_);
+    if (!middle_) middle_ = std::make_unique<FrameSnapshot>();
+    middle_is_new_ = false;
+    return true;
+}
+
+RunnerStatus SimulationRunner::status() const {
+    std::lock_guard lock(status_mutex_);
+    RunnerStatus s = status_;
+    s.paused = paused_.load();
+    return s;
+}
+
+void SimulationRunner::publish() {
+    capture_snapshot(*world_, *back_);
+    {
+        std::lock_guard lock(snapshot_mutex_);
+        std::swap(back_, middle_);
+        middle_is_new_ = true;
+    }
+    std::lock_guard lock(status_mutex_);
+    status_.time = world_->time();
+    status_.steps = world_->stats().steps;
+    status_.particles = world_->fluid().size();
+    status_.mean_density_error = world_->stats().last_density.mean_density_error;
+    status_.method = world_->def().solver.method;
+    status_.body_positions.clear();
+    for (size_t k = 0; k < world_->bodies().size(); ++k)
+        status_.body_positions.push_back(world_->bodies().state(k).position);
+}
+
+void SimulationRunner::rebuild() {
+    world_ = std::make_unique<World>(def_);
+    world_->set_viscosity(settings_.viscosity);
+    world_->set_surface_tension(settings_.surface_tension);
+    world_->set_max_time_step(settings_.max_time_step);
+}
+
+void SimulationRunner::apply_commands() {
+    Commands c;
+    {
+        std::lock_guard lock(commands_mutex_);
+        c = std::exchange(commands_, Commands{});
+    }
+    std::string message;
+    if (!c.method.empty()) def_.solver.method = c.method;
+    if (c.settings_changed) {
+        world_->set_viscosity(c.settings.viscosity);
+        world_->set_surface_tension(c.settings.surface_tension);
+        world_->set_max_time_step(c.settings.max_time_step);
+    }
+    if (c.reset) {
+        rebuild();
+        message = "reset";
+    }
+    const Aabb& tank = def_.container.box;
+    const float s = world_->params().spacing;
+    for (int k = 0; k < c.pours; ++k) {
+        EmitterDef e;
+        if (!def_.emitters.empty()) {
+            e = def_.emitters.front();
+        } else {
+            e.position = {0.5f * (tank.min.x + tank.max.x), tank.max.y - 3.0f * s,
+                          0.5f * (tank.min.z + tank.max.z)};
+            e.direction = {0.0f, -1.0f, 0.0f};
+            e.radius = std::max(2.5f * s, 0.06f * std::min(tank.extent().x, tank.extent().z));
+            e.speed = 1.5f;
+            e.rate = 0.0;
+        }
+        e.max_particles = kPourBudget;
+        e.stop = std::numeric_limits<double>::infinity();
+        world_->add_emitter(e);
+        message = "pouring " + std::to_string(kPourBudget) + " particles";
+    }
+    if (c.drop) {
+        size_t body = world_->bodies().size();
+        for (size_t k = 0; k < world_->bodies().size(); ++k)
+            if (world_->bodies().def(k).dynamic) {
+                body = k;
+                break;
+            }
+        if (body == world_->bodies().size()) {
+            message = "no dynamic body to drop";
+        } else {
+            const BodyState& b = world_->bodies().state(body);
+            const float r = world_->bodies().def(body).bounding_radius();
+            const float top = tank.max.y - r - 2.0f * s;
+            world_->drop_body(body, {b.position.x, std::max(top, b.position.y), b.position.z});
+            message = "dropped " + world_->bodies().def(body).name;
+        }
+    }
+    if (c.push) world_->push_fluid(c.push_centre, c.push_radius, c.push_velocity);
+    if (!message.empty()) {
+        std::lock_guard lock(status_mutex_);
+        status_.message = message;
+    }
+    if (c.reset || c.pours || c.drop) publish();
+}
+
+void SimulationRunner::run() {
+    // Real-time pacing: the simulated clock follows the wall clock from an anchor, re-set
+    // after a pause or whenever the solver falls behind.
+    Clock::time_point anchor_wall = Clock::now(), last_publish = Clock::now();
+    double anchor_sim = world_->time();
+    bool behind = false;
+    std::deque<std::pair<double, double>> recent;  // (wall, sim) samples of the last second
+    double step_ms_average = 0.0;
+    const Clock::time_point start = Clock::now();
+    while (!stop_) {
+        apply_commands();
+        if (paused_) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            anchor_wall = Clock::now();
+            anchor_sim = world_->time();
+            recent.clear();
+            continue;
+        }
+        const double ahead = (world_->time() - anchor_sim) - seconds_since(anchor_wall);
+        if (ahead > 0.0) {
+            behind = false;
+            std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead, 0.005)));
+            continue;
+        }
+        if (ahead < -0.1) {
+            behind = true;
+            anchor_wall = Clock::now();
+            anchor_sim = world_->time();
+        }
+        const Clock::time_point step_start = Clock::now();
+        try {
+            world_->step();
+        } catch (const SimulationBlowUp& e) {
+            paused_ = true;
+            std::lock_guard lock(status_mutex_);
+            status_.message = std::string("blew up: ") + e.what() + " (R resets)";
+            continue;
+        }
+        const double step_ms = 1000.0 * seconds_since(step_start);
+        step_ms_average = step_ms_average > 0.0 ? 0.95 * step_ms_average + 0.05 * step_ms : step_ms;
+        const double now = seconds_since(start);
+        recent.emplace_back(now, world_->time());
+        while (recent.size() > 2 && now - recent.front().first > 1.0) recent.pop_front();
+        if (seconds_since(last_publish) >= 1.0 / 60.0) {
+            last_publish = Clock::now();
+            publish();
+            std::lock_guard lock(status_mutex_);
+            status_.real_time = !behind;
+            if (recent.size() >= 2) {
+                const double wall = recent.back().first - recent.front().first;
+                status_.sim_seconds_per_wall =
+                    wall > 0 ? (recent.back().second - recent.front().second) / wall : 0.0;
+            }
+            status_.ms_per_step = step_ms_average;
+        }
+    }
+}
+
+}  // namespace buoy

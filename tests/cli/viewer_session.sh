@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# Runs inside xvfb-run (see viewer.sh): starts the viewer, drives it with xdotool.
+set -eu
+buoy=$1 python=$2 dir=$3
+shots=$dir/shots
+"$buoy" view scenes/ball_drop.json --size 640x360 --status-file "$dir/status.json" \
+    --capture-dir "$shots" > "$dir/viewer.log" 2>&1 &
+pid=$!
+fail() {
+    echo "viewer: $*"
+    cat "$dir/viewer.log"
+    [ -f "$dir/status.json" ] && cat "$dir/status.json"
+    kill $pid 2> /dev/null || true
+    exit 1
+}
+field() {  # a value from the status file: field time, field 'bodies[0]["position"][1]'
+    "$python" -c "import json; s = json.load(open('$dir/status.json')); print(s$(
+        case $1 in *'['*) echo "[\"${1%%[*}\"][${1#*[}" ;; *) echo "[\"$1\"]" ;; esac))"
+}
+wait_for() {  # wait_for SECONDS PYTHON-CONDITION-ON-s
+    local deadline=$((SECONDS + $1))
+    while [ $SECONDS -lt $deadline ]; do
+        if [ -f "$dir/status.json" ] &&
+            "$python" -c "import json, sys; s = json.load(open('$dir/status.json')); sys.exit(0 if ($2) else 1)" 2> /dev/null; then
+            return 0
+        fi
+        kill -0 $pid 2> /dev/null || fail "exited while waiting for: $2"
+        sleep 0.2
+    done
+    fail "timed out waiting for: $2"
+}
+key() { xdotool key --window "$wid" "$1"; }
+shot() {  # presses S and prints the new screenshot's path
+    local n
+    n=$(field screenshots)
+    key s
+    wait_for 20 "s['screenshots'] > $n"
+    field last_capture
+}
+
+wait_for 60 "s['time'] > 0.05"
+wid=$(xdotool search --sync --class buoy | head -1)
+[ -n "$wid" ] || fail "no window of class buoy"
+name=$(xdotool getwindowname "$wid")
+[ "$name" = "Buoy" ] || fail "window title '$name'"
+
+# Up pours: the particle count the viewer reports rises.
+# (The scene's own nozzle starts at 0.9 s: the rise must come before.)
+p0=$(field particles)
+key Up
+wait_for 60 "s['particles'] > $p0 + 100"
+"$python" -c "import sys; sys.exit(0 if $(field time) < 0.85 else 1)" ||
+    fail "the particles rose only after the scene's own nozzle started"
+
+# F, D, N: the three views, checked on the viewer's own screenshots.
+key f
+wait_for 10 "s['view'] == 'full'"
+"$python" tests/cli/check_render.py image "$(shot)" full || fail "full view"
+key d
+wait_for 10 "s['view'] == 'depth'"
+"$python" tests/cli/check_render.py image "$(shot)" depth || fail "depth view"
+key n
+wait_for 10 "s['view'] == 'normals'"
+"$python" tests/cli/check_render.py image "$(shot)" normals || fail "normals view"
+key f
+
+# Space pauses: simulated time and the picture stand still; Space again resumes.
+key space
+wait_for 10 "s['paused']"
+sleep 0.5
+t1=$(field time)
+a=$(shot)
+sleep 1.5
+b=$(shot)
+t2=$(field time)
+[ "$t1" = "$t2" ] || fail "time moved while paused: $t1 -> $t2"
+"$python" tests/cli/check_render.py same "$a" "$b" 0.001 || fail "picture changed while paused"
+key space
+wait_for 20 "not s['paused'] and s['time'] > $t2 + 0.01"
+
+# Down drops the ball from above the water: once it floats, Down puts it high, and then it
+# moves down.
+wait_for 90 "s['time'] > 0.35 and s['bodies'][0]['position'][1] < 0.36"
+key Down
+wait_for 20 "s['bodies'][0]['position'][1] > 0.45"
+high=$(field 'bodies[0]["position"][1]')
+wait_for 90 "s['bodies'][0]['position'][1] < $high - 0.05"
+
+# H shows the help, V records a playable MP4, R resets, Esc quits.
+key h
+wait_for 10 "s['help']"
+key h
+key v
+wait_for 10 "s['recording']"
+sleep 2
+key v
+wait_for 20 "not s['recording'] and s['last_capture'].endswith('.mp4')"
+"$python" tests/cli/check_render.py mp4 "$(field last_capture)" 0.01 60 || fail "recording"
+before=$(field time)
+key r
+wait_for 20 "s['time'] < $before - 0.1"
+key Escape
+for _ in $(seq 100); do
+    kill -0 $pid 2> /dev/null || break
+    sleep 0.1
+done
+kill -0 $pid 2> /dev/null && fail "still running after Esc"
+code=0
+wait $pid || code=$?
+[ $code -eq 0 ] || fail "exit status $code"
+echo "viewer: all checks passed"
