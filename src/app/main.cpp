@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object");
     bench_cmd->add_option("--simd", simd, simd_help);
+    std::string bench_render;
+    bench_cmd->add_option("--render", bench_render,
+                          "Also time the renderer offscreen at this size WxH (e.g. 1280x720)");
     bench_cmd
         ->add_option(
             "--method", bench.method,
@@ -118,7 +121,21 @@ int main(int argc, char** argv) {
         return buoy::kExitBadInput;
     }
     if (*run_cmd) return buoy::run_command(run);
-    if (*bench_cmd) return buoy::bench_command(bench);
+    if (*bench_cmd) {
+        if (!bench_render.empty()) {
+            char tail = 0;
+            if (std::sscanf(bench_render.c_str(), "%dx%d%c", &bench.render_width,
+                            &bench.render_height, &tail) != 2 ||
+                bench.render_width < 16 || bench.render_height < 16 ||
+                bench.render_width > 8192 || bench.render_height > 8192) {
+                std::fprintf(stderr,
+                             "buoy: --render: '%s' is not WIDTHxHEIGHT between 16 and 8192\n",
+                             bench_render.c_str());
+                return buoy::kExitBadInput;
+            }
+        }
+        return buoy::bench_command(bench);
+    }
     if (*view_cmd) {
         int w = 0, h = 0;
         char tail = 0;

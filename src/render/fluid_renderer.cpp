@@ -273,6 +273,7 @@ void FluidRenderer::draw_surface(const OrbitCamera& camera, const glm::mat4& vie
     composite_.set("u_light_eye", glm::normalize(glm::vec3(view * glm::vec4(kLightWorld, 0.0f))));
     composite_.set("u_absorption", kAbsorption);
     composite_.set("u_water_colour", kWaterColour);
+    composite_.set("u_edge_depth", 2.0f * particle_radius_);
     draw_fullscreen();
     glActiveTexture(GL_TEXTURE0);
 }

@@ -41,3 +41,16 @@ for bad in "--simd avx9000" "BUOY_SIMD"; do
         || { echo "FAIL: $bad: exit $code, '$err'"; exit 1; }
 done
 echo "ok: SIMD $best by default; scalar by --simd and BUOY_SIMD; bad values rejected"
+
+# --render WxH: the renderer's median ms per frame, per view, on Mesa's offscreen context; a
+# malformed size is exit 2.
+rendered=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --render 160x120 --json) || { echo "FAIL: --render: exit $?"; exit 1; }
+"$python" - "$rendered" <<'PY' || exit 1
+import json, sys
+r = json.loads(sys.argv[1])["render"]
+assert r["width"] == 160 and r["height"] == 120 and r["renderer"], r
+assert set(r["ms_per_frame"]) == {"full", "speed"} and all(v > 0 for v in r["ms_per_frame"].values()), r
+print(f"ok: render {r['ms_per_frame']} on {r['renderer']}")
+PY
+err=$("$buoy" bench --steps 1 --render 100 2>&1 >/dev/null); code=$?
+[ $code -eq 2 ] && grep -qF -- "--render: '100'" <<<"$err" || { echo "FAIL: --render 100: exit $code, '$err'"; exit 1; }

@@ -4,12 +4,15 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
 #include "app/commands/run_command.hpp"
+#include "render/render_benchmark.hpp"
+#include "render/render_error.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
@@ -121,6 +124,19 @@ int bench_command(const BenchOptions& o) {
             j["divergence_iterations_per_step"] =
                 double(after.divergence_iterations - before.divergence_iterations) / measured;
         }
+        std::optional<RenderTiming> render;
+        if (o.render_width > 0) {
+            try {
+                render = time_rendering(*world, o.render_width, o.render_height, 10);
+            } catch (const RenderError& e) {
+                std::fprintf(stderr, "buoy bench: --render: %s\n", e.what());
+                return kExitFailure;
+            }
+            j["render"] = {{"width", o.render_width},
+                           {"height", o.render_height},
+                           {"renderer", render->renderer},
+                           {"ms_per_frame", render->median_ms}};
+        }
         if (o.json) {
             std::printf("%s\n", j.dump().c_str());
             return kExitOk;
@@ -144,6 +160,13 @@ int bench_command(const BenchOptions& o) {
                 "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step\n",
                 1e3 * sim_per_step, double(j["density_iterations_per_step"]),
                 double(j["divergence_iterations_per_step"]));
+        if (render) {
+            std::printf("  render %dx%d on %s: median ms per frame:", o.render_width,
+                        o.render_height, render->renderer.c_str());
+            for (const auto& [view, ms] : render->median_ms)
+                std::printf(" %s %.1f", view.c_str(), ms);
+            std::printf("\n");
+        }
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;

@@ -12,6 +12,8 @@ struct BenchOptions {
     int threads = 0;
     std::string method;  // empty: the scene's; "wcsph" or "dfsph"
     bool json = false;
+    // --render WxH: also time the renderer offscreen on the last state (0: not).
+    int render_width = 0, render_height = 0;
 };
 
 // Runs the scene for warm-up steps, then `repeats` timed runs of `steps` steps; prints the

@@ -43,8 +43,8 @@ void main() {
     float d0 = texture(u_depth, v_uv).r;
     if (d0 <= 0.0) { o_depth = 0.0; return; }
     float radius = clamp(u_world_radius * u_pixels_per_metre / d0, 1.0, 24.0);
-    // At most 8 taps a side, spread over the radius: the cost stays bounded up close.
-    int taps = min(int(ceil(radius)), 8);
+    // At most 12 taps a side, spread over the radius: the cost stays bounded up close.
+    int taps = min(int(ceil(radius)), 12);
     float spacing = radius / float(taps);
     float sigma = 0.5 * radius;
     float sum = 0.0, weights = 0.0;
@@ -78,6 +78,7 @@ uniform float u_far;
 uniform vec3 u_light_eye;
 uniform vec3 u_absorption;        // Beer's law coefficients [1/m]
 uniform vec3 u_water_colour;
+uniform float u_edge_depth;       // [m]
 out vec4 o_colour;
 )") + kSkyFunction +
            R"(
@@ -89,7 +90,9 @@ float scene_eye_depth(vec2 uv) {
     float z = texture(u_scene_depth, uv).r * 2.0 - 1.0;
     return 2.0 * u_near * u_far / (u_far + u_near - z * (u_far - u_near));
 }
-// The smaller of the two one-sided differences, so that edges do not bend the normal.
+// The central difference on smooth surface; at an edge (the two sides differ in depth by more
+// than u_edge_depth) the smaller of the two one-sided differences, so that edges do not bend
+// the normal.
 vec3 difference(vec2 offset, vec3 p) {
     float dp = texture(u_depth, v_uv + offset).r;
     float dm = texture(u_depth, v_uv - offset).r;
@@ -97,6 +100,7 @@ vec3 difference(vec2 offset, vec3 p) {
     vec3 backward = p - eye_position(v_uv - offset, dm);
     if (dp <= 0.0) return backward;
     if (dm <= 0.0) return forward;
+    if (abs(forward.z - backward.z) < u_edge_depth) return 0.5 * (forward + backward);
     return abs(forward.z) < abs(backward.z) ? forward : backward;
 }
 void main() {
@@ -120,12 +124,12 @@ void main() {
     vec3 v = normalize(-p);
     float fresnel = 0.02 + 0.98 * pow(1.0 - max(dot(n, v), 0.0), 5.0);  // Schlick, water F0
     vec3 reflected = sky((u_inverse_view * vec4(reflect(-v, n), 0.0)).xyz);
-    vec2 refracted_uv = clamp(v_uv + n.xy * 0.03 * min(thickness / 0.1, 1.0), 0.0, 1.0);
+    vec2 refracted_uv = clamp(v_uv + n.xy * 0.01 * min(thickness / 0.1, 1.0), 0.0, 1.0);
     vec3 behind = texture(u_scene_colour, refracted_uv).rgb;
     vec3 transmitted = exp(-u_absorption * thickness);
     vec3 refracted = behind * transmitted + u_water_colour * (1.0 - transmitted);
     vec3 h = normalize(u_light_eye + v);
-    float specular = 0.7 * pow(max(dot(n, h), 0.0), 120.0);
+    float specular = 0.35 * pow(max(dot(n, h), 0.0), 60.0);
     o_colour = vec4(mix(refracted, reflected, fresnel) + vec3(specular), 1.0);
 }
 )";

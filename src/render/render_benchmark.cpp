@@ -1,0 +1,41 @@
+#include "render/render_benchmark.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "render/fluid_renderer.hpp"
+#include "render/frame_snapshot.hpp"
+#include "render/headless_context.hpp"
+#include "render/render_targets.hpp"
+
+namespace buoy {
+
+RenderTiming time_rendering(const World& world, int width, int height, int frames) {
+    HeadlessContext context;
+    FluidRenderer renderer;
+    OffscreenTarget target(width, height);
+    FrameSnapshot snapshot;
+    capture_snapshot(world, snapshot);
+    const OrbitCamera camera = OrbitCamera::framing(snapshot.container);
+    RenderTiming timing;
+    timing.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    for (RenderView view : {RenderView::Full, RenderView::Speed}) {
+        std::vector<double> ms;
+        for (int k = 0; k < frames + 1; ++k) {
+            const auto start = std::chrono::steady_clock::now();
+            renderer.upload(snapshot);
+            renderer.render(camera, view, width, height, target.framebuffer());
+            glFinish();
+            const double t = std::chrono::duration<double, std::milli>(
+                                 std::chrono::steady_clock::now() - start)
+                                 .count();
+            if (k > 0) ms.push_back(t);  // the first frame creates the targets
+        }
+        std::sort(ms.begin(), ms.end());
+        timing.median_ms[render_view_name(view)] = ms[ms.size() / 2];
+    }
+    return timing;
+}
+
+}  // namespace buoy

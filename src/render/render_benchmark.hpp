@@ -1,0 +1,19 @@
+#pragma once
+// Times the renderer offscreen on a world's current state: the median wall time of a frame
+// (every pass, finished with glFinish, no read-back) for each view.
+#include <map>
+#include <string>
+
+namespace buoy {
+
+class World;
+
+struct RenderTiming {
+    std::string renderer;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::map<std::string, double> median_ms;  // per view name
+};
+
+// Throws RenderError when no offscreen context can be made.
+RenderTiming time_rendering(const World& world, int width, int height, int frames);
+
+}  // namespace buoy
