@@ -126,8 +126,8 @@ int main(int argc, char** argv) {
             char tail = 0;
             if (std::sscanf(bench_render.c_str(), "%dx%d%c", &bench.render_width,
                             &bench.render_height, &tail) != 2 ||
-                bench.render_width < 16 || bench.render_height < 16 ||
-                bench.render_width > 8192 || bench.render_height > 8192) {
+                bench.render_width < 16 || bench.render_height < 16 || bench.render_width > 8192 ||
+                bench.render_height > 8192) {
                 std::fprintf(stderr,
                              "buoy: --render: '%s' is not WIDTHxHEIGHT between 16 and 8192\n",
                              bench_render.c_str());

@@ -27,9 +27,9 @@ RenderTiming time_rendering(const World& world, int width, int height, int frame
             renderer.upload(snapshot);
             renderer.render(camera, view, width, height, target.framebuffer());
             glFinish();
-            const double t = std::chrono::duration<double, std::milli>(
-                                 std::chrono::steady_clock::now() - start)
-                                 .count();
+            const double t =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
             if (k > 0) ms.push_back(t);  // the first frame creates the targets
         }
         std::sort(ms.begin(), ms.end());
