@@ -105,6 +105,14 @@ RunnerStatus SimulationRunner::status() const {
 
 void SimulationRunner::publish() {
     capture_snapshot(*world_, *back_);
+    const FluidState& f = world_->fluid();
+    double speed_sum = 0.0;
+    glm::dvec3 velocity_sum{0.0};
+    for (size_t i = 0; i < f.size(); ++i) {
+        speed_sum += double(back_->particles[i * FrameSnapshot::kFloatsPerParticle + 3]);
+        velocity_sum += glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
+    }
+    const double inv_n = f.size() ? 1.0 / double(f.size()) : 0.0;
     {
         std::lock_guard lock(snapshot_mutex_);
         std::swap(back_, middle_);
@@ -115,6 +123,8 @@ void SimulationRunner::publish() {
     status_.steps = world_->stats().steps;
     status_.particles = world_->fluid().size();
     status_.mean_density_error = world_->stats().last_density.mean_density_error;
+    status_.mean_speed = speed_sum * inv_n;
+    status_.mean_velocity = velocity_sum * inv_n;
     status_.method = world_->def().solver.method;
     status_.body_positions.clear();
     for (size_t k = 0; k < world_->bodies().size(); ++k)
@@ -186,7 +196,7 @@ void SimulationRunner::apply_commands() {
         std::lock_guard lock(status_mutex_);
         status_.message = message;
     }
-    if (c.reset || c.pours || c.drop) publish();
+    if (c.reset || c.pours || c.drop || c.push) publish();
 }
 
 void SimulationRunner::run() {

@@ -34,6 +34,8 @@ struct RunnerStatus {
     long steps = 0;
     size_t particles = 0;
     double mean_density_error = 0;
+    double mean_speed = 0;        // of the fluid particles [m/s]
+    glm::dvec3 mean_velocity{0};  // of the fluid particles [m/s]
     std::string method;
     std::string message;  // the last event: a blow-up, "no body to drop", ...
     std::vector<glm::vec3> body_positions;

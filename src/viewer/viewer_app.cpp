@@ -210,8 +210,8 @@ void Viewer::on_cursor(double x, double y) {
     if (left && ctrl) {
         const glm::vec3 p = point_under_cursor(x, y);
         if (grabbing_) {
-            // The water near the cursor takes up the cursor's motion: 5 cm of drag adds 1 m/s.
-            runner_.push(p, grab_radius_, 20.0f * (p - grab_point_));
+            // The water near the cursor takes up the cursor's motion: 10 cm of drag adds 1 m/s.
+            runner_.push(p, grab_radius_, 10.0f * (p - grab_point_));
         }
         grab_point_ = p;
         grabbing_ = true;
@@ -300,9 +300,12 @@ void Viewer::write_status(const RunnerStatus& s) {
     j["help"] = show_help_;
     j["panel"] = show_panel_;
     j["last_capture"] = last_capture_;
+    j["mean_speed"] = s.mean_speed;
+    j["mean_velocity"] = {s.mean_velocity.x, s.mean_velocity.y, s.mean_velocity.z};
     j["camera"] = {{"yaw", camera_.yaw_degrees},
                    {"pitch", camera_.pitch_degrees},
-                   {"distance", camera_.distance}};
+                   {"distance", camera_.distance},
+                   {"target", {camera_.target.x, camera_.target.y, camera_.target.z}}};
     nlohmann::ordered_json bodies = nlohmann::json::array();
     for (size_t k = 0; k < s.body_positions.size(); ++k) {
         const glm::vec3 p = s.body_positions[k];

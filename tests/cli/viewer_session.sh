@@ -62,7 +62,17 @@ wait_for 10 "s['view'] == 'depth'"
 key n
 wait_for 10 "s['view'] == 'normals'"
 "$python" tests/cli/check_render.py image "$(shot)" normals || fail "normals view"
+# P: particles coloured by speed, then density, then pressure.
+key p
+wait_for 10 "s['view'] == 'speed'"
+"$python" tests/cli/check_render.py image "$(shot)" speed || fail "speed view"
+key p
+wait_for 10 "s['view'] == 'density'"
+key p
+wait_for 10 "s['view'] == 'pressure'"
 key f
+wait_for 10 "s['view'] == 'full'"
+
 
 # Space pauses: simulated time and the picture stand still; Space again resumes.
 key space
@@ -75,6 +85,21 @@ b=$(shot)
 t2=$(field time)
 [ "$t1" = "$t2" ] || fail "time moved while paused: $t1 -> $t2"
 "$python" tests/cli/check_render.py same "$a" "$b" 0.001 || fail "picture changed while paused"
+# Ctrl + left-drag pushes the water (while paused, so only the push changes its speed),
+# across the middle of the view with the panel hidden (Tab) so that the panel does not take
+# the mouse.
+key Tab
+wait_for 10 "not s['panel']"
+# Dragging right adds momentum to the right: the fluid's mean vx rises.
+vx0=$(field 'mean_velocity[0]')
+xdotool mousemove --window "$wid" 260 190 keydown ctrl mousedown 1
+for x in 275 290 305 320 335 350 365 380; do xdotool mousemove --window "$wid" $x 190; done
+xdotool mouseup 1 keyup ctrl
+wait_for 10 "s['mean_velocity'][0] > $vx0 + 0.003"
+echo "grab: the fluid's mean vx $vx0 -> $(field 'mean_velocity[0]') m/s"
+key Tab
+wait_for 10 "s['panel']"
+[ "$(field time)" = "$t2" ] || fail "time moved while paused"
 key space
 wait_for 20 "not s['paused'] and s['time'] > $t2 + 0.01"
 
@@ -85,6 +110,20 @@ key Down
 wait_for 20 "s['bodies'][0]['position'][1] > 0.45"
 high=$(field 'bodies[0]["position"][1]')
 wait_for 90 "s['bodies'][0]['position'][1] < $high - 0.05"
+
+# The mouse: left-drag orbits (the view direction), right-drag pans, the wheel zooms.
+camera() { "$python" -c "import json; c = json.load(open('$dir/status.json'))['camera']; print(c['$1'])"; }
+yaw=$(camera yaw)
+xdotool mousemove --window "$wid" 500 300 mousedown 1 mousemove --window "$wid" 560 300 \
+    mousemove --window "$wid" 600 290 mouseup 1
+wait_for 10 "abs(s['camera']['yaw'] - ($yaw)) > 10"
+target=$(camera target)
+xdotool mousemove --window "$wid" 500 300 mousedown 3 mousemove --window "$wid" 540 320 \
+    mousemove --window "$wid" 560 330 mouseup 3
+wait_for 10 "s['camera']['target'] != $target"
+distance=$(camera distance)
+xdotool mousemove --window "$wid" 500 300 click 4 click 4 click 4
+wait_for 10 "s['camera']['distance'] < 0.8 * $distance"
 
 # H shows the help, V records a playable MP4, R resets, Esc quits.
 key h
