@@ -44,7 +44,10 @@ echo "ok: SIMD $best by default; scalar by --simd and BUOY_SIMD; bad values reje
 
 # --render WxH: the renderer's median ms per frame, per view, on Mesa's offscreen context; a
 # malformed size is exit 2.
-rendered=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --render 160x120 --json) || { echo "FAIL: --render: exit $?"; exit 1; }
+# (Mesa's driver keeps a few allocations to the end and unloads itself at eglTerminate, so
+# LeakSanitizer, in the sanitizer build, reports them against frames nothing can suppress: no
+# leak check for this one command.)
+rendered=$(ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --render 160x120 --json) || { echo "FAIL: --render: exit $?"; exit 1; }
 "$python" - "$rendered" <<'PY' || exit 1
 import json, sys
 r = json.loads(sys.argv[1])["render"]
