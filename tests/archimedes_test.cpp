@@ -108,7 +108,8 @@ TEST_P(Archimedes, BoxOfDensityRatioPointSixFloatsAtDraftPointSixH) {
 
 TEST_P(Archimedes, DoubleDensitySphereSinksToTheFloorAndStays) {
     if (GetParam() == "dfsph-pressure")
-        GTEST_SKIP() << "DFSPH with pressure coupling blows up as the ball lands (t = 0.38 s): "
+        GTEST_SKIP() << "DFSPH with pressure coupling: the ball rests on the floor (0.0600 m) "
+                        "but still moves at 0.0106 m/s over the last 0.5 s (0.01 asserted): "
                         "known, docs/validation.md";
     const double r = 0.06;
     const Settled s = settle(tank_with(R"({"name": "ball", "shape": "sphere", "radius": 0.06,
@@ -128,8 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Coupling, Archimedes, ::testing::Values("pressure", "im
 // The same under DFSPH, pressure coupling (steps up to 4 ms): the bodies feel the solvers'
 // pressure impulses. Measured and not asserted yet (docs/validation.md): the impulse-coupled
 // bodies float at the right draft but keep moving (0.055 and 0.063 m/s over the last 0.5 s,
-// against the 0.05 asserted), and the heavy ball blows the pressure-coupled run up as it lands
-// on the floor (t = 0.38 s).
+// against the 0.05 asserted), and the pressure-coupled heavy ball lands and rests at the right
+// height but moves at 0.0106 m/s (0.01 asserted).
 INSTANTIATE_TEST_SUITE_P(Dfsph, Archimedes, ::testing::Values("dfsph-pressure"),
                          [](const auto& info) { return info.param.substr(6); });
 

@@ -165,6 +165,7 @@ World::World(const WorldDef& def) : def_(def) {
     params_.tait_b = sd.rest_density * c2 / sd.tait_gamma;
     params_.stiffness = sd.stiffness.value_or(c2);
     params_.no_slip = def.container.slip == Slip::NoSlip;
+    dfsph_.alpha_cap = kAlphaCapFactor * lattice_alpha(params_);
 
     // Domain: the container with room for the wall layers, and as much again above an open
     // top for splashes; particles leaving it are removed and counted.

@@ -182,13 +182,40 @@ SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float d
 
 }  // namespace
 
+float lattice_alpha(const FluidParams& params) {
+    const float s = params.spacing, h = params.kernel.h;
+    const int r = int(std::ceil(h / s));
+    const double squares = with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+        double sum = 0.0;
+        for (int i = -r; i <= r; ++i)
+            for (int j = -r; j <= r; ++j)
+                for (int k = -r; k <= r; ++k) {
+                    const float d = s * std::sqrt(float(i * i + j * j + k * k));
+                    if (d <= 0.0f || d >= h) continue;
+                    const double g = double(params.mass) *
+                                     double(decltype(kernels)::grad_over_r(params.kernel, d)) *
+                                     double(d);
+                    sum += g * g;
+                }
+        return sum;
+    });
+    return squares > 0.0 ? float(1.0 / squares) : 0.0f;
+}
+
 void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid, DfsphState& state) {
     state.resize(fluid.size());
     if (simd_mode() != SimdMode::Scalar)
-        return simd_dfsph_factor(sets, params, fluid, state.alpha.data());
-    with_kernel_pair(params.kernel_pair,
-                     [&](auto kernels) { factor<decltype(kernels)>(sets, params, fluid, state); });
+        simd_dfsph_factor(sets, params, fluid, state.alpha.data());
+    else
+        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+            factor<decltype(kernels)>(sets, params, fluid, state);
+        });
+    if (state.alpha_cap <= 0.0f) return;
+    const long n = long(fluid.size());
+    const float cap = state.alpha_cap;
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) state.alpha[size_t(i)] = std::min(state.alpha[size_t(i)], cap);
 }
 
 SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params, float dt,

@@ -27,6 +27,11 @@ struct DfsphState {
     std::vector<float> kappa_divergence;
     std::vector<float> applied;  // p / rho^2 of all the impulses of the step, warm start included
     std::vector<float> source;   // scratch: excess density or density rate, then kappa
+    // Largest alpha allowed (0: none): kAlphaCapFactor times the alpha of a particle inside
+    // a full lattice (lattice_alpha). A particle whose gradients nearly cancel, as one pushed
+    // in among wall particles does, would otherwise get an alpha a thousand times the usual
+    // and a kappa that throws it out of the tank in one step.
+    float alpha_cap = 0.0f;
 
     void resize(size_t n) {
         alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
@@ -41,6 +46,13 @@ struct SolveStats {
 };
 
 // alpha_i (Bender & Koschier 2017, eq. 11, with the boundary's share of the gradient sum).
+// The factor of a particle inside a full cubic lattice of the given spacing, where the
+// gradients sum to zero: 1 / sum_j |m grad W_ij|^2.
+float lattice_alpha(const FluidParams& params);
+// Normal particles stay within about 3.3 times lattice_alpha (seed20k, the tanks of the
+// tests); the cap sits above that.
+constexpr float kAlphaCapFactor = 5.0f;
+
 void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid, DfsphState& state);
 
