@@ -37,6 +37,32 @@ TEST(Dfsph, EveryStepEndsWithinTheDensityTolerance) {
     EXPECT_GT(f.y, 0.0);
 }
 
+TEST(Dfsph, InteriorFactorIsTheLatticeFactorAndNoneExceedsTheCap) {
+    // A still block, deep enough that its middle has a full neighbourhood: there the
+    // gradients cancel and alpha = 1 / sum |m grad W|^2 over the lattice (lattice_alpha).
+    WorldDef def = parse_scene(R"({"solver": {"method": "dfsph", "particle_spacing": 0.02},
+        "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]},
+        "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]}}]})",
+                               "interior.json");
+    World world(def);
+    world.refresh();
+    const float expected = lattice_alpha(world.params());
+    ASSERT_GT(expected, 0.0f);
+    const FluidState& f = world.fluid();
+    int interior = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+        const float alpha = world.dfsph().alpha[i];
+        EXPECT_LE(alpha, world.dfsph().alpha_cap) << "particle " << i;
+        const bool deep = f.x[i] > 0.1f && f.x[i] < 0.2f && f.y[i] > 0.1f && f.y[i] < 0.2f &&
+                          f.z[i] > 0.1f && f.z[i] < 0.2f;
+        if (!deep) continue;
+        ++interior;
+        EXPECT_NEAR(alpha, expected, 1e-4f * expected) << "particle " << i;
+    }
+    EXPECT_GT(interior, 50);
+    EXPECT_FLOAT_EQ(world.dfsph().alpha_cap, kAlphaCapFactor * expected);
+}
+
 TEST(Dfsph, SceneKeysAreReadAndChecked) {
     const std::string base = R"({"solver": {"method": "dfsph", "dfsph": {%s}},
       "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
