@@ -211,9 +211,10 @@ void FluidRenderer::draw_sprites(const ShaderProgram& program, const glm::mat4& 
 
 void FluidRenderer::draw_surface(const OrbitCamera& camera, const glm::mat4& view,
                                  const glm::mat4& projection, RenderView mode, GLuint target) {
-    const int w = targets_.width, h = targets_.height;
+    const int w = targets_.surface_width, h = targets_.surface_height;
     // 1. Nearest sphere depth.
     glBindFramebuffer(GL_FRAMEBUFFER, targets_.depth_fbo);
+    glViewport(0, 0, w, h);
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
@@ -239,7 +240,12 @@ void FluidRenderer::draw_surface(const OrbitCamera& camera, const glm::mat4& vie
         draw_fullscreen();
     }
 
-    // 3. Thickness: additive, behind the opaque scene's depth, no depth writes.
+    // 3. Thickness: additive, behind the opaque scene's depth (scaled to the surface size),
+    // no depth writes.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, targets_.scene_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, targets_.thickness_fbo);
+    glBlitFramebuffer(0, 0, targets_.width, targets_.height, 0, 0, w, h, GL_DEPTH_BUFFER_BIT,
+                      GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, targets_.thickness_fbo);
     glClear(GL_COLOR_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
@@ -251,9 +257,9 @@ void FluidRenderer::draw_surface(const OrbitCamera& camera, const glm::mat4& vie
     glDepthMask(GL_TRUE);
     glDisable(GL_DEPTH_TEST);
 
-    // 4. Composite over the scene.
+    // 4. Composite over the scene, at the output's size.
     glBindFramebuffer(GL_FRAMEBUFFER, target);
-    glViewport(0, 0, w, h);
+    glViewport(0, 0, targets_.width, targets_.height);
     composite_.use();
     const GLuint inputs[4] = {targets_.filtered[1], targets_.thickness, targets_.scene_colour,
                               targets_.scene_depth};
@@ -334,7 +340,8 @@ void FluidRenderer::draw_splats(const glm::mat4& view, const glm::mat4& projecti
 
 void FluidRenderer::render(const OrbitCamera& camera, RenderView view_mode, int width, int height,
                            GLuint target) {
-    targets_.resize(width, height);
+    targets_.resize(width, height, std::max(1, int(std::lround(surface_scale_ * float(width)))),
+                    std::max(1, int(std::lround(surface_scale_ * float(height)))));
     const glm::mat4 view = camera.view();
     const glm::mat4 projection = camera.projection(float(width) / float(height));
     draw_scene(view, projection, camera);

@@ -31,6 +31,9 @@ class FluidRenderer {
     void upload(const FrameSnapshot& snapshot);
     // Renders the last upload into `target` (0: the window) of the given size.
     void render(const OrbitCamera& camera, RenderView view, int width, int height, GLuint target);
+    // The fluid surface's passes at this fraction of the output size (1: full; the viewer
+    // uses 0.5 on software OpenGL, where those passes cost most of a frame).
+    void set_surface_scale(float scale) { surface_scale_ = scale; }
 
   private:
     void draw_scene(const glm::mat4& view, const glm::mat4& projection, const OrbitCamera& camera);
@@ -56,6 +59,7 @@ class FluidRenderer {
     int body_first_ = 0, body_count_ = 0, edge_first_ = 0, edge_count_ = 0;
     float particle_radius_ = 0.01f;
     float checker_ = 0.1f;
+    float surface_scale_ = 1.0f;
     glm::vec2 value_range_[3];  // speed, density, pressure of the last upload
 };
 

@@ -20,7 +20,16 @@ RenderTiming time_rendering(const World& world, int width, int height, int frame
     const OrbitCamera camera = OrbitCamera::framing(snapshot.container);
     RenderTiming timing;
     timing.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    for (RenderView view : {RenderView::Full, RenderView::Speed}) {
+    struct Case {
+        const char* name;
+        RenderView view;
+        float surface_scale;
+    };
+    for (const Case& c : {Case{"full", RenderView::Full, 1.0f},
+                          Case{"full_half_res_surface", RenderView::Full, 0.5f},
+                          Case{"speed", RenderView::Speed, 1.0f}}) {
+        const RenderView view = c.view;
+        renderer.set_surface_scale(c.surface_scale);
         std::vector<double> ms;
         for (int k = 0; k < frames + 1; ++k) {
             const auto start = std::chrono::steady_clock::now();
@@ -33,7 +42,7 @@ RenderTiming time_rendering(const World& world, int width, int height, int frame
             if (k > 0) ms.push_back(t);  // the first frame creates the targets
         }
         std::sort(ms.begin(), ms.end());
-        timing.median_ms[render_view_name(view)] = ms[ms.size() / 2];
+        timing.median_ms[c.name] = ms[ms.size() / 2];
     }
     return timing;
 }

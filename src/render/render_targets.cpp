@@ -61,27 +61,35 @@ void delete_framebuffers(std::initializer_list<GLuint*> fbos) {
 
 }  // namespace
 
-void RenderTargets::resize(int new_width, int new_height) {
-    if (new_width == width && new_height == height) return;
+void RenderTargets::resize(int new_width, int new_height, int new_surface_width,
+                           int new_surface_height) {
+    if (new_width == width && new_height == height && new_surface_width == surface_width &&
+        new_surface_height == surface_height)
+        return;
     release();
     width = new_width;
     height = new_height;
+    surface_width = new_surface_width;
+    surface_height = new_surface_height;
+    const int sw = surface_width, sh = surface_height;
     scene_colour = make_texture(width, height, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_LINEAR);
     scene_depth =
         make_texture(width, height, GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_FLOAT, GL_NEAREST);
     scene_fbo = make_framebuffer("scene", {scene_colour}, scene_depth);
 
-    sphere_depth = make_texture(width, height, GL_R32F, GL_RED, GL_FLOAT, GL_NEAREST);
+    sphere_depth = make_texture(sw, sh, GL_R32F, GL_RED, GL_FLOAT, GL_NEAREST);
     glGenRenderbuffers(1, &sphere_depth_buffer);
     glBindRenderbuffer(GL_RENDERBUFFER, sphere_depth_buffer);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, sw, sh);
     depth_fbo = make_framebuffer("sphere depth", {sphere_depth}, sphere_depth_buffer, true);
     for (int k = 0; k < 2; ++k) {
-        filtered[k] = make_texture(width, height, GL_R32F, GL_RED, GL_FLOAT, GL_NEAREST);
+        filtered[k] = make_texture(sw, sh, GL_R32F, GL_RED, GL_FLOAT, GL_NEAREST);
         filter_fbo[k] = make_framebuffer("depth filter", {filtered[k]}, 0);
     }
-    thickness = make_texture(width, height, GL_R16F, GL_RED, GL_FLOAT, GL_LINEAR);
-    thickness_fbo = make_framebuffer("thickness", {thickness}, scene_depth);
+    thickness = make_texture(sw, sh, GL_R16F, GL_RED, GL_FLOAT, GL_LINEAR);
+    thickness_depth =
+        make_texture(sw, sh, GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_FLOAT, GL_NEAREST);
+    thickness_fbo = make_framebuffer("thickness", {thickness}, thickness_depth);
 
     splat_colour = make_texture(width, height, GL_RGBA16F, GL_RGBA, GL_FLOAT, GL_NEAREST);
     splat_normal = make_texture(width, height, GL_RGBA16F, GL_RGBA, GL_FLOAT, GL_NEAREST);
@@ -94,10 +102,10 @@ void RenderTargets::release() {
     delete_framebuffers(
         {&scene_fbo, &depth_fbo, &filter_fbo[0], &filter_fbo[1], &thickness_fbo, &splat_fbo});
     delete_textures({&scene_colour, &scene_depth, &sphere_depth, &filtered[0], &filtered[1],
-                     &thickness, &splat_colour, &splat_normal, &splat_depth});
+                     &thickness, &thickness_depth, &splat_colour, &splat_normal, &splat_depth});
     if (sphere_depth_buffer)
         glDeleteRenderbuffers(1, &sphere_depth_buffer), sphere_depth_buffer = 0;
-    width = height = 0;
+    width = height = surface_width = surface_height = 0;
 }
 
 OffscreenTarget::OffscreenTarget(int width, int height) : width_(width), height_(height) {

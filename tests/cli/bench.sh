@@ -52,7 +52,7 @@ rendered=$(ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$buoy" 
 import json, sys
 r = json.loads(sys.argv[1])["render"]
 assert r["width"] == 160 and r["height"] == 120 and r["renderer"], r
-assert set(r["ms_per_frame"]) == {"full", "speed"} and all(v > 0 for v in r["ms_per_frame"].values()), r
+assert set(r["ms_per_frame"]) == {"full", "full_half_res_surface", "speed"} and all(v > 0 for v in r["ms_per_frame"].values()), r
 print(f"ok: render {r['ms_per_frame']} on {r['renderer']}")
 PY
 err=$("$buoy" bench --steps 1 --render 100 2>&1 >/dev/null); code=$?
