@@ -20,7 +20,6 @@ OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb
     if (options.yaw) camera_.yaw_degrees = *options.yaw;
     if (options.pitch) camera_.pitch_degrees = *options.pitch;
     if (options.distance) camera_.distance = *options.distance;
-    pixels_.resize(size_t(options.width) * size_t(options.height) * 4);
     if (is_video_target(options.target)) {
         video_ = std::make_unique<VideoWriter>(options.target, options.width, options.height, fps);
         return;
@@ -44,7 +43,7 @@ void OffscreenRecorder::record(const World& world) {
     renderer_.upload(snapshot_);
     renderer_.render(camera_, options_.view, options_.width, options_.height,
                      output_.framebuffer());
-    output_.read_pixels(pixels_.data());
+    output_.read_pixels(pixels_);
     render_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (video_) {

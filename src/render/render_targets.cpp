@@ -1,9 +1,9 @@
 #include "render/render_targets.hpp"
 
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "render/read_pixels.hpp"
 #include "render/render_error.hpp"
 
 namespace buoy {
@@ -118,21 +118,8 @@ OffscreenTarget::~OffscreenTarget() {
     if (colour_) glDeleteTextures(1, &colour_);
 }
 
-void OffscreenTarget::read_pixels(unsigned char* rgba) const {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    // OpenGL's rows run bottom up; images run top down.
-    const size_t row = size_t(width_) * 4;
-    std::vector<unsigned char> swap(row);
-    for (int y = 0; y < height_ / 2; ++y) {
-        unsigned char* a = rgba + size_t(y) * row;
-        unsigned char* b = rgba + size_t(height_ - 1 - y) * row;
-        std::memcpy(swap.data(), a, row);
-        std::memcpy(a, b, row);
-        std::memcpy(b, swap.data(), row);
-    }
+void OffscreenTarget::read_pixels(std::vector<unsigned char>& rgba) const {
+    read_pixels_top_down(fbo_, GL_COLOR_ATTACHMENT0, 0, 0, width_, height_, rgba);
 }
 
 }  // namespace buoy

@@ -1,5 +1,7 @@
 #pragma once
 // The framebuffers the renderer's passes draw into, sized to the output.
+#include <vector>
+
 #include <epoxy/gl.h>
 
 namespace buoy {
@@ -39,7 +41,7 @@ class OffscreenTarget {
     int width() const { return width_; }
     int height() const { return height_; }
     // Pixels top row first, 4 bytes each (RGBA).
-    void read_pixels(unsigned char* rgba) const;
+    void read_pixels(std::vector<unsigned char>& rgba) const;
 
   private:
     int width_, height_;

@@ -21,6 +21,7 @@
 #include "app/commands/run_command.hpp"
 #include "io/atomic_file.hpp"
 #include "render/png_image.hpp"
+#include "render/read_pixels.hpp"
 #include "render/render_error.hpp"
 #include "render/video_writer.hpp"
 #include "scene/scene_error.hpp"
@@ -235,18 +236,10 @@ void Viewer::on_scroll(double dy) {
 }
 
 void Viewer::take_screenshot(int width, int height) {
-    pixels_.resize(size_t(width) * size_t(height) * 4);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    glReadBuffer(GL_BACK);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
-    const size_t row = size_t(width) * 4;
-    std::vector<unsigned char> flipped(pixels_.size());
-    for (int y = 0; y < height; ++y)
-        std::copy_n(&pixels_[size_t(height - 1 - y) * row], row, &flipped[size_t(y) * row]);
+    read_pixels_top_down(0, GL_BACK, 0, 0, width, height, pixels_);
     const std::string path = capture_path("screenshot", "png");
     try {
-        write_png(path, flipped.data(), width, height);
+        write_png(path, pixels_.data(), width, height);
         ++screenshots_;
         last_capture_ = path;
         message_ = "screenshot " + path;
@@ -442,17 +435,9 @@ int Viewer::loop() {
             Clock::now() - last_video_frame_ >= std::chrono::microseconds(33333)) {
             last_video_frame_ = Clock::now();
             const int vw = w & ~1, vh = h & ~1;
-            pixels_.resize(size_t(vw) * size_t(vh) * 4);
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-            glReadBuffer(GL_BACK);
-            glPixelStorei(GL_PACK_ALIGNMENT, 1);
-            glReadPixels(0, h - vh, vw, vh, GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
-            std::vector<unsigned char> flipped(pixels_.size());
-            const size_t row = size_t(vw) * 4;
-            for (int y = 0; y < vh; ++y)
-                std::copy_n(&pixels_[size_t(vh - 1 - y) * row], row, &flipped[size_t(y) * row]);
+            read_pixels_top_down(0, GL_BACK, 0, h - vh, vw, vh, pixels_);
             try {
-                video_->add_frame(flipped.data());
+                video_->add_frame(pixels_.data());
             } catch (const std::runtime_error& e) {
                 message_ = e.what();
                 video_.reset();
@@ -493,13 +478,9 @@ int Viewer::loop() {
 }  // namespace
 
 int run_viewer(const ViewerOptions& options) {
-    WorldDef def;
-    try {
-        def = load_scene(options.scene);
-    } catch (const SceneError& e) {
-        std::fprintf(stderr, "buoy: %s\n", e.what());
-        return kExitBadInput;
-    }
+    const std::optional<WorldDef> loaded = load_scene_or_report(options.scene);
+    if (!loaded) return kExitBadInput;
+    const WorldDef& def = *loaded;
     const char* display = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     if ((!display || !*display) && (!wayland || !*wayland)) {

@@ -52,24 +52,16 @@ wait_for 60 "s['particles'] > $p0 + 100"
 "$python" -c "import sys; sys.exit(0 if $(field time) < 0.85 else 1)" ||
     fail "the particles rose only after the scene's own nozzle started"
 
-# F, D, N: the three views, checked on the viewer's own screenshots.
-key f
-wait_for 10 "s['view'] == 'full'"
-"$python" tests/cli/check_render.py image "$(shot)" full || fail "full view"
-key d
-wait_for 10 "s['view'] == 'depth'"
-"$python" tests/cli/check_render.py image "$(shot)" depth || fail "depth view"
-key n
-wait_for 10 "s['view'] == 'normals'"
-"$python" tests/cli/check_render.py image "$(shot)" normals || fail "normals view"
-# P: particles coloured by speed, then density, then pressure.
-key p
-wait_for 10 "s['view'] == 'speed'"
-"$python" tests/cli/check_render.py image "$(shot)" speed || fail "speed view"
-key p
-wait_for 10 "s['view'] == 'density'"
-key p
-wait_for 10 "s['view'] == 'pressure'"
+# F, D, N: the three views; P: particles coloured by speed, then density, then pressure.
+# Each checked on the viewer's own screenshot where check_render.py knows the look.
+for press in f:full d:depth n:normals p:speed p:density p:pressure; do
+    view=${press#*:}
+    key "${press%%:*}"
+    wait_for 10 "s['view'] == '$view'"
+    case $view in density | pressure) ;;
+    *) "$python" tests/cli/check_render.py image "$(shot)" "$view" || fail "$view view" ;;
+    esac
+done
 key f
 wait_for 10 "s['view'] == 'full'"
 

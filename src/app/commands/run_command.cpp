@@ -131,14 +131,19 @@ void write_summary(const std::string& path, World& world, const std::string& sta
 
 }  // namespace
 
-int run_command(const RunOptions& options) {
-    WorldDef def;
+std::optional<WorldDef> load_scene_or_report(const std::string& path) {
     try {
-        def = load_scene(options.scene);
+        return load_scene(path);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
-        return kExitBadInput;
+        return std::nullopt;
     }
+}
+
+int run_command(const RunOptions& options) {
+    std::optional<WorldDef> loaded = load_scene_or_report(options.scene);
+    if (!loaded) return kExitBadInput;
+    WorldDef& def = *loaded;
     if (options.duration) def.duration = *options.duration;
     if (options.threads > 0) omp_set_num_threads(options.threads);
     const int threads = omp_get_max_threads();

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "render/offscreen_recorder.hpp"
+#include "scene/world_def.hpp"
 
 namespace buoy {
 
@@ -26,5 +27,8 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+
+// The scene file, or nullopt after printing its one-line error ("buoy: FILE: KEY: ...").
+std::optional<WorldDef> load_scene_or_report(const std::string& path);
 
 }  // namespace buoy
