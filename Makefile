@@ -2,7 +2,7 @@
 # configure and build, then run the default scene or the whole test suite.
 DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
         libglm-dev python3 python3-vtk9 gnuplot-nox \
-        libepoxy-dev libegl-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev ffmpeg xvfb xauth xdotool
+        libepoxy-dev libegl-dev libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev ffmpeg xvfb xauth xdotool
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
