@@ -1,5 +1,6 @@
-// The `buoy` command: `buoy run SCENE` (headless simulation with output files) and
-// `buoy bench` (steps per second of a built-in or given scene).
+// The `buoy` command: `buoy run SCENE` (headless simulation with output files, optionally
+// rendered offscreen), `buoy view [SCENE]` (the real-time viewer) and `buoy bench` (steps per
+// second of a built-in or given scene, and the renderer's ms per frame).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
