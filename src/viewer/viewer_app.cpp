@@ -323,8 +323,9 @@ void Viewer::write_status(const RunnerStatus& s) {
 
 void Viewer::draw_panel(const RunnerStatus& s) {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(440, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("Buoy", &show_panel_);
+    ImGui::PushItemWidth(-ImGui::GetFontSize() * 12.0f);  // room for the longest label
     ImGui::Text("%zu particles, t = %.2f s", s.particles, s.time);
     ImGui::Text("%.0f fps, %.1f ms per frame", fps_, frame_ms_);
     ImGui::Text("%.2f ms per step (%s)", s.ms_per_step, s.method.c_str());
@@ -380,6 +381,7 @@ void Viewer::draw_panel(const RunnerStatus& s) {
         ImGui::TextColored(ImVec4(1.0f, 0.3f, 0.3f, 1.0f), "recording %s", video_path_.c_str());
     if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
     if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopItemWidth();
     ImGui::End();
 }
 
