@@ -65,6 +65,40 @@ TEST(Emitter, AGivenRateSpacesTheLayers) {
     }
 }
 
+// The viewer's "pour": the scene's emitter starts now (not at its own later start) and pours
+// the extra particles too; two pours are one stream, so no particle lands on top of another.
+TEST(Emitter, PouringExtendsTheFirstEmitterAndNeverStacksParticles) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.02, "speed_of_sound": 20, "gravity": [0, 0, 0]},
+      "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
+      "emitters": [{"position": [0.2, 0.5, 0.2], "radius": 0.03, "speed": 1.0, "start": 5.0,
+                    "max_particles": 90}]})");
+    EmitterDef unused;
+    w.pour(unused, 27);
+    w.pour(unused, 27);
+    run_until(w, 0.5);
+    // The scene's emitter starts now, with its own 90 and the 54 poured (9 a layer), in one
+    // stream.
+    EXPECT_EQ(w.fluid().size(), 144u);
+    const FluidState& f = w.fluid();
+    for (size_t i = 0; i < f.size(); ++i)
+        for (size_t j = i + 1; j < f.size(); ++j) {
+            const float dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j], dz = f.z[i] - f.z[j];
+            ASSERT_GT(dx * dx + dy * dy + dz * dz, 0.25f * 0.02f * 0.02f) << i << " and " << j;
+        }
+    // With no emitter in the scene, the nozzle given is used.
+    World empty = world_from(R"({"solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0]},
+      "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
+      "fluid": [{"box": {"min": [0, 0, 0], "max": [0.04, 0.04, 0.04]}}]})");
+    const size_t block = empty.fluid().size();
+    EmitterDef nozzle;
+    nozzle.position = {0.2f, 0.5f, 0.2f};
+    nozzle.radius = 0.03f;
+    empty.pour(nozzle, 18);
+    run_until(empty, 0.5);
+    EXPECT_EQ(empty.fluid().size(), block + 18u);
+}
+
 // Fluid thrown out of an open tank, far above its walls, leaves the domain: it is removed and
 // counted, never indexed out of bounds.
 TEST(Domain, ParticlesLeavingAnOpenTopAreRemovedAndCounted) {

@@ -241,9 +241,13 @@ World::World(const WorldDef& def) : def_(def) {
     }
 }
 
-void World::add_emitter(EmitterDef emitter) {
-    emitter.start = time_;
-    emitters_.emplace_back(emitter, params_.spacing, def_.obstacles);
+void World::pour(const EmitterDef& nozzle, long particles) {
+    if (emitters_.empty()) {
+        EmitterDef e = nozzle;
+        e.max_particles = 0;
+        emitters_.emplace_back(e, params_.spacing, def_.obstacles);
+    }
+    emitters_.front().extend(particles, time_);
 }
 
 void World::drop_body(size_t body, glm::vec3 position) {

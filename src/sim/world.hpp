@@ -102,8 +102,10 @@ class World {
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
     void set_max_time_step(float dt) { def_.solver.time_step_max = dt; }
-    // Starts pouring from a nozzle now (its start is taken as the current time).
-    void add_emitter(EmitterDef emitter);
+    // Pours `particles` more, starting now, from the scene's first emitter (which then also
+    // pours its own budget from now on), or from `nozzle` when the scene has none. One
+    // stream: a second nozzle in the same place would put particles on top of the first's.
+    void pour(const EmitterDef& nozzle, long particles);
     // Puts a body at `position`, at rest, with its orientation kept.
     void drop_body(size_t body, glm::vec3 position);
     // Adds `velocity_change`, weighted by (1 - r/radius)^2, to the fluid within `radius` of

@@ -1,6 +1,8 @@
 #include "sph/emitter.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -24,6 +26,12 @@ Emitter::Emitter(const EmitterDef& def, float spacing, const std::vector<Obstacl
     layer_gap_ = def.rate > 0.0 && !disc_.empty()
                      ? double(def.speed) * double(disc_.size()) / def.rate
                      : double(spacing);
+}
+
+void Emitter::extend(long particles, double time) {
+    def_.start = std::min(def_.start, time);
+    def_.stop = std::numeric_limits<double>::infinity();
+    def_.max_particles = std::max(def_.max_particles, emitted_) + particles;
 }
 
 long Emitter::emit(double time, double dt, FluidState& fluid) {

@@ -19,6 +19,10 @@ class Emitter {
     // Adds the layers due during [time, time + dt) to `fluid`; returns how many particles.
     long emit(double time, double dt, FluidState& fluid);
 
+    // Pours `particles` more from `time` on: started now if it was to start later, and
+    // without a stop time.
+    void extend(long particles, double time);
+
     long emitted() const { return emitted_; }
     size_t layer_size() const { return disc_.size(); }
     // Particles per second when a layer leaves every spacing.

@@ -157,22 +157,16 @@ void SimulationRunner::apply_commands() {
     }
     const Aabb& tank = def_.container.box;
     const float s = world_->params().spacing;
-    for (int k = 0; k < c.pours; ++k) {
-        EmitterDef e;
-        if (!def_.emitters.empty()) {
-            e = def_.emitters.front();
-        } else {
-            e.position = {0.5f * (tank.min.x + tank.max.x), tank.max.y - 3.0f * s,
-                          0.5f * (tank.min.z + tank.max.z)};
-            e.direction = {0.0f, -1.0f, 0.0f};
-            e.radius = std::max(2.5f * s, 0.06f * std::min(tank.extent().x, tank.extent().z));
-            e.speed = 1.5f;
-            e.rate = 0.0;
-        }
-        e.max_particles = kPourBudget;
-        e.stop = std::numeric_limits<double>::infinity();
-        world_->add_emitter(e);
-        message = "pouring " + std::to_string(kPourBudget) + " particles";
+    if (c.pours > 0) {
+        // From the scene's first emitter, or else a nozzle above the tank's centre.
+        EmitterDef nozzle;
+        nozzle.position = {0.5f * (tank.min.x + tank.max.x), tank.max.y - 3.0f * s,
+                           0.5f * (tank.min.z + tank.max.z)};
+        nozzle.direction = {0.0f, -1.0f, 0.0f};
+        nozzle.radius = std::max(2.5f * s, 0.06f * std::min(tank.extent().x, tank.extent().z));
+        nozzle.speed = 1.5f;
+        world_->pour(nozzle, kPourBudget * c.pours);
+        message = "pouring " + std::to_string(kPourBudget * c.pours) + " particles";
     }
     if (c.drop) {
         size_t body = world_->bodies().size();
