@@ -10,6 +10,7 @@
 
 #include "app/commands/bench_command.hpp"
 #include "app/commands/run_command.hpp"
+#include "render/image_size.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "viewer/viewer_app.hpp"
 
@@ -124,38 +125,26 @@ int main(int argc, char** argv) {
     if (*run_cmd) return buoy::run_command(run);
     if (*bench_cmd) {
         if (!bench_render.empty()) {
-            char tail = 0;
-            if (std::sscanf(bench_render.c_str(), "%dx%d%c", &bench.render_width,
-                            &bench.render_height, &tail) != 2 ||
-                bench.render_width < 16 || bench.render_height < 16 || bench.render_width > 8192 ||
-                bench.render_height > 8192) {
-                std::fprintf(stderr,
-                             "buoy: --render: '%s' is not WIDTHxHEIGHT between 16 and 8192\n",
-                             bench_render.c_str());
+            if (const auto error = buoy::parse_image_size(
+                    "--render", bench_render, 16, 8192, bench.render_width, bench.render_height)) {
+                std::fprintf(stderr, "buoy: %s\n", error->c_str());
                 return buoy::kExitBadInput;
             }
         }
         return buoy::bench_command(bench);
     }
     if (*view_cmd) {
-        int w = 0, h = 0;
-        char tail = 0;
-        if (std::sscanf(view_size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 64 || h < 64 ||
-            w > 8192 || h > 8192) {
-            std::fprintf(stderr, "buoy: --size: '%s' is not WIDTHxHEIGHT between 64 and 8192\n",
-                         view_size.c_str());
+        if (const auto error =
+                buoy::parse_image_size("--size", view_size, 64, 8192, view.width, view.height)) {
+            std::fprintf(stderr, "buoy: %s\n", error->c_str());
             return buoy::kExitBadInput;
         }
         const auto mode = buoy::parse_render_view(view_mode);
         if (!mode) {
-            std::fprintf(stderr,
-                         "buoy: --view: '%s' is not one of: full, normals, depth, speed, density, "
-                         "pressure\n",
-                         view_mode.c_str());
+            std::fprintf(stderr, "buoy: --view: '%s' is not one of: %s\n", view_mode.c_str(),
+                         buoy::render_view_choices().c_str());
             return buoy::kExitBadInput;
         }
-        view.width = w;
-        view.height = h;
         view.view = *mode;
         if (screenshot_after >= 0.0) view.screenshot_after = screenshot_after;
         if (view_threads > 0) omp_set_num_threads(view_threads);

@@ -68,6 +68,12 @@ const char* render_view_name(RenderView view) {
     return kViewNames[size_t(view)];
 }
 
+std::string render_view_choices() {
+    std::string out;
+    for (const char* name : kViewNames) out += (out.empty() ? "" : ", ") + std::string(name);
+    return out;
+}
+
 FluidRenderer::FluidRenderer()
     : sphere_depth_("sphere depth", shaders::kSphereSpriteVertex,
                     shaders::sphere_depth_fragment().c_str()),

@@ -19,6 +19,8 @@ enum class RenderView { Full, Normals, Depth, Speed, Density, Pressure };
 // "full", "normals", "depth", "speed", "density", "pressure"; nullopt for anything else.
 std::optional<RenderView> parse_render_view(const std::string& name);
 const char* render_view_name(RenderView view);
+// "full, normals, depth, speed, density, pressure", for messages.
+std::string render_view_choices();
 
 class FluidRenderer {
   public:

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/frame_files.hpp"
+#include "render/image_size.hpp"
 #include "render/png_image.hpp"
 
 namespace buoy {
@@ -30,11 +32,7 @@ OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb
         throw std::runtime_error("--render " + options.target +
                                  ": cannot create the folder: " + ec.message());
     // Frames of an earlier, longer run would look like part of this one.
-    for (const auto& entry : std::filesystem::directory_iterator(options.target, ec)) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png")
-            std::filesystem::remove(entry.path(), ec);
-    }
+    remove_frame_files(options.target, "frame_", ".png");
 }
 
 void OffscreenRecorder::record(const World& world) {
@@ -71,21 +69,17 @@ std::optional<std::string> parse_recording_options(const std::string& target,
     RecordingOptions o;
     o.target = target;
     int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 ||
-        h > 8192)
-        return "--render-size: '" + size + "' is not WIDTHxHEIGHT between 16 and 8192";
+    if (auto error = parse_image_size("--render-size", size, 16, 8192, w, h)) return error;
     if (is_video_target(target) && (w % 2 || h % 2))
         return "--render-size: '" + size + "' must be even in both directions for an MP4";
     o.width = w;
     o.height = h;
     const auto v = parse_render_view(view);
-    if (!v)
-        return "--render-view: '" + view +
-               "' is not one of: full, normals, depth, speed, density, pressure";
+    if (!v) return "--render-view: '" + view + "' is not one of: " + render_view_choices();
     o.view = *v;
     if (!camera.empty()) {
         float yaw = 0, pitch = 0, distance = 0;
+        char tail = 0;
         const int n = std::sscanf(camera.c_str(), "%f,%f,%f%c", &yaw, &pitch, &distance, &tail);
         if (n < 2 || n > 3 || pitch < -89.0f || pitch > 89.0f || (n == 3 && !(distance > 0.0f)))
             return "--camera: '" + camera +

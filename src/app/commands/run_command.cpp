@@ -16,6 +16,7 @@
 #include "bodies/equilibrium.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
+#include "io/frame_files.hpp"
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"
 #include "scene/scene_error.hpp"
@@ -166,12 +167,8 @@ int run_command(const RunOptions& options) {
         return kExitBadInput;
     }
     // Frames of an earlier run in the same folder would mix with ours in ParaView.
-    for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
-        const std::string name = entry.path().filename().string();
-        if ((name.rfind("particles_", 0) == 0 || name.rfind("bodies_", 0) == 0) &&
-            entry.path().extension() == ".vtu")
-            std::filesystem::remove(entry.path(), ec);
-    }
+    remove_frame_files(out, "particles_", ".vtu");
+    remove_frame_files(out, "bodies_", ".vtu");
 
     // The renderer first: a missing ffmpeg or OpenGL fails before any simulation time.
     std::optional<OffscreenRecorder> recorder;

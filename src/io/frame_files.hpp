@@ -1,0 +1,12 @@
+#pragma once
+#include <string>
+
+namespace buoy {
+
+// Removes the numbered frames (`prefix`NNNNN`extension`) an earlier run left in `folder`, so
+// that they do not pass for part of this run. Errors are ignored: a file that stays is
+// overwritten or outnumbered, never read.
+void remove_frame_files(const std::string& folder, const std::string& prefix,
+                        const std::string& extension);
+
+}  // namespace buoy
