@@ -89,7 +89,7 @@ class Viewer {
     void draw_panel(const RunnerStatus& status);
     void draw_help();
     void take_screenshot(int width, int height);
-    void toggle_recording(int width, int height);
+    void toggle_recording();  // at the window's framebuffer size
     void write_status(const RunnerStatus& status);
     glm::vec3 point_under_cursor(double x, double y) const;
     std::string capture_path(const char* stem, const char* extension);
@@ -169,12 +169,9 @@ void Viewer::on_key(int key, int action, int mods) {
         case GLFW_KEY_S:
             screenshot_requested_ = true;
             break;
-        case GLFW_KEY_V: {
-            int w = 0, h = 0;
-            glfwGetFramebufferSize(window_, &w, &h);
-            toggle_recording(w, h);
+        case GLFW_KEY_V:
+            toggle_recording();
             break;
-        }
         case GLFW_KEY_H:
             show_help_ = !show_help_;
             break;
@@ -251,7 +248,7 @@ void Viewer::take_screenshot(int width, int height) {
     }
 }
 
-void Viewer::toggle_recording(int width, int height) {
+void Viewer::toggle_recording() {
     if (video_) {
         try {
             video_->close();
@@ -268,6 +265,8 @@ void Viewer::toggle_recording(int width, int height) {
         return;
     }
     try {
+        int width = 0, height = 0;
+        glfwGetFramebufferSize(window_, &width, &height);
         video_path_ = capture_path("recording", "mp4");
         // H.264's 4:2:0 colour needs even sizes: the last odd row or column is left out.
         video_ = std::make_unique<VideoWriter>(video_path_, width & ~1, height & ~1, 30.0);
@@ -370,11 +369,7 @@ void Viewer::draw_panel(const RunnerStatus& s) {
     if (ImGui::Button("Reset")) runner_.reset();
     if (ImGui::Button("Screenshot")) screenshot_requested_ = true;
     ImGui::SameLine();
-    if (ImGui::Button(video_ ? "Stop recording" : "Record")) {
-        int w = 0, h = 0;
-        glfwGetFramebufferSize(window_, &w, &h);
-        toggle_recording(w, h);
-    }
+    if (ImGui::Button(video_ ? "Stop recording" : "Record")) toggle_recording();
     ImGui::SameLine();
     if (ImGui::Button("Help")) show_help_ = !show_help_;
     if (video_)
@@ -468,11 +463,7 @@ int Viewer::loop() {
         // At most about 60 frames per second: the solver needs the cores more.
         std::this_thread::sleep_until(frame_start + std::chrono::milliseconds(16));
     }
-    if (video_) {
-        int w = 0, h = 0;
-        glfwGetFramebufferSize(window_, &w, &h);
-        toggle_recording(w, h);
-    }
+    if (video_) toggle_recording();  // finish the file
     write_status(runner_.status());
     return kExitOk;
 }
