@@ -30,6 +30,12 @@ wait_for() {  # wait_for SECONDS PYTHON-CONDITION-ON-s
     fail "timed out waiting for: $2"
 }
 key() { xdotool key --window "$wid" "$1"; }
+# Puts the pointer at (x, y) and lets a few frames pass, so that the panel knows the pointer
+# is not over it before a drag starts (ImGui decides once a frame whether it takes the mouse).
+pointer_at() {
+    xdotool mousemove --window "$wid" "$1" "$2"
+    sleep 0.5
+}
 shot() {  # presses S and prints the new screenshot's path
     local n
     n=$(field screenshots)
@@ -84,7 +90,8 @@ key Tab
 wait_for 10 "not s['panel']"
 # Dragging right adds momentum to the right: the fluid's mean vx rises.
 vx0=$(field 'mean_velocity[0]')
-xdotool mousemove --window "$wid" 260 190 keydown ctrl mousedown 1
+pointer_at 260 190
+xdotool keydown ctrl mousedown 1
 for x in 275 290 305 320 335 350 365 380; do xdotool mousemove --window "$wid" $x 190; done
 xdotool mouseup 1 keyup ctrl
 wait_for 10 "s['mean_velocity'][0] > $vx0 + 0.003"
@@ -106,15 +113,18 @@ wait_for 90 "s['bodies'][0]['position'][1] < $high - 0.05"
 # The mouse: left-drag orbits (the view direction), right-drag pans, the wheel zooms.
 camera() { "$python" -c "import json; c = json.load(open('$dir/status.json'))['camera']; print(c['$1'])"; }
 yaw=$(camera yaw)
-xdotool mousemove --window "$wid" 500 300 mousedown 1 mousemove --window "$wid" 560 300 \
+pointer_at 500 300
+xdotool mousedown 1 mousemove --window "$wid" 560 300 \
     mousemove --window "$wid" 600 290 mouseup 1
 wait_for 10 "abs(s['camera']['yaw'] - ($yaw)) > 10"
 target=$(camera target)
-xdotool mousemove --window "$wid" 500 300 mousedown 3 mousemove --window "$wid" 540 320 \
+pointer_at 500 300
+xdotool mousedown 3 mousemove --window "$wid" 540 320 \
     mousemove --window "$wid" 560 330 mouseup 3
 wait_for 10 "s['camera']['target'] != $target"
 distance=$(camera distance)
-xdotool mousemove --window "$wid" 500 300 click 4 click 4 click 4
+pointer_at 500 300
+xdotool click 4 click 4 click 4
 wait_for 10 "s['camera']['distance'] < 0.8 * $distance"
 
 # H shows the help, V records a playable MP4, R resets, Esc quits.
