@@ -107,10 +107,6 @@ TEST_P(Archimedes, BoxOfDensityRatioPointSixFloatsAtDraftPointSixH) {
 }
 
 TEST_P(Archimedes, DoubleDensitySphereSinksToTheFloorAndStays) {
-    if (GetParam() == "dfsph-pressure")
-        GTEST_SKIP() << "DFSPH with pressure coupling: the ball rests on the floor (0.0600 m) "
-                        "but still moves at 0.0106 m/s over the last 0.5 s (0.01 asserted): "
-                        "known, docs/validation.md";
     const double r = 0.06;
     const Settled s = settle(tank_with(R"({"name": "ball", "shape": "sphere", "radius": 0.06,
         "density": 2000, "position": [0.15, 0.12, 0.15], "hold_until": 0.2})",
@@ -129,8 +125,7 @@ INSTANTIATE_TEST_SUITE_P(Coupling, Archimedes, ::testing::Values("pressure", "im
 // The same under DFSPH, pressure coupling (steps up to 4 ms): the bodies feel the solvers'
 // pressure impulses. Measured and not asserted yet (docs/validation.md): the impulse-coupled
 // bodies float at the right draft but keep moving (0.055 and 0.063 m/s over the last 0.5 s,
-// against the 0.05 asserted), and the pressure-coupled heavy ball lands and rests at the right
-// height but moves at 0.0106 m/s (0.01 asserted).
+// against the 0.05 asserted).
 INSTANTIATE_TEST_SUITE_P(Dfsph, Archimedes, ::testing::Values("dfsph-pressure"),
                          [](const auto& info) { return info.param.substr(6); });
 

@@ -163,9 +163,12 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     auto evaluate = [&] {
         FluidState fluid = world.fluid();
         DfsphState state;
-        compute_dfsph_factor(sets, params, fluid, state);
+        compute_density_and_factor(sets, params, fluid, state);
+        // The solve on the same densities for every path (each path's own differ in the last
+        // bits, and the solve's error is rho - rho0, about 1e-3 rho).
+        fluid.density = world.fluid().density;
         Result r{state.alpha, {}, {}, {}, 0.0};
-        r.error = solve_density(sets, params, dt, one_iteration, fluid, state).mean_error;
+        r.error = solve_density(params, dt, one_iteration, fluid, state).mean_error;
         for (size_t i = 0; i < fluid.size(); ++i) {
             r.dvx.push_back(fluid.vx[i] - world.fluid().vx[i]);
             r.dvy.push_back(fluid.vy[i] - world.fluid().vy[i]);
@@ -203,6 +206,31 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
         EXPECT_LT(worst_alpha, kTolerance);
         EXPECT_LT(worst_dv, kTolerance);
         EXPECT_NEAR(simd.error, scalar.error, kTolerance * scalar.error);
+    }
+}
+
+// DFSPH sums the density in the pass that gathers its pairs: on every path it must be the
+// density summation's result (compute_density) to the bit, the neighbour counts too.
+TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
+    SimdGuard guard;
+    const World world = moving_world(KernelPair::Cubic);
+    const NeighbourSets sets = world.neighbour_sets();
+    std::vector<std::string> paths = {"scalar"};
+    for (int64_t target : simd_targets()) paths.push_back(simd_target_name(target));
+    for (const std::string& path : paths) {
+        SCOPED_TRACE(path);
+        ASSERT_TRUE(select_simd(path));
+        FluidState summed = world.fluid(), gathered = world.fluid();
+        compute_density(sets, world.params(), summed);
+        DfsphState state;
+        compute_density_and_factor(sets, world.params(), gathered, state);
+        ASSERT_EQ(gathered.size(), summed.size());
+        size_t differing = 0;
+        for (size_t i = 0; i < summed.size(); ++i)
+            differing += gathered.density[i] != summed.density[i] ||
+                         gathered.neighbours[i] != summed.neighbours[i];
+        EXPECT_EQ(differing, 0u);
+        EXPECT_GT(state.pairs.pairs(), 20 * summed.size());  // about 28 fluid pairs each
     }
 }
 

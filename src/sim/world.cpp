@@ -82,7 +82,15 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     }
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
     // Plus, per cell, the range array and the sort's per-thread cursors.
-    const double bytes = fluid * double(kBytesPerFluidParticle) +
+    // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
+    // sphere of the support radius, with room for the arrays' growth.
+    const double f = def.solver.support_factor;
+    const double dfsph_bytes =
+        def.solver.is_dfsph()
+            ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
+                  1.5 * 4.19 * f * f * f * double(sizeof(int32_t) + 3 * sizeof(float))
+            : 0.0;
+    const double bytes = fluid * (double(kBytesPerFluidParticle) + dfsph_bytes) +
                          boundary * double(kBytesPerWallParticle) +
                          cells * 4.0 * double(1 + omp_get_max_threads());
     const double available = available_memory_bytes();
@@ -327,13 +335,14 @@ void World::update_density_and_pressure() {
     bodies_->place_particles(grid_);
     t.coupling += clock.lap();
     const NeighbourSets sets = neighbour_sets();
-    const DensityStats d = compute_density(sets, params_, fluid_);
     BoundaryParticles& body_particles = bodies_->particles_to_update();
+    DensityStats d;
     if (def_.solver.is_dfsph()) {
-        compute_dfsph_factor(sets, params_, fluid_, dfsph_);
+        d = compute_density_and_factor(sets, params_, fluid_, dfsph_);
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {
+        d = compute_density(sets, params_, fluid_);
         compute_boundary_density(sets, params_, fluid_, boundary_, &wall_share_);
         compute_boundary_density(sets, params_, fluid_, body_particles);
         t.density += clock.lap();
@@ -412,8 +421,7 @@ void World::step_dfsph(double dt_limit) {
     const NeighbourSets sets = neighbour_sets();
     const DfsphDef& settings = def_.solver.dfsph;
     const float dt_before = last_dt_ > 0.0f ? last_dt_ : def_.solver.time_step_max;
-    stats_.last_divergence_solve =
-        solve_divergence(sets, params_, dt_before, settings, fluid_, dfsph_);
+    stats_.last_divergence_solve = solve_divergence(params_, dt_before, settings, fluid_, dfsph_);
     stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
     t.pressure += clock.lap();
     // Non-pressure accelerations: the WCSPH force loop with every pressure zero.
@@ -430,7 +438,7 @@ void World::step_dfsph(double dt_limit) {
     const float dt = float(step);
     add_accelerations(dt, fluid_);
     t.integrate += clock.lap();
-    const SolveStats density = solve_density(sets, params_, dt, settings, fluid_, dfsph_);
+    const SolveStats density = solve_density(params_, dt, settings, fluid_, dfsph_);
     stats_.last_density_solve = density;
     stats_.density_iterations += density.iterations;
     stats_.max_solver_density_error = std::max(stats_.max_solver_density_error, density.mean_error);

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sph/kernel_pairs.hpp"
 #include "sph/reduce.hpp"
 #include "sph/simd/dfsph_sums_simd.hpp"
+#include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -23,137 +25,125 @@ constexpr int kSurfaceNeighbours = 20;
 // symmetric term, alpha derived with it), or with kappa_i + kappa_b extrapolated from the
 // fluid (Shepard), kept the column jittering at 0.6 m/s, with or without under-relaxation.
 
-// Calls fluid(j, g) with g = grad W_ij for every fluid neighbour j of (xi, yi, zi) (itself
-// excluded), and boundary(psi_b, g, u_b) for every wall and body particle b in reach, with
-// g = grad W_ib and u_b the velocity of the boundary there (zero for walls).
-template <class Kernels, class Fluid, class Boundary>
-inline void visit_gradients(const NeighbourSets& sets, const KernelConstants& k,
-                            const FluidState& fluid, float xi, float yi, float zi, Fluid&& on_fluid,
-                            Boundary&& on_boundary) {
-    const float r2_min = 1e-12f * k.h2;  // as in compute_accelerations
-    for_each_neighbour(sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                       xi, yi, zi, k.h2, [&](uint32_t j, float dx, float dy, float dz, float r2) {
-                           if (r2 < r2_min) return;
-                           const float g = Kernels::grad_over_r(k, std::sqrt(r2));
-                           on_fluid(j, g * dx, g * dy, g * dz);
-                       });
-    const BoundaryParticles& walls = sets.boundary;
-    for_each_neighbour(sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(),
-                       walls.z.data(), xi, yi, zi, k.h2,
-                       [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                           if (r2 < r2_min) return;
-                           const float g = Kernels::grad_over_r(k, std::sqrt(r2));
-                           on_boundary(walls.psi[b], g * dx, g * dy, g * dz, 0.0f, 0.0f, 0.0f);
-                       });
-    if (!sets.has_bodies()) return;
-    const BodyBoundary& body = *sets.bodies;
-    const BoundaryParticles& q = body.particles;
-    for_each_neighbour(sets.grid, *sets.body_cells, q.x.data(), q.y.data(), q.z.data(), xi, yi, zi,
-                       k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                           if (r2 < r2_min) return;
-                           const float g = Kernels::grad_over_r(k, std::sqrt(r2));
-                           on_boundary(q.psi[b], g * dx, g * dy, g * dz, body.vx[b], body.vy[b],
-                                       body.vz[b]);
-                       });
-}
-
+// Fills the pairs of the particles [begin, end), one block, with their density (the WCSPH
+// summation, sph/wcsph_stages.cpp), neighbour count and factor alpha_i (Bender & Koschier
+// 2017, eq. 11, the boundary's share in the gradient sum): one pass over the grid.
 template <class Kernels>
-void factor(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-            DfsphState& state) {
-    const KernelConstants& k = params.kernel;
+void gather_block(const NeighbourSets& sets, const KernelConstants& k, FluidState& fluid,
+                  PairGradients& pairs, float* alpha, size_t begin, size_t end) {
+    PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
+    block.used = 0;
     const float m = fluid.mass;
-    const long n = long(fluid.size());
-#pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il) {
-        const size_t i = size_t(il);
+    const float r2_min = 1e-12f * k.h2;  // closer: no direction (as compute_accelerations)
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    for (size_t i = begin; i < end; ++i) {
+        const float xi = x[i], yi = y[i], zi = z[i];
+        pairs.first[i] = uint32_t(block.used);
         float gx = 0.0f, gy = 0.0f, gz = 0.0f, squares = 0.0f;
-        visit_gradients<Kernels>(
-            sets, k, fluid, fluid.x[i], fluid.y[i], fluid.z[i],
-            [&](uint32_t, float ax, float ay, float az) {
-                gx += m * ax, gy += m * ay, gz += m * az;
-                squares += m * m * (ax * ax + ay * ay + az * az);
-            },
-            [&](float psi, float ax, float ay, float az, float, float, float) {
-                gx += psi * ax, gy += psi * ay, gz += psi * az;
-            });
+        float fluid_sum = 0.0f;
+        int count = 0;
+        for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
+                           [&](uint32_t j, float dx, float dy, float dz, float r2) {
+                               fluid_sum += Kernels::density(k, r2);
+                               ++count;
+                               if (r2 < r2_min) return;
+                               const float g = m * Kernels::grad_over_r(k, std::sqrt(r2));
+                               const float ax = g * dx, ay = g * dy, az = g * dz;
+                               block.make_room(1);
+                               const size_t p = block.used++;
+                               block.j[p] = int32_t(j);
+                               block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
+                               gx += ax, gy += ay, gz += az;
+                               squares += ax * ax + ay * ay + az * az;
+                           });
+        pairs.last[i] = uint32_t(block.used);
+        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities.
+        float boundary_sum = 0.0f, wx = 0.0f, wy = 0.0f, wz = 0.0f, flux = 0.0f;
+        auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells,
+                                const float* ux, const float* uy, const float* uz) {
+            for_each_neighbour(sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi,
+                               zi, k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                                   boundary_sum += set.psi[b] * Kernels::density(k, r2);
+                                   ++count;
+                                   if (r2 < r2_min) return;
+                                   const float g =
+                                       set.psi[b] * Kernels::grad_over_r(k, std::sqrt(r2));
+                                   wx += g * dx, wy += g * dy, wz += g * dz;
+                                   if (ux) flux += g * (ux[b] * dx + uy[b] * dy + uz[b] * dz);
+                               });
+        };
+        add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr);
+        if (sets.has_bodies()) {
+            const BodyBoundary& body = *sets.bodies;
+            add_boundary(body.particles, *sets.body_cells, body.vx.data(), body.vy.data(),
+                         body.vz.data());
+        }
+        fluid.density[i] = m * fluid_sum + boundary_sum;
+        fluid.neighbours[i] = uint16_t(std::min(count - 1, 65535));  // self is not a neighbour
+        pairs.wall_x[i] = wx, pairs.wall_y[i] = wy, pairs.wall_z[i] = wz;
+        pairs.wall_flux[i] = flux;
+        gx += wx, gy += wy, gz += wz;
         const float denominator = gx * gx + gy * gy + gz * gz + squares;
-        state.alpha[i] = denominator > 0.0f ? 1.0f / denominator : 0.0f;  // alone: no pressure
+        alpha[i] = denominator > 0.0f ? 1.0f / denominator : 0.0f;  // alone: no pressure
     }
 }
 
 // D rho_i / Dt = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
-template <class Kernels>
-float density_rate(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
-                   size_t i) {
-    const float m = fluid.mass;
+inline float density_rate(const PairGradients& pairs, const FluidState& fluid, size_t i) {
+    const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
     const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
     float rate = 0.0f;
-    visit_gradients<Kernels>(
-        sets, k, fluid, fluid.x[i], fluid.y[i], fluid.z[i],
-        [&](uint32_t j, float ax, float ay, float az) {
-            rate += m * ((vxi - fluid.vx[j]) * ax + (vyi - fluid.vy[j]) * ay +
-                         (vzi - fluid.vz[j]) * az);
-        },
-        [&](float psi, float ax, float ay, float az, float ux, float uy, float uz) {
-            rate += psi * ((vxi - ux) * ax + (vyi - uy) * ay + (vzi - uz) * az);
-        });
-    return rate;
+    for (uint32_t p = pairs.first[i]; p < pairs.last[i]; ++p) {
+        const size_t j = size_t(b.j[p]);
+        rate += (vxi - fluid.vx[j]) * b.gx[p] + (vyi - fluid.vy[j]) * b.gy[p] +
+                (vzi - fluid.vz[j]) * b.gz[p];
+    }
+    return rate + (vxi * pairs.wall_x[i] + vyi * pairs.wall_y[i] + vzi * pairs.wall_z[i]) -
+           pairs.wall_flux[i];
 }
 
 // v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib] for all i:
 // the symmetric pressure impulse of p = kappa rho^2 (momentum-conserving between fluid
 // particles), the boundary mirroring kappa_i.
-template <class Kernels>
-void apply_impulses(const NeighbourSets& sets, const KernelConstants& k, float dt,
-                    const float* kappa, FluidState& fluid) {
-    const float m = fluid.mass;
+void apply_impulses(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid) {
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
         const size_t i = size_t(il);
+        const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
         const float ki = kappa[i];
         float sx = 0.0f, sy = 0.0f, sz = 0.0f;
-        visit_gradients<Kernels>(
-            sets, k, fluid, fluid.x[i], fluid.y[i], fluid.z[i],
-            [&](uint32_t j, float ax, float ay, float az) {
-                const float f = m * (ki + kappa[j]);
-                sx += f * ax, sy += f * ay, sz += f * az;
-            },
-            [&](float psi, float ax, float ay, float az, float, float, float) {
-                const float f = psi * ki;
-                sx += f * ax, sy += f * ay, sz += f * az;
-            });
+        for (uint32_t p = pairs.first[i]; p < pairs.last[i]; ++p) {
+            const float f = ki + kappa[b.j[p]];
+            sx += f * b.gx[p], sy += f * b.gy[p], sz += f * b.gz[p];
+        }
+        sx += ki * pairs.wall_x[i], sy += ki * pairs.wall_y[i], sz += ki * pairs.wall_z[i];
         // Only velocities are written and only kappa is read: the loop is order-free.
         fluid.vx[i] -= dt * sx, fluid.vy[i] -= dt * sy, fluid.vz[i] -= dt * sz;
     }
 }
 
 // The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp).
-template <class Kernels>
-void impulses(const NeighbourSets& sets, const FluidParams& params, float dt, const float* kappa,
-              FluidState& fluid) {
+void impulses(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid) {
     if (simd_mode() == SimdMode::Scalar)
-        apply_impulses<Kernels>(sets, params.kernel, dt, kappa, fluid);
+        apply_impulses(pairs, dt, kappa, fluid);
     else
-        simd_pressure_impulses(sets, params, dt, kappa, fluid);
+        simd_pressure_impulses(pairs, dt, kappa, fluid);
 }
 
-template <class Kernels>
-void density_rates(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                   float* rate) {
-    if (simd_mode() != SimdMode::Scalar) return simd_density_rate(sets, params, fluid, rate);
+void density_rates(const PairGradients& pairs, const FluidState& fluid, float* rate) {
+    if (simd_mode() != SimdMode::Scalar) return simd_density_rate(pairs, fluid, rate);
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i)
-        rate[i] = density_rate<Kernels>(sets, params.kernel, fluid, size_t(i));
+    for (long i = 0; i < n; ++i) rate[i] = density_rate(pairs, fluid, size_t(i));
 }
 
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
 // rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total.
-template <class Kernels, class Measure>
-SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float dt, float tolerance,
-                   int min_iterations, int max_iterations, std::vector<float>& total,
-                   FluidState& fluid, DfsphState& state, Measure&& measure) {
+template <class Measure>
+SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min_iterations,
+                   int max_iterations, std::vector<float>& total, FluidState& fluid,
+                   DfsphState& state, Measure&& measure) {
     const long n = long(fluid.size());
     const double rho0 = params.rest_density;
     SolveStats stats;
@@ -173,11 +163,18 @@ SolveStats iterate(const NeighbourSets& sets, const FluidParams& params, float d
             total[i] += state.source[i];
             state.applied[i] += state.source[i];
         }
-        impulses<Kernels>(sets, params, dt, state.source.data(), fluid);
+        impulses(state.pairs, dt, state.source.data(), fluid);
         stats.mean_error = error();
         ++stats.iterations;
     }
     return stats;
+}
+
+// The pairs are the step's: gathered by compute_density_and_factor for these very particles.
+void check_pairs_match(const FluidState& fluid, const DfsphState& state) {
+    if (state.pairs.size() != fluid.size())
+        throw std::logic_error(
+            "DFSPH solve without compute_density_and_factor on the current particles");
 }
 
 }  // namespace
@@ -202,79 +199,80 @@ float lattice_alpha(const FluidParams& params) {
     return squares > 0.0 ? float(1.0 / squares) : 0.0f;
 }
 
-void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, DfsphState& state) {
+DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
+                                        FluidState& fluid, DfsphState& state) {
     state.resize(fluid.size());
+    state.pairs.resize(fluid.size());
     if (simd_mode() != SimdMode::Scalar)
-        simd_dfsph_factor(sets, params, fluid, state.alpha.data());
+        simd_gather_pairs(sets, params, fluid, state.pairs, state.alpha.data());
     else
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-            factor<decltype(kernels)>(sets, params, fluid, state);
+            for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
+                gather_block<decltype(kernels)>(sets, params.kernel, fluid, state.pairs,
+                                                state.alpha.data(), begin, end);
+            });
         });
-    if (state.alpha_cap <= 0.0f) return;
+    if (state.alpha_cap > 0.0f) {
+        const long n = long(fluid.size());
+        const float cap = state.alpha_cap;
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < n; ++i) state.alpha[size_t(i)] = std::min(state.alpha[size_t(i)], cap);
+    }
+    return density_stats(params, fluid);
+}
+
+SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef& settings,
+                            FluidState& fluid, DfsphState& state) {
+    check_pairs_match(fluid, state);
     const long n = long(fluid.size());
-    const float cap = state.alpha_cap;
+    std::vector<float>& total = state.kappa_divergence;
+    // The divergence solve opens the step: what it applies starts the step's pressure.
+    if (settings.warm_start) {
+        // Half of last step's kappa, as in Bender & Koschier's implementation: the full one
+        // overshoots where the flow has changed.
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) state.alpha[size_t(i)] = std::min(state.alpha[size_t(i)], cap);
+        for (long i = 0; i < n; ++i) state.applied[i] = 0.5f * total[i];
+        impulses(state.pairs, dt, state.applied.data(), fluid);
+    } else {
+        std::fill(state.applied.begin(), state.applied.end(), 0.0f);
+    }
+    std::fill(total.begin(), total.end(), 0.0f);
+    // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
+    auto measure = [&] {
+        density_rates(state.pairs, fluid, state.source.data());
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < n; ++i) {
+            const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
+            state.source[i] = inside ? dt * std::max(0.0f, state.source[i]) : 0.0f;
+        }
+    };
+    return iterate(params, dt, settings.divergence_tolerance, 1, settings.max_iterations, total,
+                   fluid, state, measure);
 }
 
-SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params, float dt,
-                            const DfsphDef& settings, FluidState& fluid, DfsphState& state) {
-    return with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        using Kernels = decltype(kernels);
-        const long n = long(fluid.size());
-        std::vector<float>& total = state.kappa_divergence;
-        // The divergence solve opens the step: what it applies starts the step's pressure.
-        if (settings.warm_start) {
-            // Half of last step's kappa, as in Bender & Koschier's implementation: the full
-            // one overshoots where the flow has changed.
+SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& settings,
+                         FluidState& fluid, DfsphState& state) {
+    check_pairs_match(fluid, state);
+    const long n = long(fluid.size());
+    const float rho0 = params.rest_density;
+    std::vector<float>& total = state.kappa_density;
+    if (settings.warm_start) {
+        impulses(state.pairs, dt, total.data(), fluid);
 #pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i) state.applied[i] = 0.5f * total[i];
-            impulses<Kernels>(sets, params, dt, state.applied.data(), fluid);
-        } else {
-            std::fill(state.applied.begin(), state.applied.end(), 0.0f);
+        for (long i = 0; i < n; ++i) state.applied[i] += total[i];
+    }
+    std::fill(total.begin(), total.end(), 0.0f);
+    // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
+    auto measure = [&] {
+        density_rates(state.pairs, fluid, state.source.data());
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < n; ++i) {
+            const float predicted = fluid.density[i] + dt * state.source[i];
+            state.source[i] = std::max(0.0f, predicted - rho0);
         }
-        std::fill(total.begin(), total.end(), 0.0f);
-        // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
-        auto measure = [&] {
-            density_rates<Kernels>(sets, params, fluid, state.source.data());
-#pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i) {
-                const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
-                state.source[i] = inside ? dt * std::max(0.0f, state.source[i]) : 0.0f;
-            }
-        };
-        return iterate<Kernels>(sets, params, dt, settings.divergence_tolerance, 1,
-                                settings.max_iterations, total, fluid, state, measure);
-    });
-}
-
-SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, float dt,
-                         const DfsphDef& settings, FluidState& fluid, DfsphState& state) {
-    return with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        using Kernels = decltype(kernels);
-        const long n = long(fluid.size());
-        const float rho0 = params.rest_density;
-        std::vector<float>& total = state.kappa_density;
-        if (settings.warm_start) {
-            impulses<Kernels>(sets, params, dt, total.data(), fluid);
-#pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i) state.applied[i] += total[i];
-        }
-        std::fill(total.begin(), total.end(), 0.0f);
-        // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
-        auto measure = [&] {
-            density_rates<Kernels>(sets, params, fluid, state.source.data());
-#pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i) {
-                const float predicted = fluid.density[i] + dt * state.source[i];
-                state.source[i] = std::max(0.0f, predicted - rho0);
-            }
-        };
-        return iterate<Kernels>(sets, params, dt, settings.density_tolerance,
-                                settings.min_iterations, settings.max_iterations, total, fluid,
-                                state, measure);
-    });
+    };
+    return iterate(params, dt, settings.density_tolerance, settings.min_iterations,
+                   settings.max_iterations, total, fluid, state, measure);
 }
 
 }  // namespace buoy

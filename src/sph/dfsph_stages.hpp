@@ -13,6 +13,7 @@
 
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
+#include "sph/pair_gradients.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
@@ -32,11 +33,14 @@ struct DfsphState {
     // in among wall particles does, would otherwise get an alpha a thousand times the usual
     // and a kappa that throws it out of the tank in one step.
     float alpha_cap = 0.0f;
+    // The step's pairs and their m grad W_ij, gathered with alpha (sph/pair_gradients.hpp).
+    PairGradients pairs;
 
     void resize(size_t n) {
         alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
         applied.resize(n, 0.0f), source.resize(n);
     }
+    // Bytes per particle of the arrays above, the pairs' left out (PairGradients::bytes).
     static constexpr size_t bytes_per_particle = 5 * sizeof(float);
 };
 
@@ -53,17 +57,20 @@ float lattice_alpha(const FluidParams& params);
 // tests); the cap sits above that.
 constexpr float kAlphaCapFactor = 5.0f;
 
-void compute_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, DfsphState& state);
+// The density and neighbour count of every particle (as compute_density), its alpha_i, and
+// the step's pairs in state.pairs that the solvers below use, in one pass over the grid:
+// call it after the fluid has moved and before they run.
+DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
+                                        FluidState& fluid, DfsphState& state);
 
 // Makes the velocity field divergence-free: D rho_i / Dt = 0 where the fluid is compressing
 // (Bender & Koschier 2017, sec. 4.1). dt converts the stored kappa to impulses.
-SolveStats solve_divergence(const NeighbourSets& sets, const FluidParams& params, float dt,
-                            const DfsphDef& settings, FluidState& fluid, DfsphState& state);
+SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef& settings,
+                            FluidState& fluid, DfsphState& state);
 
 // Corrects the velocities so that the density predicted after dt is rho0 wherever it would
 // be above (Bender & Koschier 2017, sec. 4.2).
-SolveStats solve_density(const NeighbourSets& sets, const FluidParams& params, float dt,
-                         const DfsphDef& settings, FluidState& fluid, DfsphState& state);
+SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& settings,
+                         FluidState& fluid, DfsphState& state);
 
 }  // namespace buoy

@@ -65,6 +65,10 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
         });
     else
         simd_sum_density(sets, params, fluid);
+    return density_stats(params, fluid);
+}
+
+DensityStats density_stats(const FluidParams& params, const FluidState& fluid) {
     const long n = long(fluid.size());
     const float* rho = fluid.density.data();
     const uint16_t* count_out = fluid.neighbours.data();

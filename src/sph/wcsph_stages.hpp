@@ -31,6 +31,8 @@ struct DensityStats {
 // rho_i = sum_j m W_poly6(x_ij) + sum_b psi_b W_poly6(x_ib)   (Akinci et al. 2012, eq. 6)
 DensityStats compute_density(const NeighbourSets& sets, const FluidParams& params,
                              FluidState& fluid);
+// The statistics of densities and neighbour counts already computed.
+DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
 
 // rho_b = sum_j m W(x_bj) + sum_k psi_k W(x_bk) for every boundary particle with fluid in
 // reach, k over the walls and the bodies (the others keep rho0 and zero pressure: they exert

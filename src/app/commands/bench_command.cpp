@@ -91,8 +91,14 @@ int bench_command(const BenchOptions& o) {
         // A fluid particle's own bytes plus its share of the walls' and of the grid's (the
         // cell ranges and the sort's per-thread cursors).
         const double grid_bytes = 4.0 * double(world->grid().cell_count()) * double(1 + threads);
+        // DFSPH adds its solver arrays (sorted with the particles: 3 carried) and the step's
+        // pairs, as held.
+        const double dfsph_bytes =
+            def.solver.is_dfsph() ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
+                                        double(world->dfsph().pairs.bytes()) / double(fluid)
+                                  : 0.0;
         const double bytes_per_particle =
-            double(kBytesPerFluidParticle) +
+            double(kBytesPerFluidParticle) + dfsph_bytes +
             (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
 
         nlohmann::ordered_json j;
@@ -123,6 +129,7 @@ int bench_command(const BenchOptions& o) {
                 double(after.density_iterations - before.density_iterations) / measured;
             j["divergence_iterations_per_step"] =
                 double(after.divergence_iterations - before.divergence_iterations) / measured;
+            j["pairs_per_particle"] = double(world->dfsph().pairs.pairs()) / double(fluid);
         }
         std::optional<RenderTiming> render;
         if (o.render_width > 0) {
@@ -157,9 +164,10 @@ int bench_command(const BenchOptions& o) {
             bytes_per_particle);
         if (def.solver.is_dfsph())
             std::printf(
-                "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step\n",
+                "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step, "
+                "%.1f fluid pairs per particle\n",
                 1e3 * sim_per_step, double(j["density_iterations_per_step"]),
-                double(j["divergence_iterations_per_step"]));
+                double(j["divergence_iterations_per_step"]), double(j["pairs_per_particle"]));
         if (render) {
             std::printf("  render %dx%d on %s: median ms per frame:", o.render_width,
                         o.render_height, render->renderer.c_str());

@@ -1,6 +1,8 @@
 // SIMD versions of the DFSPH neighbour passes of sph/dfsph_stages.cpp (the scalar reference
-// and its sources): the factor alpha, the density rate and the pressure impulses, compiled
-// once per Highway target and dispatched at run time like the WCSPH sums.
+// and its sources): the gathering of the step's pairs with the factor alpha (over the grid's
+// candidate vectors), then the density rate and the pressure impulses over those pairs (a
+// gather of the neighbours' v or kappa per vector of pairs). Compiled once per Highway
+// target and dispatched at run time like the WCSPH sums.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "sph/simd/dfsph_sums_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -16,23 +18,6 @@ HWY_BEFORE_NAMESPACE();
 namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-// Calls visit(j, pair, gx, gy, gz) for the vectors of candidates of one set around p, with
-// (gx, gy, gz) = grad W(p - x_j) in the lanes of `pair` (the candidates within h, not closer
-// than r2_min) and zero elsewhere.
-template <class Kernels, class D, class Visit>
-HWY_INLINE void for_each_gradient_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
-                                         const CellRanges& cells, const float* x, const float* y,
-                                         const float* z, float px, float py, float pz, float r2_min,
-                                         Visit&& visit) {
-    using V = hn::Vec<D>;
-    for_each_pair_vector(
-        d, k, g, cells, x, y, z, px, py, pz, r2_min,
-        [&](size_t j, auto pair, V dx, V dy, V dz, V, V r, V inv_r) {
-            const V grad = hn::IfThenElseZero(pair, Kernels::grad_over_r(k, r, inv_r));
-            visit(j, pair, hn::Mul(grad, dx), hn::Mul(grad, dy), hn::Mul(grad, dz));
-        });
-}
 
 template <class D>
 HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
@@ -60,151 +45,180 @@ HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, F&& f) {
     }
 }
 
-// Adds sum_b psi_b grad W(p - x_b) over the walls' and bodies' particles to out.
+// Writes the pairs of the particles [begin, end), one block, with their density (as
+// DensityBlock of sph/simd/neighbour_sums_simd.cpp), neighbour count and alpha: the lanes of
+// each candidate vector that hold a pair are compressed into the block's arrays, in lane
+// order, so the list is the scalar gathering's.
 template <class Kernels>
-HWY_INLINE void add_boundary_gradients(const NeighbourSets& sets, const KernelConstants& kc,
-                                       float px, float py, float pz, float r2_min, float out[3]) {
-    for_each_boundary_set(sets, [&](const SetRef& set) {
-        with_lanes_for(set.size, [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            V sx = hn::Zero(d), sy = sx, sz = sx;
-            for_each_gradient_vector<Kernels>(
-                d, k, sets.grid, *set.cells, set.x, set.y, set.z, px, py, pz, r2_min,
-                [&](size_t j, auto, V gx, V gy, V gz) {
-                    const V psi = hn::LoadU(d, set.psi + j);
-                    sx = hn::MulAdd(psi, gx, sx), sy = hn::MulAdd(psi, gy, sy);
-                    sz = hn::MulAdd(psi, gz, sz);
-                });
-            out[0] += sum_lanes(d, sx), out[1] += sum_lanes(d, sy), out[2] += sum_lanes(d, sz);
-        });
-    });
-}
-
-template <class Kernels>
-void factor_block(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                  float* alpha, size_t begin, size_t end) {
+void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                  PairGradients& pairs, float* alpha, size_t begin, size_t end) {
     const KernelConstants& kc = params.kernel;
     const float m = fluid.mass, r2_min = 1e-12f * kc.h2;
+    PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
+    block.used = 0;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for (size_t i = begin; i < end; ++i) {
-        float g[3] = {0, 0, 0}, squares = 0.0f;
+        const float px = x[i], py = y[i], pz = z[i];
+        size_t candidates = 0;
+        const NeighbourRuns runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
+        for (int r = 0; r < runs.count; ++r) candidates += runs.end[r] - runs.begin[r];
+        block.make_room(candidates);  // kSlack covers a vector's overhang
+        pairs.first[i] = uint32_t(block.used);
+        float g[3] = {0, 0, 0}, squares = 0.0f, fluid_sum = 0.0f, boundary_sum = 0.0f;
+        size_t count = 0;
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
+            const hn::RebindToSigned<decltype(d)> di;
             const KernelVectors<decltype(d)> k(d, kc);
-            V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx;
-            for_each_gradient_vector<Kernels>(
-                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                fluid.x[i], fluid.y[i], fluid.z[i], r2_min, [&](size_t, auto, V gx, V gy, V gz) {
+            const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+            const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
+            V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx, rho = sx;
+            size_t used = block.used;
+            for_each_candidate_vector(
+                d, sets.grid, sets.fluid_cells, px, py, pz, [&](size_t j, auto lanes) {
+                    const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
+                    const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
+                    const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
+                    const V r2 = squared_norm(dx, dy, dz);
+                    const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
+                    if (hn::AllFalse(d, near)) return;
+                    rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
+                    count += hn::CountTrue(d, near);
+                    const auto pair = hn::And(near, hn::Ge(r2, vmin));
+                    const V safe_r2 = hn::Max(r2, vmin);
+                    const V inv_r = reciprocal_sqrt(d, safe_r2);
+                    const V grad = hn::IfThenElseZero(
+                        pair, hn::Mul(vm, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+                    const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
                     sx = hn::Add(sx, gx), sy = hn::Add(sy, gy), sz = hn::Add(sz, gz);
                     sq = hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::MulAdd(gz, gz, sq)));
+                    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
+                                      block.j.data() + used);
+                    hn::CompressStore(gx, pair, d, block.gx.data() + used);
+                    hn::CompressStore(gy, pair, d, block.gy.data() + used);
+                    used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
                 });
-            g[0] += m * sum_lanes(d, sx), g[1] += m * sum_lanes(d, sy),
-                g[2] += m * sum_lanes(d, sz);
-            squares += m * m * sum_lanes(d, sq);
+            block.used = used;
+            g[0] += sum_lanes(d, sx), g[1] += sum_lanes(d, sy), g[2] += sum_lanes(d, sz);
+            squares += sum_lanes(d, sq);
+            fluid_sum += sum_lanes(d, rho);
         });
-        add_boundary_gradients<Kernels>(sets, kc, fluid.x[i], fluid.y[i], fluid.z[i], r2_min, g);
+        pairs.last[i] = uint32_t(block.used);
+        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities.
+        float w[3] = {0, 0, 0}, flux = 0.0f;
+        for_each_boundary_set(sets, [&](const SetRef& set) {
+            with_lanes_for(set.size, [&](auto d) {
+                using V = hn::Vec<decltype(d)>;
+                const KernelVectors<decltype(d)> k(d, kc);
+                const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+                const V vmin = hn::Set(d, r2_min);
+                V sx = hn::Zero(d), sy = sx, sz = sx, sf = sx, rho = sx;
+                for_each_candidate_vector(
+                    d, sets.grid, *set.cells, px, py, pz, [&](size_t j, auto lanes) {
+                        const V dx = hn::Sub(vx, hn::LoadU(d, set.x + j));
+                        const V dy = hn::Sub(vy, hn::LoadU(d, set.y + j));
+                        const V dz = hn::Sub(vz, hn::LoadU(d, set.z + j));
+                        const V r2 = squared_norm(dx, dy, dz);
+                        const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
+                        if (hn::AllFalse(d, near)) return;
+                        const V psi = hn::LoadU(d, set.psi + j);
+                        rho = hn::Add(
+                            rho, hn::IfThenElseZero(near, hn::Mul(Kernels::density(k, r2), psi)));
+                        count += hn::CountTrue(d, near);
+                        const auto pair = hn::And(near, hn::Ge(r2, vmin));
+                        const V safe_r2 = hn::Max(r2, vmin);
+                        const V inv_r = reciprocal_sqrt(d, safe_r2);
+                        const V grad = hn::IfThenElseZero(
+                            pair,
+                            hn::Mul(psi, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+                        const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy),
+                                gz = hn::Mul(grad, dz);
+                        sx = hn::Add(sx, gx), sy = hn::Add(sy, gy), sz = hn::Add(sz, gz);
+                        if (set.ux) {
+                            sf = hn::MulAdd(hn::LoadU(d, set.ux + j), gx, sf);
+                            sf = hn::MulAdd(hn::LoadU(d, set.uy + j), gy, sf);
+                            sf = hn::MulAdd(hn::LoadU(d, set.uz + j), gz, sf);
+                        }
+                    });
+                w[0] += sum_lanes(d, sx), w[1] += sum_lanes(d, sy), w[2] += sum_lanes(d, sz);
+                flux += sum_lanes(d, sf);
+                boundary_sum += sum_lanes(d, rho);
+            });
+        });
+        fluid.density[i] = m * fluid_sum + boundary_sum;
+        fluid.neighbours[i] = uint16_t(std::min<size_t>(count - 1, 65535));  // self excluded
+        pairs.wall_x[i] = w[0], pairs.wall_y[i] = w[1], pairs.wall_z[i] = w[2];
+        pairs.wall_flux[i] = flux;
+        g[0] += w[0], g[1] += w[1], g[2] += w[2];
         const float denominator = g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + squares;
         alpha[i] = denominator > 0.0f ? 1.0f / denominator : 0.0f;
     }
 }
 
-template <class Kernels>
-void rate_block(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                float* rate, size_t begin, size_t end) {
-    const KernelConstants& kc = params.kernel;
-    const float m = fluid.mass, r2_min = 1e-12f * kc.h2;
-    for (size_t i = begin; i < end; ++i) {
-        float sum = 0.0f;
-        const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            const V ux = hn::Set(d, vxi), uy = hn::Set(d, vyi), uz = hn::Set(d, vzi);
-            V acc = hn::Zero(d);
-            for_each_gradient_vector<Kernels>(
-                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                fluid.x[i], fluid.y[i], fluid.z[i], r2_min, [&](size_t j, auto, V gx, V gy, V gz) {
-                    const V dvx = hn::Sub(ux, hn::LoadU(d, fluid.vx.data() + j));
-                    const V dvy = hn::Sub(uy, hn::LoadU(d, fluid.vy.data() + j));
-                    const V dvz = hn::Sub(uz, hn::LoadU(d, fluid.vz.data() + j));
-                    acc = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::MulAdd(dvz, gz, acc)));
-                });
-            sum += m * sum_lanes(d, acc);
-        });
-        for_each_boundary_set(sets, [&](const SetRef& set) {
-            with_lanes_for(set.size, [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                const KernelVectors<decltype(d)> k(d, kc);
-                const V ux = hn::Set(d, vxi), uy = hn::Set(d, vyi), uz = hn::Set(d, vzi);
-                V acc = hn::Zero(d);
-                for_each_gradient_vector<Kernels>(
-                    d, k, sets.grid, *set.cells, set.x, set.y, set.z, fluid.x[i], fluid.y[i],
-                    fluid.z[i], r2_min, [&](size_t j, auto, V gx, V gy, V gz) {
-                        V dvx = ux, dvy = uy, dvz = uz;
-                        if (set.ux) {
-                            dvx = hn::Sub(dvx, hn::LoadU(d, set.ux + j));
-                            dvy = hn::Sub(dvy, hn::LoadU(d, set.uy + j));
-                            dvz = hn::Sub(dvz, hn::LoadU(d, set.uz + j));
-                        }
-                        const V dot = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::Mul(dvz, gz)));
-                        acc = hn::MulAdd(hn::LoadU(d, set.psi + j), dot, acc);
-                    });
-                sum += sum_lanes(d, acc);
-            });
-        });
-        rate[i] = sum;
+// Calls visit(idx, gx, gy, gz) for the vectors of particle i's pairs: the neighbours' indices
+// and m grad W_ij, lanes past the particle's last pair zero (index 0, gradient 0, so that
+// they add nothing).
+template <class D, class Visit>
+HWY_INLINE void for_each_pair_of(D d, const PairGradients& pairs, size_t i, Visit&& visit) {
+    const hn::RebindToSigned<D> di;
+    const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
+    const size_t n = hn::Lanes(d), last = pairs.last[i];
+    for (size_t p = pairs.first[i]; p < last; p += n) {
+        // Full loads (the block's slack keeps them inside its arrays), lanes past the end
+        // zeroed: Highway 1.0's MaskedLoad wants aligned addresses.
+        const auto lanes = hn::FirstN(d, last - p);
+        visit(hn::IfThenElseZero(hn::RebindMask(di, lanes), hn::LoadU(di, b.j.data() + p)),
+              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gx.data() + p)),
+              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gy.data() + p)),
+              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gz.data() + p)));
     }
 }
 
-template <class Kernels>
-void impulse_block(const NeighbourSets& sets, const FluidParams& params, float dt,
-                   const float* kappa, FluidState& fluid, size_t begin, size_t end) {
-    const KernelConstants& kc = params.kernel;
-    const float m = fluid.mass, r2_min = 1e-12f * kc.h2;
+void RateBlock(const PairGradients& pairs, const FluidState& fluid, float* rate, size_t begin,
+               size_t end) {
+    const hn::ScalableTag<float> d;
+    using V = hn::Vec<decltype(d)>;
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for (size_t i = begin; i < end; ++i) {
-        float s[3] = {0, 0, 0};
+        const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
+        const V ux = hn::Set(d, vxi), uy = hn::Set(d, vyi), uz = hn::Set(d, vzi);
+        V acc = hn::Zero(d);
+        for_each_pair_of(d, pairs, i, [&](auto j, V gx, V gy, V gz) {
+            const V dvx = hn::Sub(ux, hn::GatherIndex(d, vx, j));
+            const V dvy = hn::Sub(uy, hn::GatherIndex(d, vy, j));
+            const V dvz = hn::Sub(uz, hn::GatherIndex(d, vz, j));
+            acc = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::MulAdd(dvz, gz, acc)));
+        });
+        rate[i] = sum_lanes(d, acc) +
+                  (vxi * pairs.wall_x[i] + vyi * pairs.wall_y[i] + vzi * pairs.wall_z[i]) -
+                  pairs.wall_flux[i];
+    }
+}
+
+void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid,
+                  size_t begin, size_t end) {
+    const hn::ScalableTag<float> d;
+    using V = hn::Vec<decltype(d)>;
+    for (size_t i = begin; i < end; ++i) {
         const float ki = kappa[i];
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            const V vki = hn::Set(d, ki);
-            V sx = hn::Zero(d), sy = sx, sz = sx;
-            for_each_gradient_vector<Kernels>(
-                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                fluid.x[i], fluid.y[i], fluid.z[i], r2_min, [&](size_t j, auto, V gx, V gy, V gz) {
-                    const V f = hn::Add(vki, hn::LoadU(d, kappa + j));
-                    sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy);
-                    sz = hn::MulAdd(f, gz, sz);
-                });
-            s[0] += m * sum_lanes(d, sx), s[1] += m * sum_lanes(d, sy),
-                s[2] += m * sum_lanes(d, sz);
+        const V vki = hn::Set(d, ki);
+        V sx = hn::Zero(d), sy = sx, sz = sx;
+        for_each_pair_of(d, pairs, i, [&](auto j, V gx, V gy, V gz) {
+            const V f = hn::Add(vki, hn::GatherIndex(d, kappa, j));
+            sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy), sz = hn::MulAdd(f, gz, sz);
         });
         // The boundary mirrors kappa_i (sph/dfsph_stages.cpp).
-        float b[3] = {0, 0, 0};
-        add_boundary_gradients<Kernels>(sets, kc, fluid.x[i], fluid.y[i], fluid.z[i], r2_min, b);
-        s[0] += ki * b[0], s[1] += ki * b[1], s[2] += ki * b[2];
+        const float s[3] = {sum_lanes(d, sx) + ki * pairs.wall_x[i],
+                            sum_lanes(d, sy) + ki * pairs.wall_y[i],
+                            sum_lanes(d, sz) + ki * pairs.wall_z[i]};
         fluid.vx[i] -= dt * s[0], fluid.vy[i] -= dt * s[1], fluid.vz[i] -= dt * s[2];
     }
 }
 
-void FactorBlock(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                 float* alpha, size_t begin, size_t end) {
+void GatherBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                 PairGradients& pairs, float* alpha, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        factor_block<decltype(kernels)>(sets, params, fluid, alpha, begin, end);
-    });
-}
-
-void RateBlock(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-               float* rate, size_t begin, size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        rate_block<decltype(kernels)>(sets, params, fluid, rate, begin, end);
-    });
-}
-
-void ImpulseBlock(const NeighbourSets& sets, const FluidParams& params, float dt,
-                  const float* kappa, FluidState& fluid, size_t begin, size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        impulse_block<decltype(kernels)>(sets, params, dt, kappa, fluid, begin, end);
+        gather_block<decltype(kernels)>(sets, params, fluid, pairs, alpha, begin, end);
     });
 }
 
@@ -215,31 +229,30 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace buoy {
 
-HWY_EXPORT(FactorBlock);
+HWY_EXPORT(GatherBlock);
 HWY_EXPORT(RateBlock);
 HWY_EXPORT(ImpulseBlock);
 
-void simd_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* alpha) {
+void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                       PairGradients& pairs, float* alpha) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(FactorBlock)(sets, params, fluid, alpha, begin, end);
+        HWY_DYNAMIC_DISPATCH(GatherBlock)(sets, params, fluid, pairs, alpha, begin, end);
     });
 }
 
-void simd_density_rate(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* rate) {
+void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate) {
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(RateBlock)(sets, params, fluid, rate, begin, end);
+        HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, fluid, rate, begin, end);
     });
 }
 
-void simd_pressure_impulses(const NeighbourSets& sets, const FluidParams& params, float dt,
-                            const float* kappa, FluidState& fluid) {
+void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
+                            FluidState& fluid) {
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(ImpulseBlock)(sets, params, dt, kappa, fluid, begin, end);
+        HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, fluid, begin, end);
     });
 }
 

@@ -1,20 +1,22 @@
 #pragma once
 // SIMD (Highway, dynamic dispatch) versions of the DFSPH neighbour passes of
-// sph/dfsph_stages.cpp; each writes exactly what its scalar twin writes.
+// sph/dfsph_stages.cpp; each writes what its scalar twin writes (to float rounding).
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
+#include "sph/pair_gradients.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
 
+// The step's pairs (the same pairs, in the same order, as the scalar gathering), the density
+// and neighbour count of every particle (as compute_density) and
 // alpha[i] = 1 / (|sum m grad W + sum psi grad W|^2 + sum |m grad W|^2), 0 alone.
-void simd_dfsph_factor(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* alpha);
+void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                       PairGradients& pairs, float* alpha);
 // rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
-void simd_density_rate(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* rate);
+void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
 // v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib].
-void simd_pressure_impulses(const NeighbourSets& sets, const FluidParams& params, float dt,
-                            const float* kappa, FluidState& fluid);
+void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
+                            FluidState& fluid);
 
 }  // namespace buoy

@@ -1,0 +1,72 @@
+#pragma once
+// The kernel gradients of a step's particle pairs, gathered once for DFSPH's iterations.
+//
+// Between the factor alpha and the position update nothing moves, so each of the solvers'
+// dozen neighbour passes would find the same pairs and evaluate the same kernel gradients
+// again, over about six candidates per neighbour (27 cells of h^3 around a sphere of
+// 4.19 h^3). Here the pass that computes alpha writes, per fluid particle i, its fluid
+// neighbours j and m grad W_ij; the iterations read them back (a gather of v_j or kappa_j
+// per pair). The walls and bodies need no list: their velocities are fixed within the step,
+// so their share of every sum is a per-particle constant, sum_b psi_b grad W_ib and
+// sum_b psi_b u_b . grad W_ib.
+//
+// The pairs are kept per block of kSimdBlock particles (the unit the passes share out to
+// threads), each block in its own arrays, so a block is filled by one thread without any
+// prefix sum over all particles and a particle's list is the same for any thread count. The
+// arrays only grow: no allocation in a step once warm.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sph/simd/particle_blocks.hpp"
+
+namespace buoy {
+
+struct PairGradients {
+    struct Block {
+        std::vector<int32_t> j;         // fluid neighbour (index in the sorted arrays)
+        std::vector<float> gx, gy, gz;  // m grad W_ij [kg/m^4]
+        size_t used = 0;
+
+        // Room for `more` pairs after the used ones, plus a vector's worth of slack that the
+        // SIMD passes may load (and mask off) past a particle's last pair.
+        void make_room(size_t more) {
+            const size_t needed = used + more + kSlack;
+            if (needed <= j.size()) return;
+            const size_t size = std::max(needed, j.size() + j.size() / 4);  // amortized
+            // reserve first: resize alone would double the capacity
+            j.reserve(size), gx.reserve(size), gy.reserve(size), gz.reserve(size);
+            j.resize(size, 0), gx.resize(size, 0.0f), gy.resize(size, 0.0f), gz.resize(size, 0.0f);
+        }
+        static constexpr size_t kSlack = 64;  // lanes of the widest vector, at least
+    };
+    std::vector<Block> blocks;          // block b: particles [b kSimdBlock, (b+1) kSimdBlock)
+    std::vector<uint32_t> first, last;  // particle i's pairs: [first[i], last[i]) of its block
+    std::vector<float> wall_x, wall_y, wall_z;  // sum_b psi_b grad W_ib over walls and bodies
+    std::vector<float> wall_flux;               // sum_b psi_b u_b . grad W_ib (moving bodies)
+
+    size_t size() const { return first.size(); }
+    void resize(size_t n) {
+        blocks.resize((n + kSimdBlock - 1) / kSimdBlock);
+        first.resize(n), last.resize(n);
+        wall_x.resize(n), wall_y.resize(n), wall_z.resize(n), wall_flux.resize(n);
+    }
+    static const Block& block_of(const std::vector<Block>& blocks, size_t i) {
+        return blocks[i / kSimdBlock];
+    }
+    // Bytes held (capacity of the pair arrays included), for reports.
+    size_t bytes() const {
+        size_t total = size() * (2 * sizeof(uint32_t) + 4 * sizeof(float));
+        for (const Block& b : blocks)
+            total += b.j.capacity() * (sizeof(int32_t) + 3 * sizeof(float));
+        return total;
+    }
+    size_t pairs() const {
+        size_t total = 0;
+        for (const Block& b : blocks) total += b.used;
+        return total;
+    }
+};
+
+}  // namespace buoy
