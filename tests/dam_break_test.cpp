@@ -163,8 +163,8 @@ TEST(DamBreakDfsph, SurgeFrontStaysBehindRittersInviscidBound) {
     }
 }
 
-// NOT MET, as with WCSPH: the front runs up to 16.2 % ahead (T = 1.19; WCSPH 15.1 %), within
-// 10 % from T = 2.3 on (docs/validation.md). Disabled so the suite stays green.
+// NOT MET, as with WCSPH: the front runs up to 17.3 % ahead (T = 1.19; WCSPH 15.1 %), within
+// 10 % only by T = 2.98 (docs/validation.md). Disabled so the suite stays green.
 TEST(DamBreakDfsph, DISABLED_SurgeFrontWithinTenPercentOfExperiment) {
     const auto data = experiment();
     for (const auto& p : data.at("front")) {

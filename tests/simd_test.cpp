@@ -146,7 +146,8 @@ TEST(Simd, SetsSmallerThanAVectorAgree) {
 }
 
 // DFSPH's passes: the factor alpha and one density-solve iteration (its density rates and
-// pressure impulses), on the same state, against the scalar reference.
+// pressure impulses, the pressure walls' included), on the same state, against the scalar
+// reference.
 TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     SimdGuard guard;
     const World world = moving_world(KernelPair::Cubic);
@@ -157,17 +158,21 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     one_iteration.warm_start = false;
     const float dt = 0.002f;
     struct Result {
-        std::vector<float> alpha, dvx, dvy, dvz;
+        std::vector<float> alpha, dvx, dvy, dvz, wall_density;
         double error = 0.0;
     };
+    std::vector<float> wall_density;  // the scalar path's, the same input for every path
     auto evaluate = [&] {
         FluidState fluid = world.fluid();
         DfsphState state;
-        compute_density_and_factor(sets, params, fluid, state);
+        state.pressure_walls = true;  // the walls' rows and pairs too
+        state.alpha_cap = state.walls.alpha_cap = kAlphaCapFactor * lattice_alpha(params);
+        compute_density_and_factor(sets, params, fluid, state, &world.wall_share());
         // The solve on the same densities for every path (each path's own differ in the last
         // bits, and the solve's error is rho - rho0, about 1e-3 rho).
         fluid.density = world.fluid().density;
-        Result r{state.alpha, {}, {}, {}, 0.0};
+        if (!wall_density.empty()) state.walls.density = wall_density;
+        Result r{state.alpha, {}, {}, {}, state.walls.density, 0.0};
         r.error = solve_density(params, dt, one_iteration, fluid, state).mean_error;
         for (size_t i = 0; i < fluid.size(); ++i) {
             r.dvx.push_back(fluid.vx[i] - world.fluid().vx[i]);
@@ -178,6 +183,7 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     };
     set_simd_mode(SimdMode::Scalar);
     const Result scalar = evaluate();
+    wall_density = scalar.wall_density;
     double largest = 0.0;  // the correction field's scale
     for (size_t i = 0; i < scalar.dvx.size(); ++i)
         largest = std::max(largest, std::sqrt(double(scalar.dvx[i]) * scalar.dvx[i] +

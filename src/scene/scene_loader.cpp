@@ -46,7 +46,7 @@ SolverDef read_solver(const JsonReader& r) {
     if (r.has("dfsph")) {
         const JsonReader d = r.child("dfsph");
         d.expect_object({"density_error", "divergence_error", "min_iterations", "max_iterations",
-                         "warm_start"});
+                         "warm_start", "boundary"});
         DfsphDef& f = s.dfsph;
         f.density_tolerance = float(d.number("density_error", f.density_tolerance));
         if (!(f.density_tolerance > 0.0f && f.density_tolerance < 0.1f))
@@ -61,6 +61,10 @@ SolverDef read_solver(const JsonReader& r) {
         if (!(f.min_iterations >= 0 && f.min_iterations <= f.max_iterations))
             d.fail("min_iterations", "must be between 0 and max_iterations");
         f.warm_start = d.boolean("warm_start", f.warm_start);
+        const std::string boundary = d.string("boundary", "pressure");
+        if (boundary != "pressure" && boundary != "mirror")
+            d.fail("boundary", "must be \"pressure\" or \"mirror\"");
+        f.pressure_walls = boundary == "pressure";
     }
     s.particle_spacing = float(r.number("particle_spacing", s.particle_spacing));
     positive(r, "particle_spacing", s.particle_spacing);

@@ -37,6 +37,9 @@ struct DfsphDef {
     int min_iterations = 2;               // of the density solver
     int max_iterations = 100;             // of each solver
     bool warm_start = true;  // start from last step's kappa (Bender & Koschier 2017, sec. 4.3)
+    // "pressure": the walls solve for their own pressure (DfsphState::pressure_walls);
+    // "mirror": they push with the fluid particle's (Akinci et al. 2012), faster.
+    bool pressure_walls = true;
 };
 
 struct SolverDef {

@@ -85,13 +85,18 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
     // sphere of the support radius, with room for the arrays' growth.
     const double f = def.solver.support_factor;
+    const double pair_bytes = 1.5 * 4.19 * f * f * f * double(sizeof(int32_t) + 3 * sizeof(float));
     const double dfsph_bytes =
         def.solver.is_dfsph()
-            ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
-                  1.5 * 4.19 * f * f * f * double(sizeof(int32_t) + 3 * sizeof(float))
+            ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes
+            : 0.0;
+    // Pressure walls: a wall particle's arrays and its fluid pairs (half a sphere, at most).
+    const double wall_dfsph_bytes =
+        def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
+            ? double(DfsphState::Walls::bytes_per_particle) + 0.5 * pair_bytes
             : 0.0;
     const double bytes = fluid * (double(kBytesPerFluidParticle) + dfsph_bytes) +
-                         boundary * double(kBytesPerWallParticle) +
+                         boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) +
                          cells * 4.0 * double(1 + omp_get_max_threads());
     const double available = available_memory_bytes();
     char count[64];
@@ -174,6 +179,8 @@ World::World(const WorldDef& def) : def_(def) {
     params_.stiffness = sd.stiffness.value_or(c2);
     params_.no_slip = def.container.slip == Slip::NoSlip;
     dfsph_.alpha_cap = kAlphaCapFactor * lattice_alpha(params_);
+    dfsph_.pressure_walls = def.solver.dfsph.pressure_walls;
+    dfsph_.walls.alpha_cap = dfsph_.alpha_cap;
 
     // Domain: the container with room for the wall layers, and as much again above an open
     // top for splashes; particles leaving it are removed and counted.
@@ -338,7 +345,7 @@ void World::update_density_and_pressure() {
     BoundaryParticles& body_particles = bodies_->particles_to_update();
     DensityStats d;
     if (def_.solver.is_dfsph()) {
-        d = compute_density_and_factor(sets, params_, fluid_, dfsph_);
+        d = compute_density_and_factor(sets, params_, fluid_, dfsph_, &wall_share_);
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {

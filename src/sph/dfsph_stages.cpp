@@ -17,20 +17,28 @@ namespace {
 // fluid) are at the free surface: their density rate is not corrected, or the divergence
 // solver would glue the surface together (as in Bender & Koschier's implementation).
 constexpr int kSurfaceNeighbours = 20;
+// The pressure walls' Jacobi updates are relaxed by this factor. A wall's alpha_b counts only
+// the fluid's response to its own kappa_b; the fluid layer next to it answers the same error
+// with its own kappa at the same time, so the full update overshoots. Measured in the still
+// tank (docs/validation.md): 0.5, IISPH's relaxation (Ihmsen et al. 2014), leaves the column
+// moving at up to 0.04 m/s and the bottom pressure 1 % low or 1.5 % high depending on the
+// SIMD path; 0.7 moves at 0.07 m/s; 0.3 settles to 0.02 m/s within +0.5 ... +1 %.
+constexpr float kWallRelaxation = 0.3f;
 
-// The boundary mirrors kappa_i alone: psi_b kappa_i grad W_ib, as in Akinci et al. 2012 and
-// Bender & Koschier's implementation, and alpha_i is derived with it. Measured in a still tank
-// (docs/validation.md): stable, but the first fluid layer's pressure comes out well above
-// rho0 g H. Pushing with twice kappa_i (the boundary mirroring pressure and density in the
-// symmetric term, alpha derived with it), or with kappa_i + kappa_b extrapolated from the
-// fluid (Shepard), kept the column jittering at 0.6 m/s, with or without under-relaxation.
+// With "boundary": "mirror" a wall particle pushes with the fluid particle's kappa_i alone,
+// psi_b kappa_i grad W_ib, as in Akinci et al. 2012 and Bender & Koschier's implementation,
+// and alpha_i is derived with it. Measured in a still tank (docs/validation.md): stable, but
+// the first fluid layer's pressure comes out 38 % above rho0 g H, since it alone must hold
+// the column. Pushing with twice kappa_i, or kappa_i + kappa_b extrapolated from the fluid,
+// makes the solver's operator unsymmetric and kept the column jittering at 0.6 m/s; the
+// pressure walls (sph/dfsph_stages.hpp) keep it symmetric and the pressure right.
 
 // Fills the pairs of the particles [begin, end), one block, with their density (the WCSPH
 // summation, sph/wcsph_stages.cpp), neighbour count and factor alpha_i (Bender & Koschier
 // 2017, eq. 11, the boundary's share in the gradient sum): one pass over the grid.
 template <class Kernels>
-void gather_block(const NeighbourSets& sets, const KernelConstants& k, FluidState& fluid,
-                  PairGradients& pairs, float* alpha, size_t begin, size_t end) {
+void gather_block(const NeighbourSets& sets, const KernelConstants& k, bool wall_pairs,
+                  FluidState& fluid, PairGradients& pairs, float* alpha, size_t begin, size_t end) {
     PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
     block.used = 0;
     const float m = fluid.mass;
@@ -56,11 +64,12 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, FluidStat
                                gx += ax, gy += ay, gz += az;
                                squares += ax * ax + ay * ay + az * az;
                            });
-        pairs.last[i] = uint32_t(block.used);
-        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities.
+        pairs.split[i] = uint32_t(block.used);
+        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities;
+        // with pressure walls, the walls' pairs too.
         float boundary_sum = 0.0f, wx = 0.0f, wy = 0.0f, wz = 0.0f, flux = 0.0f;
         auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells,
-                                const float* ux, const float* uy, const float* uz) {
+                                const float* ux, const float* uy, const float* uz, bool store) {
             for_each_neighbour(sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi,
                                zi, k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
                                    boundary_sum += set.psi[b] * Kernels::density(k, r2);
@@ -68,15 +77,22 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, FluidStat
                                    if (r2 < r2_min) return;
                                    const float g =
                                        set.psi[b] * Kernels::grad_over_r(k, std::sqrt(r2));
-                                   wx += g * dx, wy += g * dy, wz += g * dz;
-                                   if (ux) flux += g * (ux[b] * dx + uy[b] * dy + uz[b] * dz);
+                                   const float ax = g * dx, ay = g * dy, az = g * dz;
+                                   wx += ax, wy += ay, wz += az;
+                                   if (ux) flux += ux[b] * ax + uy[b] * ay + uz[b] * az;
+                                   if (!store) return;
+                                   block.make_room(1);
+                                   const size_t p = block.used++;
+                                   block.j[p] = int32_t(b);
+                                   block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
                                });
         };
-        add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr);
+        add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr, wall_pairs);
+        pairs.last[i] = uint32_t(block.used);
         if (sets.has_bodies()) {
             const BodyBoundary& body = *sets.bodies;
             add_boundary(body.particles, *sets.body_cells, body.vx.data(), body.vy.data(),
-                         body.vz.data());
+                         body.vz.data(), false);
         }
         fluid.density[i] = m * fluid_sum + boundary_sum;
         fluid.neighbours[i] = uint16_t(std::min(count - 1, 65535));  // self is not a neighbour
@@ -88,12 +104,59 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, FluidStat
     }
 }
 
+// The pressure walls' rows, for the wall particles [begin, end), one block: each one's fluid
+// neighbours j and m grad W_bj, its density (its walls' share and the fluid's), how many
+// fluid neighbours it has, and its factor alpha_b = 1 / sum_j |m grad W_bj|^2 (a wall does
+// not move: only the fluid's response to its kappa_b counts).
+template <class Kernels>
+void gather_wall_block(const NeighbourSets& sets, const KernelConstants& k, const float* share,
+                       const FluidState& fluid, DfsphState::Walls& walls, size_t begin,
+                       size_t end) {
+    PairGradients& pairs = walls.pairs;
+    PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
+    block.used = 0;
+    const float m = fluid.mass;
+    const float r2_min = 1e-12f * k.h2;
+    const BoundaryParticles& w = sets.boundary;
+    for (size_t b = begin; b < end; ++b) {
+        pairs.first[b] = uint32_t(block.used);
+        float fluid_sum = 0.0f, squares = 0.0f;
+        for_each_neighbour(sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(),
+                           fluid.z.data(), w.x[b], w.y[b], w.z[b], k.h2,
+                           [&](uint32_t j, float dx, float dy, float dz, float r2) {
+                               fluid_sum += Kernels::density(k, r2);
+                               if (r2 < r2_min) return;
+                               const float g = m * Kernels::grad_over_r(k, std::sqrt(r2));
+                               const float ax = g * dx, ay = g * dy, az = g * dz;
+                               block.make_room(1);
+                               const size_t p = block.used++;
+                               block.j[p] = int32_t(j);
+                               block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
+                               squares += ax * ax + ay * ay + az * az;
+                           });
+        pairs.split[b] = pairs.last[b] = uint32_t(block.used);
+        walls.density[b] = share[b] + m * fluid_sum;
+        walls.alpha[b] = squares > 0.0f ? std::min(1.0f / squares, walls.alpha_cap) : 0.0f;
+    }
+}
+
+// D rho_b / Dt = sum_j m (0 - v_j) . grad W_bj for a wall particle.
+inline float wall_density_rate(const PairGradients& pairs, const FluidState& fluid, size_t b) {
+    const PairGradients::Block& blk = PairGradients::block_of(pairs.blocks, b);
+    float rate = 0.0f;
+    for (uint32_t p = pairs.first[b]; p < pairs.last[b]; ++p) {
+        const size_t j = size_t(blk.j[p]);
+        rate -= fluid.vx[j] * blk.gx[p] + fluid.vy[j] * blk.gy[p] + fluid.vz[j] * blk.gz[p];
+    }
+    return rate;
+}
+
 // D rho_i / Dt = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
 inline float density_rate(const PairGradients& pairs, const FluidState& fluid, size_t i) {
     const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
     const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
     float rate = 0.0f;
-    for (uint32_t p = pairs.first[i]; p < pairs.last[i]; ++p) {
+    for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
         const size_t j = size_t(b.j[p]);
         rate += (vxi - fluid.vx[j]) * b.gx[p] + (vyi - fluid.vy[j]) * b.gy[p] +
                 (vzi - fluid.vz[j]) * b.gz[p];
@@ -102,10 +165,11 @@ inline float density_rate(const PairGradients& pairs, const FluidState& fluid, s
            pairs.wall_flux[i];
 }
 
-// v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib] for all i:
-// the symmetric pressure impulse of p = kappa rho^2 (momentum-conserving between fluid
-// particles), the boundary mirroring kappa_i.
-void apply_impulses(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid) {
+// v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b (kappa_i + kappa_b) grad W_ib]
+// for all i: the symmetric pressure impulse of p = kappa rho^2 (momentum-conserving between
+// fluid particles), the boundary mirroring kappa_i, plus the pressure walls' own kappa_b.
+void apply_impulses(const PairGradients& pairs, float dt, const float* kappa,
+                    const float* kappa_wall, FluidState& fluid) {
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -113,22 +177,27 @@ void apply_impulses(const PairGradients& pairs, float dt, const float* kappa, Fl
         const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
         const float ki = kappa[i];
         float sx = 0.0f, sy = 0.0f, sz = 0.0f;
-        for (uint32_t p = pairs.first[i]; p < pairs.last[i]; ++p) {
+        for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
             const float f = ki + kappa[b.j[p]];
             sx += f * b.gx[p], sy += f * b.gy[p], sz += f * b.gz[p];
         }
         sx += ki * pairs.wall_x[i], sy += ki * pairs.wall_y[i], sz += ki * pairs.wall_z[i];
+        for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) {
+            const float f = kappa_wall[b.j[p]];
+            sx += f * b.gx[p], sy += f * b.gy[p], sz += f * b.gz[p];
+        }
         // Only velocities are written and only kappa is read: the loop is order-free.
         fluid.vx[i] -= dt * sx, fluid.vy[i] -= dt * sy, fluid.vz[i] -= dt * sz;
     }
 }
 
 // The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp).
-void impulses(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid) {
+void impulses(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
+              FluidState& fluid) {
     if (simd_mode() == SimdMode::Scalar)
-        apply_impulses(pairs, dt, kappa, fluid);
+        apply_impulses(pairs, dt, kappa, kappa_wall, fluid);
     else
-        simd_pressure_impulses(pairs, dt, kappa, fluid);
+        simd_pressure_impulses(pairs, dt, kappa, kappa_wall, fluid);
 }
 
 void density_rates(const PairGradients& pairs, const FluidState& fluid, float* rate) {
@@ -138,13 +207,24 @@ void density_rates(const PairGradients& pairs, const FluidState& fluid, float* r
     for (long i = 0; i < n; ++i) rate[i] = density_rate(pairs, fluid, size_t(i));
 }
 
+void wall_density_rates(const DfsphState& state, const FluidState& fluid, float* rate) {
+    if (simd_mode() != SimdMode::Scalar)
+        return simd_wall_density_rate(state.walls.pairs, fluid, rate);
+    const long n = long(state.walls.pairs.size());
+#pragma omp parallel for schedule(static)
+    for (long b = 0; b < n; ++b) rate[b] = wall_density_rate(state.walls.pairs, fluid, size_t(b));
+}
+
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
-// rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total.
+// rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total; the
+// pressure walls' likewise (walls.source, total_wall). The error is the fluid's mean.
 template <class Measure>
 SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min_iterations,
-                   int max_iterations, std::vector<float>& total, FluidState& fluid,
-                   DfsphState& state, Measure&& measure) {
+                   int max_iterations, std::vector<float>& total, std::vector<float>& total_wall,
+                   FluidState& fluid, DfsphState& state, Measure&& measure) {
     const long n = long(fluid.size());
+    const long nw = state.pressure_walls ? long(state.walls.pairs.size()) : 0;
+    DfsphState::Walls& w = state.walls;
     const double rho0 = params.rest_density;
     SolveStats stats;
     if (n == 0) return stats;
@@ -163,7 +243,13 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
             total[i] += state.source[i];
             state.applied[i] += state.source[i];
         }
-        impulses(state.pairs, dt, state.source.data(), fluid);
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < nw; ++b) {
+            w.source[b] *= kWallRelaxation * w.alpha[b] * inv_dt2;
+            total_wall[b] += w.source[b];
+            w.applied[b] += w.source[b];
+        }
+        impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid);
         stats.mean_error = error();
         ++stats.iterations;
     }
@@ -200,15 +286,29 @@ float lattice_alpha(const FluidParams& params) {
 }
 
 DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
-                                        FluidState& fluid, DfsphState& state) {
+                                        FluidState& fluid, DfsphState& state,
+                                        const std::vector<float>* wall_share) {
     state.resize(fluid.size());
     state.pairs.resize(fluid.size());
+    const bool walls = state.pressure_walls && wall_share != nullptr;
+    if (walls) {
+        state.walls.resize(sets.boundary.size());
+        if (simd_mode() != SimdMode::Scalar)
+            simd_gather_wall_pairs(sets, params, wall_share->data(), fluid, state.walls);
+        else
+            with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+                for_each_particle_block(sets.boundary.size(), [&](size_t begin, size_t end) {
+                    gather_wall_block<decltype(kernels)>(sets, params.kernel, wall_share->data(),
+                                                         fluid, state.walls, begin, end);
+                });
+            });
+    }
     if (simd_mode() != SimdMode::Scalar)
-        simd_gather_pairs(sets, params, fluid, state.pairs, state.alpha.data());
+        simd_gather_pairs(sets, params, walls, fluid, state.pairs, state.alpha.data());
     else
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-                gather_block<decltype(kernels)>(sets, params.kernel, fluid, state.pairs,
+                gather_block<decltype(kernels)>(sets, params.kernel, walls, fluid, state.pairs,
                                                 state.alpha.data(), begin, end);
             });
         });
@@ -225,18 +325,25 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
                             FluidState& fluid, DfsphState& state) {
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
+    DfsphState::Walls& w = state.walls;
+    const long nw = state.pressure_walls ? long(w.pairs.size()) : 0;
     std::vector<float>& total = state.kappa_divergence;
+    std::vector<float>& total_wall = w.kappa_divergence;
     // The divergence solve opens the step: what it applies starts the step's pressure.
     if (settings.warm_start) {
         // Half of last step's kappa, as in Bender & Koschier's implementation: the full one
         // overshoots where the flow has changed.
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] = 0.5f * total[i];
-        impulses(state.pairs, dt, state.applied.data(), fluid);
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < nw; ++b) w.applied[b] = 0.5f * total_wall[b];
+        impulses(state.pairs, dt, state.applied.data(), w.applied.data(), fluid);
     } else {
         std::fill(state.applied.begin(), state.applied.end(), 0.0f);
+        std::fill(w.applied.begin(), w.applied.end(), 0.0f);
     }
     std::fill(total.begin(), total.end(), 0.0f);
+    std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
     auto measure = [&] {
         density_rates(state.pairs, fluid, state.source.data());
@@ -246,22 +353,32 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
             state.source[i] = inside ? dt * std::max(0.0f, state.source[i]) : 0.0f;
         }
     };
+    // The walls take no part in the divergence solve (their sources stay 0): in the still
+    // tank it did not settle the column better (0.042 against 0.038 m/s at a relaxation of
+    // 0.5) and would cost a pass per iteration.
+    std::fill(w.source.begin(), w.source.end(), 0.0f);
     return iterate(params, dt, settings.divergence_tolerance, 1, settings.max_iterations, total,
-                   fluid, state, measure);
+                   total_wall, fluid, state, measure);
 }
 
 SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& settings,
                          FluidState& fluid, DfsphState& state) {
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
+    DfsphState::Walls& w = state.walls;
+    const long nw = state.pressure_walls ? long(w.pairs.size()) : 0;
     const float rho0 = params.rest_density;
     std::vector<float>& total = state.kappa_density;
+    std::vector<float>& total_wall = w.kappa_density;
     if (settings.warm_start) {
-        impulses(state.pairs, dt, total.data(), fluid);
+        impulses(state.pairs, dt, total.data(), total_wall.data(), fluid);
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] += total[i];
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < nw; ++b) w.applied[b] += total_wall[b];
     }
     std::fill(total.begin(), total.end(), 0.0f);
+    std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
     auto measure = [&] {
         density_rates(state.pairs, fluid, state.source.data());
@@ -270,9 +387,16 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
             const float predicted = fluid.density[i] + dt * state.source[i];
             state.source[i] = std::max(0.0f, predicted - rho0);
         }
+        if (nw == 0) return;
+        wall_density_rates(state, fluid, w.source.data());
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < nw; ++b) {
+            const float predicted = w.density[b] + dt * w.source[b];
+            w.source[b] = std::max(0.0f, predicted - rho0);
+        }
     };
     return iterate(params, dt, settings.density_tolerance, settings.min_iterations,
-                   settings.max_iterations, total, fluid, state, measure);
+                   settings.max_iterations, total, total_wall, fluid, state, measure);
 }
 
 }  // namespace buoy

@@ -36,6 +36,27 @@ struct DfsphState {
     // The step's pairs and their m grad W_ij, gathered with alpha (sph/pair_gradients.hpp).
     PairGradients pairs;
 
+    // Pressure boundaries (when `pressure_walls`): the wall particles (walls and obstacles,
+    // sampled like fluid on its lattice with the fluid's mass) are unknowns of the solvers
+    // like fluid particles whose velocity is held at zero. A wall particle's density sums its
+    // fluid neighbours and its walls' share; the solvers keep it at rest density with a
+    // kappa_b >= 0 of its own, which pushes the fluid next to it by
+    // psi_b (kappa_i + kappa_b) grad W_ib, WCSPH's symmetric term. The operator stays the
+    // transpose of the density rate's, so the Jacobi iteration converges as it does without.
+    bool pressure_walls = false;
+    struct Walls {
+        PairGradients pairs;  // per wall particle: its fluid neighbours j, m grad W_bj
+        std::vector<float> alpha, density, kappa_density, kappa_divergence, applied, source;
+        float alpha_cap = 0.0f;  // as DfsphState::alpha_cap
+        void resize(size_t n) {
+            alpha.resize(n), density.resize(n), kappa_density.resize(n, 0.0f);
+            kappa_divergence.resize(n, 0.0f), applied.resize(n, 0.0f), source.resize(n, 0.0f);
+            pairs.resize(n);
+        }
+        // Bytes held per wall particle, its pairs left out (PairGradients::bytes).
+        static constexpr size_t bytes_per_particle = 6 * sizeof(float);
+    } walls;
+
     void resize(size_t n) {
         alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
         applied.resize(n, 0.0f), source.resize(n);
@@ -60,8 +81,11 @@ constexpr float kAlphaCapFactor = 5.0f;
 // The density and neighbour count of every particle (as compute_density), its alpha_i, and
 // the step's pairs in state.pairs that the solvers below use, in one pass over the grid:
 // call it after the fluid has moved and before they run.
+// With pressure_walls, wall_share is each wall particle's density from the walls alone
+// (compute_wall_share).
 DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
-                                        FluidState& fluid, DfsphState& state);
+                                        FluidState& fluid, DfsphState& state,
+                                        const std::vector<float>* wall_share = nullptr);
 
 // Makes the velocity field divergence-free: D rho_i / Dt = 0 where the fluid is compressing
 // (Bender & Koschier 2017, sec. 4.1). dt converts the stored kappa to impulses.

@@ -41,15 +41,18 @@ struct PairGradients {
         }
         static constexpr size_t kSlack = 64;  // lanes of the widest vector, at least
     };
-    std::vector<Block> blocks;          // block b: particles [b kSimdBlock, (b+1) kSimdBlock)
-    std::vector<uint32_t> first, last;  // particle i's pairs: [first[i], last[i]) of its block
+    std::vector<Block> blocks;  // block b: particles [b kSimdBlock, (b+1) kSimdBlock)
+    // Particle i's pairs in its block: fluid neighbours [first[i], split[i]), then wall
+    // particles (their indices into the walls' arrays) [split[i], last[i]) when the walls
+    // carry their own pressure (DfsphState::walls).
+    std::vector<uint32_t> first, split, last;
     std::vector<float> wall_x, wall_y, wall_z;  // sum_b psi_b grad W_ib over walls and bodies
     std::vector<float> wall_flux;               // sum_b psi_b u_b . grad W_ib (moving bodies)
 
     size_t size() const { return first.size(); }
     void resize(size_t n) {
         blocks.resize((n + kSimdBlock - 1) / kSimdBlock);
-        first.resize(n), last.resize(n);
+        first.resize(n), split.resize(n), last.resize(n);
         wall_x.resize(n), wall_y.resize(n), wall_z.resize(n), wall_flux.resize(n);
     }
     static const Block& block_of(const std::vector<Block>& blocks, size_t i) {
@@ -57,7 +60,7 @@ struct PairGradients {
     }
     // Bytes held (capacity of the pair arrays included), for reports.
     size_t bytes() const {
-        size_t total = size() * (2 * sizeof(uint32_t) + 4 * sizeof(float));
+        size_t total = size() * (3 * sizeof(uint32_t) + 4 * sizeof(float));
         for (const Block& b : blocks)
             total += b.j.capacity() * (sizeof(int32_t) + 3 * sizeof(float));
         return total;

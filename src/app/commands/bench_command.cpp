@@ -93,10 +93,16 @@ int bench_command(const BenchOptions& o) {
         const double grid_bytes = 4.0 * double(world->grid().cell_count()) * double(1 + threads);
         // DFSPH adds its solver arrays (sorted with the particles: 3 carried) and the step's
         // pairs, as held.
-        const double dfsph_bytes =
-            def.solver.is_dfsph() ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
-                                        double(world->dfsph().pairs.bytes()) / double(fluid)
-                                  : 0.0;
+        double dfsph_bytes = 0.0;
+        if (def.solver.is_dfsph()) {
+            const DfsphState& state = world->dfsph();
+            dfsph_bytes = double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
+                          double(state.pairs.bytes()) / double(fluid);
+            if (state.pressure_walls)
+                dfsph_bytes += double(DfsphState::Walls::bytes_per_particle * wall +
+                                      state.walls.pairs.bytes()) /
+                               double(fluid);
+        }
         const double bytes_per_particle =
             double(kBytesPerFluidParticle) + dfsph_bytes +
             (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);

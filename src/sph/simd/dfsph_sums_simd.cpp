@@ -9,6 +9,7 @@
 
 #include <hwy/highway.h>
 
+#include "sph/dfsph_stages.hpp"
 #include "sph/simd/dfsph_sums_simd.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
@@ -28,21 +29,32 @@ HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
 // f(d, ...) with full vectors or one lane depending on the set's size.
 struct SetRef {
     const CellRanges* cells;
-    const float *x, *y, *z, *psi, *ux, *uy, *uz;  // psi etc. null for the fluid
+    const float *x, *y, *z, *psi, *ux, *uy, *uz;  // ux etc. null for the walls
     size_t size;
+    bool store;  // the pairs are kept (the pressure walls)
 };
 
+// Calls f(set) for the walls (their pairs kept when store_walls), then the bodies.
 template <class F>
-HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, F&& f) {
+HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, bool store_walls, F&& f) {
     const BoundaryParticles& w = sets.boundary;
     f(SetRef{&sets.boundary_cells, w.x.data(), w.y.data(), w.z.data(), w.psi.data(), nullptr,
-             nullptr, nullptr, w.size()});
+             nullptr, nullptr, w.size(), store_walls});
     if (sets.has_bodies()) {
         const BodyBoundary& b = *sets.bodies;
         const BoundaryParticles& q = b.particles;
         f(SetRef{sets.body_cells, q.x.data(), q.y.data(), q.z.data(), q.psi.data(), b.vx.data(),
-                 b.vy.data(), b.vz.data(), q.size()});
+                 b.vy.data(), b.vz.data(), q.size(), false});
     }
+}
+
+// How many candidates the grid's runs around p hold (a bound on the pairs found there).
+HWY_INLINE size_t candidate_count(const GridGeometry& g, const CellRanges& cells, float px,
+                                  float py, float pz) {
+    size_t candidates = 0;
+    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
+    for (int r = 0; r < runs.count; ++r) candidates += runs.end[r] - runs.begin[r];
+    return candidates;
 }
 
 // Writes the pairs of the particles [begin, end), one block, with their density (as
@@ -50,8 +62,8 @@ HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, F&& f) {
 // each candidate vector that hold a pair are compressed into the block's arrays, in lane
 // order, so the list is the scalar gathering's.
 template <class Kernels>
-void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  PairGradients& pairs, float* alpha, size_t begin, size_t end) {
+void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
+                  FluidState& fluid, PairGradients& pairs, float* alpha, size_t begin, size_t end) {
     const KernelConstants& kc = params.kernel;
     const float m = fluid.mass, r2_min = 1e-12f * kc.h2;
     PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
@@ -59,9 +71,8 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidSta
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for (size_t i = begin; i < end; ++i) {
         const float px = x[i], py = y[i], pz = z[i];
-        size_t candidates = 0;
-        const NeighbourRuns runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
-        for (int r = 0; r < runs.count; ++r) candidates += runs.end[r] - runs.begin[r];
+        size_t candidates = candidate_count(sets.grid, sets.fluid_cells, px, py, pz);
+        if (wall_pairs) candidates += candidate_count(sets.grid, sets.boundary_cells, px, py, pz);
         block.make_room(candidates);  // kSlack covers a vector's overhang
         pairs.first[i] = uint32_t(block.used);
         float g[3] = {0, 0, 0}, squares = 0.0f, fluid_sum = 0.0f, boundary_sum = 0.0f;
@@ -103,12 +114,14 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidSta
             squares += sum_lanes(d, sq);
             fluid_sum += sum_lanes(d, rho);
         });
-        pairs.last[i] = uint32_t(block.used);
-        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities.
+        pairs.split[i] = uint32_t(block.used);
+        // The walls and bodies: density, gradient sum and its flux of the bodies' velocities;
+        // with pressure walls, the walls' pairs too.
         float w[3] = {0, 0, 0}, flux = 0.0f;
-        for_each_boundary_set(sets, [&](const SetRef& set) {
+        for_each_boundary_set(sets, wall_pairs, [&](const SetRef& set) {
             with_lanes_for(set.size, [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
+                const hn::RebindToSigned<decltype(d)> di;
                 const KernelVectors<decltype(d)> k(d, kc);
                 const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
                 const V vmin = hn::Set(d, r2_min);
@@ -139,12 +152,20 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidSta
                             sf = hn::MulAdd(hn::LoadU(d, set.uy + j), gy, sf);
                             sf = hn::MulAdd(hn::LoadU(d, set.uz + j), gz, sf);
                         }
+                        if (!set.store) return;
+                        const size_t used = block.used;
+                        hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
+                                          block.j.data() + used);
+                        hn::CompressStore(gx, pair, d, block.gx.data() + used);
+                        hn::CompressStore(gy, pair, d, block.gy.data() + used);
+                        block.used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
                     });
                 w[0] += sum_lanes(d, sx), w[1] += sum_lanes(d, sy), w[2] += sum_lanes(d, sz);
                 flux += sum_lanes(d, sf);
                 boundary_sum += sum_lanes(d, rho);
             });
         });
+        pairs.last[i] = uint32_t(block.used);
         fluid.density[i] = m * fluid_sum + boundary_sum;
         fluid.neighbours[i] = uint16_t(std::min<size_t>(count - 1, 65535));  // self excluded
         pairs.wall_x[i] = w[0], pairs.wall_y[i] = w[1], pairs.wall_z[i] = w[2];
@@ -155,15 +176,16 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, FluidSta
     }
 }
 
-// Calls visit(idx, gx, gy, gz) for the vectors of particle i's pairs: the neighbours' indices
-// and m grad W_ij, lanes past the particle's last pair zero (index 0, gradient 0, so that
-// they add nothing).
+// Calls visit(idx, gx, gy, gz) for the vectors of particle i's pairs [first, last) of its
+// block: the neighbours' indices and m grad W_ij, lanes past `last` zero (index 0, gradient
+// 0, so that they add nothing).
 template <class D, class Visit>
-HWY_INLINE void for_each_pair_of(D d, const PairGradients& pairs, size_t i, Visit&& visit) {
+HWY_INLINE void for_each_pair_of(D d, const PairGradients& pairs, size_t i, size_t first,
+                                 size_t last, Visit&& visit) {
     const hn::RebindToSigned<D> di;
     const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
-    const size_t n = hn::Lanes(d), last = pairs.last[i];
-    for (size_t p = pairs.first[i]; p < last; p += n) {
+    const size_t n = hn::Lanes(d);
+    for (size_t p = first; p < last; p += n) {
         // Full loads (the block's slack keeps them inside its arrays), lanes past the end
         // zeroed: Highway 1.0's MaskedLoad wants aligned addresses.
         const auto lanes = hn::FirstN(d, last - p);
@@ -183,28 +205,35 @@ void RateBlock(const PairGradients& pairs, const FluidState& fluid, float* rate,
         const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
         const V ux = hn::Set(d, vxi), uy = hn::Set(d, vyi), uz = hn::Set(d, vzi);
         V acc = hn::Zero(d);
-        for_each_pair_of(d, pairs, i, [&](auto j, V gx, V gy, V gz) {
-            const V dvx = hn::Sub(ux, hn::GatherIndex(d, vx, j));
-            const V dvy = hn::Sub(uy, hn::GatherIndex(d, vy, j));
-            const V dvz = hn::Sub(uz, hn::GatherIndex(d, vz, j));
-            acc = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::MulAdd(dvz, gz, acc)));
-        });
+        for_each_pair_of(
+            d, pairs, i, pairs.first[i], pairs.split[i], [&](auto j, V gx, V gy, V gz) {
+                const V dvx = hn::Sub(ux, hn::GatherIndex(d, vx, j));
+                const V dvy = hn::Sub(uy, hn::GatherIndex(d, vy, j));
+                const V dvz = hn::Sub(uz, hn::GatherIndex(d, vz, j));
+                acc = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::MulAdd(dvz, gz, acc)));
+            });
         rate[i] = sum_lanes(d, acc) +
                   (vxi * pairs.wall_x[i] + vyi * pairs.wall_y[i] + vzi * pairs.wall_z[i]) -
                   pairs.wall_flux[i];
     }
 }
 
-void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, FluidState& fluid,
-                  size_t begin, size_t end) {
+void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
+                  FluidState& fluid, size_t begin, size_t end) {
     const hn::ScalableTag<float> d;
     using V = hn::Vec<decltype(d)>;
     for (size_t i = begin; i < end; ++i) {
         const float ki = kappa[i];
         const V vki = hn::Set(d, ki);
         V sx = hn::Zero(d), sy = sx, sz = sx;
-        for_each_pair_of(d, pairs, i, [&](auto j, V gx, V gy, V gz) {
-            const V f = hn::Add(vki, hn::GatherIndex(d, kappa, j));
+        for_each_pair_of(
+            d, pairs, i, pairs.first[i], pairs.split[i], [&](auto j, V gx, V gy, V gz) {
+                const V f = hn::Add(vki, hn::GatherIndex(d, kappa, j));
+                sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy), sz = hn::MulAdd(f, gz, sz);
+            });
+        // The pressure walls' own kappa_b (sph/dfsph_stages.hpp).
+        for_each_pair_of(d, pairs, i, pairs.split[i], pairs.last[i], [&](auto b, V gx, V gy, V gz) {
+            const V f = hn::GatherIndex(d, kappa_wall, b);
             sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy), sz = hn::MulAdd(f, gz, sz);
         });
         // The boundary mirrors kappa_i (sph/dfsph_stages.cpp).
@@ -215,11 +244,92 @@ void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, Flui
     }
 }
 
-void GatherBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                 PairGradients& pairs, float* alpha, size_t begin, size_t end) {
+void GatherBlock(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
+                 FluidState& fluid, PairGradients& pairs, float* alpha, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        gather_block<decltype(kernels)>(sets, params, fluid, pairs, alpha, begin, end);
+        gather_block<decltype(kernels)>(sets, params, wall_pairs, fluid, pairs, alpha, begin, end);
     });
+}
+
+// The pressure walls' rows for the wall particles [begin, end), one block: as
+// gather_wall_block of sph/dfsph_stages.cpp.
+template <class Kernels>
+void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, const float* share,
+                       const FluidState& fluid, DfsphState::Walls& walls, size_t begin,
+                       size_t end) {
+    const KernelConstants& kc = params.kernel;
+    const float m = fluid.mass, r2_min = 1e-12f * kc.h2;
+    PairGradients& pairs = walls.pairs;
+    PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
+    block.used = 0;
+    const BoundaryParticles& wp = sets.boundary;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    for (size_t b = begin; b < end; ++b) {
+        const float px = wp.x[b], py = wp.y[b], pz = wp.z[b];
+        block.make_room(candidate_count(sets.grid, sets.fluid_cells, px, py, pz));
+        pairs.first[b] = uint32_t(block.used);
+        float squares = 0.0f, fluid_sum = 0.0f;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            const hn::RebindToSigned<decltype(d)> di;
+            const KernelVectors<decltype(d)> k(d, kc);
+            const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+            const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
+            V sq = hn::Zero(d), rho = sq;
+            for_each_candidate_vector(
+                d, sets.grid, sets.fluid_cells, px, py, pz, [&](size_t j, auto lanes) {
+                    const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
+                    const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
+                    const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
+                    const V r2 = squared_norm(dx, dy, dz);
+                    const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
+                    if (hn::AllFalse(d, near)) return;
+                    rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
+                    const auto pair = hn::And(near, hn::Ge(r2, vmin));
+                    const V safe_r2 = hn::Max(r2, vmin);
+                    const V inv_r = reciprocal_sqrt(d, safe_r2);
+                    const V grad = hn::IfThenElseZero(
+                        pair, hn::Mul(vm, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+                    const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
+                    sq = hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::MulAdd(gz, gz, sq)));
+                    const size_t used = block.used;
+                    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
+                                      block.j.data() + used);
+                    hn::CompressStore(gx, pair, d, block.gx.data() + used);
+                    hn::CompressStore(gy, pair, d, block.gy.data() + used);
+                    block.used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
+                });
+            squares += sum_lanes(d, sq);
+            fluid_sum += sum_lanes(d, rho);
+        });
+        pairs.split[b] = pairs.last[b] = uint32_t(block.used);
+        walls.density[b] = share[b] + m * fluid_sum;
+        walls.alpha[b] = squares > 0.0f ? std::min(1.0f / squares, walls.alpha_cap) : 0.0f;
+    }
+}
+
+void GatherWallBlock(const NeighbourSets& sets, const FluidParams& params, const float* share,
+                     const FluidState& fluid, DfsphState::Walls& walls, size_t begin, size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        gather_wall_block<decltype(kernels)>(sets, params, share, fluid, walls, begin, end);
+    });
+}
+
+// rate[b] = -sum_j m v_j . grad W_bj for the pressure walls.
+void WallRateBlock(const PairGradients& pairs, const FluidState& fluid, float* rate, size_t begin,
+                   size_t end) {
+    const hn::ScalableTag<float> d;
+    using V = hn::Vec<decltype(d)>;
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
+    for (size_t b = begin; b < end; ++b) {
+        V acc = hn::Zero(d);
+        for_each_pair_of(d, pairs, b, pairs.first[b], pairs.last[b], [&](auto j, V gx, V gy, V gz) {
+            acc = hn::MulAdd(hn::GatherIndex(d, vx, j), gx, acc);
+            acc = hn::MulAdd(hn::GatherIndex(d, vy, j), gy, acc);
+            acc = hn::MulAdd(hn::GatherIndex(d, vz, j), gz, acc);
+        });
+        rate[b] = -sum_lanes(d, acc);
+    }
 }
 
 }  // namespace HWY_NAMESPACE
@@ -230,14 +340,32 @@ HWY_AFTER_NAMESPACE();
 namespace buoy {
 
 HWY_EXPORT(GatherBlock);
+HWY_EXPORT(GatherWallBlock);
 HWY_EXPORT(RateBlock);
+HWY_EXPORT(WallRateBlock);
 HWY_EXPORT(ImpulseBlock);
 
-void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                       PairGradients& pairs, float* alpha) {
+void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
+                       FluidState& fluid, PairGradients& pairs, float* alpha) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(GatherBlock)(sets, params, fluid, pairs, alpha, begin, end);
+        HWY_DYNAMIC_DISPATCH(GatherBlock)
+        (sets, params, wall_pairs, fluid, pairs, alpha, begin, end);
+    });
+}
+
+void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
+                            const float* share, const FluidState& fluid, DfsphState::Walls& walls) {
+    simd_dispatched_target();
+    for_each_particle_block(sets.boundary.size(), [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(GatherWallBlock)(sets, params, share, fluid, walls, begin, end);
+    });
+}
+
+void simd_wall_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate) {
+    simd_dispatched_target();
+    for_each_particle_block(pairs.size(), [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, fluid, rate, begin, end);
     });
 }
 
@@ -249,10 +377,10 @@ void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, floa
 }
 
 void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
-                            FluidState& fluid) {
+                            const float* kappa_wall, FluidState& fluid) {
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, fluid, begin, end);
+        HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
     });
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // SIMD (Highway, dynamic dispatch) versions of the DFSPH neighbour passes of
 // sph/dfsph_stages.cpp; each writes what its scalar twin writes (to float rounding).
+#include "sph/dfsph_stages.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/pair_gradients.hpp"
@@ -11,12 +12,18 @@ namespace buoy {
 // The step's pairs (the same pairs, in the same order, as the scalar gathering), the density
 // and neighbour count of every particle (as compute_density) and
 // alpha[i] = 1 / (|sum m grad W + sum psi grad W|^2 + sum |m grad W|^2), 0 alone.
-void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                       PairGradients& pairs, float* alpha);
+void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
+                       FluidState& fluid, PairGradients& pairs, float* alpha);
+// The pressure walls' rows (DfsphState::Walls): pairs, density, fluid neighbours, alpha.
+void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
+                            const float* share, const FluidState& fluid, DfsphState::Walls& walls);
+// rate[b] = -sum_j m v_j . grad W_bj for the pressure walls.
+void simd_wall_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
 // rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
 void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
-// v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib].
+// v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b (kappa_i + kappa_b) grad W_ib],
+// kappa_b from kappa_wall for the pairs' walls (PairGradients::split).
 void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
-                            FluidState& fluid);
+                            const float* kappa_wall, FluidState& fluid);
 
 }  // namespace buoy
