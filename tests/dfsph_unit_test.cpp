@@ -74,8 +74,10 @@ TEST(Dfsph, SceneKeysAreReadAndChecked) {
     };
     const WorldDef def = parse_scene(
         scene(R"("density_error": 0.001, "divergence_error": 0.002, "max_iterations": 50,
-                 "min_iterations": 3, "warm_start": false)"),
+                 "min_iterations": 3, "warm_start": false, "boundary": "mirror")"),
         "t.json");
+    EXPECT_FALSE(def.solver.dfsph.pressure_walls);
+    EXPECT_TRUE(parse_scene(scene(""), "t.json").solver.dfsph.pressure_walls);  // the default
     EXPECT_TRUE(def.solver.is_dfsph());
     EXPECT_FLOAT_EQ(def.solver.dfsph.density_tolerance, 0.001f);
     EXPECT_FLOAT_EQ(def.solver.dfsph.divergence_tolerance, 0.002f);
@@ -86,7 +88,8 @@ TEST(Dfsph, SceneKeysAreReadAndChecked) {
          {std::pair{R"("density_error": 0)", "solver.dfsph.density_error"},
           std::pair{R"("max_iterations": 0)", "solver.dfsph.max_iterations"},
           std::pair{R"("min_iterations": 200)", "solver.dfsph.min_iterations"},
-          std::pair{R"("tolerance": 1)", "solver.dfsph.tolerance"}}) {
+          std::pair{R"("tolerance": 1)", "solver.dfsph.tolerance"},
+          std::pair{R"("boundary": "akinci")", "solver.dfsph.boundary"}}) {
         try {
             parse_scene(scene(keys), "t.json");
             ADD_FAILURE() << keys << " was accepted";

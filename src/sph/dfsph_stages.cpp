@@ -57,10 +57,7 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, bool wall
                                if (r2 < r2_min) return;
                                const float g = m * Kernels::grad_over_r(k, std::sqrt(r2));
                                const float ax = g * dx, ay = g * dy, az = g * dz;
-                               block.make_room(1);
-                               const size_t p = block.used++;
-                               block.j[p] = int32_t(j);
-                               block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
+                               block.push(int32_t(j), ax, ay, az);
                                gx += ax, gy += ay, gz += az;
                                squares += ax * ax + ay * ay + az * az;
                            });
@@ -80,11 +77,7 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, bool wall
                                    const float ax = g * dx, ay = g * dy, az = g * dz;
                                    wx += ax, wy += ay, wz += az;
                                    if (ux) flux += ux[b] * ax + uy[b] * ay + uz[b] * az;
-                                   if (!store) return;
-                                   block.make_room(1);
-                                   const size_t p = block.used++;
-                                   block.j[p] = int32_t(b);
-                                   block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
+                                   if (store) block.push(int32_t(b), ax, ay, az);
                                });
         };
         add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr, wall_pairs);
@@ -128,10 +121,7 @@ void gather_wall_block(const NeighbourSets& sets, const KernelConstants& k, cons
                                if (r2 < r2_min) return;
                                const float g = m * Kernels::grad_over_r(k, std::sqrt(r2));
                                const float ax = g * dx, ay = g * dy, az = g * dz;
-                               block.make_room(1);
-                               const size_t p = block.used++;
-                               block.j[p] = int32_t(j);
-                               block.gx[p] = ax, block.gy[p] = ay, block.gz[p] = az;
+                               block.push(int32_t(j), ax, ay, az);
                                squares += ax * ax + ay * ay + az * az;
                            });
         pairs.split[b] = pairs.last[b] = uint32_t(block.used);

@@ -39,6 +39,12 @@ struct PairGradients {
             j.reserve(size), gx.reserve(size), gy.reserve(size), gz.reserve(size);
             j.resize(size, 0), gx.resize(size, 0.0f), gy.resize(size, 0.0f), gz.resize(size, 0.0f);
         }
+        // Appends one pair.
+        void push(int32_t neighbour, float x, float y, float z) {
+            make_room(1);
+            j[used] = neighbour, gx[used] = x, gy[used] = y, gz[used] = z;
+            ++used;
+        }
         static constexpr size_t kSlack = 64;  // lanes of the widest vector, at least
     };
     std::vector<Block> blocks;  // block b: particles [b kSimdBlock, (b+1) kSimdBlock)

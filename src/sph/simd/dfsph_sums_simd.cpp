@@ -57,6 +57,36 @@ HWY_INLINE size_t candidate_count(const GridGeometry& g, const CellRanges& cells
     return candidates;
 }
 
+// One candidate vector's gradients: weight grad W(p - x_j) in the lanes of `near` not closer
+// than r2_min (`pair`; no direction closer), zero elsewhere.
+template <class Kernels, class D, class M, class V = hn::Vec<D>>
+struct PairGradient {
+    M pair;
+    V gx, gy, gz;
+    HWY_INLINE PairGradient(D d, const KernelVectors<D>& k, M near, V vmin, V weight, V dx, V dy,
+                            V dz, V r2)
+        : pair(hn::And(near, hn::Ge(r2, vmin))) {
+        const V safe_r2 = hn::Max(r2, vmin);
+        const V inv_r = reciprocal_sqrt(d, safe_r2);
+        const V grad = hn::IfThenElseZero(
+            pair, hn::Mul(weight, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+        gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
+    }
+};
+
+// Appends the pair lanes (indices j, j + 1, ... and gradients) to the block's arrays, in lane
+// order; the block has room for a full vector (PairGradients::Block::make_room).
+template <class D, class P>
+HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P& g) {
+    const hn::RebindToSigned<D> di;
+    const size_t used = block.used;
+    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, g.pair), di,
+                      block.j.data() + used);
+    hn::CompressStore(g.gx, g.pair, d, block.gx.data() + used);
+    hn::CompressStore(g.gy, g.pair, d, block.gy.data() + used);
+    block.used += hn::CompressStore(g.gz, g.pair, d, block.gz.data() + used);
+}
+
 // Writes the pairs of the particles [begin, end), one block, with their density (as
 // DensityBlock of sph/simd/neighbour_sums_simd.cpp), neighbour count and alpha: the lanes of
 // each candidate vector that hold a pair are compressed into the block's arrays, in lane
@@ -79,37 +109,20 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
         size_t count = 0;
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
-            const hn::RebindToSigned<decltype(d)> di;
             const KernelVectors<decltype(d)> k(d, kc);
-            const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
             const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
             V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx, rho = sx;
-            size_t used = block.used;
-            for_each_candidate_vector(
-                d, sets.grid, sets.fluid_cells, px, py, pz, [&](size_t j, auto lanes) {
-                    const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-                    const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-                    const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-                    const V r2 = squared_norm(dx, dy, dz);
-                    const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
-                    if (hn::AllFalse(d, near)) return;
+            for_each_near_vector(
+                d, k, sets.grid, sets.fluid_cells, x, y, z, px, py, pz,
+                [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     count += hn::CountTrue(d, near);
-                    const auto pair = hn::And(near, hn::Ge(r2, vmin));
-                    const V safe_r2 = hn::Max(r2, vmin);
-                    const V inv_r = reciprocal_sqrt(d, safe_r2);
-                    const V grad = hn::IfThenElseZero(
-                        pair, hn::Mul(vm, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-                    const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
-                    sx = hn::Add(sx, gx), sy = hn::Add(sy, gy), sz = hn::Add(sz, gz);
-                    sq = hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::MulAdd(gz, gz, sq)));
-                    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
-                                      block.j.data() + used);
-                    hn::CompressStore(gx, pair, d, block.gx.data() + used);
-                    hn::CompressStore(gy, pair, d, block.gy.data() + used);
-                    used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
+                    const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
+                                                                               dx, dy, dz, r2);
+                    sx = hn::Add(sx, g.gx), sy = hn::Add(sy, g.gy), sz = hn::Add(sz, g.gz);
+                    sq = hn::MulAdd(g.gx, g.gx, hn::MulAdd(g.gy, g.gy, hn::MulAdd(g.gz, g.gz, sq)));
+                    append_pairs(d, block, j, g);
                 });
-            block.used = used;
             g[0] += sum_lanes(d, sx), g[1] += sum_lanes(d, sy), g[2] += sum_lanes(d, sz);
             squares += sum_lanes(d, sq);
             fluid_sum += sum_lanes(d, rho);
@@ -121,44 +134,25 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
         for_each_boundary_set(sets, wall_pairs, [&](const SetRef& set) {
             with_lanes_for(set.size, [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
-                const hn::RebindToSigned<decltype(d)> di;
                 const KernelVectors<decltype(d)> k(d, kc);
-                const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
                 const V vmin = hn::Set(d, r2_min);
                 V sx = hn::Zero(d), sy = sx, sz = sx, sf = sx, rho = sx;
-                for_each_candidate_vector(
-                    d, sets.grid, *set.cells, px, py, pz, [&](size_t j, auto lanes) {
-                        const V dx = hn::Sub(vx, hn::LoadU(d, set.x + j));
-                        const V dy = hn::Sub(vy, hn::LoadU(d, set.y + j));
-                        const V dz = hn::Sub(vz, hn::LoadU(d, set.z + j));
-                        const V r2 = squared_norm(dx, dy, dz);
-                        const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
-                        if (hn::AllFalse(d, near)) return;
+                for_each_near_vector(
+                    d, k, sets.grid, *set.cells, set.x, set.y, set.z, px, py, pz,
+                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                         const V psi = hn::LoadU(d, set.psi + j);
                         rho = hn::Add(
                             rho, hn::IfThenElseZero(near, hn::Mul(Kernels::density(k, r2), psi)));
                         count += hn::CountTrue(d, near);
-                        const auto pair = hn::And(near, hn::Ge(r2, vmin));
-                        const V safe_r2 = hn::Max(r2, vmin);
-                        const V inv_r = reciprocal_sqrt(d, safe_r2);
-                        const V grad = hn::IfThenElseZero(
-                            pair,
-                            hn::Mul(psi, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-                        const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy),
-                                gz = hn::Mul(grad, dz);
-                        sx = hn::Add(sx, gx), sy = hn::Add(sy, gy), sz = hn::Add(sz, gz);
+                        const PairGradient<Kernels, decltype(d), decltype(near)> g(
+                            d, k, near, vmin, psi, dx, dy, dz, r2);
+                        sx = hn::Add(sx, g.gx), sy = hn::Add(sy, g.gy), sz = hn::Add(sz, g.gz);
                         if (set.ux) {
-                            sf = hn::MulAdd(hn::LoadU(d, set.ux + j), gx, sf);
-                            sf = hn::MulAdd(hn::LoadU(d, set.uy + j), gy, sf);
-                            sf = hn::MulAdd(hn::LoadU(d, set.uz + j), gz, sf);
+                            sf = hn::MulAdd(hn::LoadU(d, set.ux + j), g.gx, sf);
+                            sf = hn::MulAdd(hn::LoadU(d, set.uy + j), g.gy, sf);
+                            sf = hn::MulAdd(hn::LoadU(d, set.uz + j), g.gz, sf);
                         }
-                        if (!set.store) return;
-                        const size_t used = block.used;
-                        hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
-                                          block.j.data() + used);
-                        hn::CompressStore(gx, pair, d, block.gx.data() + used);
-                        hn::CompressStore(gy, pair, d, block.gy.data() + used);
-                        block.used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
+                        if (set.store) append_pairs(d, block, j, g);
                     });
                 w[0] += sum_lanes(d, sx), w[1] += sum_lanes(d, sy), w[2] += sum_lanes(d, sz);
                 flux += sum_lanes(d, sf);
@@ -271,33 +265,17 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
         float squares = 0.0f, fluid_sum = 0.0f;
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
-            const hn::RebindToSigned<decltype(d)> di;
             const KernelVectors<decltype(d)> k(d, kc);
-            const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
             const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
             V sq = hn::Zero(d), rho = sq;
-            for_each_candidate_vector(
-                d, sets.grid, sets.fluid_cells, px, py, pz, [&](size_t j, auto lanes) {
-                    const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-                    const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-                    const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-                    const V r2 = squared_norm(dx, dy, dz);
-                    const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
-                    if (hn::AllFalse(d, near)) return;
+            for_each_near_vector(
+                d, k, sets.grid, sets.fluid_cells, x, y, z, px, py, pz,
+                [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
-                    const auto pair = hn::And(near, hn::Ge(r2, vmin));
-                    const V safe_r2 = hn::Max(r2, vmin);
-                    const V inv_r = reciprocal_sqrt(d, safe_r2);
-                    const V grad = hn::IfThenElseZero(
-                        pair, hn::Mul(vm, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-                    const V gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
-                    sq = hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::MulAdd(gz, gz, sq)));
-                    const size_t used = block.used;
-                    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, pair), di,
-                                      block.j.data() + used);
-                    hn::CompressStore(gx, pair, d, block.gx.data() + used);
-                    hn::CompressStore(gy, pair, d, block.gy.data() + used);
-                    block.used += hn::CompressStore(gz, pair, d, block.gz.data() + used);
+                    const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
+                                                                               dx, dy, dz, r2);
+                    sq = hn::MulAdd(g.gx, g.gx, hn::MulAdd(g.gy, g.gy, hn::MulAdd(g.gz, g.gz, sq)));
+                    append_pairs(d, block, j, g);
                 });
             squares += sum_lanes(d, sq);
             fluid_sum += sum_lanes(d, rho);

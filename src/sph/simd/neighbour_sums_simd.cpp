@@ -33,21 +33,15 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
     with_lanes_for(set_size, [&](auto d) {
         using V = hn::Vec<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
         V acc = hn::Zero(d);
         size_t found = 0;
-        for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
-            const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-            const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-            const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-            const V r2 = squared_norm(dx, dy, dz);
-            const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
-            if (hn::AllFalse(d, near)) return;
-            V w = Kernels::density(k, r2);
-            if (weight) w = hn::Mul(w, hn::LoadU(d, weight + j));
-            acc = hn::Add(acc, hn::IfThenElseZero(near, w));
-            found += hn::CountTrue(d, near);
-        });
+        for_each_near_vector(d, k, g, cells, x, y, z, px, py, pz,
+                             [&](size_t j, auto near, V, V, V, V r2) {
+                                 V w = Kernels::density(k, r2);
+                                 if (weight) w = hn::Mul(w, hn::LoadU(d, weight + j));
+                                 acc = hn::Add(acc, hn::IfThenElseZero(near, w));
+                                 found += hn::CountTrue(d, near);
+                             });
         sum += hn::GetLane(hn::SumOfLanes(d, acc));
         count += found;
     });

@@ -171,6 +171,26 @@ HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const Cell
     }
 }
 
+// Calls visit(j, near, dx, dy, dz, r2) for the candidate vectors of one set around p that hold
+// a particle within h: (dx, dy, dz) = p - x_j, r^2, and `near` the lanes within h. The
+// prologue of every density-like sum.
+template <class D, class Visit>
+HWY_INLINE void for_each_near_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
+                                     const CellRanges& cells, const float* x, const float* y,
+                                     const float* z, float px, float py, float pz, Visit&& visit) {
+    using V = hn::Vec<D>;
+    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+    for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
+        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
+        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
+        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
+        const V r2 = squared_norm(dx, dy, dz);
+        const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
+        if (hn::AllFalse(d, near)) return;
+        visit(j, near, dx, dy, dz, r2);
+    });
+}
+
 // Calls visit(j, pair, dx, dy, dz, r2, r, inv_r) for the candidate vectors of one set around p
 // that hold a pair: (dx, dy, dz) = p - x_j, r^2, and r and 1 / r (finite in every lane), with
 // `pair` the lanes within h and not closer than r2_min (no direction there). The prologue of
