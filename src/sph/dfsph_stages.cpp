@@ -97,10 +97,10 @@ void gather_block(const NeighbourSets& sets, const KernelConstants& k, bool wall
     }
 }
 
-// The pressure walls' rows, for the wall particles [begin, end), one block: each one's fluid
-// neighbours j and m grad W_bj, its density (its walls' share and the fluid's), how many
-// fluid neighbours it has, and its factor alpha_b = 1 / sum_j |m grad W_bj|^2 (a wall does
-// not move: only the fluid's response to its kappa_b counts).
+// The pressure walls' rows, for the active walls [begin, end) (positions in walls.active),
+// one block: each one's fluid neighbours j and m grad W_bj, its density (its walls' share
+// and the fluid's) and its factor alpha_b = 1 / sum_j |m grad W_bj|^2 (a wall does not move:
+// only the fluid's response to its kappa_b counts).
 template <class Kernels>
 void gather_wall_block(const NeighbourSets& sets, const KernelConstants& k, const float* share,
                        const FluidState& fluid, DfsphState::Walls& walls, size_t begin,
@@ -111,8 +111,9 @@ void gather_wall_block(const NeighbourSets& sets, const KernelConstants& k, cons
     const float m = fluid.mass;
     const float r2_min = 1e-12f * k.h2;
     const BoundaryParticles& w = sets.boundary;
-    for (size_t b = begin; b < end; ++b) {
-        pairs.first[b] = uint32_t(block.used);
+    for (size_t a = begin; a < end; ++a) {
+        const size_t b = walls.active[a];
+        pairs.first[a] = uint32_t(block.used);
         float fluid_sum = 0.0f, squares = 0.0f;
         for_each_neighbour(sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(),
                            fluid.z.data(), w.x[b], w.y[b], w.z[b], k.h2,
@@ -124,17 +125,17 @@ void gather_wall_block(const NeighbourSets& sets, const KernelConstants& k, cons
                                block.push(int32_t(j), ax, ay, az);
                                squares += ax * ax + ay * ay + az * az;
                            });
-        pairs.split[b] = pairs.last[b] = uint32_t(block.used);
+        pairs.split[a] = pairs.last[a] = uint32_t(block.used);
         walls.density[b] = share[b] + m * fluid_sum;
         walls.alpha[b] = squares > 0.0f ? std::min(1.0f / squares, walls.alpha_cap) : 0.0f;
     }
 }
 
-// D rho_b / Dt = sum_j m (0 - v_j) . grad W_bj for a wall particle.
-inline float wall_density_rate(const PairGradients& pairs, const FluidState& fluid, size_t b) {
-    const PairGradients::Block& blk = PairGradients::block_of(pairs.blocks, b);
+// D rho_b / Dt = sum_j m (0 - v_j) . grad W_bj for the active wall at position a.
+inline float wall_density_rate(const PairGradients& pairs, const FluidState& fluid, size_t a) {
+    const PairGradients::Block& blk = PairGradients::block_of(pairs.blocks, a);
     float rate = 0.0f;
-    for (uint32_t p = pairs.first[b]; p < pairs.last[b]; ++p) {
+    for (uint32_t p = pairs.first[a]; p < pairs.last[a]; ++p) {
         const size_t j = size_t(blk.j[p]);
         rate -= fluid.vx[j] * blk.gx[p] + fluid.vy[j] * blk.gy[p] + fluid.vz[j] * blk.gz[p];
     }
@@ -197,12 +198,27 @@ void density_rates(const PairGradients& pairs, const FluidState& fluid, float* r
     for (long i = 0; i < n; ++i) rate[i] = density_rate(pairs, fluid, size_t(i));
 }
 
+// rate[b] for the active walls b.
 void wall_density_rates(const DfsphState& state, const FluidState& fluid, float* rate) {
+    const DfsphState::Walls& w = state.walls;
     if (simd_mode() != SimdMode::Scalar)
-        return simd_wall_density_rate(state.walls.pairs, fluid, rate);
-    const long n = long(state.walls.pairs.size());
+        return simd_wall_density_rate(w.pairs, w.active.data(), fluid, rate);
+    const long n = long(w.active.size());
 #pragma omp parallel for schedule(static)
-    for (long b = 0; b < n; ++b) rate[b] = wall_density_rate(state.walls.pairs, fluid, size_t(b));
+    for (long a = 0; a < n; ++a) rate[w.active[a]] = wall_density_rate(w.pairs, fluid, size_t(a));
+}
+
+// The active walls: those in some fluid particle's wall pairs (the relation within h is
+// symmetric), in ascending order.
+void find_active_walls(const PairGradients& pairs, DfsphState::Walls& walls) {
+    std::fill(walls.reached.begin(), walls.reached.end(), uint8_t(0));
+    for (size_t i = 0; i < pairs.size(); ++i) {
+        const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
+        for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) walls.reached[b.j[p]] = 1;
+    }
+    walls.active.clear();
+    for (size_t b = 0; b < walls.reached.size(); ++b)
+        if (walls.reached[b]) walls.active.push_back(uint32_t(b));
 }
 
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
@@ -213,8 +229,8 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
                    int max_iterations, std::vector<float>& total, std::vector<float>& total_wall,
                    FluidState& fluid, DfsphState& state, Measure&& measure) {
     const long n = long(fluid.size());
-    const long nw = state.pressure_walls ? long(state.walls.pairs.size()) : 0;
     DfsphState::Walls& w = state.walls;
+    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
     const double rho0 = params.rest_density;
     SolveStats stats;
     if (n == 0) return stats;
@@ -234,7 +250,8 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
             state.applied[i] += state.source[i];
         }
 #pragma omp parallel for schedule(static)
-        for (long b = 0; b < nw; ++b) {
+        for (long a = 0; a < nw; ++a) {
+            const size_t b = w.active[size_t(a)];
             w.source[b] *= kWallRelaxation * w.alpha[b] * inv_dt2;
             total_wall[b] += w.source[b];
             w.applied[b] += w.source[b];
@@ -281,18 +298,6 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
     state.resize(fluid.size());
     state.pairs.resize(fluid.size());
     const bool walls = state.pressure_walls && wall_share != nullptr;
-    if (walls) {
-        state.walls.resize(sets.boundary.size());
-        if (simd_mode() != SimdMode::Scalar)
-            simd_gather_wall_pairs(sets, params, wall_share->data(), fluid, state.walls);
-        else
-            with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-                for_each_particle_block(sets.boundary.size(), [&](size_t begin, size_t end) {
-                    gather_wall_block<decltype(kernels)>(sets, params.kernel, wall_share->data(),
-                                                         fluid, state.walls, begin, end);
-                });
-            });
-    }
     if (simd_mode() != SimdMode::Scalar)
         simd_gather_pairs(sets, params, walls, fluid, state.pairs, state.alpha.data());
     else
@@ -302,6 +307,21 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
                                                 state.alpha.data(), begin, end);
             });
         });
+    if (walls) {
+        DfsphState::Walls& w = state.walls;
+        w.resize(sets.boundary.size());
+        find_active_walls(state.pairs, w);
+        w.pairs.resize(w.active.size());
+        if (simd_mode() != SimdMode::Scalar)
+            simd_gather_wall_pairs(sets, params, wall_share->data(), fluid, w);
+        else
+            with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+                for_each_particle_block(w.active.size(), [&](size_t begin, size_t end) {
+                    gather_wall_block<decltype(kernels)>(sets, params.kernel, wall_share->data(),
+                                                         fluid, w, begin, end);
+                });
+            });
+    }
     if (state.alpha_cap > 0.0f) {
         const long n = long(fluid.size());
         const float cap = state.alpha_cap;
@@ -316,7 +336,7 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
-    const long nw = state.pressure_walls ? long(w.pairs.size()) : 0;
+    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
     std::vector<float>& total = state.kappa_divergence;
     std::vector<float>& total_wall = w.kappa_divergence;
     // The divergence solve opens the step: what it applies starts the step's pressure.
@@ -326,7 +346,10 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] = 0.5f * total[i];
 #pragma omp parallel for schedule(static)
-        for (long b = 0; b < nw; ++b) w.applied[b] = 0.5f * total_wall[b];
+        for (long a = 0; a < nw; ++a) {
+            const size_t b = w.active[size_t(a)];
+            w.applied[b] = 0.5f * total_wall[b];
+        }
         impulses(state.pairs, dt, state.applied.data(), w.applied.data(), fluid);
     } else {
         std::fill(state.applied.begin(), state.applied.end(), 0.0f);
@@ -356,7 +379,7 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
-    const long nw = state.pressure_walls ? long(w.pairs.size()) : 0;
+    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
     const float rho0 = params.rest_density;
     std::vector<float>& total = state.kappa_density;
     std::vector<float>& total_wall = w.kappa_density;
@@ -365,7 +388,10 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] += total[i];
 #pragma omp parallel for schedule(static)
-        for (long b = 0; b < nw; ++b) w.applied[b] += total_wall[b];
+        for (long a = 0; a < nw; ++a) {
+            const size_t b = w.active[size_t(a)];
+            w.applied[b] += total_wall[b];
+        }
     }
     std::fill(total.begin(), total.end(), 0.0f);
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
@@ -380,7 +406,8 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
         if (nw == 0) return;
         wall_density_rates(state, fluid, w.source.data());
 #pragma omp parallel for schedule(static)
-        for (long b = 0; b < nw; ++b) {
+        for (long a = 0; a < nw; ++a) {
+            const size_t b = w.active[size_t(a)];
             const float predicted = w.density[b] + dt * w.source[b];
             w.source[b] = std::max(0.0f, predicted - rho0);
         }

@@ -45,16 +45,21 @@ struct DfsphState {
     // transpose of the density rate's, so the Jacobi iteration converges as it does without.
     bool pressure_walls = false;
     struct Walls {
-        PairGradients pairs;  // per wall particle: its fluid neighbours j, m grad W_bj
+        // The step's active walls: those some fluid particle reaches (ascending). The loops
+        // run over them; the per-wall arrays below are indexed by wall, `pairs` by position
+        // in `active` (its fluid neighbours j, m grad W_bj).
+        std::vector<uint32_t> active;
+        std::vector<uint8_t> reached;  // scratch of the active list
+        PairGradients pairs;
         std::vector<float> alpha, density, kappa_density, kappa_divergence, applied, source;
         float alpha_cap = 0.0f;  // as DfsphState::alpha_cap
         void resize(size_t n) {
             alpha.resize(n), density.resize(n), kappa_density.resize(n, 0.0f);
             kappa_divergence.resize(n, 0.0f), applied.resize(n, 0.0f), source.resize(n, 0.0f);
-            pairs.resize(n);
+            reached.resize(n);
         }
         // Bytes held per wall particle, its pairs left out (PairGradients::bytes).
-        static constexpr size_t bytes_per_particle = 6 * sizeof(float);
+        static constexpr size_t bytes_per_particle = 6 * sizeof(float) + 1 + sizeof(uint32_t);
     } walls;
 
     void resize(size_t n) {

@@ -258,10 +258,11 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
     block.used = 0;
     const BoundaryParticles& wp = sets.boundary;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    for (size_t b = begin; b < end; ++b) {
+    for (size_t a = begin; a < end; ++a) {
+        const size_t b = walls.active[a];
         const float px = wp.x[b], py = wp.y[b], pz = wp.z[b];
         block.make_room(candidate_count(sets.grid, sets.fluid_cells, px, py, pz));
-        pairs.first[b] = uint32_t(block.used);
+        pairs.first[a] = uint32_t(block.used);
         float squares = 0.0f, fluid_sum = 0.0f;
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
@@ -280,7 +281,7 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
             squares += sum_lanes(d, sq);
             fluid_sum += sum_lanes(d, rho);
         });
-        pairs.split[b] = pairs.last[b] = uint32_t(block.used);
+        pairs.split[a] = pairs.last[a] = uint32_t(block.used);
         walls.density[b] = share[b] + m * fluid_sum;
         walls.alpha[b] = squares > 0.0f ? std::min(1.0f / squares, walls.alpha_cap) : 0.0f;
     }
@@ -293,20 +294,20 @@ void GatherWallBlock(const NeighbourSets& sets, const FluidParams& params, const
     });
 }
 
-// rate[b] = -sum_j m v_j . grad W_bj for the pressure walls.
-void WallRateBlock(const PairGradients& pairs, const FluidState& fluid, float* rate, size_t begin,
-                   size_t end) {
+// rate[active[a]] = -sum_j m v_j . grad W_bj for the active pressure walls [begin, end).
+void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const FluidState& fluid,
+                   float* rate, size_t begin, size_t end) {
     const hn::ScalableTag<float> d;
     using V = hn::Vec<decltype(d)>;
     const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
-    for (size_t b = begin; b < end; ++b) {
+    for (size_t a = begin; a < end; ++a) {
         V acc = hn::Zero(d);
-        for_each_pair_of(d, pairs, b, pairs.first[b], pairs.last[b], [&](auto j, V gx, V gy, V gz) {
+        for_each_pair_of(d, pairs, a, pairs.first[a], pairs.last[a], [&](auto j, V gx, V gy, V gz) {
             acc = hn::MulAdd(hn::GatherIndex(d, vx, j), gx, acc);
             acc = hn::MulAdd(hn::GatherIndex(d, vy, j), gy, acc);
             acc = hn::MulAdd(hn::GatherIndex(d, vz, j), gz, acc);
         });
-        rate[b] = -sum_lanes(d, acc);
+        rate[active[a]] = -sum_lanes(d, acc);
     }
 }
 
@@ -335,15 +336,16 @@ void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, boo
 void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
                             const float* share, const FluidState& fluid, DfsphState::Walls& walls) {
     simd_dispatched_target();
-    for_each_particle_block(sets.boundary.size(), [&](size_t begin, size_t end) {
+    for_each_particle_block(walls.active.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(GatherWallBlock)(sets, params, share, fluid, walls, begin, end);
     });
 }
 
-void simd_wall_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate) {
+void simd_wall_density_rate(const PairGradients& pairs, const uint32_t* active,
+                            const FluidState& fluid, float* rate) {
     simd_dispatched_target();
     for_each_particle_block(pairs.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, fluid, rate, begin, end);
+        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, fluid, rate, begin, end);
     });
 }
 

@@ -14,11 +14,13 @@ namespace buoy {
 // alpha[i] = 1 / (|sum m grad W + sum psi grad W|^2 + sum |m grad W|^2), 0 alone.
 void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
                        FluidState& fluid, PairGradients& pairs, float* alpha);
-// The pressure walls' rows (DfsphState::Walls): pairs, density, fluid neighbours, alpha.
+// The pressure walls' rows (DfsphState::Walls) for its active walls: pairs, density, alpha.
 void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
                             const float* share, const FluidState& fluid, DfsphState::Walls& walls);
-// rate[b] = -sum_j m v_j . grad W_bj for the pressure walls.
-void simd_wall_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
+// rate[active[a]] = -sum_j m v_j . grad W_bj for the active pressure walls (pairs by position
+// in active).
+void simd_wall_density_rate(const PairGradients& pairs, const uint32_t* active,
+                            const FluidState& fluid, float* rate);
 // rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
 void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
 // v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b (kappa_i + kappa_b) grad W_ib],
