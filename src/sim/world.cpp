@@ -432,8 +432,7 @@ void World::step_dfsph(double dt_limit) {
     stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
     t.pressure += clock.lap();
     // Non-pressure accelerations: the WCSPH force loop with every pressure zero.
-    std::fill(fluid_.pressure.begin(), fluid_.pressure.end(), 0.0f);
-    compute_accelerations(sets, params_, fluid_);
+    compute_accelerations(sets, params_, fluid_, /*pressure=*/false);
     t.forces += clock.lap();
     MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);

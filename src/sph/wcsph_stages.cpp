@@ -1,5 +1,6 @@
 #include "sph/wcsph_stages.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sph/boundary_terms.hpp"
@@ -207,7 +208,8 @@ void compute_pressure(const FluidParams& params, const std::vector<float>& densi
 namespace {
 
 template <class Kernels>
-void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
+void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                bool pressure) {
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float m = fluid.mass;
@@ -302,23 +304,24 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
         // p_b = p_i is not a gradient and makes a still tank boil (docs/validation.md).
         const float* pb = sets.boundary.pressure.data();
         const float* rhob = sets.boundary.density.data();
-        for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xi, yi, zi, k.h2,
-                           [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                               if (r2 < r2_min) return;
-                               const float r = std::sqrt(r2);
-                               const float fp = boundary_pressure_factor<Kernels>(
-                                   k, r, psi[b], pi_over_rho2, pb[b] / (rhob[b] * rhob[b]));
-                               apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                               if (no_slip) {  // static wall: u_b = 0
-                                   const float fv =
-                                       boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
-                                   avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
-                               }
-                           });
+        if (pressure || no_slip)
+            for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xi, yi, zi, k.h2,
+                               [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                                   if (r2 < r2_min) return;
+                                   const float r = std::sqrt(r2);
+                                   const float fp = boundary_pressure_factor<Kernels>(
+                                       k, r, psi[b], pi_over_rho2, pb[b] / (rhob[b] * rhob[b]));
+                                   apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                                   if (no_slip) {  // static wall: u_b = 0
+                                       const float fv =
+                                           boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
+                                       avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
+                                   }
+                               });
         // Rigid bodies' particles: the same pressure term, and viscosity against the velocity
         // of the body's surface (Akinci et al. 2012, eqs. 10 and 11). The bodies receive the
         // opposite forces (bodies/pressure_coupling.cpp).
-        if (body) {
+        if (body && (pressure || body_no_slip)) {
             const float* qpsi = body->particles.psi.data();
             const float* qp = body->particles.pressure.data();
             const float* qrho = body->particles.density.data();
@@ -359,13 +362,15 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
 
 }  // namespace
 
-void compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                           FluidState& fluid) {
+void compute_accelerations(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                           bool pressure) {
+    if (!pressure) std::fill(fluid.pressure.begin(), fluid.pressure.end(), 0.0f);
     if (simd_mode() == SimdMode::Scalar)
-        with_kernel_pair(params.kernel_pair,
-                         [&](auto kernels) { accelerate<decltype(kernels)>(sets, params, fluid); });
+        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+            accelerate<decltype(kernels)>(sets, params, fluid, pressure);
+        });
     else
-        simd_accelerate(sets, params, fluid);
+        simd_accelerate(sets, params, fluid, pressure);
 }
 
 MotionStats measure_motion(const FluidState& fluid) {

@@ -277,8 +277,8 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
 }
 
 template <class Kernels>
-void accelerate_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                      size_t begin, size_t end) {
+void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                      FluidState& fluid, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
     ForceConstants c;
     c.m = fluid.mass;
@@ -303,9 +303,10 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
         // ax, ay, az, colour gradient nx, ny, nz, colour Laplacian (with i's own term).
         float s[7] = {0, 0, 0, 0, 0, 0, c.tension ? (c.m / pi.rho) * k.poly6_laplacian(0.0f) : 0};
         add_fluid_forces<Kernels>(sets, k, c, fluid, pi, s);
-        add_boundary_forces<Kernels>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
-                                     nullptr, nullptr, c.wall_no_slip, k, c, pi, s);
-        if (body)
+        if (pressure || c.wall_no_slip)
+            add_boundary_forces<Kernels>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
+                                         nullptr, nullptr, c.wall_no_slip, k, c, pi, s);
+        if (body && (pressure || c.body_no_slip))
             add_boundary_forces<Kernels>(sets.grid, *sets.body_cells, body->particles,
                                          body->vx.data(), body->vy.data(), body->vz.data(),
                                          c.body_no_slip, k, c, pi, s);
@@ -324,10 +325,10 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
     }
 }
 
-void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                     size_t begin, size_t end) {
+void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                     FluidState& fluid, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        accelerate_block<decltype(kernels)>(sets, params, fluid, begin, end);
+        accelerate_block<decltype(kernels)>(sets, params, pressure, fluid, begin, end);
     });
 }
 
@@ -368,10 +369,11 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
     });
 }
 
-void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
+void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                     bool pressure) {
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, begin, end);
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, begin, end);
     });
 }
 

@@ -17,7 +17,8 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
                                const FluidState& fluid, BoundaryParticles& target,
                                const float* wall_share);
 // fluid.ax, ay, az (as accelerate).
-void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid);
+void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                     bool pressure = true);
 
 // HWY_TARGET of the target the calls above dispatch to now.
 int64_t simd_dispatched_target();
