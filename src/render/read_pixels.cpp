@@ -1,7 +1,6 @@
 #include "render/read_pixels.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 namespace buoy {
 
@@ -15,13 +14,9 @@ void read_pixels_top_down(GLuint fbo, GLenum buffer, int x, int y, int width, in
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
     // OpenGL's rows run bottom up.
     const size_t row = size_t(width) * 4;
-    std::vector<unsigned char> swap(row);
     for (int r = 0; r < height / 2; ++r) {
         unsigned char* a = rgba.data() + size_t(r) * row;
-        unsigned char* b = rgba.data() + size_t(height - 1 - r) * row;
-        std::memcpy(swap.data(), a, row);
-        std::memcpy(a, b, row);
-        std::memcpy(b, swap.data(), row);
+        std::swap_ranges(a, a + row, rgba.data() + size_t(height - 1 - r) * row);
     }
 }
 

@@ -222,15 +222,16 @@ void find_active_walls(const PairGradients& pairs, DfsphState::Walls& walls) {
 }
 
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
-// rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total; the
-// pressure walls' likewise (walls.source, total_wall). The error is the fluid's mean.
+// rate times dt), kappa = source alpha / dt^2 its correction, accumulated into total (and the
+// fluid's into applied, the step's pressure); the pressure walls' likewise (walls.source,
+// total_wall; nothing reads a wall's pressure after the step). The error is the fluid's mean.
 template <class Measure>
 SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min_iterations,
                    int max_iterations, std::vector<float>& total, std::vector<float>& total_wall,
                    FluidState& fluid, DfsphState& state, Measure&& measure) {
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
-    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
+    const long nw = long(w.active.size());
     const double rho0 = params.rest_density;
     SolveStats stats;
     if (n == 0) return stats;
@@ -254,7 +255,6 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
             const size_t b = w.active[size_t(a)];
             w.source[b] *= kWallRelaxation * w.alpha[b] * inv_dt2;
             total_wall[b] += w.source[b];
-            w.applied[b] += w.source[b];
         }
         impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid);
         stats.mean_error = error();
@@ -307,8 +307,9 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
                                                 state.alpha.data(), begin, end);
             });
         });
+    DfsphState::Walls& w = state.walls;
+    w.active.clear();  // no wall takes part unless gathered below
     if (walls) {
-        DfsphState::Walls& w = state.walls;
         w.resize(sets.boundary.size());
         find_active_walls(state.pairs, w);
         w.pairs.resize(w.active.size());
@@ -336,7 +337,7 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
-    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
+    const long nw = long(w.active.size());
     std::vector<float>& total = state.kappa_divergence;
     std::vector<float>& total_wall = w.kappa_divergence;
     // The divergence solve opens the step: what it applies starts the step's pressure.
@@ -348,12 +349,11 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
 #pragma omp parallel for schedule(static)
         for (long a = 0; a < nw; ++a) {
             const size_t b = w.active[size_t(a)];
-            w.applied[b] = 0.5f * total_wall[b];
+            w.source[b] = 0.5f * total_wall[b];
         }
-        impulses(state.pairs, dt, state.applied.data(), w.applied.data(), fluid);
+        impulses(state.pairs, dt, state.applied.data(), w.source.data(), fluid);
     } else {
         std::fill(state.applied.begin(), state.applied.end(), 0.0f);
-        std::fill(w.applied.begin(), w.applied.end(), 0.0f);
     }
     std::fill(total.begin(), total.end(), 0.0f);
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
@@ -379,7 +379,7 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     check_pairs_match(fluid, state);
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
-    const long nw = state.pressure_walls ? long(w.active.size()) : 0;
+    const long nw = long(w.active.size());
     const float rho0 = params.rest_density;
     std::vector<float>& total = state.kappa_density;
     std::vector<float>& total_wall = w.kappa_density;
@@ -387,11 +387,6 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
         impulses(state.pairs, dt, total.data(), total_wall.data(), fluid);
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] += total[i];
-#pragma omp parallel for schedule(static)
-        for (long a = 0; a < nw; ++a) {
-            const size_t b = w.active[size_t(a)];
-            w.applied[b] += total_wall[b];
-        }
     }
     std::fill(total.begin(), total.end(), 0.0f);
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);

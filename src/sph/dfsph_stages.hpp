@@ -51,15 +51,15 @@ struct DfsphState {
         std::vector<uint32_t> active;
         std::vector<uint8_t> reached;  // scratch of the active list
         PairGradients pairs;
-        std::vector<float> alpha, density, kappa_density, kappa_divergence, applied, source;
+        std::vector<float> alpha, density, kappa_density, kappa_divergence, source;
         float alpha_cap = 0.0f;  // as DfsphState::alpha_cap
         void resize(size_t n) {
             alpha.resize(n), density.resize(n), kappa_density.resize(n, 0.0f);
-            kappa_divergence.resize(n, 0.0f), applied.resize(n, 0.0f), source.resize(n, 0.0f);
+            kappa_divergence.resize(n, 0.0f), source.resize(n, 0.0f);
             reached.resize(n);
         }
         // Bytes held per wall particle, its pairs left out (PairGradients::bytes).
-        static constexpr size_t bytes_per_particle = 6 * sizeof(float) + 1 + sizeof(uint32_t);
+        static constexpr size_t bytes_per_particle = 5 * sizeof(float) + 1 + sizeof(uint32_t);
     } walls;
 
     void resize(size_t n) {

@@ -74,9 +74,9 @@ class Viewer {
         // On a software renderer the surface's per-pixel passes cost most of a frame: run
         // them at half resolution (the composite stays at full).
         const std::string gl = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-        software_gl_ =
+        const bool software_gl =
             gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
-        renderer_.set_surface_scale(software_gl_ ? 0.5f : 1.0f);
+        renderer_.set_surface_scale(software_gl ? 0.5f : 1.0f);
     }
 
     int loop();
@@ -116,7 +116,6 @@ class Viewer {
     int screenshots_ = 0, recordings_ = 0;
     std::string last_capture_;
     std::string message_;
-    bool software_gl_ = false;
 };
 
 Viewer* viewer_of(GLFWwindow* w) {

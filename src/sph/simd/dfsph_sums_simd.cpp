@@ -25,8 +25,7 @@ HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
     return hn::GetLane(hn::SumOfLanes(d, v));
 }
 
-// Calls f(d, set) for the fluid and then each boundary set (walls, bodies) around a particle,
-// f(d, ...) with full vectors or one lane depending on the set's size.
+// One boundary set (the walls, or the bodies' particles with their surface velocities).
 struct SetRef {
     const CellRanges* cells;
     const float *x, *y, *z, *psi, *ux, *uy, *uz;  // ux etc. null for the walls
