@@ -202,9 +202,16 @@ void SimulationRunner::run() {
     std::deque<std::pair<double, double>> recent;  // (wall, sim) samples of the last second
     double step_ms_average = 0.0;
     const Clock::time_point start = Clock::now();
+    long published_steps = -1;  // the world's step count at the last publish
     while (!stop_) {
         apply_commands();
         if (paused_) {
+            // The last steps before the pause may not have been published yet (publishing
+            // runs at most 60 times a second): show the state that is paused, not an older one.
+            if (world_->stats().steps != published_steps) {
+                publish();
+                published_steps = world_->stats().steps;
+            }
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
             anchor_wall = Clock::now();
             anchor_sim = world_->time();
@@ -239,6 +246,7 @@ void SimulationRunner::run() {
         if (seconds_since(last_publish) >= 1.0 / 60.0) {
             last_publish = Clock::now();
             publish();
+            published_steps = world_->stats().steps;
             std::lock_guard lock(status_mutex_);
             status_.real_time = !behind;
             if (recent.size() >= 2) {
