@@ -58,6 +58,13 @@ wait_for 60 "s['particles'] > $p0 + 100"
 "$python" -c "import sys; sys.exit(0 if $(field time) < 0.85 else 1)" ||
     fail "the particles rose only after the scene's own nozzle started"
 
+# Space pauses. The views below are checked on a paused state, once the dropped ball floats
+# (its plunge, around t = 0.4 ... 1.2 s, hides it under splashes for a moment): what the
+# screenshots show must not depend on how fast this machine's solver ran between key presses.
+wait_for 90 "s['time'] > 2.0"
+key space
+wait_for 10 "s['paused']"
+
 # F, D, N: the three views; P: particles coloured by speed, then density, then pressure.
 # Each checked on the viewer's own screenshot where check_render.py knows the look.
 for press in f:full d:depth n:normals p:speed p:density p:pressure; do
@@ -72,9 +79,7 @@ key f
 wait_for 10 "s['view'] == 'full'"
 
 
-# Space pauses: simulated time and the picture stand still; Space again resumes.
-key space
-wait_for 10 "s['paused']"
+# Paused (above): simulated time and the picture stand still; Space again resumes.
 sleep 0.5
 t1=$(field time)
 a=$(shot)
