@@ -109,10 +109,17 @@ wait_for 20 "not s['paused'] and s['time'] > $t2 + 0.01"
 
 # Down drops the ball from above the water: once it floats, Down puts it high, and then it
 # moves down.
+# Pressed while paused: the high position is then shown until Space, however fast the solver
+# (a running fall from 0.49 to 0.45 m takes 0.09 simulated s, which can pass between two
+# writes of the status file).
 wait_for 90 "s['time'] > 0.35 and s['bodies'][0]['position'][1] < 0.36"
+key space
+wait_for 10 "s['paused']"
 key Down
 wait_for 20 "s['bodies'][0]['position'][1] > 0.45"
 high=$(field 'bodies[0]["position"][1]')
+key space
+wait_for 10 "not s['paused']"
 wait_for 90 "s['bodies'][0]['position'][1] < $high - 0.05"
 
 # The mouse: left-drag orbits (the view direction), right-drag pans, the wheel zooms.
