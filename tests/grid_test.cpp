@@ -118,5 +118,49 @@ TEST(Grid, QueriesOutsideTheGridAreClampedSafely) {
                            [&](uint32_t b, uint32_t e) { visited += int(e - b); });
 }
 
+// same_cell_count groups consecutive sorted particles whose neighbour runs are identical, and
+// stops at the first one whose query cell differs; every particle ends up in one group.
+TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Cloud c;
+    for (int i = 0; i < 4000; ++i) c.add(u(rng), u(rng), 0.5f * u(rng));
+    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.08f, 2);
+    SortPlan plan;
+    CellRanges cells;
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    std::vector<float> sx, sy, sz;
+    gather(plan.new_to_old, c.x, sx);
+    gather(plan.new_to_old, c.y, sy);
+    gather(plan.new_to_old, c.z, sz);
+    auto runs_equal = [](const NeighbourRuns& a, const NeighbourRuns& b) {
+        if (a.count != b.count) return false;
+        for (int r = 0; r < a.count; ++r)
+            if (a.begin[r] != b.begin[r] || a.end[r] != b.end[r]) return false;
+        return true;
+    };
+    size_t covered = 0, grouped = 0;
+    for (size_t i = 0; i < sx.size();) {
+        const size_t n = same_cell_count(g, sx.data(), sy.data(), sz.data(), i, sx.size());
+        ASSERT_GE(n, 1u);
+        const NeighbourRuns first = neighbour_runs(g, cells, sx[i], sy[i], sz[i]);
+        for (size_t q = 1; q < n; ++q)
+            ASSERT_TRUE(
+                runs_equal(first, neighbour_runs(g, cells, sx[i + q], sy[i + q], sz[i + q])))
+                << "particle " << i + q;
+        if (i + n < sx.size()) {
+            ASSERT_FALSE(query_cell(g, sx[i], sy[i], sz[i]) ==
+                         query_cell(g, sx[i + n], sy[i + n], sz[i + n]));
+        }
+        if (n > 1) grouped += n;
+        covered += n;
+        i += n;
+    }
+    EXPECT_EQ(covered, sx.size());
+    EXPECT_GT(grouped, sx.size() / 2);  // about 2.5 particles per cell here
+    // A bound on the group is respected.
+    EXPECT_LE(same_cell_count(g, sx.data(), sy.data(), sz.data(), 0, 2), 2u);
+}
+
 }  // namespace
 }  // namespace buoy

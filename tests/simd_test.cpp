@@ -22,13 +22,13 @@ struct SimdGuard {
     ~SimdGuard() { select_simd("auto"); }
 };
 
-// A world in motion with every term on: surface tension, artificial viscosity, no-slip walls
-// and bodies, a ball and a box; stepped with the scalar reference.
-World moving_world(KernelPair pair, const std::string& scene = "small_bodies.json",
-                   int steps = 60) {
+// A world in motion with every term on: surface tension (unless told otherwise), artificial
+// viscosity, no-slip walls and bodies, a ball and a box; stepped with the scalar reference.
+World moving_world(KernelPair pair, const std::string& scene = "small_bodies.json", int steps = 60,
+                   float surface_tension = 0.0728f) {
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
     def.solver.kernel = pair;
-    def.solver.surface_tension = 0.0728f;
+    def.solver.surface_tension = surface_tension;
     def.solver.viscosity = 0.01f;
     def.container.slip = Slip::NoSlip;
     def.coupling.slip = Slip::NoSlip;
@@ -129,6 +129,14 @@ TEST(Simd, EveryTargetAgreesWithScalarSpikyAndPoly6Spiky) {
         SCOPED_TRACE(int(pair));
         expect_every_target_agrees(moving_world(pair));
     }
+}
+
+// Without surface tension the force sums take groups of up to 4 particles of a cell (2 with
+// it, for the 7 sums each): both group sizes agree with the scalar loops.
+TEST(Simd, EveryTargetAgreesWithScalarWithoutSurfaceTension) {
+    const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
+    ASSERT_EQ(world.params().surface_tension, 0.0f);
+    expect_every_target_agrees(world);
 }
 
 // Fewer fluid particles than one vector holds: the one-lane path.

@@ -83,13 +83,33 @@ struct NeighbourRuns {
     int count = 0;
 };
 
+// The clamped cell coordinates of a query point: equal coordinates give equal runs.
+struct CellCoords {
+    int i, j, k;
+    bool operator==(const CellCoords&) const = default;
+};
+inline CellCoords query_cell(const GridGeometry& g, float px, float py, float pz) {
+    return {GridGeometry::clamped_coord(px, g.origin.x, g.inv_cell, g.nx),
+            GridGeometry::clamped_coord(py, g.origin.y, g.inv_cell, g.ny),
+            GridGeometry::clamped_coord(pz, g.origin.z, g.inv_cell_z, g.nz)};
+}
+
+// How many of the points [first, end) from first on lie in first's query cell before one
+// does not: they all have the same neighbour runs.
+inline size_t same_cell_count(const GridGeometry& g, const float* x, const float* y, const float* z,
+                              size_t first, size_t end) {
+    const CellCoords c = query_cell(g, x[first], y[first], z[first]);
+    size_t n = 1;
+    while (first + n < end && query_cell(g, x[first + n], y[first + n], z[first + n]) == c) ++n;
+    return n;
+}
+
 // Always inlined: it runs once per particle and set in every neighbour loop.
 __attribute__((always_inline)) inline NeighbourRuns neighbour_runs(const GridGeometry& g,
                                                                    const CellRanges& ranges,
                                                                    float px, float py, float pz) {
-    const int ci = GridGeometry::clamped_coord(px, g.origin.x, g.inv_cell, g.nx);
-    const int cj = GridGeometry::clamped_coord(py, g.origin.y, g.inv_cell, g.ny);
-    const int ck = GridGeometry::clamped_coord(pz, g.origin.z, g.inv_cell_z, g.nz);
+    const CellCoords c = query_cell(g, px, py, pz);
+    const int ci = c.i, cj = c.j, ck = c.k;
     const int i0 = std::max(ci - 1, 0), i1 = std::min(ci + 1, g.nx - 1);
     const int j0 = std::max(cj - 1, 0), j1 = std::min(cj + 1, g.ny - 1);
     const int k0 = std::max(ck - g.z_split, 0), k1 = std::min(ck + g.z_split, g.nz - 1);

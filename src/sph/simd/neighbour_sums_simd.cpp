@@ -23,27 +23,36 @@ namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Adds sum_j W(x_pj) (weight null) or sum_j w_j W(x_pj) over the set's particles within h
-// of p to sum, and how many there were to count.
-template <class Kernels>
+// Adds sum_j W(x_qj) (weight null) or sum_j w_j W(x_qj) over the set's particles within h
+// of each particle q of a group of G at (px[q], py[q], pz[q]) to sum[q], and how many there
+// were to count[q].
+template <class Kernels, int G>
 HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& cells, const float* x,
                                      const float* y, const float* z, const float* weight,
-                                     size_t set_size, const KernelConstants& kc, float px, float py,
-                                     float pz, float& sum, size_t& count) {
+                                     size_t set_size, const KernelConstants& kc, const float* px,
+                                     const float* py, const float* pz, float* sum, size_t* count) {
     with_lanes_for(set_size, [&](auto d) {
         using V = hn::Vec<decltype(d)>;
+        using M = hn::Mask<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        V acc = hn::Zero(d);
-        size_t found = 0;
-        for_each_near_vector(d, k, g, cells, x, y, z, px, py, pz,
-                             [&](size_t j, auto near, V, V, V, V r2) {
-                                 V w = Kernels::density(k, r2);
-                                 if (weight) w = hn::Mul(w, hn::LoadU(d, weight + j));
-                                 acc = hn::Add(acc, hn::IfThenElseZero(near, w));
-                                 found += hn::CountTrue(d, near);
-                             });
-        sum += hn::GetLane(hn::SumOfLanes(d, acc));
-        count += found;
+        V acc[G];
+        size_t found[G];
+        for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
+        for_each_near_vector_of_group<G>(
+            d, k, g, cells, x, y, z, px, py, pz,
+            [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
+                const V wj = weight ? hn::LoadU(d, weight + j) : k.one;
+                for (int q = 0; q < G; ++q) {
+                    V w = Kernels::density(k, r2[q]);
+                    if (weight) w = hn::Mul(w, wj);
+                    acc[q] = hn::Add(acc[q], hn::IfThenElseZero(near[q], w));
+                    found[q] += hn::CountTrue(d, near[q]);
+                }
+            });
+        for (int q = 0; q < G; ++q) {
+            sum[q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
+            count[q] += found[q];
+        }
     });
 }
 
@@ -56,21 +65,24 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
     const float* z = fluid.z.data();
     const BoundaryParticles& walls = sets.boundary;
     const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
-    for (size_t i = begin; i < end; ++i) {
-        float fluid_sum = 0.0f, boundary_sum = 0.0f;
-        size_t count = 0;
-        add_density_over_set<Kernels>(sets.grid, sets.fluid_cells, x, y, z, nullptr, fluid.size(),
-                                      k, x[i], y[i], z[i], fluid_sum, count);
-        add_density_over_set<Kernels>(sets.grid, sets.boundary_cells, walls.x.data(),
-                                      walls.y.data(), walls.z.data(), walls.psi.data(),
-                                      walls.size(), k, x[i], y[i], z[i], boundary_sum, count);
+    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i, auto size) {
+        constexpr int G = decltype(size)::value;
+        float fluid_sum[G] = {}, boundary_sum[G] = {};
+        size_t count[G] = {};
+        add_density_over_set<Kernels, G>(sets.grid, sets.fluid_cells, x, y, z, nullptr,
+                                         fluid.size(), k, x + i, y + i, z + i, fluid_sum, count);
+        add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
+                                         walls.y.data(), walls.z.data(), walls.psi.data(),
+                                         walls.size(), k, x + i, y + i, z + i, boundary_sum, count);
         if (body)
-            add_density_over_set<Kernels>(sets.grid, *sets.body_cells, body->x.data(),
-                                          body->y.data(), body->z.data(), body->psi.data(),
-                                          body->size(), k, x[i], y[i], z[i], boundary_sum, count);
-        fluid.density[i] = fluid.mass * fluid_sum + boundary_sum;
-        fluid.neighbours[i] = uint16_t(std::min<size_t>(count - 1, 65535));  // self excluded
-    }
+            add_density_over_set<Kernels, G>(
+                sets.grid, *sets.body_cells, body->x.data(), body->y.data(), body->z.data(),
+                body->psi.data(), body->size(), k, x + i, y + i, z + i, boundary_sum, count);
+        for (int q = 0; q < G; ++q) {
+            fluid.density[i + q] = fluid.mass * fluid_sum[q] + boundary_sum[q];
+            fluid.neighbours[i + q] = uint16_t(std::min<size_t>(count[q] - 1, 65535));  // self
+        }
+    });
 }
 
 void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
@@ -87,30 +99,35 @@ void boundary_density_block(const NeighbourSets& sets, const FluidParams& params
     const KernelConstants& k = params.kernel;
     const BoundaryParticles& walls = sets.boundary;
     const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
-    for (size_t b = begin; b < end; ++b) {
-        const float px = target.x[b], py = target.y[b], pz = target.z[b];
-        float fluid_sum = 0.0f, boundary_sum = 0.0f;
-        size_t reached = 0;
-        add_density_over_set<Kernels>(sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(),
-                                      fluid.z.data(), nullptr, fluid.size(), k, px, py, pz,
-                                      fluid_sum, reached);
-        if (reached == 0) {
-            target.density[b] = params.rest_density;  // zero pressure; no fluid feels it
-            continue;
+    const float *tx = target.x.data(), *ty = target.y.data(), *tz = target.z.data();
+    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
+        constexpr int G = decltype(size)::value;
+        float fluid_sum[G] = {}, boundary_sum[G] = {};
+        size_t reached[G] = {}, unused[G] = {};
+        add_density_over_set<Kernels, G>(sets.grid, sets.fluid_cells, fluid.x.data(),
+                                         fluid.y.data(), fluid.z.data(), nullptr, fluid.size(), k,
+                                         tx + b, ty + b, tz + b, fluid_sum, reached);
+        size_t any_reached = 0;
+        for (int q = 0; q < G; ++q) any_reached += reached[q];
+        if (any_reached > 0) {
+            if (wall_share)
+                for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
+            else
+                add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
+                                                 walls.y.data(), walls.z.data(), walls.psi.data(),
+                                                 walls.size(), k, tx + b, ty + b, tz + b,
+                                                 boundary_sum, unused);
+            if (body)
+                add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
+                                                 body->y.data(), body->z.data(), body->psi.data(),
+                                                 body->size(), k, tx + b, ty + b, tz + b,
+                                                 boundary_sum, unused);
         }
-        size_t unused = 0;
-        if (wall_share)
-            boundary_sum = wall_share[b];
-        else
-            add_density_over_set<Kernels>(sets.grid, sets.boundary_cells, walls.x.data(),
-                                          walls.y.data(), walls.z.data(), walls.psi.data(),
-                                          walls.size(), k, px, py, pz, boundary_sum, unused);
-        if (body)
-            add_density_over_set<Kernels>(sets.grid, *sets.body_cells, body->x.data(),
-                                          body->y.data(), body->z.data(), body->psi.data(),
-                                          body->size(), k, px, py, pz, boundary_sum, unused);
-        target.density[b] = fluid.mass * fluid_sum + boundary_sum;
-    }
+        for (int q = 0; q < G; ++q)
+            // Unreached: zero pressure; no fluid feels it.
+            target.density[b + q] =
+                reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
+    });
 }
 
 void BoundaryDensityBlock(const NeighbourSets& sets, const FluidParams& params,
@@ -138,24 +155,32 @@ struct ForceConstants {
     bool artificial, tension, wall_no_slip, body_no_slip;
 };
 
-// The accumulated sums: acceleration (pressure + viscosity) and the colour field's gradient
-// and Laplacian (surface tension), each one float per lane.
+// One particle's accumulated sums: acceleration (pressure + viscosity) and the colour field's
+// gradient and Laplacian (surface tension), each one float per lane.
 template <class D>
 struct ForceSums {
     using V = hn::Vec<D>;
     V ax, ay, az, nx, ny, nz, lap;
-    explicit ForceSums(D d) : ax(hn::Zero(d)), ay(ax), az(ax), nx(ax), ny(ax), nz(ax), lap(ax) {}
+    void clear(D d) { ax = ay = az = nx = ny = nz = lap = hn::Zero(d); }
     void add_to(D d, float out[7]) const {
         const V all[7] = {ax, ay, az, nx, ny, nz, lap};
         for (int c = 0; c < 7; ++c) out[c] += hn::GetLane(hn::SumOfLanes(d, all[c]));
     }
 };
 
-// Fluid neighbours: pressure, viscosity, artificial viscosity, colour field.
-template <class Kernels>
+// A group's particles, positions as separate arrays (what the group loops take).
+template <int G>
+struct ForceGroup {
+    ForceParticle p[G];
+    float x[G], y[G], z[G];
+};
+
+// Fluid neighbours: pressure, viscosity, artificial viscosity, colour field; out[q] for the
+// group's particle q.
+template <class Kernels, int G>
 HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstants& kc,
                                  const ForceConstants& c, const FluidState& fluid,
-                                 const ForceParticle& pi, float out[7]) {
+                                 const ForceGroup<G>& group, float (*out)[7]) {
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
@@ -166,71 +191,83 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
     const float* p = fluid.pressure.data();
     with_lanes_for(fluid.size(), [&](auto d) {
         using V = hn::Vec<decltype(d)>;
+        using M = hn::Mask<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        const V vxi = hn::Set(d, pi.vx), vyi = hn::Set(d, pi.vy), vzi = hn::Set(d, pi.vz);
-        const V rhoi = hn::Set(d, pi.rho);
-        const V pi_over_rho2 = hn::Set(d, pi.p_over_rho2);
+        V vxi[G], vyi[G], vzi[G], rhoi[G], pi_over_rho2[G], visc_i[G];
+        for (int q = 0; q < G; ++q) {
+            const ForceParticle& pi = group.p[q];
+            vxi[q] = hn::Set(d, pi.vx), vyi[q] = hn::Set(d, pi.vy), vzi[q] = hn::Set(d, pi.vz);
+            rhoi[q] = hn::Set(d, pi.rho);
+            pi_over_rho2[q] = hn::Set(d, pi.p_over_rho2);
+            visc_i[q] = hn::Set(d, c.m * c.mu * kc.visc_lap / pi.rho);  // times (h - r)/rho_j
+        }
         const V minus_m = hn::Set(d, -c.m);
-        const V visc_i = hn::Set(d, c.m * c.mu * kc.visc_lap / pi.rho);  // times (h - r)/rho_j
         const V m_alpha_hc2 = hn::Set(d, c.m * c.alpha_hc2);
         const V eps_h2 = hn::Set(d, c.eps_h2);
         const V m = hn::Set(d, c.m);
         const V three_h2 = hn::Set(d, 3.0f * kc.h2), seven = hn::Set(d, 7.0f);
-        ForceSums<decltype(d)> s(d);
-        for_each_pair_vector(
-            d, k, sets.grid, sets.fluid_cells, x, y, z, pi.x, pi.y, pi.z, c.r2_min,
-            [&](size_t j, auto pair, V dx, V dy, V dz, V r2, V r, V inv_r) {
+        ForceSums<decltype(d)> s[G];
+        for (int q = 0; q < G; ++q) s[q].clear(d);
+        for_each_pair_vector_of_group<G>(
+            d, k, sets.grid, sets.fluid_cells, x, y, z, group.x, group.y, group.z, c.r2_min,
+            [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V* r2,
+                const V* r, const V* inv_r) {
                 const V rhoj = hn::LoadU(d, rho + j);
                 const V inv_rhoj = reciprocal(d, rhoj);
-                const V grad = Kernels::grad_over_r(k, r, inv_r);
-                // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
                 const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
-                V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2, pj_over_rho2), grad));
-                const V dvx = hn::Sub(vxi, hn::LoadU(d, vx + j));
-                const V dvy = hn::Sub(vyi, hn::LoadU(d, vy + j));
-                const V dvz = hn::Sub(vzi, hn::LoadU(d, vz + j));
-                // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
-                if (c.artificial) {
-                    const V approach = hn::MulAdd(dvx, dx, hn::MulAdd(dvy, dy, hn::Mul(dvz, dz)));
-                    const V fa =
-                        hn::Mul(hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
-                                reciprocal(d, hn::Mul(hn::Add(rhoi, rhoj), hn::Add(r2, eps_h2))));
-                    f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
-                }
-                f = hn::IfThenElseZero(pair, f);
-                s.ax = hn::MulAdd(f, dx, s.ax);
-                s.ay = hn::MulAdd(f, dy, s.ay);
-                s.az = hn::MulAdd(f, dz, s.az);
-                // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
-                const V fv =
-                    hn::IfThenElseZero(pair, hn::Mul(visc_i, hn::Mul(hn::Sub(k.h, r), inv_rhoj)));
-                s.ax = hn::NegMulAdd(fv, dvx, s.ax);
-                s.ay = hn::NegMulAdd(fv, dvy, s.ay);
-                s.az = hn::NegMulAdd(fv, dvz, s.az);
-                if (c.tension) {
-                    const V vj = hn::IfThenElseZero(pair, hn::Mul(m, inv_rhoj));
-                    const V dd = hn::Sub(k.h2, r2);
-                    const V g = hn::Mul(vj, hn::Mul(k.poly6_grad, hn::Mul(dd, dd)));
-                    s.nx = hn::MulAdd(g, dx, s.nx);
-                    s.ny = hn::MulAdd(g, dy, s.ny);
-                    s.nz = hn::MulAdd(g, dz, s.nz);
-                    const V lap =
-                        hn::Mul(hn::Mul(k.poly6_grad, dd), hn::NegMulAdd(seven, r2, three_h2));
-                    s.lap = hn::MulAdd(vj, lap, s.lap);
+                const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j),
+                        vzj = hn::LoadU(d, vz + j);
+                for (int q = 0; q < G; ++q) {
+                    const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
+                    // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
+                    V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], pj_over_rho2), grad));
+                    const V dvx = hn::Sub(vxi[q], vxj);
+                    const V dvy = hn::Sub(vyi[q], vyj);
+                    const V dvz = hn::Sub(vzi[q], vzj);
+                    // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
+                    if (c.artificial) {
+                        const V approach =
+                            hn::MulAdd(dvx, dx[q], hn::MulAdd(dvy, dy[q], hn::Mul(dvz, dz[q])));
+                        const V fa = hn::Mul(
+                            hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
+                            reciprocal(d, hn::Mul(hn::Add(rhoi[q], rhoj), hn::Add(r2[q], eps_h2))));
+                        f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
+                    }
+                    f = hn::IfThenElseZero(pair[q], f);
+                    s[q].ax = hn::MulAdd(f, dx[q], s[q].ax);
+                    s[q].ay = hn::MulAdd(f, dy[q], s[q].ay);
+                    s[q].az = hn::MulAdd(f, dz[q], s[q].az);
+                    // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
+                    const V fv = hn::IfThenElseZero(
+                        pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r[q]), inv_rhoj)));
+                    s[q].ax = hn::NegMulAdd(fv, dvx, s[q].ax);
+                    s[q].ay = hn::NegMulAdd(fv, dvy, s[q].ay);
+                    s[q].az = hn::NegMulAdd(fv, dvz, s[q].az);
+                    if (c.tension) {
+                        const V vj = hn::IfThenElseZero(pair[q], hn::Mul(m, inv_rhoj));
+                        const V dd = hn::Sub(k.h2, r2[q]);
+                        const V g = hn::Mul(vj, hn::Mul(k.poly6_grad, hn::Mul(dd, dd)));
+                        s[q].nx = hn::MulAdd(g, dx[q], s[q].nx);
+                        s[q].ny = hn::MulAdd(g, dy[q], s[q].ny);
+                        s[q].nz = hn::MulAdd(g, dz[q], s[q].nz);
+                        const V lap = hn::Mul(hn::Mul(k.poly6_grad, dd),
+                                              hn::NegMulAdd(seven, r2[q], three_h2));
+                        s[q].lap = hn::MulAdd(vj, lap, s[q].lap);
+                    }
                 }
             });
-        s.add_to(d, out);
+        for (int q = 0; q < G; ++q) s[q].add_to(d, out[q]);
     });
 }
 
 // Boundary neighbours (walls, or bodies with their surface velocity): the symmetric pressure
 // term with the boundary's own density and pressure, and the no-slip viscous term.
-template <class Kernels>
+template <class Kernels, int G>
 HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& cells,
                                     const BoundaryParticles& b, const float* bvx, const float* bvy,
                                     const float* bvz, bool no_slip, const KernelConstants& kc,
-                                    const ForceConstants& c, const ForceParticle& pi,
-                                    float out[7]) {
+                                    const ForceConstants& c, const ForceGroup<G>& group,
+                                    float (*out)[7]) {
     const float* x = b.x.data();
     const float* y = b.y.data();
     const float* z = b.z.data();
@@ -239,40 +276,52 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
     const float* rhob = b.density.data();
     with_lanes_for(b.size(), [&](auto d) {
         using V = hn::Vec<decltype(d)>;
+        using M = hn::Mask<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        const V vxi = hn::Set(d, pi.vx), vyi = hn::Set(d, pi.vy), vzi = hn::Set(d, pi.vz);
-        const V pi_over_rho2 = hn::Set(d, pi.p_over_rho2);
-        const V visc_i = hn::Set(d, c.mu / (pi.rho * c.rho0) * kc.visc_lap);  // times psi (h - r)
-        ForceSums<decltype(d)> s(d);
-        for_each_pair_vector(
-            d, k, grid, cells, x, y, z, pi.x, pi.y, pi.z, c.r2_min,
-            [&](size_t j, auto pair, V dx, V dy, V dz, V, V r, V inv_r) {
+        V vxi[G], vyi[G], vzi[G], pi_over_rho2[G], visc_i[G];
+        for (int q = 0; q < G; ++q) {
+            const ForceParticle& pi = group.p[q];
+            vxi[q] = hn::Set(d, pi.vx), vyi[q] = hn::Set(d, pi.vy), vzi[q] = hn::Set(d, pi.vz);
+            pi_over_rho2[q] = hn::Set(d, pi.p_over_rho2);
+            // times psi (h - r)
+            visc_i[q] = hn::Set(d, c.mu / (pi.rho * c.rho0) * kc.visc_lap);
+        }
+        ForceSums<decltype(d)> s[G];
+        for (int q = 0; q < G; ++q) s[q].clear(d);
+        for_each_pair_vector_of_group<G>(
+            d, k, grid, cells, x, y, z, group.x, group.y, group.z, c.r2_min,
+            [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                const V* r, const V* inv_r) {
                 const V psib = hn::LoadU(d, psi + j);
                 const V inv_rhob = reciprocal(d, hn::LoadU(d, rhob + j));
                 const V pb_over_rho2 = hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob));
-                // a_i += -psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib (boundary_terms.hpp).
-                const V f = hn::IfThenElseZero(
-                    pair, hn::Neg(hn::Mul(psib, hn::Mul(hn::Add(pi_over_rho2, pb_over_rho2),
-                                                        Kernels::grad_over_r(k, r, inv_r)))));
-                s.ax = hn::MulAdd(f, dx, s.ax);
-                s.ay = hn::MulAdd(f, dy, s.ay);
-                s.az = hn::MulAdd(f, dz, s.az);
-                if (no_slip) {
-                    // a_i -= psi_b mu / (rho_i rho0) lap W_ib (u_i - u_b).
-                    const V fv =
-                        hn::IfThenElseZero(pair, hn::Mul(visc_i, hn::Mul(psib, hn::Sub(k.h, r))));
-                    V ux = vxi, uy = vyi, uz = vzi;
-                    if (bvx) {
-                        ux = hn::Sub(ux, hn::LoadU(d, bvx + j));
-                        uy = hn::Sub(uy, hn::LoadU(d, bvy + j));
-                        uz = hn::Sub(uz, hn::LoadU(d, bvz + j));
+                V ubx = k.zero, uby = k.zero, ubz = k.zero;
+                if (no_slip && bvx)
+                    ubx = hn::LoadU(d, bvx + j), uby = hn::LoadU(d, bvy + j),
+                    ubz = hn::LoadU(d, bvz + j);
+                for (int q = 0; q < G; ++q) {
+                    // a_i += -psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib (boundary_terms.hpp).
+                    const V f = hn::IfThenElseZero(
+                        pair[q],
+                        hn::Neg(hn::Mul(psib, hn::Mul(hn::Add(pi_over_rho2[q], pb_over_rho2),
+                                                      Kernels::grad_over_r(k, r[q], inv_r[q])))));
+                    s[q].ax = hn::MulAdd(f, dx[q], s[q].ax);
+                    s[q].ay = hn::MulAdd(f, dy[q], s[q].ay);
+                    s[q].az = hn::MulAdd(f, dz[q], s[q].az);
+                    if (no_slip) {
+                        // a_i -= psi_b mu / (rho_i rho0) lap W_ib (u_i - u_b).
+                        const V fv = hn::IfThenElseZero(
+                            pair[q], hn::Mul(visc_i[q], hn::Mul(psib, hn::Sub(k.h, r[q]))));
+                        V ux = vxi[q], uy = vyi[q], uz = vzi[q];
+                        if (bvx)
+                            ux = hn::Sub(ux, ubx), uy = hn::Sub(uy, uby), uz = hn::Sub(uz, ubz);
+                        s[q].ax = hn::NegMulAdd(fv, ux, s[q].ax);
+                        s[q].ay = hn::NegMulAdd(fv, uy, s[q].ay);
+                        s[q].az = hn::NegMulAdd(fv, uz, s[q].az);
                     }
-                    s.ax = hn::NegMulAdd(fv, ux, s.ax);
-                    s.ay = hn::NegMulAdd(fv, uy, s.ay);
-                    s.az = hn::NegMulAdd(fv, uz, s.az);
                 }
             });
-        s.add_to(d, out);
+        for (int q = 0; q < G; ++q) s[q].add_to(d, out[q]);
     });
 }
 
@@ -294,35 +343,51 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
-    for (size_t i = begin; i < end; ++i) {
-        ForceParticle pi;
-        pi.x = fluid.x[i], pi.y = fluid.y[i], pi.z = fluid.z[i];
-        pi.vx = fluid.vx[i], pi.vy = fluid.vy[i], pi.vz = fluid.vz[i];
-        pi.rho = fluid.density[i];
-        pi.p_over_rho2 = fluid.pressure[i] / (pi.rho * pi.rho);
-        // ax, ay, az, colour gradient nx, ny, nz, colour Laplacian (with i's own term).
-        float s[7] = {0, 0, 0, 0, 0, 0, c.tension ? (c.m / pi.rho) * k.poly6_laplacian(0.0f) : 0};
-        add_fluid_forces<Kernels>(sets, k, c, fluid, pi, s);
-        if (pressure || c.wall_no_slip)
-            add_boundary_forces<Kernels>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
-                                         nullptr, nullptr, c.wall_no_slip, k, c, pi, s);
-        if (body && (pressure || c.body_no_slip))
-            add_boundary_forces<Kernels>(sets.grid, *sets.body_cells, body->particles,
-                                         body->vx.data(), body->vy.data(), body->vz.data(),
-                                         c.body_no_slip, k, c, pi, s);
-        float asx = 0.0f, asy = 0.0f, asz = 0.0f;
-        if (c.tension) {
-            // Müller et al. 2003, eq. 19: f = -sigma lap(c) n/|n| where |n| > threshold.
-            const float n2 = s[3] * s[3] + s[4] * s[4] + s[5] * s[5];
-            if (n2 > threshold2 && n2 > 0.0f) {
-                const float f = -sigma * s[6] / (std::sqrt(n2) * pi.rho);
-                asx = f * s[3], asy = f * s[4], asz = f * s[5];
-            }
+    // With surface tension a particle has 7 sums, not 3: groups of 2 keep them in registers.
+    const size_t max_group = c.tension ? 2 : kMaxGroup;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
+        constexpr int G = decltype(size)::value;
+        ForceGroup<G> group;
+        for (int q = 0; q < G; ++q) {
+            const size_t i = first + size_t(q);
+            ForceParticle& pi = group.p[q];
+            pi.x = group.x[q] = x[i], pi.y = group.y[q] = y[i], pi.z = group.z[q] = z[i];
+            pi.vx = fluid.vx[i], pi.vy = fluid.vy[i], pi.vz = fluid.vz[i];
+            pi.rho = fluid.density[i];
+            pi.p_over_rho2 = fluid.pressure[i] / (pi.rho * pi.rho);
         }
-        fluid.ax[i] = s[0] + asx + params.gravity.x;
-        fluid.ay[i] = s[1] + asy + params.gravity.y;
-        fluid.az[i] = s[2] + asz + params.gravity.z;
-    }
+        // ax, ay, az, colour gradient nx, ny, nz, colour Laplacian (with i's own term).
+        float s[G][7];
+        for (int q = 0; q < G; ++q) {
+            for (int n = 0; n < 6; ++n) s[q][n] = 0.0f;
+            s[q][6] = c.tension ? (c.m / group.p[q].rho) * k.poly6_laplacian(0.0f) : 0.0f;
+        }
+        add_fluid_forces<Kernels, G>(sets, k, c, fluid, group, s);
+        if (pressure || c.wall_no_slip)
+            add_boundary_forces<Kernels, G>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
+                                            nullptr, nullptr, c.wall_no_slip, k, c, group, s);
+        if (body && (pressure || c.body_no_slip))
+            add_boundary_forces<Kernels, G>(sets.grid, *sets.body_cells, body->particles,
+                                            body->vx.data(), body->vy.data(), body->vz.data(),
+                                            c.body_no_slip, k, c, group, s);
+        for (int q = 0; q < G; ++q) {
+            const size_t i = first + size_t(q);
+            const float* sq = s[q];
+            float asx = 0.0f, asy = 0.0f, asz = 0.0f;
+            if (c.tension) {
+                // Müller et al. 2003, eq. 19: f = -sigma lap(c) n/|n| where |n| > threshold.
+                const float n2 = sq[3] * sq[3] + sq[4] * sq[4] + sq[5] * sq[5];
+                if (n2 > threshold2 && n2 > 0.0f) {
+                    const float f = -sigma * sq[6] / (std::sqrt(n2) * group.p[q].rho);
+                    asx = f * sq[3], asy = f * sq[4], asz = f * sq[5];
+                }
+            }
+            fluid.ax[i] = sq[0] + asx + params.gravity.x;
+            fluid.ay[i] = sq[1] + asy + params.gravity.y;
+            fluid.az[i] = sq[2] + asz + params.gravity.z;
+        }
+    });
 }
 
 void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, bool pressure,

@@ -14,6 +14,9 @@
 
 #include <hwy/highway.h>
 
+#include <algorithm>
+#include <type_traits>
+
 #include "sph/grid.hpp"
 #include "sph/kernel_pairs.hpp"
 
@@ -214,6 +217,97 @@ HWY_INLINE void for_each_pair_vector(D d, const KernelVectors<D>& k, const GridG
         const V inv_r = reciprocal_sqrt(d, safe_r2);
         visit(j, pair, dx, dy, dz, r2, hn::Mul(safe_r2, inv_r), inv_r);
     });
+}
+
+// Groups: the particles of one query cell have the same candidate vectors, so a group of G of
+// them (consecutive in the cell-sorted order) loads each vector once and tests it against all
+// G. Every particle of the group sees the vectors in the same order as alone, and a vector
+// that holds none of its neighbours adds only zeros to its sums, so each particle's sums are
+// bitwise those it gets alone. kMaxGroup keeps a group's sums within the 32 vector registers.
+constexpr size_t kMaxGroup = 4;
+
+// Calls f(std::integral_constant<int, n>) for n = 1 ... kMaxGroup.
+template <class F>
+HWY_INLINE void with_group_size(size_t n, F&& f) {
+    switch (n) {
+        case 4:
+            return f(std::integral_constant<int, 4>{});
+        case 3:
+            return f(std::integral_constant<int, 3>{});
+        case 2:
+            return f(std::integral_constant<int, 2>{});
+        default:
+            return f(std::integral_constant<int, 1>{});
+    }
+}
+
+// Calls group(first, size) over the particles [begin, end) of a cell-sorted set at x, y, z,
+// in groups of consecutive particles of one query cell, at most max_group each, with size an
+// integral_constant.
+template <class Group>
+HWY_INLINE void for_each_cell_group(const GridGeometry& g, const float* x, const float* y,
+                                    const float* z, size_t begin, size_t end, size_t max_group,
+                                    Group&& group) {
+    for (size_t i = begin; i < end;) {
+        const size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
+        with_group_size(n, [&](auto size) { group(i, size); });
+        i += n;
+    }
+}
+
+// for_each_near_vector for a group of G particles at (px[q], py[q], pz[q]) of one query cell:
+// visit(j, near, dx, dy, dz, r2) gets arrays of G masks and vectors, one per particle, for
+// every candidate vector that holds a neighbour of any of them.
+template <int G, class D, class Visit>
+HWY_INLINE void for_each_near_vector_of_group(D d, const KernelVectors<D>& k, const GridGeometry& g,
+                                              const CellRanges& cells, const float* x,
+                                              const float* y, const float* z, const float* px,
+                                              const float* py, const float* pz, Visit&& visit) {
+    using V = hn::Vec<D>;
+    using M = hn::Mask<D>;
+    V vx[G], vy[G], vz[G];
+    for (int q = 0; q < G; ++q)
+        vx[q] = hn::Set(d, px[q]), vy[q] = hn::Set(d, py[q]), vz[q] = hn::Set(d, pz[q]);
+    for_each_candidate_vector(d, g, cells, px[0], py[0], pz[0], [&](size_t j, auto lanes) {
+        const V xj = hn::LoadU(d, x + j), yj = hn::LoadU(d, y + j), zj = hn::LoadU(d, z + j);
+        V dx[G], dy[G], dz[G], r2[G];
+        M near[G];
+        for (int q = 0; q < G; ++q) {
+            dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
+            r2[q] = squared_norm(dx[q], dy[q], dz[q]);
+            near[q] = hn::And(lanes, hn::Lt(r2[q], k.h2));
+        }
+        M any = near[0];
+        for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
+        if (hn::AllFalse(d, any)) return;
+        visit(j, near, dx, dy, dz, r2);
+    });
+}
+
+// for_each_pair_vector for a group of G particles of one query cell: visit(j, pair, dx, dy,
+// dz, r2, r, inv_r) gets arrays of G, one per particle.
+template <int G, class D, class Visit>
+HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, const GridGeometry& g,
+                                              const CellRanges& cells, const float* x,
+                                              const float* y, const float* z, const float* px,
+                                              const float* py, const float* pz, float r2_min,
+                                              Visit&& visit) {
+    using V = hn::Vec<D>;
+    using M = hn::Mask<D>;
+    const V vmin = hn::Set(d, r2_min);
+    for_each_near_vector_of_group<G>(
+        d, k, g, cells, x, y, z, px, py, pz,
+        [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2) {
+            M pair[G];
+            V r[G], inv_r[G];
+            for (int q = 0; q < G; ++q) {
+                pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+                const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
+                inv_r[q] = reciprocal_sqrt(d, safe_r2);
+                r[q] = hn::Mul(safe_r2, inv_r[q]);
+            }
+            visit(j, pair, dx, dy, dz, r2, r, inv_r);
+        });
 }
 
 // Calls f(d) with full vectors when the set holds at least one, else with one lane.
