@@ -224,7 +224,10 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
 }
 
 // DFSPH sums the density in the pass that gathers its pairs: on every path it must be the
-// density summation's result (compute_density) to the bit, the neighbour counts too.
+// density summation's result (compute_density), the neighbour counts exactly. On the scalar
+// path both sum each particle's neighbours in the same order: to the bit. The SIMD density
+// summation visits each fluid pair once and adds its share to both particles, so its sums run
+// in another order: float rounding of about 30 terms, within 1e-6 of rho.
 TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
     SimdGuard guard;
     const World world = moving_world(KernelPair::Cubic);
@@ -239,11 +242,15 @@ TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
         DfsphState state;
         compute_density_and_factor(sets, world.params(), gathered, state);
         ASSERT_EQ(gathered.size(), summed.size());
+        const float tolerance = path == "scalar" ? 0.0f : 1e-6f;
         size_t differing = 0;
         for (size_t i = 0; i < summed.size(); ++i)
-            differing += gathered.density[i] != summed.density[i] ||
+            differing += std::abs(gathered.density[i] - summed.density[i]) >
+                             tolerance * summed.density[i] ||
                          gathered.neighbours[i] != summed.neighbours[i];
         EXPECT_EQ(differing, 0u);
+        std::printf("  %s: density within %.1e of the summation\n", path.c_str(),
+                    max_relative(gathered.density, summed.density));
         EXPECT_GT(state.pairs.pairs(), 20 * summed.size());  // about 28 fluid pairs each
     }
 }

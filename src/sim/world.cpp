@@ -292,13 +292,17 @@ long World::emitted_particles() const {
 }
 
 NeighbourSets World::neighbour_sets() const {
-    return {grid_,
-            fluid_cells_,
-            boundary_,
-            boundary_cells_,
-            &bodies_->particles(),
-            &bodies_->cells(),
-            def_.coupling.slip == Slip::NoSlip};
+    NeighbourSets sets{grid_,
+                       fluid_cells_,
+                       boundary_,
+                       boundary_cells_,
+                       &bodies_->particles(),
+                       &bodies_->cells(),
+                       def_.coupling.slip == Slip::NoSlip};
+    sets.scratch = {scratch_.x.data(), scratch_.y.data(), scratch_.z.data(), scratch_.vx.data()};
+    sets.scratch_size =
+        std::min({scratch_.x.size(), scratch_.y.size(), scratch_.z.size(), scratch_.vx.size()});
+    return sets;
 }
 
 void World::sort_fluid() {

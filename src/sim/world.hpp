@@ -126,8 +126,9 @@ class World {
     GridGeometry grid_;
     FluidState fluid_;
     // Gather targets of the re-sort, swapped with fluid_'s arrays: only what is carried from
-    // step to step (the rest is recomputed after the sort).
-    struct ResortBuffers {
+    // step to step (the rest is recomputed after the sort). Between two sorts their float
+    // arrays are idle, and neighbour_sets() lends them to the SIMD sums as scratch: mutable.
+    mutable struct ResortBuffers {
         std::vector<float> x, y, z, vx, vy, vz;
         std::vector<uint32_t> id;
         std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only

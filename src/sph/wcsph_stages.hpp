@@ -5,6 +5,7 @@
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
 
+#include <array>
 #include <vector>
 
 namespace buoy {
@@ -18,6 +19,11 @@ struct NeighbourSets {
     const CellRanges* body_cells = nullptr;
     // Fluid viscosity against the bodies' surfaces (no-slip coupling).
     bool body_no_slip = false;
+    // Float arrays of at least scratch_size elements that the SIMD sums may overwrite (the
+    // world lends its re-sort buffers, idle between two sorts); where they are absent or too
+    // small for the fluid, the sums allocate their own.
+    std::array<float*, 4> scratch{};
+    size_t scratch_size = 0;
 
     bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }
 };

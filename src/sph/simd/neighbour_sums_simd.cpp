@@ -12,7 +12,9 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
@@ -56,21 +58,72 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
     });
 }
 
+// The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
+// sum[i] += W_ij and count[i] += 1 for both particles of every pair within h.
+template <class Kernels>
+void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
+                         const FluidState& fluid, float* sum, float* count, size_t begin,
+                         size_t end) {
+    const KernelConstants& kc = params.kernel;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
+        constexpr int G = decltype(size)::value;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            V acc[G];
+            size_t found[G];
+            for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
+            for_each_forward_near_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
+                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
+                    V wj = hn::Zero(d), cj = hn::Zero(d);
+                    M any = near[0];
+                    for (int q = 0; q < G; ++q) {
+                        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
+                        acc[q] = hn::Add(acc[q], w);
+                        found[q] += hn::CountTrue(d, near[q]);
+                        wj = hn::Add(wj, w);
+                        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
+                        if (q > 0) any = hn::Or(any, near[q]);
+                    }
+                    add_to_lanes(d, any, wj, sum + j);
+                    add_to_lanes(d, any, cj, count + j);
+                });
+            for (int q = 0; q < G; ++q) {
+                sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
+                count[i0 + q] += float(found[q]);
+            }
+        });
+    });
+}
+
+void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
+                       const FluidState& fluid, float* sum, float* count, size_t begin,
+                       size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end);
+    });
+}
+
+// rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
+// for the particles [begin, end); fluid.density holds pair_sum_i on entry.
 template <class Kernels>
 void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                   size_t begin, size_t end) {
+                   const float* pair_count, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
     const BoundaryParticles& walls = sets.boundary;
     const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    const hn::CappedTag<float, 1> d1;
+    const float self = hn::GetLane(Kernels::density(KernelVectors(d1, k), hn::Zero(d1)));
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i, auto size) {
         constexpr int G = decltype(size)::value;
-        float fluid_sum[G] = {}, boundary_sum[G] = {};
+        float boundary_sum[G] = {};
         size_t count[G] = {};
-        add_density_over_set<Kernels, G>(sets.grid, sets.fluid_cells, x, y, z, nullptr,
-                                         fluid.size(), k, x + i, y + i, z + i, fluid_sum, count);
         add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
                                          walls.y.data(), walls.z.data(), walls.psi.data(),
                                          walls.size(), k, x + i, y + i, z + i, boundary_sum, count);
@@ -79,16 +132,18 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
                 sets.grid, *sets.body_cells, body->x.data(), body->y.data(), body->z.data(),
                 body->psi.data(), body->size(), k, x + i, y + i, z + i, boundary_sum, count);
         for (int q = 0; q < G; ++q) {
-            fluid.density[i + q] = fluid.mass * fluid_sum[q] + boundary_sum[q];
-            fluid.neighbours[i + q] = uint16_t(std::min<size_t>(count[q] - 1, 65535));  // self
+            const size_t p = i + size_t(q);
+            fluid.density[p] = fluid.mass * (self + fluid.density[p]) + boundary_sum[q];
+            fluid.neighbours[p] =
+                uint16_t(std::min<size_t>(size_t(pair_count[p]) + count[q], 65535));
         }
     });
 }
 
 void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  size_t begin, size_t end) {
+                  const float* pair_count, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        density_block<decltype(kernels)>(sets, params, fluid, begin, end);
+        density_block<decltype(kernels)>(sets, params, fluid, pair_count, begin, end);
     });
 }
 
@@ -408,6 +463,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace buoy {
 
+HWY_EXPORT(PairDensityColumn);
 HWY_EXPORT(DensityBlock);
 HWY_EXPORT(BoundaryDensityBlock);
 HWY_EXPORT(AccelerateBlock);
@@ -417,10 +473,52 @@ int64_t simd_dispatched_target() {
     return HWY_DYNAMIC_DISPATCH(DispatchedTarget)();
 }
 
+namespace {
+
+// `count` float arrays of n elements: the sets' lent scratch where it is large enough, else
+// the object's own.
+class Scratch {
+  public:
+    Scratch(const NeighbourSets& sets, size_t n, int count) {
+        for (int a = 0; a < count; ++a) {
+            if (sets.scratch[size_t(a)] && sets.scratch_size >= n) {
+                arrays_[size_t(a)] = sets.scratch[size_t(a)];
+            } else {
+                own_[size_t(a)].resize(n);
+                arrays_[size_t(a)] = own_[size_t(a)].data();
+            }
+        }
+    }
+    float* operator[](int a) const { return arrays_[size_t(a)]; }
+
+  private:
+    std::array<float*, 4> arrays_{};
+    std::array<std::vector<float>, 4> own_;
+};
+
+void fill_zero(float* a, size_t n) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < long(n); ++i) a[i] = 0.0f;
+}
+
+}  // namespace
+
+// The fluid pairs once each, column by column in two phases (their shares go to both
+// particles); then, per particle, the walls and bodies and the sum.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, begin, end);
+    const size_t n = fluid.size();
+    const Scratch scratch(sets, n, 1);
+    float* pair_sum = fluid.density.data();
+    float* pair_count = scratch[0];
+    fill_zero(pair_sum, n);
+    fill_zero(pair_count, n);
+    for_each_column_in_two_phases(sets.grid, sets.fluid_cells, [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(PairDensityColumn)
+        (sets, params, fluid, pair_sum, pair_count, begin, end);
+    });
+    for_each_particle_block(n, [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, pair_count, begin, end);
     });
 }
 

@@ -284,6 +284,27 @@ HWY_INLINE void for_each_near_vector_of_group(D d, const KernelVectors<D>& k, co
     });
 }
 
+// Turns the visit of a pair sum into that of a near-vector walk: visit(j, pair, dx, dy, dz,
+// r2, r, inv_r) with arrays of G, `pair` the lanes within h and not closer than r2_min (no
+// direction there), r and 1 / r finite in every lane.
+template <int G, class D, class Visit>
+HWY_INLINE auto pair_visit(D d, float r2_min, Visit& visit) {
+    using V = hn::Vec<D>;
+    using M = hn::Mask<D>;
+    return [d, &visit, vmin = hn::Set(d, r2_min)](size_t j, const M* near, const V* dx, const V* dy,
+                                                  const V* dz, const V* r2) {
+        M pair[G];
+        V r[G], inv_r[G];
+        for (int q = 0; q < G; ++q) {
+            pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+            const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
+            inv_r[q] = reciprocal_sqrt(d, safe_r2);
+            r[q] = hn::Mul(safe_r2, inv_r[q]);
+        }
+        visit(j, pair, dx, dy, dz, r2, r, inv_r);
+    };
+}
+
 // for_each_pair_vector for a group of G particles of one query cell: visit(j, pair, dx, dy,
 // dz, r2, r, inv_r) gets arrays of G, one per particle.
 template <int G, class D, class Visit>
@@ -292,22 +313,84 @@ HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, co
                                               const float* y, const float* z, const float* px,
                                               const float* py, const float* pz, float r2_min,
                                               Visit&& visit) {
+    for_each_near_vector_of_group<G>(d, k, g, cells, x, y, z, px, py, pz,
+                                     pair_visit<G>(d, r2_min, visit));
+}
+
+// Symmetric sums visit each pair of the fluid once, from its lower index. For a group
+// [i0, i0 + G) of one query cell that is: the group's own pairs (lanes above q for particle q),
+// then its candidates above the group. In the cell-sorted order the cells before the group's
+// come first, so those are the runs trimmed to start after i0 + G - 1. visit(j, near, dx, dy,
+// dz, r2) as in for_each_near_vector_of_group; `near` never holds a lane at or below q's
+// index for particle q, so every pair is visited exactly once.
+template <int G, class D, class Visit>
+HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D>& k,
+                                                      const GridGeometry& g,
+                                                      const CellRanges& cells, const float* x,
+                                                      const float* y, const float* z, size_t i0,
+                                                      Visit&& visit) {
     using V = hn::Vec<D>;
     using M = hn::Mask<D>;
-    const V vmin = hn::Set(d, r2_min);
-    for_each_near_vector_of_group<G>(
-        d, k, g, cells, x, y, z, px, py, pz,
-        [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2) {
-            M pair[G];
-            V r[G], inv_r[G];
-            for (int q = 0; q < G; ++q) {
-                pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
-                const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
-                inv_r[q] = reciprocal_sqrt(d, safe_r2);
-                r[q] = hn::Mul(safe_r2, inv_r[q]);
-            }
-            visit(j, pair, dx, dy, dz, r2, r, inv_r);
-        });
+    const size_t n = hn::Lanes(d);
+    V vx[G], vy[G], vz[G];
+    for (int q = 0; q < G; ++q)
+        vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
+    // Candidates [from_q, end) of the vector at start, lane l holding particle start + l.
+    auto test = [&](size_t start, const size_t* from, size_t end) {
+        const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
+                zj = hn::LoadU(d, z + start);
+        V dx[G], dy[G], dz[G], r2[G];
+        M near[G];
+        for (int q = 0; q < G; ++q) {
+            dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
+            r2[q] = squared_norm(dx[q], dy[q], dz[q]);
+            const auto lanes =
+                hn::AndNot(hn::FirstN(d, from[q] - start), hn::FirstN(d, end - start));
+            near[q] = hn::And(lanes, hn::Lt(r2[q], k.h2));
+        }
+        M any = near[0];
+        for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
+        if (hn::AllFalse(d, any)) return;
+        visit(start, near, dx, dy, dz, r2);
+    };
+    // Vectors over the candidates [begin, end) (particle q from from_q >= begin): each ends
+    // at the run's end or starts at 0 when the run's last vector would reach back past 0.
+    auto walk = [&](size_t begin, size_t end, const size_t* from_q) {
+        for (size_t j = begin; j < end; j += n) {
+            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
+            size_t from[G];
+            for (int q = 0; q < G; ++q) from[q] = std::max(from_q[q], j);
+            test(start, from, end);
+        }
+    };
+    const size_t after = i0 + G;
+    if constexpr (G > 1) {
+        size_t from[G];
+        for (int q = 0; q < G; ++q) from[q] = i0 + q + 1;
+        walk(i0 + 1, after, from);
+    }
+    size_t from[G];
+    for (int q = 0; q < G; ++q) from[q] = 0;
+    const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
+    for (int r = 0; r < runs.count; ++r)
+        if (runs.end[r] > after) walk(std::max<size_t>(runs.begin[r], after), runs.end[r], from);
+}
+
+// A vector of the set at p + j with only the lanes of m read (the others 0): lanes outside a
+// pair may belong to particles that another thread updates meanwhile. The targets without
+// masked loads (SSE4 and below) read them and drop them.
+template <class D>
+HWY_INLINE hn::Vec<D> load_lanes(D d, hn::Mask<D> m, const float* p) {
+#if HWY_TARGET <= HWY_AVX2
+    if constexpr (hn::MaxLanes(D()) >= 8) return hn::MaskedLoad(m, d, p);
+#endif
+    return hn::IfThenElseZero(m, hn::LoadU(d, p));
+}
+
+// sum[j + l] += v[l] in the lanes of m, writing no other lane.
+template <class D>
+HWY_INLINE void add_to_lanes(D d, hn::Mask<D> m, hn::Vec<D> v, float* sum) {
+    hn::BlendedStore(hn::Add(load_lanes(d, m, sum), v), m, d, sum);
 }
 
 // Calls f(d) with full vectors when the set holds at least one, else with one lane.
