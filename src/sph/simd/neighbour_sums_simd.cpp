@@ -20,6 +20,20 @@
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 
+#ifndef BUOY_PAIR_FORCE_SUMS  // once, not per target
+#define BUOY_PAIR_FORCE_SUMS
+namespace buoy {
+
+// Per-particle accumulators of the symmetric fluid force sums: acceleration, and the colour
+// field's gradient and Laplacian (null without surface tension).
+struct PairForceSums {
+    float *ax, *ay, *az;
+    float *nx = nullptr, *ny = nullptr, *nz = nullptr, *lap = nullptr;
+};
+
+}  // namespace buoy
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace buoy {
 namespace HWY_NAMESPACE {
@@ -230,12 +244,47 @@ struct ForceGroup {
     float x[G], y[G], z[G];
 };
 
-// Fluid neighbours: pressure, viscosity, artificial viscosity, colour field; out[q] for the
-// group's particle q.
+ForceConstants force_constants(const NeighbourSets& sets, const FluidParams& params,
+                               const FluidState& fluid) {
+    const KernelConstants& k = params.kernel;
+    ForceConstants c;
+    c.m = fluid.mass;
+    c.mu = params.viscosity;
+    c.rho0 = params.rest_density;
+    c.alpha_hc2 = params.artificial_viscosity * k.h * params.speed_of_sound;
+    c.artificial = c.alpha_hc2 > 0.0f;
+    c.eps_h2 = 0.01f * k.h2;
+    c.r2_min = 1e-12f * k.h2;
+    c.tension = params.surface_tension > 0.0f;
+    c.wall_no_slip = params.no_slip;
+    c.body_no_slip = sets.body_no_slip;
+    return c;
+}
+
+// A group of G particles of one query cell from `first`, as the force sums take it.
+template <int G>
+ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
+    ForceGroup<G> group;
+    for (int q = 0; q < G; ++q) {
+        const size_t i = first + size_t(q);
+        ForceParticle& pi = group.p[q];
+        pi.x = group.x[q] = fluid.x[i], pi.y = group.y[q] = fluid.y[i];
+        pi.z = group.z[q] = fluid.z[i];
+        pi.vx = fluid.vx[i], pi.vy = fluid.vy[i], pi.vz = fluid.vz[i];
+        pi.rho = fluid.density[i];
+        pi.p_over_rho2 = fluid.pressure[i] / (pi.rho * pi.rho);
+    }
+    return group;
+}
+
+// The fluid pairs of one group [i0, i0 + G) with the fluid above it, each pair once: pressure,
+// viscosity, artificial viscosity and colour field. All three accelerations are
+// antisymmetric for equal masses (a_j gets -F_ij), the colour field's terms swap the
+// neighbour's volume m / rho for the particle's own.
 template <class Kernels, int G>
-HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstants& kc,
-                                 const ForceConstants& c, const FluidState& fluid,
-                                 const ForceGroup<G>& group, float (*out)[7]) {
+HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelConstants& kc,
+                                      const ForceConstants& c, const FluidState& fluid, size_t i0,
+                                      const ForceGroup<G>& group, const PairForceSums& out) {
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
@@ -248,13 +297,14 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
         using V = hn::Vec<decltype(d)>;
         using M = hn::Mask<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        V vxi[G], vyi[G], vzi[G], rhoi[G], pi_over_rho2[G], visc_i[G];
+        V vxi[G], vyi[G], vzi[G], rhoi[G], pi_over_rho2[G], visc_i[G], volume_i[G];
         for (int q = 0; q < G; ++q) {
             const ForceParticle& pi = group.p[q];
             vxi[q] = hn::Set(d, pi.vx), vyi[q] = hn::Set(d, pi.vy), vzi[q] = hn::Set(d, pi.vz);
             rhoi[q] = hn::Set(d, pi.rho);
             pi_over_rho2[q] = hn::Set(d, pi.p_over_rho2);
             visc_i[q] = hn::Set(d, c.m * c.mu * kc.visc_lap / pi.rho);  // times (h - r)/rho_j
+            volume_i[q] = hn::Set(d, c.m / pi.rho);
         }
         const V minus_m = hn::Set(d, -c.m);
         const V m_alpha_hc2 = hn::Set(d, c.m * c.alpha_hc2);
@@ -263,55 +313,108 @@ HWY_INLINE void add_fluid_forces(const NeighbourSets& sets, const KernelConstant
         const V three_h2 = hn::Set(d, 3.0f * kc.h2), seven = hn::Set(d, 7.0f);
         ForceSums<decltype(d)> s[G];
         for (int q = 0; q < G; ++q) s[q].clear(d);
-        for_each_pair_vector_of_group<G>(
-            d, k, sets.grid, sets.fluid_cells, x, y, z, group.x, group.y, group.z, c.r2_min,
-            [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V* r2,
-                const V* r, const V* inv_r) {
-                const V rhoj = hn::LoadU(d, rho + j);
-                const V inv_rhoj = reciprocal(d, rhoj);
-                const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
-                const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j),
-                        vzj = hn::LoadU(d, vz + j);
-                for (int q = 0; q < G; ++q) {
-                    const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
-                    // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
-                    V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], pj_over_rho2), grad));
-                    const V dvx = hn::Sub(vxi[q], vxj);
-                    const V dvy = hn::Sub(vyi[q], vyj);
-                    const V dvz = hn::Sub(vzi[q], vzj);
-                    // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
-                    if (c.artificial) {
-                        const V approach =
-                            hn::MulAdd(dvx, dx[q], hn::MulAdd(dvy, dy[q], hn::Mul(dvz, dz[q])));
-                        const V fa = hn::Mul(
-                            hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
-                            reciprocal(d, hn::Mul(hn::Add(rhoi[q], rhoj), hn::Add(r2[q], eps_h2))));
-                        f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
-                    }
-                    f = hn::IfThenElseZero(pair[q], f);
-                    s[q].ax = hn::MulAdd(f, dx[q], s[q].ax);
-                    s[q].ay = hn::MulAdd(f, dy[q], s[q].ay);
-                    s[q].az = hn::MulAdd(f, dz[q], s[q].az);
-                    // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
-                    const V fv = hn::IfThenElseZero(
-                        pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r[q]), inv_rhoj)));
-                    s[q].ax = hn::NegMulAdd(fv, dvx, s[q].ax);
-                    s[q].ay = hn::NegMulAdd(fv, dvy, s[q].ay);
-                    s[q].az = hn::NegMulAdd(fv, dvz, s[q].az);
-                    if (c.tension) {
-                        const V vj = hn::IfThenElseZero(pair[q], hn::Mul(m, inv_rhoj));
-                        const V dd = hn::Sub(k.h2, r2[q]);
-                        const V g = hn::Mul(vj, hn::Mul(k.poly6_grad, hn::Mul(dd, dd)));
-                        s[q].nx = hn::MulAdd(g, dx[q], s[q].nx);
-                        s[q].ny = hn::MulAdd(g, dy[q], s[q].ny);
-                        s[q].nz = hn::MulAdd(g, dz[q], s[q].nz);
-                        const V lap = hn::Mul(hn::Mul(k.poly6_grad, dd),
-                                              hn::NegMulAdd(seven, r2[q], three_h2));
-                        s[q].lap = hn::MulAdd(vj, lap, s[q].lap);
-                    }
+        auto visit = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+                         const V* r2, const V* r, const V* inv_r) {
+            const V rhoj = hn::LoadU(d, rho + j);
+            const V inv_rhoj = reciprocal(d, rhoj);
+            const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
+            const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j),
+                    vzj = hn::LoadU(d, vz + j);
+            ForceSums<decltype(d)> sj;  // the neighbours' shares
+            sj.clear(d);
+            M any = pair[0];
+            for (int q = 0; q < G; ++q) {
+                if (q > 0) any = hn::Or(any, pair[q]);
+                const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
+                // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
+                V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], pj_over_rho2), grad));
+                const V dvx = hn::Sub(vxi[q], vxj);
+                const V dvy = hn::Sub(vyi[q], vyj);
+                const V dvz = hn::Sub(vzi[q], vzj);
+                // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
+                if (c.artificial) {
+                    const V approach =
+                        hn::MulAdd(dvx, dx[q], hn::MulAdd(dvy, dy[q], hn::Mul(dvz, dz[q])));
+                    const V fa = hn::Mul(
+                        hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
+                        reciprocal(d, hn::Mul(hn::Add(rhoi[q], rhoj), hn::Add(r2[q], eps_h2))));
+                    f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
                 }
-            });
-        for (int q = 0; q < G; ++q) s[q].add_to(d, out[q]);
+                f = hn::IfThenElseZero(pair[q], f);
+                // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
+                const V fv = hn::IfThenElseZero(
+                    pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r[q]), inv_rhoj)));
+                const V fx = hn::NegMulAdd(fv, dvx, hn::Mul(f, dx[q]));
+                const V fy = hn::NegMulAdd(fv, dvy, hn::Mul(f, dy[q]));
+                const V fz = hn::NegMulAdd(fv, dvz, hn::Mul(f, dz[q]));
+                s[q].ax = hn::Add(s[q].ax, fx), sj.ax = hn::Sub(sj.ax, fx);
+                s[q].ay = hn::Add(s[q].ay, fy), sj.ay = hn::Sub(sj.ay, fy);
+                s[q].az = hn::Add(s[q].az, fz), sj.az = hn::Sub(sj.az, fz);
+                if (c.tension) {
+                    // grad c_i += m/rho_j grad W_ij, grad c_j += m/rho_i grad W_ji = -(...).
+                    const V vj = hn::IfThenElseZero(pair[q], hn::Mul(m, inv_rhoj));
+                    const V vi = hn::IfThenElseZero(pair[q], volume_i[q]);
+                    const V dd = hn::Sub(k.h2, r2[q]);
+                    const V gw = hn::Mul(k.poly6_grad, hn::Mul(dd, dd));
+                    const V gi = hn::Mul(vj, gw), gj = hn::Mul(vi, gw);
+                    s[q].nx = hn::MulAdd(gi, dx[q], s[q].nx),
+                    sj.nx = hn::NegMulAdd(gj, dx[q], sj.nx);
+                    s[q].ny = hn::MulAdd(gi, dy[q], s[q].ny),
+                    sj.ny = hn::NegMulAdd(gj, dy[q], sj.ny);
+                    s[q].nz = hn::MulAdd(gi, dz[q], s[q].nz),
+                    sj.nz = hn::NegMulAdd(gj, dz[q], sj.nz);
+                    const V lap =
+                        hn::Mul(hn::Mul(k.poly6_grad, dd), hn::NegMulAdd(seven, r2[q], three_h2));
+                    s[q].lap = hn::MulAdd(vj, lap, s[q].lap), sj.lap = hn::MulAdd(vi, lap, sj.lap);
+                }
+            }
+            add_to_lanes(d, any, sj.ax, out.ax + j);
+            add_to_lanes(d, any, sj.ay, out.ay + j);
+            add_to_lanes(d, any, sj.az, out.az + j);
+            if (c.tension) {
+                add_to_lanes(d, any, sj.nx, out.nx + j);
+                add_to_lanes(d, any, sj.ny, out.ny + j);
+                add_to_lanes(d, any, sj.nz, out.nz + j);
+                add_to_lanes(d, any, sj.lap, out.lap + j);
+            }
+        };
+        for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
+                                                 pair_visit<G>(d, c.r2_min, visit));
+        for (int q = 0; q < G; ++q) {
+            const size_t i = i0 + size_t(q);
+            out.ax[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ax));
+            out.ay[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ay));
+            out.az[i] += hn::GetLane(hn::SumOfLanes(d, s[q].az));
+            if (c.tension) {
+                out.nx[i] += hn::GetLane(hn::SumOfLanes(d, s[q].nx));
+                out.ny[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ny));
+                out.nz[i] += hn::GetLane(hn::SumOfLanes(d, s[q].nz));
+                out.lap[i] += hn::GetLane(hn::SumOfLanes(d, s[q].lap));
+            }
+        }
+    });
+}
+
+// The fluid pairs of the x-column [begin, end) (particle_blocks.hpp), each once.
+template <class Kernels>
+void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
+                        const FluidState& fluid, const PairForceSums& out, size_t begin,
+                        size_t end) {
+    const ForceConstants c = force_constants(sets, params, fluid);
+    // With surface tension a particle has 7 sums, not 3: groups of 2 keep them in registers.
+    const size_t max_group = c.tension ? 2 : kMaxGroup;
+    for_each_cell_group(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(), begin, end,
+                        max_group, [&](size_t first, auto size) {
+                            constexpr int G = decltype(size)::value;
+                            add_fluid_pair_forces<Kernels, G>(sets, params.kernel, c, fluid, first,
+                                                              force_group<G>(fluid, first), out);
+                        });
+}
+
+void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                      const PairForceSums& out, size_t begin, size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        pair_forces_column<decltype(kernels)>(sets, params, fluid, out, begin, end);
     });
 }
 
@@ -380,45 +483,32 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
     });
 }
 
+// The walls' and bodies' forces, surface tension and gravity, added to the fluid pairs' sums
+// (`sums`) for the particles [begin, end); the result in fluid.ax, ay, az.
 template <class Kernels>
 void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                      FluidState& fluid, size_t begin, size_t end) {
+                      FluidState& fluid, const PairForceSums& sums, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
-    ForceConstants c;
-    c.m = fluid.mass;
-    c.mu = params.viscosity;
-    c.rho0 = params.rest_density;
-    c.alpha_hc2 = params.artificial_viscosity * k.h * params.speed_of_sound;
-    c.artificial = c.alpha_hc2 > 0.0f;
-    c.eps_h2 = 0.01f * k.h2;
-    c.r2_min = 1e-12f * k.h2;
-    c.tension = params.surface_tension > 0.0f;
-    c.wall_no_slip = params.no_slip;
-    c.body_no_slip = sets.body_no_slip;
+    const ForceConstants c = force_constants(sets, params, fluid);
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
-    // With surface tension a particle has 7 sums, not 3: groups of 2 keep them in registers.
     const size_t max_group = c.tension ? 2 : kMaxGroup;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;
-        ForceGroup<G> group;
-        for (int q = 0; q < G; ++q) {
-            const size_t i = first + size_t(q);
-            ForceParticle& pi = group.p[q];
-            pi.x = group.x[q] = x[i], pi.y = group.y[q] = y[i], pi.z = group.z[q] = z[i];
-            pi.vx = fluid.vx[i], pi.vy = fluid.vy[i], pi.vz = fluid.vz[i];
-            pi.rho = fluid.density[i];
-            pi.p_over_rho2 = fluid.pressure[i] / (pi.rho * pi.rho);
-        }
+        const ForceGroup<G> group = force_group<G>(fluid, first);
         // ax, ay, az, colour gradient nx, ny, nz, colour Laplacian (with i's own term).
         float s[G][7];
         for (int q = 0; q < G; ++q) {
-            for (int n = 0; n < 6; ++n) s[q][n] = 0.0f;
-            s[q][6] = c.tension ? (c.m / group.p[q].rho) * k.poly6_laplacian(0.0f) : 0.0f;
+            const size_t i = first + size_t(q);
+            s[q][0] = sums.ax[i], s[q][1] = sums.ay[i], s[q][2] = sums.az[i];
+            for (int n = 3; n < 7; ++n) s[q][n] = 0.0f;
+            if (c.tension) {
+                s[q][3] = sums.nx[i], s[q][4] = sums.ny[i], s[q][5] = sums.nz[i];
+                s[q][6] = sums.lap[i] + (c.m / group.p[q].rho) * k.poly6_laplacian(0.0f);
+            }
         }
-        add_fluid_forces<Kernels, G>(sets, k, c, fluid, group, s);
         if (pressure || c.wall_no_slip)
             add_boundary_forces<Kernels, G>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
                                             nullptr, nullptr, c.wall_no_slip, k, c, group, s);
@@ -446,9 +536,9 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
 }
 
 void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                     FluidState& fluid, size_t begin, size_t end) {
+                     FluidState& fluid, const PairForceSums& sums, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        accelerate_block<decltype(kernels)>(sets, params, pressure, fluid, begin, end);
+        accelerate_block<decltype(kernels)>(sets, params, pressure, fluid, sums, begin, end);
     });
 }
 
@@ -466,6 +556,7 @@ namespace buoy {
 HWY_EXPORT(PairDensityColumn);
 HWY_EXPORT(DensityBlock);
 HWY_EXPORT(BoundaryDensityBlock);
+HWY_EXPORT(PairForcesColumn);
 HWY_EXPORT(AccelerateBlock);
 HWY_EXPORT(DispatchedTarget);
 
@@ -532,11 +623,24 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
     });
 }
 
+// The fluid pairs once each, column by column in two phases; then, per particle, the walls,
+// the bodies, surface tension and gravity.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure) {
     simd_dispatched_target();
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, begin, end);
+    const size_t n = fluid.size();
+    const bool tension = params.surface_tension > 0.0f;
+    const Scratch scratch(sets, n, tension ? 4 : 0);
+    PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
+    if (tension)
+        sums.nx = scratch[0], sums.ny = scratch[1], sums.nz = scratch[2], sums.lap = scratch[3];
+    for (float* a : {sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap})
+        if (a) fill_zero(a, n);
+    for_each_column_in_two_phases(sets.grid, sets.fluid_cells, [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
+    });
+    for_each_particle_block(n, [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, sums, begin, end);
     });
 }
 

@@ -318,9 +318,9 @@ HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, co
 }
 
 // Symmetric sums visit each pair of the fluid once, from its lower index. For a group
-// [i0, i0 + G) of one query cell that is: the group's own pairs (lanes above q for particle q),
-// then its candidates above the group. In the cell-sorted order the cells before the group's
-// come first, so those are the runs trimmed to start after i0 + G - 1. visit(j, near, dx, dy,
+// [i0, i0 + G) of one query cell that is its candidates above i0 + q for particle q. In the
+// cell-sorted order the cells before the group's come first, so those are the runs trimmed to
+// start after i0. visit(j, near, dx, dy,
 // dz, r2) as in for_each_near_vector_of_group; `near` never holds a lane at or below q's
 // index for particle q, so every pair is visited exactly once.
 template <int G, class D, class Visit>
@@ -335,8 +335,8 @@ HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D
     V vx[G], vy[G], vz[G];
     for (int q = 0; q < G; ++q)
         vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
-    // Candidates [from_q, end) of the vector at start, lane l holding particle start + l.
-    auto test = [&](size_t start, const size_t* from, size_t end) {
+    // The vector at start, with lanes[q] the lanes that hold candidates for particle q.
+    auto test = [&](size_t start, const M* lanes) {
         const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
                 zj = hn::LoadU(d, z + start);
         V dx[G], dy[G], dz[G], r2[G];
@@ -344,36 +344,37 @@ HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D
         for (int q = 0; q < G; ++q) {
             dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
             r2[q] = squared_norm(dx[q], dy[q], dz[q]);
-            const auto lanes =
-                hn::AndNot(hn::FirstN(d, from[q] - start), hn::FirstN(d, end - start));
-            near[q] = hn::And(lanes, hn::Lt(r2[q], k.h2));
+            near[q] = hn::And(lanes[q], hn::Lt(r2[q], k.h2));
         }
         M any = near[0];
         for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
         if (hn::AllFalse(d, any)) return;
         visit(start, near, dx, dy, dz, r2);
     };
-    // Vectors over the candidates [begin, end) (particle q from from_q >= begin): each ends
-    // at the run's end or starts at 0 when the run's last vector would reach back past 0.
-    auto walk = [&](size_t begin, size_t end, const size_t* from_q) {
-        for (size_t j = begin; j < end; j += n) {
-            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
-            size_t from[G];
-            for (int q = 0; q < G; ++q) from[q] = std::max(from_q[q], j);
-            test(start, from, end);
-        }
-    };
+    // The runs from i0 + 1 on. In the group's own run (the one holding i0) particle q takes
+    // only the lanes above i0 + q: that drops the group's pairs among itself already visited.
     const size_t after = i0 + G;
-    if constexpr (G > 1) {
-        size_t from[G];
-        for (int q = 0; q < G; ++q) from[q] = i0 + q + 1;
-        walk(i0 + 1, after, from);
-    }
-    size_t from[G];
-    for (int q = 0; q < G; ++q) from[q] = 0;
     const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
-    for (int r = 0; r < runs.count; ++r)
-        if (runs.end[r] > after) walk(std::max<size_t>(runs.begin[r], after), runs.end[r], from);
+    for (int r = 0; r < runs.count; ++r) {
+        const size_t begin = runs.begin[r], end = runs.end[r];
+        if (end <= i0 + 1) continue;
+        const bool own = begin <= i0;
+        for (size_t j = std::max<size_t>(begin, i0 + 1); j < end; j += n) {
+            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
+            const size_t stop = std::min(end - start, n);
+            M lanes[G];
+            if (own && j < after) {
+                for (int q = 0; q < G; ++q) {
+                    const size_t from = std::max(i0 + q + 1, j) - start;
+                    lanes[q] = hn::AndNot(hn::FirstN(d, std::min(from, n)), hn::FirstN(d, stop));
+                }
+            } else {
+                const M lane = hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, stop));
+                for (int q = 0; q < G; ++q) lanes[q] = lane;
+            }
+            test(start, lanes);
+        }
+    }
 }
 
 // A vector of the set at p + j with only the lanes of m read (the others 0): lanes outside a
