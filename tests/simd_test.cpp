@@ -74,8 +74,8 @@ struct Outputs {
 Outputs evaluate(const World& world, const FluidParams& params, const Outputs* reference) {
     Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles};
     const NeighbourSets sets = world.neighbour_sets();
-    compute_density(sets, params, out.fluid);
-    compute_boundary_density(sets, params, out.fluid, out.walls, &world.wall_share());
+    // As the world's step computes them (the SIMD path: the fluid-wall pairs once for both).
+    compute_fluid_and_wall_density(sets, params, out.fluid, out.walls, &world.wall_share());
     compute_boundary_density(sets, params, out.fluid, out.bodies);
     FluidState forces_in = world.fluid();
     if (reference) {

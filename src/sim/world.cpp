@@ -353,8 +353,7 @@ void World::update_density_and_pressure() {
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {
-        d = compute_density(sets, params_, fluid_);
-        compute_boundary_density(sets, params_, fluid_, boundary_, &wall_share_);
+        d = compute_fluid_and_wall_density(sets, params_, fluid_, boundary_, &wall_share_);
         compute_boundary_density(sets, params_, fluid_, body_particles);
         t.density += clock.lap();
         compute_pressure(params_, fluid_.density, fluid_.pressure);

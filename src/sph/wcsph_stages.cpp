@@ -69,6 +69,18 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
     return density_stats(params, fluid);
 }
 
+DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
+                                            FluidState& fluid, BoundaryParticles& walls,
+                                            const std::vector<float>* wall_share) {
+    if (simd_mode() == SimdMode::Scalar) {
+        const DensityStats stats = compute_density(sets, params, fluid);
+        compute_boundary_density(sets, params, fluid, walls, wall_share);
+        return stats;
+    }
+    simd_sum_density(sets, params, fluid, &walls, wall_share ? wall_share->data() : nullptr);
+    return density_stats(params, fluid);
+}
+
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid) {
     const long n = long(fluid.size());
     const float* rho = fluid.density.data();

@@ -37,6 +37,12 @@ struct DensityStats {
 // rho_i = sum_j m W_poly6(x_ij) + sum_b psi_b W_poly6(x_ib)   (Akinci et al. 2012, eq. 6)
 DensityStats compute_density(const NeighbourSets& sets, const FluidParams& params,
                              FluidState& fluid);
+// compute_density, and compute_boundary_density(sets, params, fluid, walls, wall_share) for
+// the walls (`walls` is sets.boundary), in one go: the SIMD path evaluates each fluid-wall
+// pair once for both densities.
+DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
+                                            FluidState& fluid, BoundaryParticles& walls,
+                                            const std::vector<float>* wall_share);
 // The statistics of densities and neighbour counts already computed.
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
 

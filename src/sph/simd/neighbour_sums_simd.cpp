@@ -122,10 +122,11 @@ void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
 }
 
 // rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
-// for the particles [begin, end); fluid.density holds pair_sum_i on entry.
+// for the particles [begin, end); fluid.density holds pair_sum_i on entry. With wall_sum the
+// walls' shares and neighbours are in wall_sum and pair_count already (the wall pass).
 template <class Kernels>
 void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                   const float* pair_count, size_t begin, size_t end) {
+                   const float* pair_count, const float* wall_sum, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
@@ -138,9 +139,12 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
         constexpr int G = decltype(size)::value;
         float boundary_sum[G] = {};
         size_t count[G] = {};
-        add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
-                                         walls.y.data(), walls.z.data(), walls.psi.data(),
-                                         walls.size(), k, x + i, y + i, z + i, boundary_sum, count);
+        if (wall_sum)
+            for (int q = 0; q < G; ++q) boundary_sum[q] = wall_sum[i + size_t(q)];
+        else
+            add_density_over_set<Kernels, G>(
+                sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(), walls.z.data(),
+                walls.psi.data(), walls.size(), k, x + i, y + i, z + i, boundary_sum, count);
         if (body)
             add_density_over_set<Kernels, G>(
                 sets.grid, *sets.body_cells, body->x.data(), body->y.data(), body->z.data(),
@@ -155,9 +159,79 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
 }
 
 void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  const float* pair_count, size_t begin, size_t end) {
+                  const float* pair_count, const float* wall_sum, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        density_block<decltype(kernels)>(sets, params, fluid, pair_count, begin, end);
+        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, begin, end);
+    });
+}
+
+// The walls of the x-column [begin, end) with their fluid neighbours, each fluid-wall pair
+// once for both: the wall's density (as boundary_density_block), and the fluid's share of
+// it, wall_sum_j += psi_b W_bj and count_j += 1.
+template <class Kernels>
+void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
+                         const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
+                         float* wall_sum, float* count, size_t begin, size_t end) {
+    const KernelConstants& kc = params.kernel;
+    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
+    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
+        constexpr int G = decltype(size)::value;
+        float fluid_sum[G] = {}, boundary_sum[G] = {};
+        size_t reached[G] = {}, unused[G] = {};
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            V acc[G], psi[G];
+            for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), psi[q] = hn::Set(d, walls.psi[b + q]);
+            for_each_near_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
+                tx + b, ty + b, tz + b,
+                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
+                    V wj = hn::Zero(d), cj = hn::Zero(d);
+                    M any = near[0];
+                    for (int q = 0; q < G; ++q) {
+                        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
+                        acc[q] = hn::Add(acc[q], w);
+                        reached[q] += hn::CountTrue(d, near[q]);
+                        wj = hn::MulAdd(psi[q], w, wj);
+                        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
+                        if (q > 0) any = hn::Or(any, near[q]);
+                    }
+                    add_to_lanes(d, any, wj, wall_sum + j);
+                    add_to_lanes(d, any, cj, count + j);
+                });
+            for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
+        });
+        size_t any_reached = 0;
+        for (int q = 0; q < G; ++q) any_reached += reached[q];
+        if (any_reached > 0) {
+            if (wall_share)
+                for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
+            else
+                add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, tx, ty, tz,
+                                                 walls.psi.data(), walls.size(), kc, tx + b, ty + b,
+                                                 tz + b, boundary_sum, unused);
+            if (body)
+                add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
+                                                 body->y.data(), body->z.data(), body->psi.data(),
+                                                 body->size(), kc, tx + b, ty + b, tz + b,
+                                                 boundary_sum, unused);
+        }
+        for (int q = 0; q < G; ++q)
+            // Unreached: zero pressure; no fluid feels it.
+            walls.density[b + q] =
+                reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
+    });
+}
+
+void WallDensityColumn(const NeighbourSets& sets, const FluidParams& params,
+                       const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
+                       float* wall_sum, float* count, size_t begin, size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        wall_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
+                                               count, begin, end);
     });
 }
 
@@ -555,6 +629,7 @@ namespace buoy {
 
 HWY_EXPORT(PairDensityColumn);
 HWY_EXPORT(DensityBlock);
+HWY_EXPORT(WallDensityColumn);
 HWY_EXPORT(BoundaryDensityBlock);
 HWY_EXPORT(PairForcesColumn);
 HWY_EXPORT(AccelerateBlock);
@@ -595,21 +670,30 @@ void fill_zero(float* a, size_t n) {
 }  // namespace
 
 // The fluid pairs once each, column by column in two phases (their shares go to both
-// particles); then, per particle, the walls and bodies and the sum.
-void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
+// particles); with walls, then the walls with their fluid neighbours in three phases (each
+// fluid-wall pair once, for the wall's density and the fluid's); then, per particle, the
+// walls (when not done), the bodies and the sum.
+void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                      BoundaryParticles* walls, const float* wall_share) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
-    const Scratch scratch(sets, n, 1);
+    const Scratch scratch(sets, n, walls ? 2 : 1);
     float* pair_sum = fluid.density.data();
     float* pair_count = scratch[0];
-    fill_zero(pair_sum, n);
-    fill_zero(pair_count, n);
-    for_each_column_in_two_phases(sets.grid, sets.fluid_cells, [&](size_t begin, size_t end) {
+    float* wall_sum = walls ? scratch[1] : nullptr;
+    for (float* a : {pair_sum, pair_count, wall_sum})
+        if (a) fill_zero(a, n);
+    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
         (sets, params, fluid, pair_sum, pair_count, begin, end);
     });
+    if (walls)
+        for_each_column_in_phases(sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end) {
+            HWY_DYNAMIC_DISPATCH(WallDensityColumn)
+            (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
+        });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, pair_count, begin, end);
+        HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, pair_count, wall_sum, begin, end);
     });
 }
 
@@ -636,7 +720,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         sums.nx = scratch[0], sums.ny = scratch[1], sums.nz = scratch[2], sums.lap = scratch[3];
     for (float* a : {sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap})
         if (a) fill_zero(a, n);
-    for_each_column_in_two_phases(sets.grid, sets.fluid_cells, [&](size_t begin, size_t end) {
+    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
     for_each_particle_block(n, [&](size_t begin, size_t end) {

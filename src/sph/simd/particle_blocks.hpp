@@ -22,19 +22,20 @@ void for_each_particle_block(size_t n, Block&& block) {
 }
 
 // Calls column(begin, end) for the index range of each x-column of cells of a cell-sorted set
-// that holds particles: first the even columns, on all threads, then the odd ones. A
-// symmetric pair sum visits each pair from its lower index, whose neighbours above it lie in
-// its own x-column or the next, so it writes only there: the columns of one phase never write
-// into each other's, and every particle receives its shares in an order fixed by the grid
-// alone, whatever the number of threads.
+// that holds particles, in `phases` phases, each on all threads: column c in phase c mod
+// phases. The symmetric fluid pair sums visit each pair from its lower index, whose
+// neighbours above it lie in its own x-column or the next, so with 2 phases the columns of
+// one phase never write into each other's; a wall visiting its fluid neighbours writes into
+// the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives its
+// shares in an order fixed by the grid alone, whatever the number of threads.
 template <class Column>
-void for_each_column_in_two_phases(const GridGeometry& g, const CellRanges& cells,
-                                   Column&& column) {
+void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
+                               Column&& column) {
     const uint32_t* start = cells.start.data();
     const uint32_t column_cells = uint32_t(g.ny) * uint32_t(g.nz);
-    for (long phase = 0; phase < 2; ++phase) {
+    for (long phase = 0; phase < phases; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1)
-        for (long c = phase; c < long(g.nx); c += 2) {
+        for (long c = phase; c < long(g.nx); c += phases) {
             const uint32_t begin = start[uint32_t(c) * column_cells];
             const uint32_t end = start[uint32_t(c + 1) * column_cells];
             if (begin < end) column(size_t(begin), size_t(end));
