@@ -121,6 +121,38 @@ void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
+// Finishes the density of the boundary particles [b, b + G) of target from their fluid sums:
+// rho_b = m fluid_sum + the walls' share (wall_share, or summed) + the bodies' share, or rho0
+// where no fluid is in reach (zero pressure; no fluid feels it).
+template <class Kernels, int G>
+HWY_INLINE void finish_boundary_density(const NeighbourSets& sets, const FluidParams& params,
+                                        const FluidState& fluid, BoundaryParticles& target,
+                                        const float* wall_share, size_t b, const float* fluid_sum,
+                                        const size_t* reached) {
+    const KernelConstants& k = params.kernel;
+    const BoundaryParticles& walls = sets.boundary;
+    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    const float *tx = target.x.data() + b, *ty = target.y.data() + b, *tz = target.z.data() + b;
+    float boundary_sum[G] = {};
+    size_t any_reached = 0, unused[G] = {};
+    for (int q = 0; q < G; ++q) any_reached += reached[q];
+    if (any_reached > 0) {
+        if (wall_share)
+            for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
+        else
+            add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
+                                             walls.y.data(), walls.z.data(), walls.psi.data(),
+                                             walls.size(), k, tx, ty, tz, boundary_sum, unused);
+        if (body)
+            add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
+                                             body->y.data(), body->z.data(), body->psi.data(),
+                                             body->size(), k, tx, ty, tz, boundary_sum, unused);
+    }
+    for (int q = 0; q < G; ++q)
+        target.density[b + q] =
+            reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
+}
+
 // rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
 // for the particles [begin, end); fluid.density holds pair_sum_i on entry. With wall_sum the
 // walls' shares and neighbours are in wall_sum and pair_count already (the wall pass).
@@ -173,12 +205,11 @@ void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
                          float* wall_sum, float* count, size_t begin, size_t end) {
     const KernelConstants& kc = params.kernel;
-    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
     const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
     for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
         constexpr int G = decltype(size)::value;
-        float fluid_sum[G] = {}, boundary_sum[G] = {};
-        size_t reached[G] = {}, unused[G] = {};
+        float fluid_sum[G] = {};
+        size_t reached[G] = {};
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
             using M = hn::Mask<decltype(d)>;
@@ -204,25 +235,8 @@ void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
                 });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
-        size_t any_reached = 0;
-        for (int q = 0; q < G; ++q) any_reached += reached[q];
-        if (any_reached > 0) {
-            if (wall_share)
-                for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
-            else
-                add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, tx, ty, tz,
-                                                 walls.psi.data(), walls.size(), kc, tx + b, ty + b,
-                                                 tz + b, boundary_sum, unused);
-            if (body)
-                add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
-                                                 body->y.data(), body->z.data(), body->psi.data(),
-                                                 body->size(), kc, tx + b, ty + b, tz + b,
-                                                 boundary_sum, unused);
-        }
-        for (int q = 0; q < G; ++q)
-            // Unreached: zero pressure; no fluid feels it.
-            walls.density[b + q] =
-                reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
+        finish_boundary_density<Kernels, G>(sets, params, fluid, walls, wall_share, b, fluid_sum,
+                                            reached);
     });
 }
 
@@ -239,37 +253,16 @@ template <class Kernels>
 void boundary_density_block(const NeighbourSets& sets, const FluidParams& params,
                             const FluidState& fluid, BoundaryParticles& target,
                             const float* wall_share, size_t begin, size_t end) {
-    const KernelConstants& k = params.kernel;
-    const BoundaryParticles& walls = sets.boundary;
-    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
     const float *tx = target.x.data(), *ty = target.y.data(), *tz = target.z.data();
     for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
         constexpr int G = decltype(size)::value;
-        float fluid_sum[G] = {}, boundary_sum[G] = {};
-        size_t reached[G] = {}, unused[G] = {};
+        float fluid_sum[G] = {};
+        size_t reached[G] = {};
         add_density_over_set<Kernels, G>(sets.grid, sets.fluid_cells, fluid.x.data(),
-                                         fluid.y.data(), fluid.z.data(), nullptr, fluid.size(), k,
-                                         tx + b, ty + b, tz + b, fluid_sum, reached);
-        size_t any_reached = 0;
-        for (int q = 0; q < G; ++q) any_reached += reached[q];
-        if (any_reached > 0) {
-            if (wall_share)
-                for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
-            else
-                add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
-                                                 walls.y.data(), walls.z.data(), walls.psi.data(),
-                                                 walls.size(), k, tx + b, ty + b, tz + b,
-                                                 boundary_sum, unused);
-            if (body)
-                add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
-                                                 body->y.data(), body->z.data(), body->psi.data(),
-                                                 body->size(), k, tx + b, ty + b, tz + b,
-                                                 boundary_sum, unused);
-        }
-        for (int q = 0; q < G; ++q)
-            // Unreached: zero pressure; no fluid feels it.
-            target.density[b + q] =
-                reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
+                                         fluid.y.data(), fluid.z.data(), nullptr, fluid.size(),
+                                         params.kernel, tx + b, ty + b, tz + b, fluid_sum, reached);
+        finish_boundary_density<Kernels, G>(sets, params, fluid, target, wall_share, b, fluid_sum,
+                                            reached);
     });
 }
 
