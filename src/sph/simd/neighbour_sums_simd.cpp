@@ -469,7 +469,7 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
                         size_t end) {
     const ForceConstants c = force_constants(sets, params, fluid);
     // With surface tension a particle has 7 sums, not 3: groups of 2 keep them in registers.
-    const size_t max_group = c.tension ? 2 : kMaxGroup;
+    const size_t max_group = c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
     for_each_cell_group(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(), begin, end,
                         max_group, [&](size_t first, auto size) {
                             constexpr int G = decltype(size)::value;
@@ -560,7 +560,7 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
-    const size_t max_group = c.tension ? 2 : kMaxGroup;
+    const size_t max_group = c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;

@@ -224,21 +224,25 @@ HWY_INLINE void for_each_pair_vector(D d, const KernelVectors<D>& k, const GridG
 // G. Every particle of the group sees the vectors in the same order as alone, and a vector
 // that holds none of its neighbours adds only zeros to its sums, so each particle's sums are
 // bitwise those it gets alone. kMaxGroup keeps a group's sums within the 32 vector registers.
+// Only the wide targets take groups: each group size is another copy of every sum, and the
+// narrow targets (SSE4, the portable ones) are for old CPUs and the tests' comparisons, where
+// one particle at a time keeps the build short (this file's compile: 67 s with groups on every
+// target, 52 s so).
+#if HWY_TARGET <= HWY_AVX2
 constexpr size_t kMaxGroup = 4;
+#else
+constexpr size_t kMaxGroup = 1;
+#endif
 
 // Calls f(std::integral_constant<int, n>) for n = 1 ... kMaxGroup.
 template <class F>
 HWY_INLINE void with_group_size(size_t n, F&& f) {
-    switch (n) {
-        case 4:
-            return f(std::integral_constant<int, 4>{});
-        case 3:
-            return f(std::integral_constant<int, 3>{});
-        case 2:
-            return f(std::integral_constant<int, 2>{});
-        default:
-            return f(std::integral_constant<int, 1>{});
+    if constexpr (kMaxGroup >= 4) {
+        if (n == 4) return f(std::integral_constant<int, 4>{});
+        if (n == 3) return f(std::integral_constant<int, 3>{});
+        if (n == 2) return f(std::integral_constant<int, 2>{});
     }
+    f(std::integral_constant<int, 1>{});
 }
 
 // Calls group(first, size) over the particles [begin, end) of a cell-sorted set at x, y, z,
@@ -249,7 +253,7 @@ HWY_INLINE void for_each_cell_group(const GridGeometry& g, const float* x, const
                                     const float* z, size_t begin, size_t end, size_t max_group,
                                     Group&& group) {
     for (size_t i = begin; i < end;) {
-        const size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
+        size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
         with_group_size(n, [&](auto size) { group(i, size); });
         i += n;
     }
