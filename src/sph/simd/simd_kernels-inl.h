@@ -324,9 +324,8 @@ HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, co
 // Symmetric sums visit each pair of the fluid once, from its lower index. For a group
 // [i0, i0 + G) of one query cell that is its candidates above i0 + q for particle q. In the
 // cell-sorted order the cells before the group's come first, so those are the runs trimmed to
-// start after i0. visit(j, near, dx, dy,
-// dz, r2) as in for_each_near_vector_of_group; `near` never holds a lane at or below q's
-// index for particle q, so every pair is visited exactly once.
+// start after i0. visit(j, near, dx, dy, dz, r2) as in for_each_near_vector_of_group; `near`
+// never holds a lane at or below q's index for particle q, so every pair is visited once.
 template <int G, class D, class Visit>
 HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D>& k,
                                                       const GridGeometry& g,
