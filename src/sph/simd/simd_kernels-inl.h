@@ -194,31 +194,6 @@ HWY_INLINE void for_each_near_vector(D d, const KernelVectors<D>& k, const GridG
     });
 }
 
-// Calls visit(j, pair, dx, dy, dz, r2, r, inv_r) for the candidate vectors of one set around p
-// that hold a pair: (dx, dy, dz) = p - x_j, r^2, and r and 1 / r (finite in every lane), with
-// `pair` the lanes within h and not closer than r2_min (no direction there). The prologue of
-// every force-like sum.
-template <class D, class Visit>
-HWY_INLINE void for_each_pair_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
-                                     const CellRanges& cells, const float* x, const float* y,
-                                     const float* z, float px, float py, float pz, float r2_min,
-                                     Visit&& visit) {
-    using V = hn::Vec<D>;
-    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
-    const V vmin = hn::Set(d, r2_min);
-    for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
-        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-        const V r2 = squared_norm(dx, dy, dz);
-        const auto pair = hn::And(lanes, hn::And(hn::Lt(r2, k.h2), hn::Ge(r2, vmin)));
-        if (hn::AllFalse(d, pair)) return;
-        const V safe_r2 = hn::Max(r2, vmin);  // the same in the lanes of `pair`
-        const V inv_r = reciprocal_sqrt(d, safe_r2);
-        visit(j, pair, dx, dy, dz, r2, hn::Mul(safe_r2, inv_r), inv_r);
-    });
-}
-
 // Groups: the particles of one query cell have the same candidate vectors, so a group of G of
 // them (consecutive in the cell-sorted order) loads each vector once and tests it against all
 // G. Every particle of the group sees the vectors in the same order as alone, and a vector
@@ -309,8 +284,10 @@ HWY_INLINE auto pair_visit(D d, float r2_min, Visit& visit) {
     };
 }
 
-// for_each_pair_vector for a group of G particles of one query cell: visit(j, pair, dx, dy,
-// dz, r2, r, inv_r) gets arrays of G, one per particle.
+// Calls visit(j, pair, dx, dy, dz, r2, r, inv_r) for the candidate vectors of one set that hold
+// a pair for any of a group of G particles of one query cell, with arrays of G, one per
+// particle: (dx, dy, dz) = p - x_j, r^2, r and 1 / r (pair_visit). The prologue of every
+// force-like sum.
 template <int G, class D, class Visit>
 HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, const GridGeometry& g,
                                               const CellRanges& cells, const float* x,
