@@ -85,7 +85,9 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
     // sphere of the support radius, with room for the arrays' growth.
     const double f = def.solver.support_factor;
-    const double pair_bytes = 1.5 * 4.19 * f * f * f * double(sizeof(int32_t) + 3 * sizeof(float));
+    const double pair_bytes =
+        1.5 * 4.19 * f * f * f *
+        double(sizeof(int32_t) + PairGradients::Block::kGradientFloats * sizeof(float));
     const double dfsph_bytes =
         def.solver.is_dfsph()
             ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes

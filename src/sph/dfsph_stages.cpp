@@ -137,7 +137,8 @@ inline float wall_density_rate(const PairGradients& pairs, const FluidState& flu
     float rate = 0.0f;
     for (uint32_t p = pairs.first[a]; p < pairs.last[a]; ++p) {
         const size_t j = size_t(blk.j[p]);
-        rate -= fluid.vx[j] * blk.gx[p] + fluid.vy[j] * blk.gy[p] + fluid.vz[j] * blk.gz[p];
+        const float* g = blk.g.data() + PairGradients::Block::kGradientFloats * p;
+        rate -= fluid.vx[j] * g[0] + fluid.vy[j] * g[1] + fluid.vz[j] * g[2];
     }
     return rate;
 }
@@ -149,8 +150,9 @@ inline float density_rate(const PairGradients& pairs, const FluidState& fluid, s
     float rate = 0.0f;
     for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
         const size_t j = size_t(b.j[p]);
-        rate += (vxi - fluid.vx[j]) * b.gx[p] + (vyi - fluid.vy[j]) * b.gy[p] +
-                (vzi - fluid.vz[j]) * b.gz[p];
+        const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+        rate +=
+            (vxi - fluid.vx[j]) * g[0] + (vyi - fluid.vy[j]) * g[1] + (vzi - fluid.vz[j]) * g[2];
     }
     return rate + (vxi * pairs.wall_x[i] + vyi * pairs.wall_y[i] + vzi * pairs.wall_z[i]) -
            pairs.wall_flux[i];
@@ -170,12 +172,14 @@ void apply_impulses(const PairGradients& pairs, float dt, const float* kappa,
         float sx = 0.0f, sy = 0.0f, sz = 0.0f;
         for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
             const float f = ki + kappa[b.j[p]];
-            sx += f * b.gx[p], sy += f * b.gy[p], sz += f * b.gz[p];
+            const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+            sx += f * g[0], sy += f * g[1], sz += f * g[2];
         }
         sx += ki * pairs.wall_x[i], sy += ki * pairs.wall_y[i], sz += ki * pairs.wall_z[i];
         for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) {
             const float f = kappa_wall[b.j[p]];
-            sx += f * b.gx[p], sy += f * b.gy[p], sz += f * b.gz[p];
+            const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+            sx += f * g[0], sy += f * g[1], sz += f * g[2];
         }
         // Only velocities are written and only kappa is read: the loop is order-free.
         fluid.vx[i] -= dt * sx, fluid.vy[i] -= dt * sy, fluid.vz[i] -= dt * sz;
@@ -191,21 +195,37 @@ void impulses(const PairGradients& pairs, float dt, const float* kappa, const fl
         simd_pressure_impulses(pairs, dt, kappa, kappa_wall, fluid);
 }
 
-void density_rates(const PairGradients& pairs, const FluidState& fluid, float* rate) {
-    if (simd_mode() != SimdMode::Scalar) return simd_density_rate(pairs, fluid, rate);
+// The SIMD rate passes read each neighbour's velocity as one 4-lane vector: packed here,
+// after the last impulses.
+void pack_velocities(const FluidState& fluid, std::vector<float>& velocity4) {
     const long n = long(fluid.size());
+    velocity4.resize(4 * size_t(n));  // no allocation: DfsphState::resize sized it
+    float* v = velocity4.data();
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) rate[i] = density_rate(pairs, fluid, size_t(i));
+    for (long i = 0; i < n; ++i) {
+        v[4 * i] = fluid.vx[size_t(i)], v[4 * i + 1] = fluid.vy[size_t(i)];
+        v[4 * i + 2] = fluid.vz[size_t(i)], v[4 * i + 3] = 0.0f;
+    }
 }
 
-// rate[b] for the active walls b.
-void wall_density_rates(const DfsphState& state, const FluidState& fluid, float* rate) {
+// rate[i] for the fluid and, with pressure walls, rate_wall[b] for the active walls b.
+void density_rates(const FluidState& fluid, DfsphState& state, float* rate, float* rate_wall) {
     const DfsphState::Walls& w = state.walls;
-    if (simd_mode() != SimdMode::Scalar)
-        return simd_wall_density_rate(w.pairs, w.active.data(), fluid, rate);
-    const long n = long(w.active.size());
+    if (simd_mode() != SimdMode::Scalar) {
+        pack_velocities(fluid, state.velocity4);
+        simd_density_rate(state.pairs, state.velocity4.data(), fluid, rate);
+        if (rate_wall)
+            simd_wall_density_rate(w.pairs, w.active.data(), state.velocity4.data(), rate_wall);
+        return;
+    }
+    const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
-    for (long a = 0; a < n; ++a) rate[w.active[a]] = wall_density_rate(w.pairs, fluid, size_t(a));
+    for (long i = 0; i < n; ++i) rate[i] = density_rate(state.pairs, fluid, size_t(i));
+    if (!rate_wall) return;
+    const long nw = long(w.active.size());
+#pragma omp parallel for schedule(static)
+    for (long a = 0; a < nw; ++a)
+        rate_wall[w.active[a]] = wall_density_rate(w.pairs, fluid, size_t(a));
 }
 
 // The active walls: those in some fluid particle's wall pairs (the relation within h is
@@ -359,7 +379,7 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
     auto measure = [&] {
-        density_rates(state.pairs, fluid, state.source.data());
+        density_rates(fluid, state, state.source.data(), nullptr);
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) {
             const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
@@ -392,14 +412,13 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
     auto measure = [&] {
-        density_rates(state.pairs, fluid, state.source.data());
+        density_rates(fluid, state, state.source.data(), nw > 0 ? w.source.data() : nullptr);
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) {
             const float predicted = fluid.density[i] + dt * state.source[i];
             state.source[i] = std::max(0.0f, predicted - rho0);
         }
         if (nw == 0) return;
-        wall_density_rates(state, fluid, w.source.data());
 #pragma omp parallel for schedule(static)
         for (long a = 0; a < nw; ++a) {
             const size_t b = w.active[size_t(a)];

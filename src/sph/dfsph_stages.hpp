@@ -28,6 +28,9 @@ struct DfsphState {
     std::vector<float> kappa_divergence;
     std::vector<float> applied;  // p / rho^2 of all the impulses of the step, warm start included
     std::vector<float> source;   // scratch: excess density or density rate, then kappa
+    // Scratch of the SIMD density rates: the fluid's velocities as (x, y, z, 0), one 4-lane
+    // load per neighbour (sph/pair_gradients.hpp), packed before each rate pass.
+    std::vector<float> velocity4;
     // Largest alpha allowed (0: none): kAlphaCapFactor times the alpha of a particle inside
     // a full lattice (lattice_alpha). A particle whose gradients nearly cancel, as one pushed
     // in among wall particles does, would otherwise get an alpha a thousand times the usual
@@ -64,10 +67,10 @@ struct DfsphState {
 
     void resize(size_t n) {
         alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
-        applied.resize(n, 0.0f), source.resize(n);
+        applied.resize(n, 0.0f), source.resize(n), velocity4.resize(4 * n);
     }
     // Bytes per particle of the arrays above, the pairs' left out (PairGradients::bytes).
-    static constexpr size_t bytes_per_particle = 5 * sizeof(float);
+    static constexpr size_t bytes_per_particle = 9 * sizeof(float);
 };
 
 struct SolveStats {

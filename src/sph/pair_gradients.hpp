@@ -5,10 +5,16 @@
 // dozen neighbour passes would find the same pairs and evaluate the same kernel gradients
 // again, over about six candidates per neighbour (27 cells of h^3 around a sphere of
 // 4.19 h^3). Here the pass that computes alpha writes, per fluid particle i, its fluid
-// neighbours j and m grad W_ij; the iterations read them back (a gather of v_j or kappa_j
-// per pair). The walls and bodies need no list: their velocities are fixed within the step,
-// so their share of every sum is a per-particle constant, sum_b psi_b grad W_ib and
-// sum_b psi_b u_b . grad W_ib.
+// neighbours j and m grad W_ij; the iterations read them back (a load of v_j or kappa_j
+// per pair).
+//
+// A pair's gradient is kept as 4 floats (x, y, z, 0), 16 bytes, so that the iterations work
+// on one pair per 4-lane vector: the gradient in one load and the neighbour's velocity in
+// another (DfsphState::velocity4). Measured on AMD EPYC (Zen 4), this beats vectors of 16
+// pairs, whose neighbour values must be gathered lane by lane: 15 against 45 ns per particle
+// for the density rate, 11 against 17 for the impulses. The walls and bodies need no list: their
+// velocities are fixed within the step, so their share of every sum is a per-particle constant,
+// sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
 //
 // The pairs are kept per block of kSimdBlock particles (the unit the passes share out to
 // threads), each block in its own arrays, so a block is filled by one thread without any
@@ -25,8 +31,8 @@ namespace buoy {
 
 struct PairGradients {
     struct Block {
-        std::vector<int32_t> j;         // fluid neighbour (index in the sorted arrays)
-        std::vector<float> gx, gy, gz;  // m grad W_ij [kg/m^4]
+        std::vector<int32_t> j;  // fluid neighbour (index in the sorted arrays)
+        std::vector<float> g;    // pair p: m grad W_ij [kg/m^4] in g[4p ... 4p + 2], g[4p + 3] = 0
         size_t used = 0;
 
         // Room for `more` pairs after the used ones, plus a vector's worth of slack that the
@@ -36,16 +42,20 @@ struct PairGradients {
             if (needed <= j.size()) return;
             const size_t size = std::max(needed, j.size() + j.size() / 4);  // amortized
             // reserve first: resize alone would double the capacity
-            j.reserve(size), gx.reserve(size), gy.reserve(size), gz.reserve(size);
-            j.resize(size, 0), gx.resize(size, 0.0f), gy.resize(size, 0.0f), gz.resize(size, 0.0f);
+            j.reserve(size), g.reserve(kGradientFloats * size);
+            j.resize(size, 0), g.resize(kGradientFloats * size, 0.0f);
         }
         // Appends one pair.
         void push(int32_t neighbour, float x, float y, float z) {
             make_room(1);
-            j[used] = neighbour, gx[used] = x, gy[used] = y, gz[used] = z;
+            j[used] = neighbour;
+            float* gradient = g.data() + kGradientFloats * used;
+            gradient[0] = x, gradient[1] = y, gradient[2] = z, gradient[3] = 0.0f;
             ++used;
         }
-        static constexpr size_t kSlack = 64;  // lanes of the widest vector, at least
+        static constexpr size_t kGradientFloats = 4;
+        // The SIMD gathering stores a whole vector of candidates (up to 16 pairs) at a time.
+        static constexpr size_t kSlack = 64;
     };
     std::vector<Block> blocks;  // block b: particles [b kSimdBlock, (b+1) kSimdBlock)
     // Particle i's pairs in its block: fluid neighbours [first[i], split[i]), then wall
@@ -68,7 +78,7 @@ struct PairGradients {
     size_t bytes() const {
         size_t total = size() * (3 * sizeof(uint32_t) + 4 * sizeof(float));
         for (const Block& b : blocks)
-            total += b.j.capacity() * (sizeof(int32_t) + 3 * sizeof(float));
+            total += b.j.capacity() * sizeof(int32_t) + b.g.capacity() * sizeof(float);
         return total;
     }
     size_t pairs() const {

@@ -1,8 +1,8 @@
 // SIMD versions of the DFSPH neighbour passes of sph/dfsph_stages.cpp (the scalar reference
 // and its sources): the gathering of the step's pairs with the factor alpha (over the grid's
-// candidate vectors), then the density rate and the pressure impulses over those pairs (a
-// gather of the neighbours' v or kappa per vector of pairs). Compiled once per Highway
-// target and dispatched at run time like the WCSPH sums.
+// candidate vectors), then the density rate and the pressure impulses over those pairs (one
+// pair per 4-lane vector, sph/pair_gradients.hpp). Compiled once per Highway target and
+// dispatched at run time like the WCSPH sums.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "sph/simd/dfsph_sums_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -73,17 +73,20 @@ struct PairGradient {
     }
 };
 
-// Appends the pair lanes (indices j, j + 1, ... and gradients) to the block's arrays, in lane
-// order; the block has room for a full vector (PairGradients::Block::make_room).
+// Appends the pair lanes (indices j, j + 1, ... and gradients as (x, y, z, 0)) to the
+// block's arrays, in lane order; the block has room for a full vector
+// (PairGradients::Block::make_room), which is stored whole, the lanes past the pairs to be
+// overwritten by the next.
 template <class D, class P>
 HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P& g) {
     const hn::RebindToSigned<D> di;
     const size_t used = block.used;
-    hn::CompressStore(hn::Iota(di, int32_t(j)), hn::RebindMask(di, g.pair), di,
-                      block.j.data() + used);
-    hn::CompressStore(g.gx, g.pair, d, block.gx.data() + used);
-    hn::CompressStore(g.gy, g.pair, d, block.gy.data() + used);
-    block.used += hn::CompressStore(g.gz, g.pair, d, block.gz.data() + used);
+    hn::StoreU(hn::Compress(hn::Iota(di, int32_t(j)), hn::RebindMask(di, g.pair)), di,
+               block.j.data() + used);
+    hn::StoreInterleaved4(hn::Compress(g.gx, g.pair), hn::Compress(g.gy, g.pair),
+                          hn::Compress(g.gz, g.pair), hn::Zero(d), d,
+                          block.g.data() + PairGradients::Block::kGradientFloats * used);
+    block.used += hn::CountTrue(d, g.pair);
 }
 
 // Writes the pairs of the particles [begin, end), one block, with their density (as
@@ -169,71 +172,121 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
     }
 }
 
-// Calls visit(idx, gx, gy, gz) for the vectors of particle i's pairs [first, last) of its
-// block: the neighbours' indices and m grad W_ij, lanes past `last` zero (index 0, gradient
-// 0, so that they add nothing).
-template <class D, class Visit>
-HWY_INLINE void for_each_pair_of(D d, const PairGradients& pairs, size_t i, size_t first,
-                                 size_t last, Visit&& visit) {
-    const hn::RebindToSigned<D> di;
+// The pair passes: one pair per vector of 4 lanes (x, y, z, 0), the neighbour's velocity or
+// kappa in one load. Highway's one-lane target has no such vector: its passes go through the
+// same arithmetic lane by lane.
+#if HWY_TARGET == HWY_SCALAR
+struct QuadV {
+    float lane[4];
+};
+HWY_INLINE QuadV load_quad(const float* p) {
+    return {{p[0], p[1], p[2], p[3]}};
+}
+HWY_INLINE QuadV splat_quad(float v) {
+    return {{v, v, v, v}};
+}
+HWY_INLINE QuadV zero_quad() {
+    return splat_quad(0.0f);
+}
+HWY_INLINE QuadV add(QuadV a, QuadV b) {
+    for (int c = 0; c < 4; ++c) a.lane[c] += b.lane[c];
+    return a;
+}
+HWY_INLINE QuadV sub(QuadV a, QuadV b) {
+    for (int c = 0; c < 4; ++c) a.lane[c] -= b.lane[c];
+    return a;
+}
+HWY_INLINE QuadV mul_add(QuadV a, QuadV b, QuadV acc) {
+    for (int c = 0; c < 4; ++c) acc.lane[c] += a.lane[c] * b.lane[c];
+    return acc;
+}
+HWY_INLINE void store_quad(QuadV v, float* p) {
+    for (int c = 0; c < 4; ++c) p[c] = v.lane[c];
+}
+#else
+using QuadV = hn::Vec<hn::FixedTag<float, 4>>;
+HWY_INLINE QuadV load_quad(const float* p) {
+    return hn::LoadU(hn::FixedTag<float, 4>(), p);
+}
+HWY_INLINE QuadV splat_quad(float v) {
+    return hn::Set(hn::FixedTag<float, 4>(), v);
+}
+HWY_INLINE QuadV zero_quad() {
+    return hn::Zero(hn::FixedTag<float, 4>());
+}
+HWY_INLINE QuadV add(QuadV a, QuadV b) {
+    return hn::Add(a, b);
+}
+HWY_INLINE QuadV sub(QuadV a, QuadV b) {
+    return hn::Sub(a, b);
+}
+HWY_INLINE QuadV mul_add(QuadV a, QuadV b, QuadV acc) {
+    return hn::MulAdd(a, b, acc);
+}
+HWY_INLINE void store_quad(QuadV v, float* p) {
+    hn::StoreU(v, hn::FixedTag<float, 4>(), p);
+}
+#endif
+
+constexpr size_t kQuad = PairGradients::Block::kGradientFloats;
+
+// acc + sum over the pairs [first, last) of particle i's block of term(neighbour, gradient),
+// two pairs at a time into two accumulators (the loads of one pair do not wait for the sum of
+// the other).
+template <class Term>
+HWY_INLINE QuadV sum_pairs(const PairGradients& pairs, size_t i, size_t first, size_t last,
+                           QuadV acc, Term&& term) {
     const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
-    const size_t n = hn::Lanes(d);
-    for (size_t p = first; p < last; p += n) {
-        // Full loads (the block's slack keeps them inside its arrays), lanes past the end
-        // zeroed: Highway 1.0's MaskedLoad wants aligned addresses.
-        const auto lanes = hn::FirstN(d, last - p);
-        visit(hn::IfThenElseZero(hn::RebindMask(di, lanes), hn::LoadU(di, b.j.data() + p)),
-              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gx.data() + p)),
-              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gy.data() + p)),
-              hn::IfThenElseZero(lanes, hn::LoadU(d, b.gz.data() + p)));
+    const int32_t* j = b.j.data();
+    const float* g = b.g.data();
+    QuadV other = zero_quad();
+    size_t p = first;
+    for (; p + 2 <= last; p += 2) {
+        acc = term(size_t(j[p]), load_quad(g + kQuad * p), acc);
+        other = term(size_t(j[p + 1]), load_quad(g + kQuad * (p + 1)), other);
     }
+    if (p < last) acc = term(size_t(j[p]), load_quad(g + kQuad * p), acc);
+    return add(acc, other);
 }
 
-void RateBlock(const PairGradients& pairs, const FluidState& fluid, float* rate, size_t begin,
+// rate[i] = sum_j (v_i - v_j) . m grad W_ij + the boundary's share, v as (x, y, z, 0).
+void RateBlock(const PairGradients& pairs, const float* velocity4, float* rate, size_t begin,
                size_t end) {
-    const hn::ScalableTag<float> d;
-    using V = hn::Vec<decltype(d)>;
-    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for (size_t i = begin; i < end; ++i) {
-        const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
-        const V ux = hn::Set(d, vxi), uy = hn::Set(d, vyi), uz = hn::Set(d, vzi);
-        V acc = hn::Zero(d);
-        for_each_pair_of(
-            d, pairs, i, pairs.first[i], pairs.split[i], [&](auto j, V gx, V gy, V gz) {
-                const V dvx = hn::Sub(ux, hn::GatherIndex(d, vx, j));
-                const V dvy = hn::Sub(uy, hn::GatherIndex(d, vy, j));
-                const V dvz = hn::Sub(uz, hn::GatherIndex(d, vz, j));
-                acc = hn::MulAdd(dvx, gx, hn::MulAdd(dvy, gy, hn::MulAdd(dvz, gz, acc)));
-            });
-        rate[i] = sum_lanes(d, acc) +
-                  (vxi * pairs.wall_x[i] + vyi * pairs.wall_y[i] + vzi * pairs.wall_z[i]) -
+        const QuadV vi = load_quad(velocity4 + kQuad * i);
+        const QuadV sum =
+            sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
+                      [&](size_t j, QuadV g, QuadV acc) {
+                          return mul_add(sub(vi, load_quad(velocity4 + kQuad * j)), g, acc);
+                      });
+        float s[4], v[4];
+        store_quad(sum, s), store_quad(vi, v);
+        rate[i] = ((s[0] + s[1]) + (s[2] + s[3])) +
+                  (v[0] * pairs.wall_x[i] + v[1] * pairs.wall_y[i] + v[2] * pairs.wall_z[i]) -
                   pairs.wall_flux[i];
     }
 }
 
 void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
                   FluidState& fluid, size_t begin, size_t end) {
-    const hn::ScalableTag<float> d;
-    using V = hn::Vec<decltype(d)>;
     for (size_t i = begin; i < end; ++i) {
         const float ki = kappa[i];
-        const V vki = hn::Set(d, ki);
-        V sx = hn::Zero(d), sy = sx, sz = sx;
-        for_each_pair_of(
-            d, pairs, i, pairs.first[i], pairs.split[i], [&](auto j, V gx, V gy, V gz) {
-                const V f = hn::Add(vki, hn::GatherIndex(d, kappa, j));
-                sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy), sz = hn::MulAdd(f, gz, sz);
-            });
+        const QuadV vki = splat_quad(ki);
+        QuadV sum = sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
+                              [&](size_t j, QuadV g, QuadV acc) {
+                                  return mul_add(add(vki, splat_quad(kappa[j])), g, acc);
+                              });
         // The pressure walls' own kappa_b (sph/dfsph_stages.hpp).
-        for_each_pair_of(d, pairs, i, pairs.split[i], pairs.last[i], [&](auto b, V gx, V gy, V gz) {
-            const V f = hn::GatherIndex(d, kappa_wall, b);
-            sx = hn::MulAdd(f, gx, sx), sy = hn::MulAdd(f, gy, sy), sz = hn::MulAdd(f, gz, sz);
-        });
+        sum = sum_pairs(pairs, i, pairs.split[i], pairs.last[i], sum,
+                        [&](size_t b, QuadV g, QuadV acc) {
+                            return mul_add(splat_quad(kappa_wall[b]), g, acc);
+                        });
         // The boundary mirrors kappa_i (sph/dfsph_stages.cpp).
-        const float s[3] = {sum_lanes(d, sx) + ki * pairs.wall_x[i],
-                            sum_lanes(d, sy) + ki * pairs.wall_y[i],
-                            sum_lanes(d, sz) + ki * pairs.wall_z[i]};
-        fluid.vx[i] -= dt * s[0], fluid.vy[i] -= dt * s[1], fluid.vz[i] -= dt * s[2];
+        float s[4];
+        store_quad(sum, s);
+        fluid.vx[i] -= dt * (s[0] + ki * pairs.wall_x[i]);
+        fluid.vy[i] -= dt * (s[1] + ki * pairs.wall_y[i]);
+        fluid.vz[i] -= dt * (s[2] + ki * pairs.wall_z[i]);
     }
 }
 
@@ -294,19 +347,16 @@ void GatherWallBlock(const NeighbourSets& sets, const FluidParams& params, const
 }
 
 // rate[active[a]] = -sum_j m v_j . grad W_bj for the active pressure walls [begin, end).
-void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const FluidState& fluid,
+void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const float* velocity4,
                    float* rate, size_t begin, size_t end) {
-    const hn::ScalableTag<float> d;
-    using V = hn::Vec<decltype(d)>;
-    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for (size_t a = begin; a < end; ++a) {
-        V acc = hn::Zero(d);
-        for_each_pair_of(d, pairs, a, pairs.first[a], pairs.last[a], [&](auto j, V gx, V gy, V gz) {
-            acc = hn::MulAdd(hn::GatherIndex(d, vx, j), gx, acc);
-            acc = hn::MulAdd(hn::GatherIndex(d, vy, j), gy, acc);
-            acc = hn::MulAdd(hn::GatherIndex(d, vz, j), gz, acc);
-        });
-        rate[active[a]] = -sum_lanes(d, acc);
+        const QuadV sum = sum_pairs(pairs, a, pairs.first[a], pairs.last[a], zero_quad(),
+                                    [&](size_t j, QuadV g, QuadV acc) {
+                                        return mul_add(load_quad(velocity4 + kQuad * j), g, acc);
+                                    });
+        float s[4];
+        store_quad(sum, s);
+        rate[active[a]] = -((s[0] + s[1]) + (s[2] + s[3]));
     }
 }
 
@@ -341,17 +391,18 @@ void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params
 }
 
 void simd_wall_density_rate(const PairGradients& pairs, const uint32_t* active,
-                            const FluidState& fluid, float* rate) {
+                            const float* velocity4, float* rate) {
     simd_dispatched_target();
     for_each_particle_block(pairs.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, fluid, rate, begin, end);
+        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, velocity4, rate, begin, end);
     });
 }
 
-void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate) {
+void simd_density_rate(const PairGradients& pairs, const float* velocity4, const FluidState& fluid,
+                       float* rate) {
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, fluid, rate, begin, end);
+        HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, velocity4, rate, begin, end);
     });
 }
 

@@ -18,11 +18,13 @@ void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, boo
 void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
                             const float* share, const FluidState& fluid, DfsphState::Walls& walls);
 // rate[active[a]] = -sum_j m v_j . grad W_bj for the active pressure walls (pairs by position
-// in active).
+// in active); velocity4: the fluid's velocities as (x, y, z, 0) per particle.
 void simd_wall_density_rate(const PairGradients& pairs, const uint32_t* active,
-                            const FluidState& fluid, float* rate);
-// rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib.
-void simd_density_rate(const PairGradients& pairs, const FluidState& fluid, float* rate);
+                            const float* velocity4, float* rate);
+// rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib, velocity4
+// the fluid's velocities as (x, y, z, 0) (the fluid supplies its size only).
+void simd_density_rate(const PairGradients& pairs, const float* velocity4, const FluidState& fluid,
+                       float* rate);
 // v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b (kappa_i + kappa_b) grad W_ib],
 // kappa_b from kappa_wall for the pairs' walls (PairGradients::split).
 void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
