@@ -63,8 +63,27 @@ TEST(Grid, RandomParticlesMatchBruteForce) {
     Cloud c;
     for (int i = 0; i < 3000; ++i) c.add(u(rng), u(rng), 0.5f * u(rng));
     const float h = 0.07f;
-    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, h);
-    expect_same_as_brute_force(c, g, h, 0);
+    // z_split 2 is the solver's grid; 3 cuts the columns into thinner z-cells still.
+    for (int z_split : {1, 2, 3}) {
+        SCOPED_TRACE(z_split);
+        expect_same_as_brute_force(c, GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, h, z_split),
+                                   h, 0);
+    }
+}
+
+// Particles on a lattice of spacing s with h = 2 s, as the solver sees them (many exactly on
+// cell faces), and an origin away from 0, where positions round more coarsely.
+TEST(Grid, LatticeParticlesMatchBruteForce) {
+    Cloud c;
+    const float s = 0.0165f;
+    const glm::vec3 o(-3.1f, 2.0f, 7.3f);
+    for (int i = 0; i < 18; ++i)
+        for (int j = 0; j < 12; ++j)
+            for (int k = 0; k < 10; ++k)
+                c.add(o.x + s * (float(i) + 0.5f), o.y + s * float(j), o.z + s * (float(k) + 0.5f));
+    const float h = 2.0f * s;
+    expect_same_as_brute_force(c, GridGeometry::covering(o, o + glm::vec3(0.4f, 0.4f, 0.3f), h, 2),
+                               h, 0);
 }
 
 TEST(Grid, ClusteredParticlesMatchBruteForce) {
