@@ -28,30 +28,31 @@ HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
 // One boundary set (the walls, or the bodies' particles with their surface velocities).
 struct SetRef {
     const CellRanges* cells;
+    const NeighbourRuns* runs;                    // around the particle, when already found
     const float *x, *y, *z, *psi, *ux, *uy, *uz;  // ux etc. null for the walls
     size_t size;
     bool store;  // the pairs are kept (the pressure walls)
 };
 
-// Calls f(set) for the walls (their pairs kept when store_walls), then the bodies.
+// Calls f(set) for the walls (their pairs kept when store_walls; wall_runs their runs around
+// the particle), then the bodies.
 template <class F>
-HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, bool store_walls, F&& f) {
+HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, bool store_walls,
+                                      const NeighbourRuns& wall_runs, F&& f) {
     const BoundaryParticles& w = sets.boundary;
-    f(SetRef{&sets.boundary_cells, w.x.data(), w.y.data(), w.z.data(), w.psi.data(), nullptr,
-             nullptr, nullptr, w.size(), store_walls});
+    f(SetRef{&sets.boundary_cells, &wall_runs, w.x.data(), w.y.data(), w.z.data(), w.psi.data(),
+             nullptr, nullptr, nullptr, w.size(), store_walls});
     if (sets.has_bodies()) {
         const BodyBoundary& b = *sets.bodies;
         const BoundaryParticles& q = b.particles;
-        f(SetRef{sets.body_cells, q.x.data(), q.y.data(), q.z.data(), q.psi.data(), b.vx.data(),
-                 b.vy.data(), b.vz.data(), q.size(), false});
+        f(SetRef{sets.body_cells, nullptr, q.x.data(), q.y.data(), q.z.data(), q.psi.data(),
+                 b.vx.data(), b.vy.data(), b.vz.data(), q.size(), false});
     }
 }
 
-// How many candidates the grid's runs around p hold (a bound on the pairs found there).
-HWY_INLINE size_t candidate_count(const GridGeometry& g, const CellRanges& cells, float px,
-                                  float py, float pz) {
+// How many candidates runs hold (a bound on the pairs found there).
+HWY_INLINE size_t candidate_count(const NeighbourRuns& runs) {
     size_t candidates = 0;
-    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
     for (int r = 0; r < runs.count; ++r) candidates += runs.end[r] - runs.begin[r];
     return candidates;
 }
@@ -103,8 +104,11 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for (size_t i = begin; i < end; ++i) {
         const float px = x[i], py = y[i], pz = z[i];
-        size_t candidates = candidate_count(sets.grid, sets.fluid_cells, px, py, pz);
-        if (wall_pairs) candidates += candidate_count(sets.grid, sets.boundary_cells, px, py, pz);
+        // Each set's runs once: for the room they need and for the walk.
+        const NeighbourRuns fluid_runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
+        const NeighbourRuns wall_runs = neighbour_runs(sets.grid, sets.boundary_cells, px, py, pz);
+        size_t candidates = candidate_count(fluid_runs);
+        if (wall_pairs) candidates += candidate_count(wall_runs);
         block.make_room(candidates);  // kSlack covers a vector's overhang
         pairs.first[i] = uint32_t(block.used);
         float g[3] = {0, 0, 0}, squares = 0.0f, fluid_sum = 0.0f, boundary_sum = 0.0f;
@@ -114,8 +118,8 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
             const KernelVectors<decltype(d)> k(d, kc);
             const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
             V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx, rho = sx;
-            for_each_near_vector(
-                d, k, sets.grid, sets.fluid_cells, x, y, z, px, py, pz,
+            for_each_near_vector_in(
+                d, k, fluid_runs, x, y, z, px, py, pz,
                 [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     count += hn::CountTrue(d, near);
@@ -133,14 +137,16 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
         // The walls and bodies: density, gradient sum and its flux of the bodies' velocities;
         // with pressure walls, the walls' pairs too.
         float w[3] = {0, 0, 0}, flux = 0.0f;
-        for_each_boundary_set(sets, wall_pairs, [&](const SetRef& set) {
+        for_each_boundary_set(sets, wall_pairs, wall_runs, [&](const SetRef& set) {
+            const NeighbourRuns runs =
+                set.runs ? *set.runs : neighbour_runs(sets.grid, *set.cells, px, py, pz);
             with_lanes_for(set.size, [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
                 const KernelVectors<decltype(d)> k(d, kc);
                 const V vmin = hn::Set(d, r2_min);
                 V sx = hn::Zero(d), sy = sx, sz = sx, sf = sx, rho = sx;
-                for_each_near_vector(
-                    d, k, sets.grid, *set.cells, set.x, set.y, set.z, px, py, pz,
+                for_each_near_vector_in(
+                    d, k, runs, set.x, set.y, set.z, px, py, pz,
                     [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                         const V psi = hn::LoadU(d, set.psi + j);
                         rho = hn::Add(
@@ -313,7 +319,8 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
     for (size_t a = begin; a < end; ++a) {
         const size_t b = walls.active[a];
         const float px = wp.x[b], py = wp.y[b], pz = wp.z[b];
-        block.make_room(candidate_count(sets.grid, sets.fluid_cells, px, py, pz));
+        const NeighbourRuns runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
+        block.make_room(candidate_count(runs));
         pairs.first[a] = uint32_t(block.used);
         float squares = 0.0f, fluid_sum = 0.0f;
         with_lanes_for(fluid.size(), [&](auto d) {
@@ -321,9 +328,8 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
             const KernelVectors<decltype(d)> k(d, kc);
             const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
             V sq = hn::Zero(d), rho = sq;
-            for_each_near_vector(
-                d, k, sets.grid, sets.fluid_cells, x, y, z, px, py, pz,
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
+            for_each_near_vector_in(
+                d, k, runs, x, y, z, px, py, pz, [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);

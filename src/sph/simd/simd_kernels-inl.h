@@ -174,9 +174,40 @@ HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const Cell
     }
 }
 
-// Calls visit(j, near, dx, dy, dz, r2) for the candidate vectors of one set around p that hold
-// a particle within h: (dx, dy, dz) = p - x_j, r^2, and `near` the lanes within h. The
-// prologue of every density-like sum.
+// for_each_candidate_vector over runs already found (neighbour_runs around p).
+template <class D, class Visit>
+HWY_INLINE void for_each_candidate_vector_in(D d, const NeighbourRuns& runs, Visit&& visit) {
+    const size_t n = hn::Lanes(d);
+    for (int r = 0; r < runs.count; ++r) {
+        const size_t end = runs.end[r];
+        for (size_t j = runs.begin[r]; j < end; j += n) {
+            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
+            visit(start, hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, end - start)));
+        }
+    }
+}
+
+// Calls visit(j, near, dx, dy, dz, r2) for the candidate vectors of one set's runs around p
+// (neighbour_runs) that hold a particle within h: (dx, dy, dz) = p - x_j, r^2, and `near` the
+// lanes within h. The prologue of every density-like sum.
+template <class D, class Visit>
+HWY_INLINE void for_each_near_vector_in(D d, const KernelVectors<D>& k, const NeighbourRuns& runs,
+                                        const float* x, const float* y, const float* z, float px,
+                                        float py, float pz, Visit&& visit) {
+    using V = hn::Vec<D>;
+    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
+    for_each_candidate_vector_in(d, runs, [&](size_t j, auto lanes) {
+        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
+        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
+        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
+        const V r2 = squared_norm(dx, dy, dz);
+        const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
+        if (hn::AllFalse(d, near)) return;
+        visit(j, near, dx, dy, dz, r2);
+    });
+}
+
+// for_each_near_vector_in over the runs of one set around p.
 template <class D, class Visit>
 HWY_INLINE void for_each_near_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
                                      const CellRanges& cells, const float* x, const float* y,
