@@ -433,9 +433,28 @@ MotionStats advance_positions(float dt, FluidState& fluid) {
     return {std::sqrt(v2max), 0.0f, bad == 0};
 }
 
+// add_accelerations then advance_positions, in one pass over the arrays (each particle's
+// arithmetic is the same, so are the results).
 MotionStats integrate(float dt, FluidState& fluid) {
-    add_accelerations(dt, fluid);
-    return advance_positions(dt, fluid);
+    const long n = long(fluid.size());
+    float v2max = 0.0f;
+    int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
+    for (long i = 0; i < n; ++i) {
+        const float vx = fluid.vx[i] + dt * fluid.ax[i];
+        const float vy = fluid.vy[i] + dt * fluid.ay[i];
+        const float vz = fluid.vz[i] + dt * fluid.az[i];
+        fluid.vx[i] = vx, fluid.vy[i] = vy, fluid.vz[i] = vz;
+        fluid.x[i] += dt * vx;
+        fluid.y[i] += dt * vy;
+        fluid.z[i] += dt * vz;
+        const float v2 = vx * vx + vy * vy + vz * vz;
+        if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
+            bad = 1;
+        else
+            v2max = std::max(v2max, v2);
+    }
+    return {std::sqrt(v2max), 0.0f, bad == 0};
 }
 
 }  // namespace buoy
