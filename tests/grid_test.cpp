@@ -8,6 +8,8 @@
 #include <set>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "sph/grid.hpp"
 
 namespace buoy {
@@ -84,6 +86,68 @@ TEST(Grid, LatticeParticlesMatchBruteForce) {
     const float h = 2.0f * s;
     expect_same_as_brute_force(c, GridGeometry::covering(o, o + glm::vec3(0.4f, 0.4f, 0.3f), h, 2),
                                h, 0);
+}
+
+// The sort's result, from its definition: the kept particles in key order, ties in index
+// order, and start[c] the number of kept particles with a key below c.
+void expect_stable_key_order(const GridGeometry& g, const Cloud& c, const SortPlan& plan,
+                             const CellRanges& cells) {
+    std::vector<std::pair<uint32_t, uint32_t>> keyed;
+    for (uint32_t i = 0; i < c.x.size(); ++i) {
+        uint32_t k;
+        if (g.key_of(c.x[i], c.y[i], c.z[i], k)) keyed.push_back({k, i});
+    }
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    ASSERT_EQ(plan.new_to_old.size(), keyed.size());
+    for (size_t i = 0; i < keyed.size(); ++i) ASSERT_EQ(plan.new_to_old[i], keyed[i].second);
+    ASSERT_EQ(cells.start.size(), g.cell_count() + 1);
+    size_t below = 0;
+    for (size_t cell = 0; cell <= g.cell_count(); ++cell) {
+        while (below < keyed.size() && keyed[below].first < cell) ++below;
+        ASSERT_EQ(cells.start[cell], below) << "cell " << cell;
+    }
+    EXPECT_EQ(plan.removed, c.x.size() - keyed.size());
+}
+
+// A body's few hundred particles, sorted step after step as the body moves, partly leaves the
+// domain and comes back: the small-set sort rewrites only the cells between its last extent
+// and its new one, and must still give the full result every time.
+TEST(Grid, SmallSetsMovingThroughTheGridSortExactly) {
+    std::mt19937 rng(13);
+    std::normal_distribution<float> n(0.0f, 0.04f);
+    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    std::vector<glm::vec3> offsets;
+    for (int i = 0; i < 300; ++i) offsets.push_back({n(rng), n(rng), n(rng)});
+    SortPlan plan;
+    CellRanges cells;
+    for (int step = 0; step <= 60; ++step) {
+        // Across the tank and out through the x = 1 face (some particles lost), then back.
+        const float t = float(step) / 60.0f;
+        const glm::vec3 centre(0.2f + 1.0f * std::sin(3.1f * t), 0.3f + 0.4f * t, 0.25f);
+        Cloud c;
+        for (const glm::vec3& o : offsets) c.add(centre.x + o.x, centre.y + o.y, centre.z + o.z);
+        plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+        SCOPED_TRACE(step);
+        expect_stable_key_order(g, c, plan, cells);
+    }
+    // All outside, then none.
+    Cloud away, empty;
+    for (int i = 0; i < 10; ++i) away.add(5.0f, 5.0f, 5.0f);
+    plan_cell_sort(g, away.x, away.y, away.z, plan, cells);
+    expect_stable_key_order(g, away, plan, cells);
+    plan_cell_sort(g, empty.x, empty.y, empty.z, plan, cells);
+    expect_stable_key_order(g, empty, plan, cells);
+    // A large set after the small ones, and a small one after it.
+    Cloud big;
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int i = 0; i < 5000; ++i) big.add(u(rng), u(rng), 0.5f * u(rng));
+    plan_cell_sort(g, big.x, big.y, big.z, plan, cells);
+    expect_stable_key_order(g, big, plan, cells);
+    Cloud small;
+    for (int i = 0; i < 100; ++i) small.add(big.x[size_t(i)], big.y[size_t(i)], big.z[size_t(i)]);
+    plan_cell_sort(g, small.x, small.y, small.z, plan, cells);
+    expect_stable_key_order(g, small, plan, cells);
 }
 
 TEST(Grid, ClusteredParticlesMatchBruteForce) {

@@ -33,12 +33,77 @@ bool GridGeometry::key_of(float x, float y, float z, uint32_t& out) const {
     return true;
 }
 
+namespace {
+
+constexpr uint32_t kOutside = std::numeric_limits<uint32_t>::max();
+// Sets up to this size take the small-set sort.
+constexpr size_t kSmallSet = 2048;
+
+// plan_cell_sort for a small set, on one thread: the counts over the occupied cells
+// [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
+void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
+                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
+                     CellRanges& ranges) {
+    const size_t n = x.size();
+    const size_t cells = grid.cell_count();
+    plan.keys.resize(n);
+    uint32_t k_min = kOutside, k_max = 0, kept = 0;
+    for (size_t i = 0; i < n; ++i) {
+        uint32_t k;
+        if (grid.key_of(x[i], y[i], z[i], k)) {
+            plan.keys[i] = k;
+            k_min = std::min(k_min, k), k_max = std::max(k_max, k);
+            ++kept;
+        } else {
+            plan.keys[i] = kOutside;
+        }
+    }
+    // The window of cells whose start is neither 0 nor the total: (k_min, k_max]. Empty set:
+    // all 0.
+    const uint32_t lo = kept ? k_min : 0, hi = kept ? k_max + 1 : 0;
+    // What this call must write: all of it the first time or when the total changed, else
+    // the union of the last window and this one.
+    uint32_t from = 0, to = uint32_t(cells);
+    if (ranges.window && ranges.start.size() == cells + 1 && ranges.total == kept)
+        from = std::min(lo, ranges.lo), to = std::max(hi, ranges.hi);
+    ranges.start.resize(cells + 1);
+    uint32_t* start = ranges.start.data();
+    std::fill(start + from, start + std::max(from, std::min(lo, to)) + 1, 0u);
+    // Counts of the occupied cells, then their starts.
+    const size_t extent = kept ? size_t(k_max - k_min) + 1 : 0;
+    plan.cursor.resize(std::max(plan.cursor.size(), extent));
+    uint32_t* count = plan.cursor.data();
+    std::fill(count, count + extent, 0u);
+    for (size_t i = 0; i < n; ++i)
+        if (plan.keys[i] != kOutside) ++count[plan.keys[i] - k_min];
+    uint32_t at = 0;
+    for (size_t c = 0; c < extent; ++c) {
+        const uint32_t share = count[c];
+        count[c] = at;  // now the cell's insertion point
+        at += share;
+        start[k_min + c + 1] = at;
+    }
+    if (hi < to) std::fill(start + std::max(hi, from) + 1, start + to + 1, kept);
+    start[cells] = kept;
+    ranges.window = true, ranges.lo = lo, ranges.hi = hi, ranges.total = kept;
+    plan.new_to_old.resize(kept);
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t k = plan.keys[i];
+        if (k != kOutside) plan.new_to_old[count[k - k_min]++] = uint32_t(i);
+    }
+    plan.removed = n - kept;
+}
+
+}  // namespace
+
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges) {
-    constexpr uint32_t outside = std::numeric_limits<uint32_t>::max();
+    if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges);
+    constexpr uint32_t outside = kOutside;
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
+    ranges.window = false;
     plan.keys.resize(n);
     ranges.start.resize(cells + 1);
     // Small sets (a body's particles) on one thread: the team costs more than it saves.

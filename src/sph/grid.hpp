@@ -44,6 +44,10 @@ struct GridGeometry {
 // Prefix array over cells: cell c holds sorted indices [start[c], start[c + 1]).
 struct CellRanges {
     std::vector<uint32_t> start;
+    // After a small set's sort: start[c] is 0 for c <= lo and `total` for c >= hi, so the
+    // next small sort rewrites only what lies between (see plan_cell_sort).
+    bool window = false;
+    uint32_t lo = 0, hi = 0, total = 0;
 };
 
 // Result of sorting one particle set: which old index lands at each new index.
@@ -59,7 +63,9 @@ struct SortPlan {
 // threads: each thread counts and scatters one contiguous share of the particles, and the
 // shares of a cell are laid out in thread order, so the order is the serial stable one for
 // any thread count. Particles outside the domain are dropped from new_to_old and counted in
-// removed.
+// removed. A small set (a body's particles: a few hundred among tens of thousands of cells)
+// is counted over the cells it occupies only, and of the ranges only the cells between its
+// last and its new extent are rewritten: the same order and ranges, in O(n + extent).
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges);
@@ -70,7 +76,8 @@ void gather(const std::vector<uint32_t>& new_to_old, const std::vector<T>& in,
             std::vector<T>& out) {
     const long n = long(new_to_old.size());
     out.resize(size_t(n));
-#pragma omp parallel for schedule(static)
+    // A small set (a body's particles) on one thread: the team costs more than it saves.
+#pragma omp parallel for schedule(static) if (n > 4096)
     for (long i = 0; i < n; ++i) out[size_t(i)] = in[new_to_old[size_t(i)]];
 }
 
