@@ -155,26 +155,11 @@ HWY_INLINE void with_simd_kernels(KernelPair pair, F&& f) {
     f(CubicSimd{});
 }
 
-// Calls visit(start, lanes) for vectors of candidates [start, start + Lanes(d)) covering the
-// runs of the 27 cells around p; `lanes` masks off the lanes outside the current run. A run's
-// last vector ends at the run's end (or starts at 0 when the run ends before one vector), so
-// no load leaves the arrays; the set must hold at least Lanes(d) particles. One call site of
-// visit, so that it is inlined and the sums stay in registers.
-template <class D, class Visit>
-HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const CellRanges& cells,
-                                          float px, float py, float pz, Visit&& visit) {
-    const size_t n = hn::Lanes(d);
-    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
-    for (int r = 0; r < runs.count; ++r) {
-        const size_t end = runs.end[r];
-        for (size_t j = runs.begin[r]; j < end; j += n) {
-            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
-            visit(start, hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, end - start)));
-        }
-    }
-}
-
-// for_each_candidate_vector over runs already found (neighbour_runs around p).
+// Calls visit(start, lanes) for vectors of candidates [start, start + Lanes(d)) covering runs
+// (neighbour_runs around a point); `lanes` masks off the lanes outside the current run. A
+// run's last vector ends at the run's end (or starts at 0 when the run ends before one
+// vector), so no load leaves the arrays; the set must hold at least Lanes(d) particles. One
+// call site of visit, so that it is inlined and the sums stay in registers.
 template <class D, class Visit>
 HWY_INLINE void for_each_candidate_vector_in(D d, const NeighbourRuns& runs, Visit&& visit) {
     const size_t n = hn::Lanes(d);
@@ -185,6 +170,14 @@ HWY_INLINE void for_each_candidate_vector_in(D d, const NeighbourRuns& runs, Vis
             visit(start, hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, end - start)));
         }
     }
+}
+
+// for_each_candidate_vector_in over the runs of the 27 cells around p.
+template <class D, class Visit>
+HWY_INLINE void for_each_candidate_vector(D d, const GridGeometry& g, const CellRanges& cells,
+                                          float px, float py, float pz, Visit&& visit) {
+    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
+    for_each_candidate_vector_in(d, runs, visit);
 }
 
 // Calls visit(j, near, dx, dy, dz, r2) for the candidate vectors of one set's runs around p
@@ -212,17 +205,8 @@ template <class D, class Visit>
 HWY_INLINE void for_each_near_vector(D d, const KernelVectors<D>& k, const GridGeometry& g,
                                      const CellRanges& cells, const float* x, const float* y,
                                      const float* z, float px, float py, float pz, Visit&& visit) {
-    using V = hn::Vec<D>;
-    const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
-    for_each_candidate_vector(d, g, cells, px, py, pz, [&](size_t j, auto lanes) {
-        const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
-        const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
-        const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
-        const V r2 = squared_norm(dx, dy, dz);
-        const auto near = hn::And(lanes, hn::Lt(r2, k.h2));
-        if (hn::AllFalse(d, near)) return;
-        visit(j, near, dx, dy, dz, r2);
-    });
+    const NeighbourRuns runs = neighbour_runs(g, cells, px, py, pz);
+    for_each_near_vector_in(d, k, runs, x, y, z, px, py, pz, visit);
 }
 
 // Groups: the particles of one query cell have the same candidate vectors, so a group of G of
