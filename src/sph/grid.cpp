@@ -106,7 +106,7 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
     ranges.window = false;
     plan.keys.resize(n);
     ranges.start.resize(cells + 1);
-    // Small sets (a body's particles) on one thread: the team costs more than it saves.
+    // Sets of a few thousand on one thread: the team costs more than it saves.
     const int threads = n >= 8192 ? omp_get_max_threads() : 1;
     plan.cursor.resize(size_t(threads) * cells);
     size_t kept = 0;

@@ -404,14 +404,34 @@ MotionStats measure_motion(const FluidState& fluid) {
     return {std::sqrt(v2max), std::sqrt(a2max), bad == 0};
 }
 
+namespace {
+
+// One particle's v += dt a.
+inline void accelerate_particle(float dt, FluidState& fluid, long i) {
+    fluid.vx[i] += dt * fluid.ax[i];
+    fluid.vy[i] += dt * fluid.ay[i];
+    fluid.vz[i] += dt * fluid.az[i];
+}
+
+// One particle's x += dt v, its speed folded into v2max, or bad set when it is not finite.
+inline void advance_particle(float dt, FluidState& fluid, long i, float& v2max, int& bad) {
+    fluid.x[i] += dt * fluid.vx[i];
+    fluid.y[i] += dt * fluid.vy[i];
+    fluid.z[i] += dt * fluid.vz[i];
+    const float v2 =
+        fluid.vx[i] * fluid.vx[i] + fluid.vy[i] * fluid.vy[i] + fluid.vz[i] * fluid.vz[i];
+    if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
+        bad = 1;
+    else
+        v2max = std::max(v2max, v2);
+}
+
+}  // namespace
+
 void add_accelerations(float dt, FluidState& fluid) {
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-        fluid.vx[i] += dt * fluid.ax[i];
-        fluid.vy[i] += dt * fluid.ay[i];
-        fluid.vz[i] += dt * fluid.az[i];
-    }
+    for (long i = 0; i < n; ++i) accelerate_particle(dt, fluid, i);
 }
 
 MotionStats advance_positions(float dt, FluidState& fluid) {
@@ -419,17 +439,7 @@ MotionStats advance_positions(float dt, FluidState& fluid) {
     float v2max = 0.0f;
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
-    for (long i = 0; i < n; ++i) {
-        fluid.x[i] += dt * fluid.vx[i];
-        fluid.y[i] += dt * fluid.vy[i];
-        fluid.z[i] += dt * fluid.vz[i];
-        const float v2 =
-            fluid.vx[i] * fluid.vx[i] + fluid.vy[i] * fluid.vy[i] + fluid.vz[i] * fluid.vz[i];
-        if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
-            bad = 1;
-        else
-            v2max = std::max(v2max, v2);
-    }
+    for (long i = 0; i < n; ++i) advance_particle(dt, fluid, i, v2max, bad);
     return {std::sqrt(v2max), 0.0f, bad == 0};
 }
 
@@ -441,18 +451,8 @@ MotionStats integrate(float dt, FluidState& fluid) {
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
     for (long i = 0; i < n; ++i) {
-        const float vx = fluid.vx[i] + dt * fluid.ax[i];
-        const float vy = fluid.vy[i] + dt * fluid.ay[i];
-        const float vz = fluid.vz[i] + dt * fluid.az[i];
-        fluid.vx[i] = vx, fluid.vy[i] = vy, fluid.vz[i] = vz;
-        fluid.x[i] += dt * vx;
-        fluid.y[i] += dt * vy;
-        fluid.z[i] += dt * vz;
-        const float v2 = vx * vx + vy * vy + vz * vz;
-        if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
-            bad = 1;
-        else
-            v2max = std::max(v2max, v2);
+        accelerate_particle(dt, fluid, i);
+        advance_particle(dt, fluid, i, v2max, bad);
     }
     return {std::sqrt(v2max), 0.0f, bad == 0};
 }

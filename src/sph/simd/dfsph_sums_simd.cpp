@@ -236,6 +236,13 @@ HWY_INLINE void store_quad(QuadV v, float* p) {
 
 constexpr size_t kQuad = PairGradients::Block::kGradientFloats;
 
+// The sum of a quad's lanes (the 4th is 0 in the pair passes' sums).
+HWY_INLINE float quad_sum(QuadV v) {
+    float s[4];
+    store_quad(v, s);
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 // acc + sum over the pairs [first, last) of particle i's block of term(neighbour, gradient),
 // two pairs at a time into two accumulators (the loads of one pair do not wait for the sum of
 // the other).
@@ -265,9 +272,9 @@ void RateBlock(const PairGradients& pairs, const float* velocity4, float* rate, 
                       [&](size_t j, QuadV g, QuadV acc) {
                           return mul_add(sub(vi, load_quad(velocity4 + kQuad * j)), g, acc);
                       });
-        float s[4], v[4];
-        store_quad(sum, s), store_quad(vi, v);
-        rate[i] = ((s[0] + s[1]) + (s[2] + s[3])) +
+        float v[4];
+        store_quad(vi, v);
+        rate[i] = quad_sum(sum) +
                   (v[0] * pairs.wall_x[i] + v[1] * pairs.wall_y[i] + v[2] * pairs.wall_z[i]) -
                   pairs.wall_flux[i];
     }
@@ -360,9 +367,7 @@ void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const flo
                                     [&](size_t j, QuadV g, QuadV acc) {
                                         return mul_add(load_quad(velocity4 + kQuad * j), g, acc);
                                     });
-        float s[4];
-        store_quad(sum, s);
-        rate[active[a]] = -((s[0] + s[1]) + (s[2] + s[3]));
+        rate[active[a]] = -quad_sum(sum);
     }
 }
 

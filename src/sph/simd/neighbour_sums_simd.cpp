@@ -328,6 +328,12 @@ ForceConstants force_constants(const NeighbourSets& sets, const FluidParams& par
     return c;
 }
 
+// The largest cell group of the force sums: with surface tension a particle has 7 sums, not
+// 3, and groups of 2 keep them in registers.
+size_t force_group_limit(const ForceConstants& c) {
+    return c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+}
+
 // A group of G particles of one query cell from `first`, as the force sums take it.
 template <int G>
 ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
@@ -468,8 +474,7 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
                         const FluidState& fluid, const PairForceSums& out, size_t begin,
                         size_t end) {
     const ForceConstants c = force_constants(sets, params, fluid);
-    // With surface tension a particle has 7 sums, not 3: groups of 2 keep them in registers.
-    const size_t max_group = c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+    const size_t max_group = force_group_limit(c);
     for_each_cell_group(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(), begin, end,
                         max_group, [&](size_t first, auto size) {
                             constexpr int G = decltype(size)::value;
@@ -560,7 +565,7 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
-    const size_t max_group = c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+    const size_t max_group = force_group_limit(c);
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;

@@ -243,7 +243,7 @@ HWY_INLINE void for_each_cell_group(const GridGeometry& g, const float* x, const
                                     const float* z, size_t begin, size_t end, size_t max_group,
                                     Group&& group) {
     for (size_t i = begin; i < end;) {
-        size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
+        const size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
         with_group_size(n, [&](auto size) { group(i, size); });
         i += n;
     }
