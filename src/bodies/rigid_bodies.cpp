@@ -83,19 +83,26 @@ float RigidBodies::max_surface_speed() const {
 void RigidBodies::advance(double time, float dt, FluidState& fluid, float spacing) {
     if (coupling_.method == CouplingMethod::Pressure)
         for (size_t k = 0; k < defs_.size(); ++k) rigid_.add_force(k, force_[k], torque_[k]);
+    if (coupling_.method == CouplingMethod::Impulse) resolve_contacts(time, dt, fluid, spacing);
     rigid_.step(time, dt);
-    if (coupling_.method != CouplingMethod::Impulse) return;
-    const double after = time + double(dt);
+}
+
+// The fluid has moved; the bodies have not yet. The contacts' impulses enter the body's
+// velocity before its step, so that Bullet's step sees them together with gravity and the
+// body's own contacts (the floor): a body at rest on the water or on the floor then ends the
+// step at rest. Applied after the step, the body would end every step with the step's impulse
+// in its velocity, g dt from rest for a floating body (0.035 m/s at DFSPH's 3.6 ms steps).
+void RigidBodies::resolve_contacts(double time, float dt, FluidState& fluid, float spacing) {
     // A particle's radius: half a spacing.
     const float contact = 0.5f * spacing;
     for (size_t k = 0; k < defs_.size(); ++k) {
-        const bool moves = rigid_.moves(k, after);
+        const bool moves = rigid_.moves(k, time);
         const float inverse_mass = moves ? 1.0f / rigid_.mass(k) : 0.0f;
         glm::dvec3 linear, angular;
         resolve_particle_contacts(defs_[k], rigid_.state(k), inverse_mass,
-                                  rigid_.inverse_inertia(k, after), contact, coupling_.restitution,
+                                  rigid_.inverse_inertia(k, time), contact, coupling_.restitution,
                                   fluid, impulse_scratch_, linear, angular);
-        rigid_.add_impulse(k, linear, angular, after);
+        rigid_.add_impulse(k, linear, angular, time);
         force_[k] = linear / double(dt);
         torque_[k] = angular / double(dt);
     }

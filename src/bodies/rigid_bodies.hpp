@@ -47,12 +47,14 @@ class RigidBodies {
     // Largest speed of any body surface point (for the time step).
     float max_surface_speed() const;
     // Advances the bodies by dt from `time` (gravity, fluid forces, contacts); with impulse
-    // coupling then resolves the fluid particles' contacts with the bodies' new poses.
+    // coupling the moved fluid particles' contacts with the bodies are resolved first.
     void advance(double time, float dt, FluidState& fluid, float spacing);
     // Moves a body to `position`, at rest (the viewer's "drop the ball").
     void teleport(size_t body, glm::vec3 position, double time);
 
   private:
+    void resolve_contacts(double time, float dt, FluidState& fluid, float spacing);
+
     std::vector<BodyDef> defs_;
     CouplingDef coupling_;
     RigidWorld rigid_;
