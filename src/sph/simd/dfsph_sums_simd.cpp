@@ -82,8 +82,10 @@ template <class D, class P>
 HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P& g) {
     const hn::RebindToSigned<D> di;
     const size_t used = block.used;
-    hn::StoreU(hn::Compress(hn::Iota(di, int32_t(j)), hn::RebindMask(di, g.pair)), di,
-               block.j.data() + used);
+    // Iota(di, 0) is a constant; Iota(di, j) would fill the lanes through the stack, and the
+    // vector load after 16 scalar stores stalls on store forwarding.
+    const auto indices = hn::Add(hn::Iota(di, 0), hn::Set(di, int32_t(j)));
+    hn::StoreU(hn::Compress(indices, hn::RebindMask(di, g.pair)), di, block.j.data() + used);
     hn::StoreInterleaved4(hn::Compress(g.gx, g.pair), hn::Compress(g.gy, g.pair),
                           hn::Compress(g.gz, g.pair), hn::Zero(d), d,
                           block.g.data() + PairGradients::Block::kGradientFloats * used);
