@@ -86,8 +86,7 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     // sphere of the support radius, with room for the arrays' growth.
     const double f = def.solver.support_factor;
     const double pair_bytes =
-        1.5 * 4.19 * f * f * f *
-        double(sizeof(int32_t) + PairGradients::Block::kGradientFloats * sizeof(float));
+        1.5 * 4.19 * f * f * f * double(PairGradients::Block::kGradientFloats * sizeof(float));
     const double dfsph_bytes =
         def.solver.is_dfsph()
             ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes

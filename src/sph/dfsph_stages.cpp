@@ -136,8 +136,8 @@ inline float wall_density_rate(const PairGradients& pairs, const FluidState& flu
     const PairGradients::Block& blk = PairGradients::block_of(pairs.blocks, a);
     float rate = 0.0f;
     for (uint32_t p = pairs.first[a]; p < pairs.last[a]; ++p) {
-        const size_t j = size_t(blk.j[p]);
-        const float* g = blk.g.data() + PairGradients::Block::kGradientFloats * p;
+        const size_t j = size_t(blk.neighbour(p));
+        const float* g = blk.gradient(p);
         rate -= fluid.vx[j] * g[0] + fluid.vy[j] * g[1] + fluid.vz[j] * g[2];
     }
     return rate;
@@ -149,8 +149,8 @@ inline float density_rate(const PairGradients& pairs, const FluidState& fluid, s
     const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
     float rate = 0.0f;
     for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
-        const size_t j = size_t(b.j[p]);
-        const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+        const size_t j = size_t(b.neighbour(p));
+        const float* g = b.gradient(p);
         rate +=
             (vxi - fluid.vx[j]) * g[0] + (vyi - fluid.vy[j]) * g[1] + (vzi - fluid.vz[j]) * g[2];
     }
@@ -171,14 +171,14 @@ void apply_impulses(const PairGradients& pairs, float dt, const float* kappa,
         const float ki = kappa[i];
         float sx = 0.0f, sy = 0.0f, sz = 0.0f;
         for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
-            const float f = ki + kappa[b.j[p]];
-            const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+            const float f = ki + kappa[b.neighbour(p)];
+            const float* g = b.gradient(p);
             sx += f * g[0], sy += f * g[1], sz += f * g[2];
         }
         sx += ki * pairs.wall_x[i], sy += ki * pairs.wall_y[i], sz += ki * pairs.wall_z[i];
         for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) {
-            const float f = kappa_wall[b.j[p]];
-            const float* g = b.g.data() + PairGradients::Block::kGradientFloats * p;
+            const float f = kappa_wall[b.neighbour(p)];
+            const float* g = b.gradient(p);
             sx += f * g[0], sy += f * g[1], sz += f * g[2];
         }
         // Only velocities are written and only kappa is read: the loop is order-free.
@@ -234,7 +234,7 @@ void find_active_walls(const PairGradients& pairs, DfsphState::Walls& walls) {
     std::fill(walls.reached.begin(), walls.reached.end(), uint8_t(0));
     for (size_t i = 0; i < pairs.size(); ++i) {
         const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
-        for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) walls.reached[b.j[p]] = 1;
+        for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) walls.reached[b.neighbour(p)] = 1;
     }
     walls.active.clear();
     for (size_t b = 0; b < walls.reached.size(); ++b)

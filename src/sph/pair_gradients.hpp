@@ -8,13 +8,16 @@
 // neighbours j and m grad W_ij; the iterations read them back (a load of v_j or kappa_j
 // per pair).
 //
-// A pair's gradient is kept as 4 floats (x, y, z, 0), 16 bytes, so that the iterations work
-// on one pair per 4-lane vector: the gradient in one load and the neighbour's velocity in
-// another (DfsphState::velocity4). Measured on AMD EPYC (Zen 4), this beats vectors of 16
-// pairs, whose neighbour values must be gathered lane by lane: 15 against 45 ns per particle
-// for the density rate, 11 against 17 for the impulses. The walls and bodies need no list: their
-// velocities are fixed within the step, so their share of every sum is a per-particle constant,
-// sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
+// A pair is kept as 4 floats, 16 bytes: the gradient (x, y, z) and, in the 4th, the bits of
+// the neighbour's index j, so that the iterations work on one pair per 4-lane vector: the
+// pair in one load and the neighbour's velocity in another (DfsphState::velocity4). Measured
+// on AMD EPYC (Zen 4), this beats vectors of 16 pairs, whose neighbour values must be
+// gathered lane by lane: 15 against 45 ns per particle for the density rate, 11 against 17
+// for the impulses. The iterations then run at about the speed their memory traffic allows
+// (seed20k's pairs take 10 MB, streamed twice per iteration): with the indices in an array of
+// their own, 20 bytes a pair, the solver stage was about 9 % slower on one thread. The walls
+// and bodies need no list: their velocities are fixed within the step, so their share of
+// every sum is a per-particle constant, sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
 //
 // The pairs are kept per block of kSimdBlock particles (the unit the passes share out to
 // threads), each block in its own arrays, so a block is filled by one thread without any
@@ -23,6 +26,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "sph/simd/particle_blocks.hpp"
@@ -31,26 +35,33 @@ namespace buoy {
 
 struct PairGradients {
     struct Block {
-        std::vector<int32_t> j;  // fluid neighbour (index in the sorted arrays)
-        std::vector<float> g;    // pair p: m grad W_ij [kg/m^4] in g[4p ... 4p + 2], g[4p + 3] = 0
+        // pair p: m grad W_ij [kg/m^4] in g[4p ... 4p + 2]; g[4p + 3] holds the bits of j, the
+        // neighbour's index in the sorted arrays (or the wall's, for the wall pairs)
+        std::vector<float> g;
         size_t used = 0;
+
+        int32_t neighbour(size_t p) const {
+            int32_t j;
+            std::memcpy(&j, &g[kGradientFloats * p + 3], sizeof j);
+            return j;
+        }
+        const float* gradient(size_t p) const { return g.data() + kGradientFloats * p; }
 
         // Room for `more` pairs after the used ones, plus a vector's worth of slack that the
         // SIMD passes may load (and mask off) past a particle's last pair.
         void make_room(size_t more) {
-            const size_t needed = used + more + kSlack;
-            if (needed <= j.size()) return;
-            const size_t size = std::max(needed, j.size() + j.size() / 4);  // amortized
-            // reserve first: resize alone would double the capacity
-            j.reserve(size), g.reserve(kGradientFloats * size);
-            j.resize(size, 0), g.resize(kGradientFloats * size, 0.0f);
+            const size_t needed = kGradientFloats * (used + more + kSlack);
+            if (needed <= g.size()) return;
+            const size_t size = std::max(needed, g.size() + g.size() / 4);  // amortized
+            g.reserve(size);  // reserve first: resize alone would double the capacity
+            g.resize(size, 0.0f);
         }
         // Appends one pair.
         void push(int32_t neighbour, float x, float y, float z) {
             make_room(1);
-            j[used] = neighbour;
-            float* gradient = g.data() + kGradientFloats * used;
-            gradient[0] = x, gradient[1] = y, gradient[2] = z, gradient[3] = 0.0f;
+            float* pair = g.data() + kGradientFloats * used;
+            pair[0] = x, pair[1] = y, pair[2] = z;
+            std::memcpy(&pair[3], &neighbour, sizeof neighbour);
             ++used;
         }
         static constexpr size_t kGradientFloats = 4;
@@ -77,8 +88,7 @@ struct PairGradients {
     // Bytes held (capacity of the pair arrays included), for reports.
     size_t bytes() const {
         size_t total = size() * (3 * sizeof(uint32_t) + 4 * sizeof(float));
-        for (const Block& b : blocks)
-            total += b.j.capacity() * sizeof(int32_t) + b.g.capacity() * sizeof(float);
+        for (const Block& b : blocks) total += b.g.capacity() * sizeof(float);
         return total;
     }
     size_t pairs() const {

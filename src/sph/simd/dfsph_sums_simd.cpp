@@ -81,14 +81,13 @@ struct PairGradient {
 template <class D, class P>
 HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P& g) {
     const hn::RebindToSigned<D> di;
-    const size_t used = block.used;
     // Iota(di, 0) is a constant; Iota(di, j) would fill the lanes through the stack, and the
     // vector load after 16 scalar stores stalls on store forwarding.
     const auto indices = hn::Add(hn::Iota(di, 0), hn::Set(di, int32_t(j)));
-    hn::StoreU(hn::Compress(indices, hn::RebindMask(di, g.pair)), di, block.j.data() + used);
     hn::StoreInterleaved4(hn::Compress(g.gx, g.pair), hn::Compress(g.gy, g.pair),
-                          hn::Compress(g.gz, g.pair), hn::Zero(d), d,
-                          block.g.data() + PairGradients::Block::kGradientFloats * used);
+                          hn::Compress(g.gz, g.pair),
+                          hn::BitCast(d, hn::Compress(indices, hn::RebindMask(di, g.pair))), d,
+                          block.g.data() + PairGradients::Block::kGradientFloats * block.used);
     block.used += hn::CountTrue(d, g.pair);
 }
 
@@ -180,15 +179,18 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
     }
 }
 
-// The pair passes: one pair per vector of 4 lanes (x, y, z, 0), the neighbour's velocity or
-// kappa in one load. Highway's one-lane target has no such vector: its passes go through the
-// same arithmetic lane by lane.
+// The pair passes: one pair per vector of 4 lanes (x, y, z, bits of j), the neighbour's
+// velocity (x, y, z, 0) or kappa in one load. Highway's one-lane target has no such vector: its
+// passes go through the same arithmetic lane by lane.
 #if HWY_TARGET == HWY_SCALAR
 struct QuadV {
     float lane[4];
 };
 HWY_INLINE QuadV load_quad(const float* p) {
     return {{p[0], p[1], p[2], p[3]}};
+}
+HWY_INLINE QuadV load_gradient(const float* p) {
+    return {{p[0], p[1], p[2], 0.0f}};
 }
 HWY_INLINE QuadV splat_quad(float v) {
     return {{v, v, v, v}};
@@ -215,6 +217,11 @@ HWY_INLINE void store_quad(QuadV v, float* p) {
 using QuadV = hn::Vec<hn::FixedTag<float, 4>>;
 HWY_INLINE QuadV load_quad(const float* p) {
     return hn::LoadU(hn::FixedTag<float, 4>(), p);
+}
+// A pair's gradient, (x, y, z, 0): its 4th lane, the neighbour's index, masked off.
+HWY_INLINE QuadV load_gradient(const float* p) {
+    const hn::FixedTag<float, 4> d;
+    return hn::IfThenElseZero(hn::FirstN(d, 3), hn::LoadU(d, p));
 }
 HWY_INLINE QuadV splat_quad(float v) {
     return hn::Set(hn::FixedTag<float, 4>(), v);
@@ -252,15 +259,13 @@ template <class Term>
 HWY_INLINE QuadV sum_pairs(const PairGradients& pairs, size_t i, size_t first, size_t last,
                            QuadV acc, Term&& term) {
     const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
-    const int32_t* j = b.j.data();
-    const float* g = b.g.data();
     QuadV other = zero_quad();
     size_t p = first;
     for (; p + 2 <= last; p += 2) {
-        acc = term(size_t(j[p]), load_quad(g + kQuad * p), acc);
-        other = term(size_t(j[p + 1]), load_quad(g + kQuad * (p + 1)), other);
+        acc = term(size_t(b.neighbour(p)), load_gradient(b.gradient(p)), acc);
+        other = term(size_t(b.neighbour(p + 1)), load_gradient(b.gradient(p + 1)), other);
     }
-    if (p < last) acc = term(size_t(j[p]), load_quad(g + kQuad * p), acc);
+    if (p < last) acc = term(size_t(b.neighbour(p)), load_gradient(b.gradient(p)), acc);
     return add(acc, other);
 }
 
