@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sph/boundary_terms.hpp"
 #include "sph/reduce.hpp"
@@ -385,76 +386,121 @@ void compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
         simd_accelerate(sets, params, fluid, pressure);
 }
 
-MotionStats measure_motion(const FluidState& fluid) {
-    const long n = long(fluid.size());
+namespace {
+
+// The motion loops below run over blocks of this many particles, each block in a function
+// whose arrays are declared not to alias: so the compiler keeps each particle's values in
+// registers and vectorizes the block (as one loop over the vectors, the arrays alias as far
+// as it can tell: it stored and reloaded every value, 0.18 ms per step for seed20k's 19,440
+// particles, as long as the pair forces of 2,000 of them).
+constexpr long kMotionBlock = 1024;
+
+// Calls block(begin, end) over [0, n) on all threads, folding each block's largest squared
+// speed and acceleration and its non-finite flag into the result (max and or: any order).
+template <class Block>
+MotionStats for_each_motion_block(long n, Block&& block) {
+    const long blocks = (n + kMotionBlock - 1) / kMotionBlock;
     float v2max = 0.0f, a2max = 0.0f;
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2max, a2max) reduction(| : bad)
-    for (long i = 0; i < n; ++i) {
-        const float v2 =
-            fluid.vx[i] * fluid.vx[i] + fluid.vy[i] * fluid.vy[i] + fluid.vz[i] * fluid.vz[i];
-        const float a2 =
-            fluid.ax[i] * fluid.ax[i] + fluid.ay[i] * fluid.ay[i] + fluid.az[i] * fluid.az[i];
-        const float pos = fluid.x[i] + fluid.y[i] + fluid.z[i];
-        if (!std::isfinite(v2) || !std::isfinite(a2) || !std::isfinite(pos))
-            bad = 1;
-        else
-            v2max = std::max(v2max, v2), a2max = std::max(a2max, a2);
+    for (long k = 0; k < blocks; ++k) {
+        const long begin = k * kMotionBlock;
+        block(begin, std::min(n, begin + kMotionBlock), v2max, a2max, bad);
     }
     return {std::sqrt(v2max), std::sqrt(a2max), bad == 0};
 }
 
-namespace {
-
-// One particle's v += dt a.
-inline void accelerate_particle(float dt, FluidState& fluid, long i) {
-    fluid.vx[i] += dt * fluid.ax[i];
-    fluid.vy[i] += dt * fluid.ay[i];
-    fluid.vz[i] += dt * fluid.az[i];
+// Finite, for a sum of squares (NaN and infinity fail) and for any value.
+inline bool finite_square(float v2) {
+    return v2 <= std::numeric_limits<float>::max();
+}
+inline bool finite_value(float v) {
+    return std::fabs(v) <= std::numeric_limits<float>::max();
 }
 
-// One particle's x += dt v, its speed folded into v2max, or bad set when it is not finite.
-inline void advance_particle(float dt, FluidState& fluid, long i, float& v2max, int& bad) {
-    fluid.x[i] += dt * fluid.vx[i];
-    fluid.y[i] += dt * fluid.vy[i];
-    fluid.z[i] += dt * fluid.vz[i];
-    const float v2 =
-        fluid.vx[i] * fluid.vx[i] + fluid.vy[i] * fluid.vy[i] + fluid.vz[i] * fluid.vz[i];
-    if (!std::isfinite(v2) || !std::isfinite(fluid.x[i] + fluid.y[i] + fluid.z[i]))
-        bad = 1;
-    else
-        v2max = std::max(v2max, v2);
+void measure_block(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+                   const float* __restrict vx, const float* __restrict vy,
+                   const float* __restrict vz, const float* __restrict ax,
+                   const float* __restrict ay, const float* __restrict az, long begin, long end,
+                   float& v2max, float& a2max, int& bad) {
+    float vmax = v2max, amax = a2max;
+    int any_bad = 0;
+#pragma omp simd reduction(max : vmax, amax) reduction(| : any_bad)
+    for (long i = begin; i < end; ++i) {
+        const float v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+        const float a2 = ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i];
+        const bool ok = finite_square(v2) & finite_square(a2) & finite_value(x[i] + y[i] + z[i]);
+        any_bad |= !ok;
+        vmax = ok ? std::max(vmax, v2) : vmax;
+        amax = ok ? std::max(amax, a2) : amax;
+    }
+    v2max = vmax, a2max = amax, bad |= any_bad;
+}
+
+// v += dt a (when `accelerate`), then x += dt v, folding the speeds into v2max.
+template <bool accelerate>
+void advance_block(float dt, float* __restrict x, float* __restrict y, float* __restrict z,
+                   float* __restrict vx, float* __restrict vy, float* __restrict vz,
+                   const float* __restrict ax, const float* __restrict ay,
+                   const float* __restrict az, long begin, long end, float& v2max, int& bad) {
+    float vmax = v2max;
+    int any_bad = 0;
+#pragma omp simd reduction(max : vmax) reduction(| : any_bad)
+    for (long i = begin; i < end; ++i) {
+        float u = vx[i], v = vy[i], w = vz[i];
+        if constexpr (accelerate) {
+            u += dt * ax[i], v += dt * ay[i], w += dt * az[i];
+            vx[i] = u, vy[i] = v, vz[i] = w;
+        }
+        const float px = x[i] + dt * u, py = y[i] + dt * v, pz = z[i] + dt * w;
+        x[i] = px, y[i] = py, z[i] = pz;
+        const float v2 = u * u + v * v + w * w;
+        const bool ok = finite_square(v2) & finite_value(px + py + pz);
+        any_bad |= !ok;
+        vmax = ok ? std::max(vmax, v2) : vmax;
+    }
+    v2max = vmax, bad |= any_bad;
+}
+
+template <bool accelerate>
+MotionStats advance(float dt, FluidState& f) {
+    return for_each_motion_block(long(f.size()), [&](long b, long e, float& v2, float&, int& bad) {
+        advance_block<accelerate>(dt, f.x.data(), f.y.data(), f.z.data(), f.vx.data(), f.vy.data(),
+                                  f.vz.data(), f.ax.data(), f.ay.data(), f.az.data(), b, e, v2,
+                                  bad);
+    });
 }
 
 }  // namespace
 
+MotionStats measure_motion(const FluidState& f) {
+    return for_each_motion_block(
+        long(f.size()), [&](long b, long e, float& v2, float& a2, int& bad) {
+            measure_block(f.x.data(), f.y.data(), f.z.data(), f.vx.data(), f.vy.data(), f.vz.data(),
+                          f.ax.data(), f.ay.data(), f.az.data(), b, e, v2, a2, bad);
+        });
+}
+
 void add_accelerations(float dt, FluidState& fluid) {
+    float* __restrict vx = fluid.vx.data();
+    float* __restrict vy = fluid.vy.data();
+    float* __restrict vz = fluid.vz.data();
+    const float* __restrict ax = fluid.ax.data();
+    const float* __restrict ay = fluid.ay.data();
+    const float* __restrict az = fluid.az.data();
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) accelerate_particle(dt, fluid, i);
+    for (long i = 0; i < n; ++i) vx[i] += dt * ax[i], vy[i] += dt * ay[i], vz[i] += dt * az[i];
 }
 
 MotionStats advance_positions(float dt, FluidState& fluid) {
-    const long n = long(fluid.size());
-    float v2max = 0.0f;
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
-    for (long i = 0; i < n; ++i) advance_particle(dt, fluid, i, v2max, bad);
-    return {std::sqrt(v2max), 0.0f, bad == 0};
+    return advance<false>(dt, fluid);
 }
 
 // add_accelerations then advance_positions, in one pass over the arrays (each particle's
 // arithmetic is the same, so are the results).
 MotionStats integrate(float dt, FluidState& fluid) {
-    const long n = long(fluid.size());
-    float v2max = 0.0f;
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : v2max) reduction(| : bad)
-    for (long i = 0; i < n; ++i) {
-        accelerate_particle(dt, fluid, i);
-        advance_particle(dt, fluid, i, v2max, bad);
-    }
-    return {std::sqrt(v2max), 0.0f, bad == 0};
+    return advance<true>(dt, fluid);
 }
 
 }  // namespace buoy
