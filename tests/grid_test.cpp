@@ -150,6 +150,34 @@ TEST(Grid, SmallSetsMovingThroughTheGridSortExactly) {
     expect_stable_key_order(g, small, plan, cells);
 }
 
+// The large-set sort counts only the cells between the smallest and the largest key it
+// meets: sets of 10,000 (sorted by a team of threads) filling a slab at the start of the
+// grid, one in its middle, all of it, none of it (all outside), and one cell, one after the
+// other into the same ranges, each checked against the sort's definition.
+TEST(Grid, LargeSetsSortExactlyWhateverPartOfTheGridTheyFill) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    const float boxes[5][6] = {
+        {0.0f, 0.0f, 0.0f, 0.3f, 0.6f, 0.5f},       // the dam of a dam break
+        {0.4f, 0.2f, 0.1f, 0.6f, 0.9f, 0.3f},       // a block in the middle
+        {-0.1f, -0.1f, -0.1f, 1.1f, 1.1f, 0.6f},    // all of it, some outside
+        {2.0f, 2.0f, 2.0f, 3.0f, 3.0f, 3.0f},       // all outside
+        {0.51f, 0.51f, 0.26f, 0.52f, 0.52f, 0.27f}  // one cell
+    };
+    SortPlan plan;
+    CellRanges cells;
+    for (const auto& b : boxes) {
+        Cloud c;
+        for (int i = 0; i < 10000; ++i)
+            c.add(b[0] + (b[3] - b[0]) * u(rng), b[1] + (b[4] - b[1]) * u(rng),
+                  b[2] + (b[5] - b[2]) * u(rng));
+        plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+        SCOPED_TRACE(b[0]);
+        expect_stable_key_order(g, c, plan, cells);
+    }
+}
+
 TEST(Grid, ClusteredParticlesMatchBruteForce) {
     std::mt19937 rng(11);
     std::normal_distribution<float> n(0.0f, 0.02f);

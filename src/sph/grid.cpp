@@ -20,19 +20,6 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
     return g;
 }
 
-bool GridGeometry::key_of(float x, float y, float z, uint32_t& out) const {
-    const float fx = (x - origin.x) * inv_cell;
-    const float fy = (y - origin.y) * inv_cell;
-    const float fz = (z - origin.z) * inv_cell_z;
-    // Written so that NaN fails every comparison and is reported as outside.
-    if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f)) return false;
-    if (!(fx < float(nx) && fy < float(ny) && fz < float(nz))) return false;
-    const int i = std::min(int(fx), nx - 1), j = std::min(int(fy), ny - 1),
-              k = std::min(int(fz), nz - 1);
-    out = key(i, j, k);
-    return true;
-}
-
 namespace {
 
 constexpr uint32_t kOutside = std::numeric_limits<uint32_t>::max();
@@ -109,27 +96,48 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
     // Sets of a few thousand on one thread: the team costs more than it saves.
     const int threads = n >= 8192 ? omp_get_max_threads() : 1;
     plan.cursor.resize(size_t(threads) * cells);
+    constexpr size_t kSpanStride = 64 / sizeof(uint32_t);  // a cache line per thread
+    plan.key_spans.resize(size_t(threads) * kSpanStride);
+    uint32_t* spans = plan.key_spans.data();
     size_t kept = 0;
+    uint32_t k_lo = 0, k_hi = 0;  // the occupied window of cells [k_lo, k_hi)
     // One parallel region: the barriers order the phases, the thread count is fixed inside.
 #pragma omp parallel num_threads(threads) reduction(+ : kept)
     {
         const size_t team = size_t(omp_get_num_threads());
         const size_t t = size_t(omp_get_thread_num());
-        // This thread's share of the particles and of the cells.
+        // This thread's share of the particles.
         const size_t begin = n * t / team, end = n * (t + 1) / team;
-        const size_t cell_begin = cells * t / team, cell_end = cells * (t + 1) / team;
-        uint32_t* count = plan.cursor.data() + t * cells;
-        std::fill(count, count + cells, 0u);
+        uint32_t lo = outside, hi = 0;
         for (size_t i = begin; i < end; ++i) {
             uint32_t k;
             if (grid.key_of(x[i], y[i], z[i], k)) {
                 plan.keys[i] = k;
-                ++count[k];
+                lo = std::min(lo, k), hi = std::max(hi, k);
                 ++kept;
             } else {
                 plan.keys[i] = outside;
             }
         }
+        spans[t * kSpanStride] = lo, spans[t * kSpanStride + 1] = hi;
+#pragma omp barrier
+#pragma omp single
+        {
+            uint32_t a = outside, b = 0;
+            for (size_t u = 0; u < team; ++u)
+                a = std::min(a, spans[u * kSpanStride]),
+                b = std::max(b, spans[u * kSpanStride + 1]);
+            k_lo = a <= b ? a : 0, k_hi = a <= b ? b + 1 : 0;
+        }
+        // Only the occupied cells are counted and summed: a tank is mostly empty at first
+        // (seed20k: a third of its 63,000 cells hold the dam).
+        const size_t window = k_hi - k_lo;
+        const size_t cell_begin = k_lo + window * t / team,
+                     cell_end = k_lo + window * (t + 1) / team;
+        uint32_t* count = plan.cursor.data() + t * cells;
+        std::fill(count + k_lo, count + k_hi, 0u);
+        for (size_t i = begin; i < end; ++i)
+            if (plan.keys[i] != outside) ++count[plan.keys[i]];
 #pragma omp barrier
         // Cell totals over the threads, for this thread's cells.
         for (size_t c = cell_begin; c < cell_end; ++c) {
@@ -140,8 +148,10 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
 #pragma omp barrier
 #pragma omp single
         {
-            ranges.start[0] = 0;
-            for (size_t c = 0; c < cells; ++c) ranges.start[c + 1] += ranges.start[c];
+            // Before the window every start is 0, after it every start is the total.
+            std::fill(ranges.start.begin(), ranges.start.begin() + k_lo + 1, 0u);
+            for (size_t c = k_lo; c < k_hi; ++c) ranges.start[c + 1] += ranges.start[c];
+            std::fill(ranges.start.begin() + k_hi + 1, ranges.start.end(), ranges.start[k_hi]);
         }
         // Each thread's insertion point in each of its cells: after the cell's start and the
         // earlier threads' shares.

@@ -34,8 +34,20 @@ struct GridGeometry {
         if (!(c >= 0.0f)) return 0;
         return c >= float(n) ? n - 1 : int(c);
     }
-    // True and the key when the point lies inside the domain (NaN is outside).
-    bool key_of(float x, float y, float z, uint32_t& out) const;
+    // True and the key when the point lies inside the domain (NaN is outside). Inline: the
+    // sort calls it once per particle.
+    bool key_of(float x, float y, float z, uint32_t& out) const {
+        const float fx = (x - origin.x) * inv_cell;
+        const float fy = (y - origin.y) * inv_cell;
+        const float fz = (z - origin.z) * inv_cell_z;
+        // Written so that NaN fails every comparison and is reported as outside.
+        if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f)) return false;
+        if (!(fx < float(nx) && fy < float(ny) && fz < float(nz))) return false;
+        const int i = std::min(int(fx), nx - 1), j = std::min(int(fy), ny - 1),
+                  k = std::min(int(fz), nz - 1);
+        out = key(i, j, k);
+        return true;
+    }
     glm::vec3 upper() const {
         return origin + glm::vec3(cell * float(nx), cell * float(ny), cell_z() * float(nz));
     }
@@ -56,6 +68,8 @@ struct SortPlan {
     std::vector<uint32_t> new_to_old;  // size = particles kept
     // Per thread and cell: the thread's count, then its insertion point while scattering.
     std::vector<uint32_t> cursor;
+    // Per thread, a cache line apart: the smallest and largest key of its particles.
+    std::vector<uint32_t> key_spans;
     size_t removed = 0;
 };
 
