@@ -686,10 +686,18 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         (sets, params, fluid, pair_sum, pair_count, begin, end);
     });
     if (walls)
-        for_each_column_in_phases(sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end) {
-            HWY_DYNAMIC_DISPATCH(WallDensityColumn)
-            (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
-        });
+        for_each_column_in_phases(
+            sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end, long c) {
+                // A wall's fluid neighbours lie in its x-column or the two beside it. Without
+                // any there (most of a tank at first), its density is rest density.
+                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
+                    std::fill(walls->density.begin() + long(begin),
+                              walls->density.begin() + long(end), params.rest_density);
+                    return;
+                }
+                HWY_DYNAMIC_DISPATCH(WallDensityColumn)
+                (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
+            });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, pair_count, wall_sum, begin, end);
     });

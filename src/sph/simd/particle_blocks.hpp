@@ -3,6 +3,7 @@
 // blocks shared out to threads (a particle's sums do not depend on its block or thread).
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 #include "sph/grid.hpp"
 
@@ -28,6 +29,7 @@ void for_each_particle_block(size_t n, Block&& block) {
 // one phase never write into each other's; a wall visiting its fluid neighbours writes into
 // the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives its
 // shares in an order fixed by the grid alone, whatever the number of threads.
+// column(begin, end) or column(begin, end, c), c the column's index.
 template <class Column>
 void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
                                Column&& column) {
@@ -38,9 +40,22 @@ void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, i
         for (long c = phase; c < long(g.nx); c += phases) {
             const uint32_t begin = start[uint32_t(c) * column_cells];
             const uint32_t end = start[uint32_t(c + 1) * column_cells];
-            if (begin < end) column(size_t(begin), size_t(end));
+            if (begin >= end) continue;
+            if constexpr (std::is_invocable_v<Column, size_t, size_t, long>)
+                column(size_t(begin), size_t(end), c);
+            else
+                column(size_t(begin), size_t(end));
         }
     }
+}
+
+// Whether a cell-sorted set has particles in the x-columns [first, last) (clamped to the grid).
+inline bool columns_hold_particles(const GridGeometry& g, const CellRanges& cells, long first,
+                                   long last) {
+    const uint32_t column_cells = uint32_t(g.ny) * uint32_t(g.nz);
+    first = std::max(0L, first), last = std::min(long(g.nx), last);
+    return first < last &&
+           cells.start[uint32_t(first) * column_cells] < cells.start[uint32_t(last) * column_cells];
 }
 
 }  // namespace buoy
