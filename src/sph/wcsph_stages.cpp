@@ -389,10 +389,10 @@ void compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
 namespace {
 
 // The motion loops below run over blocks of this many particles, each block in a function
-// whose arrays are declared not to alias: so the compiler keeps each particle's values in
-// registers and vectorizes the block (as one loop over the vectors, the arrays alias as far
-// as it can tell: it stored and reloaded every value, 0.18 ms per step for seed20k's 19,440
-// particles, as long as the pair forces of 2,000 of them).
+// whose arrays are declared not to alias, so that the compiler keeps each particle's values
+// in registers and vectorizes the loop. Over the FluidState's vectors it could not tell the
+// arrays apart and stored and reloaded every value, one particle at a time: 0.18 ms per step
+// for seed20k's 19,440 particles, against 0.09 ms now (1 thread).
 constexpr long kMotionBlock = 1024;
 
 // Calls block(begin, end) over [0, n) on all threads, folding each block's largest squared
