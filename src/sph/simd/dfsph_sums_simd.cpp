@@ -27,26 +27,26 @@ HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
 
 // One boundary set (the walls, or the bodies' particles with their surface velocities).
 struct SetRef {
-    const CellRanges* cells;
-    const NeighbourRuns* runs;                    // around the particle, when already found
+    const NeighbourRuns* runs;                    // around the particle
     const float *x, *y, *z, *psi, *ux, *uy, *uz;  // ux etc. null for the walls
     size_t size;
     bool store;  // the pairs are kept (the pressure walls)
 };
 
-// Calls f(set) for the walls (their pairs kept when store_walls; wall_runs their runs around
-// the particle), then the bodies.
+// Calls f(set) for the walls (their pairs kept when store_walls), then the bodies, with their
+// runs around the particle.
 template <class F>
 HWY_INLINE void for_each_boundary_set(const NeighbourSets& sets, bool store_walls,
-                                      const NeighbourRuns& wall_runs, F&& f) {
+                                      const NeighbourRuns& wall_runs,
+                                      const NeighbourRuns& body_runs, F&& f) {
     const BoundaryParticles& w = sets.boundary;
-    f(SetRef{&sets.boundary_cells, &wall_runs, w.x.data(), w.y.data(), w.z.data(), w.psi.data(),
-             nullptr, nullptr, nullptr, w.size(), store_walls});
+    f(SetRef{&wall_runs, w.x.data(), w.y.data(), w.z.data(), w.psi.data(), nullptr, nullptr,
+             nullptr, w.size(), store_walls});
     if (sets.has_bodies()) {
         const BodyBoundary& b = *sets.bodies;
         const BoundaryParticles& q = b.particles;
-        f(SetRef{sets.body_cells, nullptr, q.x.data(), q.y.data(), q.z.data(), q.psi.data(),
-                 b.vx.data(), b.vy.data(), b.vz.data(), q.size(), false});
+        f(SetRef{&body_runs, q.x.data(), q.y.data(), q.z.data(), q.psi.data(), b.vx.data(),
+                 b.vy.data(), b.vz.data(), q.size(), false});
     }
 }
 
@@ -103,13 +103,22 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
     PairGradients::Block& block = pairs.blocks[begin / kSimdBlock];
     block.used = 0;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    // Each set's runs once per query cell (they depend on the cell alone, and a cell's
+    // particles are consecutive): for the room they need and for the walk.
+    CellCoords cell{-1, -1, -1};
+    NeighbourRuns fluid_runs, wall_runs, body_runs;
+    size_t candidates = 0;
     for (size_t i = begin; i < end; ++i) {
         const float px = x[i], py = y[i], pz = z[i];
-        // Each set's runs once: for the room they need and for the walk.
-        const NeighbourRuns fluid_runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
-        const NeighbourRuns wall_runs = neighbour_runs(sets.grid, sets.boundary_cells, px, py, pz);
-        size_t candidates = candidate_count(fluid_runs);
-        if (wall_pairs) candidates += candidate_count(wall_runs);
+        if (const CellCoords c = query_cell(sets.grid, px, py, pz); !(c == cell)) {
+            cell = c;
+            fluid_runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
+            wall_runs = neighbour_runs(sets.grid, sets.boundary_cells, px, py, pz);
+            if (sets.has_bodies())
+                body_runs = neighbour_runs(sets.grid, *sets.body_cells, px, py, pz);
+            candidates = candidate_count(fluid_runs);
+            if (wall_pairs) candidates += candidate_count(wall_runs);
+        }
         block.make_room(candidates);  // kSlack covers a vector's overhang
         pairs.first[i] = uint32_t(block.used);
         float g[3] = {0, 0, 0}, squares = 0.0f, fluid_sum = 0.0f, boundary_sum = 0.0f;
@@ -138,9 +147,8 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
         // The walls and bodies: density, gradient sum and its flux of the bodies' velocities;
         // with pressure walls, the walls' pairs too.
         float w[3] = {0, 0, 0}, flux = 0.0f;
-        for_each_boundary_set(sets, wall_pairs, wall_runs, [&](const SetRef& set) {
-            const NeighbourRuns runs =
-                set.runs ? *set.runs : neighbour_runs(sets.grid, *set.cells, px, py, pz);
+        for_each_boundary_set(sets, wall_pairs, wall_runs, body_runs, [&](const SetRef& set) {
+            const NeighbourRuns& runs = *set.runs;
             with_lanes_for(set.size, [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
                 const KernelVectors<decltype(d)> k(d, kc);
@@ -330,11 +338,18 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
     block.used = 0;
     const BoundaryParticles& wp = sets.boundary;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    CellCoords cell{-1, -1, -1};  // the runs are found once per query cell, as above
+    NeighbourRuns runs;
+    size_t candidates = 0;
     for (size_t a = begin; a < end; ++a) {
         const size_t b = walls.active[a];
         const float px = wp.x[b], py = wp.y[b], pz = wp.z[b];
-        const NeighbourRuns runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
-        block.make_room(candidate_count(runs));
+        if (const CellCoords c = query_cell(sets.grid, px, py, pz); !(c == cell)) {
+            cell = c;
+            runs = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
+            candidates = candidate_count(runs);
+        }
+        block.make_room(candidates);
         pairs.first[a] = uint32_t(block.used);
         float squares = 0.0f, fluid_sum = 0.0f;
         with_lanes_for(fluid.size(), [&](auto d) {
