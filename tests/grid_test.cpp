@@ -178,6 +178,45 @@ TEST(Grid, LargeSetsSortExactlyWhateverPartOfTheGridTheyFill) {
     }
 }
 
+// A small set (a body's particles) answers queries from anywhere in the grid: from points far
+// from it (its sort's key window rules their runs out at once), near it and inside it, the
+// neighbours within h are those of brute force.
+TEST(Grid, QueriesAroundASmallSetMatchBruteForce) {
+    std::mt19937 rng(19);
+    std::normal_distribution<float> n(0.0f, 0.03f);
+    const float h = 0.05f;
+    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, h, 2);
+    Cloud c;
+    for (int i = 0; i < 400; ++i) c.add(0.55f + n(rng), 0.4f + n(rng), 0.25f + n(rng));
+    SortPlan plan;
+    CellRanges cells;
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    ASSERT_TRUE(cells.window);  // the small-set sort
+    std::vector<float> sx, sy, sz;
+    gather(plan.new_to_old, c.x, sx);
+    gather(plan.new_to_old, c.y, sy);
+    gather(plan.new_to_old, c.z, sz);
+    size_t queries_with_neighbours = 0;
+    for (float qx = 0.01f; qx < 1.0f; qx += 0.023f)
+        for (float qy = 0.01f; qy < 1.0f; qy += 0.031f)
+            for (float qz = 0.01f; qz < 0.5f; qz += 0.037f) {
+                std::set<uint32_t> from_grid, brute;
+                for_each_neighbour_run(g, cells, qx, qy, qz, [&](uint32_t begin, uint32_t end) {
+                    for (uint32_t j = begin; j < end; ++j) {
+                        const float dx = qx - sx[j], dy = qy - sy[j], dz = qz - sz[j];
+                        if (dx * dx + dy * dy + dz * dz < h * h) from_grid.insert(j);
+                    }
+                });
+                for (uint32_t j = 0; j < sx.size(); ++j) {
+                    const float dx = qx - sx[j], dy = qy - sy[j], dz = qz - sz[j];
+                    if (dx * dx + dy * dy + dz * dz < h * h) brute.insert(j);
+                }
+                ASSERT_EQ(from_grid, brute) << qx << " " << qy << " " << qz;
+                queries_with_neighbours += brute.empty() ? 0 : 1;
+            }
+    EXPECT_GT(queries_with_neighbours, 50u);  // the blob was reached
+}
+
 TEST(Grid, ClusteredParticlesMatchBruteForce) {
     std::mt19937 rng(11);
     std::normal_distribution<float> n(0.0f, 0.02f);

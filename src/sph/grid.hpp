@@ -134,8 +134,12 @@ __attribute__((always_inline)) inline NeighbourRuns neighbour_runs(const GridGeo
     const int i0 = std::max(ci - 1, 0), i1 = std::min(ci + 1, g.nx - 1);
     const int j0 = std::max(cj - 1, 0), j1 = std::min(cj + 1, g.ny - 1);
     const int k0 = std::max(ck - g.z_split, 0), k1 = std::min(ck + g.z_split, g.nz - 1);
-    const uint32_t* start = ranges.start.data();
     NeighbourRuns runs;
+    // A small set (a body) knows the keys it occupies: none of them between the lowest and the
+    // highest key around the point, no run (most of the fluid is far from the bodies).
+    if (ranges.window && (g.key(i1, j1, k1) < ranges.lo || g.key(i0, j0, k0) >= ranges.hi))
+        return runs;
+    const uint32_t* start = ranges.start.data();
     for (int i = i0; i <= i1; ++i) {
         for (int j = j0; j <= j1; ++j) {
             const uint32_t begin = start[g.key(i, j, k0)];
