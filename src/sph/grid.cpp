@@ -26,6 +26,30 @@ constexpr uint32_t kOutside = std::numeric_limits<uint32_t>::max();
 // Sets up to this size take the small-set sort.
 constexpr size_t kSmallSet = 2048;
 
+// The smallest and largest key among some particles and how many lie inside the domain.
+struct KeySpan {
+    uint32_t lo = kOutside, hi = 0;
+    uint32_t kept = 0;
+};
+
+// keys[i] for the particles [begin, end) (kOutside for those outside the domain), and their span.
+KeySpan assign_keys(const GridGeometry& grid, const std::vector<float>& x,
+                    const std::vector<float>& y, const std::vector<float>& z, size_t begin,
+                    size_t end, std::vector<uint32_t>& keys) {
+    KeySpan span;
+    for (size_t i = begin; i < end; ++i) {
+        uint32_t k;
+        if (grid.key_of(x[i], y[i], z[i], k)) {
+            keys[i] = k;
+            span.lo = std::min(span.lo, k), span.hi = std::max(span.hi, k);
+            ++span.kept;
+        } else {
+            keys[i] = kOutside;
+        }
+    }
+    return span;
+}
+
 // plan_cell_sort for a small set, on one thread: the counts over the occupied cells
 // [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
 void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
@@ -34,17 +58,8 @@ void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     plan.keys.resize(n);
-    uint32_t k_min = kOutside, k_max = 0, kept = 0;
-    for (size_t i = 0; i < n; ++i) {
-        uint32_t k;
-        if (grid.key_of(x[i], y[i], z[i], k)) {
-            plan.keys[i] = k;
-            k_min = std::min(k_min, k), k_max = std::max(k_max, k);
-            ++kept;
-        } else {
-            plan.keys[i] = kOutside;
-        }
-    }
+    const KeySpan span = assign_keys(grid, x, y, z, 0, n, plan.keys);
+    const uint32_t k_min = span.lo, k_max = span.hi, kept = span.kept;
     // The window of cells whose start is neither 0 nor the total: (k_min, k_max]. Empty set:
     // all 0.
     const uint32_t lo = kept ? k_min : 0, hi = kept ? k_max + 1 : 0;
@@ -87,7 +102,6 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges) {
     if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges);
-    constexpr uint32_t outside = kOutside;
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     ranges.window = false;
@@ -108,22 +122,13 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         const size_t t = size_t(omp_get_thread_num());
         // This thread's share of the particles.
         const size_t begin = n * t / team, end = n * (t + 1) / team;
-        uint32_t lo = outside, hi = 0;
-        for (size_t i = begin; i < end; ++i) {
-            uint32_t k;
-            if (grid.key_of(x[i], y[i], z[i], k)) {
-                plan.keys[i] = k;
-                lo = std::min(lo, k), hi = std::max(hi, k);
-                ++kept;
-            } else {
-                plan.keys[i] = outside;
-            }
-        }
-        spans[t * kSpanStride] = lo, spans[t * kSpanStride + 1] = hi;
+        const KeySpan span = assign_keys(grid, x, y, z, begin, end, plan.keys);
+        kept += span.kept;
+        spans[t * kSpanStride] = span.lo, spans[t * kSpanStride + 1] = span.hi;
 #pragma omp barrier
 #pragma omp single
         {
-            uint32_t a = outside, b = 0;
+            uint32_t a = kOutside, b = 0;
             for (size_t u = 0; u < team; ++u)
                 a = std::min(a, spans[u * kSpanStride]),
                 b = std::max(b, spans[u * kSpanStride + 1]);
@@ -137,7 +142,7 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         uint32_t* count = plan.cursor.data() + t * cells;
         std::fill(count + k_lo, count + k_hi, 0u);
         for (size_t i = begin; i < end; ++i)
-            if (plan.keys[i] != outside) ++count[plan.keys[i]];
+            if (plan.keys[i] != kOutside) ++count[plan.keys[i]];
 #pragma omp barrier
         // Cell totals over the threads, for this thread's cells.
         for (size_t c = cell_begin; c < cell_end; ++c) {
@@ -168,7 +173,7 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         plan.new_to_old.resize(ranges.start[cells]);
         for (size_t i = begin; i < end; ++i) {
             const uint32_t k = plan.keys[i];
-            if (k != outside) plan.new_to_old[count[k]++] = uint32_t(i);
+            if (k != kOutside) plan.new_to_old[count[k]++] = uint32_t(i);
         }
     }
     plan.removed = n - kept;
