@@ -681,7 +681,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     float* wall_sum = walls ? scratch[1] : nullptr;
     for (float* a : {pair_sum, pair_count, wall_sum})
         if (a) fill_zero(a, n);
-    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end) {
+    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
         (sets, params, fluid, pair_sum, pair_count, begin, end);
     });
@@ -726,7 +726,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         sums.nx = scratch[0], sums.ny = scratch[1], sums.nz = scratch[2], sums.lap = scratch[3];
     for (float* a : {sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap})
         if (a) fill_zero(a, n);
-    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end) {
+    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
     for_each_particle_block(n, [&](size_t begin, size_t end) {

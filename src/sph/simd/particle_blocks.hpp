@@ -3,7 +3,6 @@
 // blocks shared out to threads (a particle's sums do not depend on its block or thread).
 #include <algorithm>
 #include <cstddef>
-#include <type_traits>
 
 #include "sph/grid.hpp"
 
@@ -22,14 +21,13 @@ void for_each_particle_block(size_t n, Block&& block) {
     }
 }
 
-// Calls column(begin, end) for the index range of each x-column of cells of a cell-sorted set
-// that holds particles, in `phases` phases, each on all threads: column c in phase c mod
-// phases. The symmetric fluid pair sums visit each pair from its lower index, whose
-// neighbours above it lie in its own x-column or the next, so with 2 phases the columns of
-// one phase never write into each other's; a wall visiting its fluid neighbours writes into
-// the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives its
-// shares in an order fixed by the grid alone, whatever the number of threads.
-// column(begin, end) or column(begin, end, c), c the column's index.
+// Calls column(begin, end, c) for the index range [begin, end) of each x-column c of cells of
+// a cell-sorted set that holds particles, in `phases` phases, each on all threads: column c in
+// phase c mod phases. The symmetric fluid pair sums visit each pair from its lower index,
+// whose neighbours above it lie in its own x-column or the next, so with 2 phases the columns
+// of one phase never write into each other's; a wall visiting its fluid neighbours writes into
+// the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives
+// its shares in an order fixed by the grid alone, whatever the number of threads.
 template <class Column>
 void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
                                Column&& column) {
@@ -40,11 +38,7 @@ void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, i
         for (long c = phase; c < long(g.nx); c += phases) {
             const uint32_t begin = start[uint32_t(c) * column_cells];
             const uint32_t end = start[uint32_t(c + 1) * column_cells];
-            if (begin >= end) continue;
-            if constexpr (std::is_invocable_v<Column, size_t, size_t, long>)
-                column(size_t(begin), size_t(end), c);
-            else
-                column(size_t(begin), size_t(end));
+            if (begin < end) column(size_t(begin), size_t(end), c);
         }
     }
 }
