@@ -1,10 +1,15 @@
 // Microbenchmarks on seed20k: the grid build (counting sort), and one density pass and one
-// force pass, scalar and SIMD.
+// force pass, scalar and SIMD; DFSPH's solver passes over the step's pairs at three sizes.
 #include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
 
 #include "scene/builtin_scenes.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
+#include "sph/dfsph_stages.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "sph/wcsph_stages.hpp"
 
@@ -66,6 +71,54 @@ void BM_ForcesPass(benchmark::State& state) {
     state.SetLabel(active_simd_name());
 }
 BENCHMARK(BM_ForcesPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// seed20k under DFSPH, rescaled to about `particles` fluid particles, after 20 steps.
+World& dfsph_dam_break(long particles) {
+    static std::map<long, std::unique_ptr<World>> worlds;
+    std::unique_ptr<World>& w = worlds[particles];
+    if (!w) {
+        WorldDef def = parse_scene(*builtin_scene_json("seed20k"), "seed20k");
+        rescale_to_particles(def, particles);
+        def.solver.method = "dfsph";
+        def.solver.time_step_mode = TimeStepMode::Cfl;
+        def.solver.time_step_max = 0.005f;
+        w = std::make_unique<World>(def);
+        for (int i = 0; i < 20; ++i) w->step();
+        w->refresh();
+    }
+    return *w;
+}
+
+// One density-solve iteration on the step's pairs: two density-rate passes (the error before
+// and after) and one impulse pass, SIMD path. Items are fluid pairs times passes, so the
+// rate's inverse is the time per pair and pass (the iteration's loops over particles and the
+// walls' own pairs included). The pairs take 16 bytes each: at 1,000 particles they fit in a
+// core's L2 cache, at 20,000 (8 MB) in L3, at 200,000 (88 MB) they stream from memory. Where
+// the time per pair grows with the size, the passes wait for their pairs.
+void BM_DfsphPairPasses(benchmark::State& state) {
+    World& w = dfsph_dam_break(long(state.range(0)));
+    const NeighbourSets sets = w.neighbour_sets();
+    const FluidParams& params = w.params();
+    FluidState fluid = w.fluid();
+    DfsphState solver;
+    solver.pressure_walls = true;
+    solver.alpha_cap = solver.walls.alpha_cap = kAlphaCapFactor * lattice_alpha(params);
+    set_simd_mode(SimdMode::Auto);
+    compute_density_and_factor(sets, params, fluid, solver, &w.wall_share());
+    DfsphDef one_iteration;
+    one_iteration.min_iterations = one_iteration.max_iterations = 1;
+    one_iteration.warm_start = false;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(solve_density(params, 0.001f, one_iteration, fluid, solver));
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()) * 3 * int64_t(solver.pairs.pairs()));
+    char label[96];
+    std::snprintf(label, sizeof label, "%zu particles, %.1f MB of pairs", fluid.size(),
+                  1e-6 * double(solver.pairs.pairs() * PairGradients::Block::kGradientFloats *
+                                sizeof(float)));
+    state.SetLabel(label);
+}
+BENCHMARK(BM_DfsphPairPasses)->Arg(1000)->Arg(20000)->Arg(200000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace buoy
