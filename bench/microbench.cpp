@@ -79,9 +79,7 @@ World& dfsph_dam_break(long particles) {
     if (!w) {
         WorldDef def = parse_scene(*builtin_scene_json("seed20k"), "seed20k");
         rescale_to_particles(def, particles);
-        def.solver.method = "dfsph";
-        def.solver.time_step_mode = TimeStepMode::Cfl;
-        def.solver.time_step_max = 0.005f;
+        switch_solver_method(def, "dfsph");  // as `buoy bench --method dfsph`
         w = std::make_unique<World>(def);
         for (int i = 0; i < 20; ++i) w->step();
         w->refresh();

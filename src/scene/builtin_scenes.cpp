@@ -1,5 +1,7 @@
 #include "scene/builtin_scenes.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace buoy {
@@ -42,6 +44,15 @@ void rescale_to_particles(WorldDef& def, long particles) {
     if (def.solver.time_step_mode == TimeStepMode::Fixed) {
         def.solver.time_step_fixed *= spacing / old_spacing;
         def.solver.time_step_max = std::max(def.solver.time_step_max, def.solver.time_step_fixed);
+    }
+}
+
+void switch_solver_method(WorldDef& def, const std::string& method) {
+    if (method.empty() || method == def.solver.method) return;
+    def.solver.method = method;
+    if (def.solver.is_dfsph()) {
+        def.solver.time_step_mode = TimeStepMode::Cfl;
+        def.solver.time_step_max = std::max(def.solver.time_step_max, 0.005f);
     }
 }
 

@@ -14,4 +14,9 @@ std::optional<std::string> builtin_scene_json(const std::string& name);
 // (the same shape at another resolution); a fixed time step scales with the spacing.
 void rescale_to_particles(WorldDef& def, long particles);
 
+// Switches the scene to another solver method (`buoy bench --method`); nothing when it uses
+// that one already. A switch to DFSPH also switches to CFL steps of up to at least 5 ms: the
+// large step is DFSPH's point.
+void switch_solver_method(WorldDef& def, const std::string& method);
+
 }  // namespace buoy

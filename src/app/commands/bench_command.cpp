@@ -46,14 +46,7 @@ int bench_command(const BenchOptions& o) {
         else
             def = load_scene(o.scene);
         if (o.particles > 0) rescale_to_particles(def, o.particles);
-        if (!o.method.empty() && o.method != def.solver.method) {
-            def.solver.method = o.method;
-            if (def.solver.is_dfsph()) {
-                // DFSPH's point is the large step: the CFL bound without a speed of sound.
-                def.solver.time_step_mode = TimeStepMode::Cfl;
-                def.solver.time_step_max = std::max(def.solver.time_step_max, 0.005f);
-            }
-        }
+        switch_solver_method(def, o.method);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
