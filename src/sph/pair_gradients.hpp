@@ -17,9 +17,9 @@
 // load per pair), the solver stage was about 9 % slower on one thread. Keeping each fluid pair
 // once instead (j > i, its share scattered to both particles: half of seed20k's 10 MB) made
 // it no faster but 10 to 17 % slower (docs/performance.md): the passes are bound by the work
-// and latency of each pair, not by the bytes they stream. The walls
-// and bodies need no list: their velocities are fixed within the step, so their share of
-// every sum is a per-particle constant, sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
+// and latency of each pair, not by the bytes they stream. The walls and bodies need no list:
+// their velocities are fixed within the step, so their share of every sum is a per-particle
+// constant, sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
 //
 // The pairs are kept per block of kSimdBlock particles (the unit the passes share out to
 // threads), each block in its own arrays, so a block is filled by one thread without any

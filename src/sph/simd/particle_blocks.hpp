@@ -28,16 +28,18 @@ void for_each_particle_block(size_t n, Block&& block) {
 // of one phase never write into each other's; a wall visiting its fluid neighbours writes into
 // the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives
 // its shares in an order fixed by the grid alone, whatever the number of threads.
+// The first sorted index of x-column c (0 <= c <= nx: column nx's is the set's size).
+inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, long c) {
+    return cells.start[uint32_t(c) * uint32_t(g.ny) * uint32_t(g.nz)];
+}
+
 template <class Column>
 void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
                                Column&& column) {
-    const uint32_t* start = cells.start.data();
-    const uint32_t column_cells = uint32_t(g.ny) * uint32_t(g.nz);
     for (long phase = 0; phase < phases; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1)
         for (long c = phase; c < long(g.nx); c += phases) {
-            const uint32_t begin = start[uint32_t(c) * column_cells];
-            const uint32_t end = start[uint32_t(c + 1) * column_cells];
+            const uint32_t begin = column_start(g, cells, c), end = column_start(g, cells, c + 1);
             if (begin < end) column(size_t(begin), size_t(end), c);
         }
     }
@@ -46,10 +48,8 @@ void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, i
 // Whether a cell-sorted set has particles in the x-columns [first, last) (clamped to the grid).
 inline bool columns_hold_particles(const GridGeometry& g, const CellRanges& cells, long first,
                                    long last) {
-    const uint32_t column_cells = uint32_t(g.ny) * uint32_t(g.nz);
     first = std::max(0L, first), last = std::min(long(g.nx), last);
-    return first < last &&
-           cells.start[uint32_t(first) * column_cells] < cells.start[uint32_t(last) * column_cells];
+    return first < last && column_start(g, cells, first) < column_start(g, cells, last);
 }
 
 }  // namespace buoy
