@@ -14,18 +14,31 @@ namespace buoy {
 namespace {
 
 // The WCSPH hydrostatic tank (tests/hydrostatic_test.cpp) with DFSPH: 16 x 16 x 8 particles,
-// H = 0.2 m, steps up to 5 ms (WCSPH's CFL step there is 0.25 ms).
-const char* kTank = R"({
+// H = 0.2 m, steps up to 5 ms (WCSPH's CFL step there is 0.25 ms). Probes: the height, the
+// pressure 6.25 mm above the floor at the centre and at x = 0.05 and 0.15 m, at mid-depth,
+// and (floor_probes) on a 7 x 3 grid over the floor at the same height.
+constexpr int kFloorProbes = 21;
+
+std::string tank_json() {
+    std::string probes = R"({"name": "H", "type": "height", "position": [0.1, 0.05]},
+             {"name": "P_bottom", "type": "pressure", "position": [0.1, 0.00625, 0.05]},
+             {"name": "P_mid", "type": "pressure", "position": [0.1, 0.1, 0.05]},
+             {"name": "P_bottom_left", "type": "pressure", "position": [0.05, 0.00625, 0.05]},
+             {"name": "P_bottom_right", "type": "pressure", "position": [0.15, 0.00625, 0.05]})";
+    for (int p = 0; p < kFloorProbes; ++p) {
+        const double x = 0.025 * (1 + p / 3), z = 0.025 * (1 + p % 3);
+        probes += ",\n             {\"name\": \"P_floor_" + std::to_string(p) +
+                  "\", \"type\": \"pressure\", \"position\": [" + std::to_string(x) +
+                  ", 0.00625, " + std::to_string(z) + "]}";
+    }
+    return R"({
   "solver": {"method": "dfsph", "particle_spacing": 0.0125, "viscosity": 0.5,
              "time_step": {"max": 0.005}},
   "container": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.1]},
   "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}],
-  "probes": [{"name": "H", "type": "height", "position": [0.1, 0.05]},
-             {"name": "P_bottom", "type": "pressure", "position": [0.1, 0.00625, 0.05]},
-             {"name": "P_mid", "type": "pressure", "position": [0.1, 0.1, 0.05]},
-             {"name": "P_bottom_left", "type": "pressure", "position": [0.05, 0.00625, 0.05]},
-             {"name": "P_bottom_right", "type": "pressure", "position": [0.15, 0.00625, 0.05]}]
-})";
+  "probes": [)" +
+           probes + "]\n}";
+}
 
 // The largest (rho - rho0) / rho0 and the largest speed over the particles.
 std::pair<double, double> densest_and_fastest(const FluidState& f, double rho0) {
@@ -40,7 +53,12 @@ std::pair<double, double> densest_and_fastest(const FluidState& f, double rho0) 
 
 struct Settled {
     double height = 0, p_bottom = 0, p_mid = 0;
-    double p_floor = 0;  // mean of the three bottom probes (x = 0.05, 0.1, 0.15 m)
+    double p_three = 0;  // mean of the three bottom probes (x = 0.05, 0.1, 0.15 m)
+    // Mean of the 21 probes over the floor: the bottom pressure. One probe sits in the first
+    // layer of particles, and where they settled moves it by up to 5 % either way (measured:
+    // -4.3 ... +5.8 % across the 21 and the SIMD paths), which the floor's mean averages out;
+    // the three probes still move by -0.6 ... +1.6 % with the rounding of the path.
+    double p_floor = 0;
 };
 
 // Settles for 1.5 s, then averages the probes over 0.5 s (every 0.025 s).
@@ -52,14 +70,18 @@ Settled settle(World& world) {
         testing::run_until(world, t);
         const auto v = world.probe_values();
         s.height += v[0], s.p_bottom += v[1], s.p_mid += v[2];
-        s.p_floor += (v[1] + v[3] + v[4]) / 3.0;
+        s.p_three += (v[1] + v[3] + v[4]) / 3.0;
+        double floor = 0.0;
+        for (int p = 0; p < kFloorProbes; ++p) floor += v[size_t(5 + p)];
+        s.p_floor += floor / kFloorProbes;
     }
-    s.height /= samples, s.p_bottom /= samples, s.p_mid /= samples, s.p_floor /= samples;
+    s.height /= samples, s.p_bottom /= samples, s.p_mid /= samples;
+    s.p_three /= samples, s.p_floor /= samples;
     return s;
 }
 
 TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
-    World world = testing::world_from(kTank);
+    World world = testing::world_from(tank_json());
     const size_t particles = world.fluid().size();
     ASSERT_EQ(particles, 16u * 16u * 8u);
     const Settled s = settle(world);
@@ -72,11 +94,11 @@ TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
     const double mean_dt = st.steps > 0 ? world.time() / double(st.steps) : 0.0;
     std::printf(
         "dfsph tank: H = %.4f m, p_mid = %.1f Pa (rho0 g (H - y) = %.1f, %+.2f %%), p_bottom = "
-        "%.1f Pa, over three probes %.1f Pa (%.1f), max density error %.3f %%, max speed "
-        "%.4f m/s, mean dt %.2f ms, iterations per step %.1f (density) %.1f (divergence), "
-        "worst solve %.4f %%\n",
-        s.height, s.p_mid, expect_mid, 100 * (s.p_mid / expect_mid - 1), s.p_bottom, s.p_floor,
-        rho0 * g * (s.height - 0.00625), 100 * worst, max_speed, 1e3 * mean_dt,
+        "%.1f Pa, over three probes %.1f Pa, over the floor %.1f Pa (%.1f), max density error "
+        "%.3f %%, max speed %.4f m/s, mean dt %.2f ms, iterations per step %.1f (density) %.1f "
+        "(divergence), worst solve %.4f %%\n",
+        s.height, s.p_mid, expect_mid, 100 * (s.p_mid / expect_mid - 1), s.p_bottom, s.p_three,
+        s.p_floor, rho0 * g * (s.height - 0.00625), 100 * worst, max_speed, 1e3 * mean_dt,
         double(st.density_iterations) / double(st.steps),
         double(st.divergence_iterations) / double(st.steps), 100 * st.max_solver_density_error);
 
@@ -103,7 +125,7 @@ TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
 // the bottom pressure lands anywhere within -1 ... +1.5 % of rho0 g (H - y) depending on
 // the rounding of the SIMD path (the settled arrangement differs).
 TEST(Dfsph, StillTankAtTightToleranceHoldsBottomPressureAndPeakDensity) {
-    std::string json = kTank;
+    std::string json = tank_json();
     const std::string step = R"("time_step": {"max": 0.005}})";
     const size_t at = json.find(step);
     ASSERT_NE(at, std::string::npos);
@@ -120,11 +142,13 @@ TEST(Dfsph, StillTankAtTightToleranceHoldsBottomPressureAndPeakDensity) {
     const auto [worst, max_speed] = densest_and_fastest(world.fluid(), rho0);
     std::printf(
         "dfsph tank, 0.01 %% tolerance: 6.25 mm above the floor p = %.1f Pa at the centre, "
-        "%.1f Pa over three probes (rho0 g (H - y) = %.1f: %+.2f %%, %+.2f %%), max density "
-        "error %.3f %%, max speed %.4f m/s, iterations per step %.1f, worst solve %.4f %%\n",
-        s.p_bottom, s.p_floor, expect_bottom, 100 * (s.p_bottom / expect_bottom - 1),
-        100 * (s.p_floor / expect_bottom - 1), 100 * worst, max_speed,
-        double(st.density_iterations) / double(st.steps), 100 * st.max_solver_density_error);
+        "%.1f Pa over three probes, %.1f Pa over the floor (rho0 g (H - y) = %.1f: %+.2f %%, "
+        "%+.2f %%, %+.2f %%), max density error %.3f %%, max speed %.4f m/s, iterations per "
+        "step %.1f, worst solve %.4f %%\n",
+        s.p_bottom, s.p_three, s.p_floor, expect_bottom, 100 * (s.p_bottom / expect_bottom - 1),
+        100 * (s.p_three / expect_bottom - 1), 100 * (s.p_floor / expect_bottom - 1), 100 * worst,
+        max_speed, double(st.density_iterations) / double(st.steps),
+        100 * st.max_solver_density_error);
     EXPECT_LE(st.max_solver_density_error, 0.0001);
     EXPECT_NEAR(s.p_floor, expect_bottom, 0.01 * expect_bottom);
     EXPECT_LT(worst, 0.001);

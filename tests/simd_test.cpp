@@ -223,6 +223,52 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     }
 }
 
+// DFSPH's non-pressure accelerations over its stored fluid pairs (viscosity, artificial
+// viscosity), with the walls' and bodies' no-slip terms added by the grid pass, equal the
+// grid pass's with every pressure zero (the scalar reference), within 1e-5 of the field.
+// Gravity is left out so that the field compared is the viscous one alone.
+TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
+    SimdGuard guard;
+    const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
+    const NeighbourSets sets = world.neighbour_sets();
+    FluidParams params = world.params();
+    params.gravity = {0.0f, 0.0f, 0.0f};
+    ASSERT_GT(params.artificial_viscosity, 0.0f);
+    ASSERT_TRUE(params.no_slip && sets.body_no_slip && sets.has_bodies());
+    auto evaluate = [&](bool expect_pairs) {
+        FluidState fluid = world.fluid();
+        DfsphState state;
+        compute_density_and_factor(sets, params, fluid, state);
+        fluid.density = world.fluid().density;  // the same input on every path
+        EXPECT_EQ(compute_non_pressure_accelerations(sets, params, fluid, state), expect_pairs);
+        return fluid;
+    };
+    set_simd_mode(SimdMode::Scalar);
+    const FluidState scalar = evaluate(false);
+    double largest = 0.0;
+    for (size_t i = 0; i < scalar.size(); ++i)
+        largest = std::max(largest, std::sqrt(double(scalar.ax[i]) * scalar.ax[i] +
+                                              double(scalar.ay[i]) * scalar.ay[i] +
+                                              double(scalar.az[i]) * scalar.az[i]));
+    ASSERT_GT(largest, 1.0);  // m/s^2: the ball and the box stir the water
+    for (int64_t target : simd_targets()) {
+        const std::string name = simd_target_name(target);
+        SCOPED_TRACE(name);
+        ASSERT_TRUE(select_simd(name));
+        const FluidState simd = evaluate(true);
+        std::printf("  %s: non-pressure accelerations from the pairs within %.2e of %.3g m/s^2\n",
+                    name.c_str(), max_relative_vector(simd, scalar), largest);
+        EXPECT_LT(max_relative_vector(simd, scalar), kTolerance);
+    }
+    // Surface tension needs the colour field, which the pairs do not give: the grid pass.
+    ASSERT_TRUE(select_simd("auto"));
+    params.surface_tension = 0.0728f;
+    FluidState fluid = world.fluid();
+    DfsphState state;
+    compute_density_and_factor(sets, params, fluid, state);
+    EXPECT_FALSE(compute_non_pressure_accelerations(sets, params, fluid, state));
+}
+
 // DFSPH sums the density in the pass that gathers its pairs: on every path it must be the
 // density summation's result (compute_density), the neighbour counts exactly. On the scalar
 // path both sum each particle's neighbours in the same order: to the bit. The SIMD density
@@ -245,9 +291,9 @@ TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
         const float tolerance = path == "scalar" ? 0.0f : 1e-6f;
         size_t differing = 0;
         for (size_t i = 0; i < summed.size(); ++i)
-            differing += std::abs(gathered.density[i] - summed.density[i]) >
-                             tolerance * summed.density[i] ||
-                         gathered.neighbours[i] != summed.neighbours[i];
+            differing +=
+                std::abs(gathered.density[i] - summed.density[i]) > tolerance * summed.density[i] ||
+                gathered.neighbours[i] != summed.neighbours[i];
         EXPECT_EQ(differing, 0u);
         std::printf("  %s: density within %.1e of the summation\n", path.c_str(),
                     max_relative(gathered.density, summed.density));

@@ -435,8 +435,8 @@ void World::step_dfsph(double dt_limit) {
     stats_.last_divergence_solve = solve_divergence(params_, dt_before, settings, fluid_, dfsph_);
     stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
     t.pressure += clock.lap();
-    // Non-pressure accelerations: the WCSPH force loop with every pressure zero.
-    compute_accelerations(sets, params_, fluid_, /*pressure=*/false);
+    // Non-pressure accelerations: the WCSPH force loop's, every pressure zero.
+    compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_);
     t.forces += clock.lap();
     MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);

@@ -7,6 +7,7 @@
 #include "sph/kernel_pairs.hpp"
 #include "sph/reduce.hpp"
 #include "sph/simd/dfsph_sums_simd.hpp"
+#include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/simd_mode.hpp"
 
@@ -208,6 +209,19 @@ void pack_velocities(const FluidState& fluid, std::vector<float>& velocity4) {
     }
 }
 
+// The SIMD non-pressure accelerations read each neighbour's position and density as one
+// 4-lane vector: (x, y, z, rho).
+void pack_positions(const FluidState& fluid, std::vector<float>& position4) {
+    const long n = long(fluid.size());
+    position4.resize(4 * size_t(n));  // no allocation: DfsphState::resize sized it
+    float* p = position4.data();
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+        p[4 * i] = fluid.x[size_t(i)], p[4 * i + 1] = fluid.y[size_t(i)];
+        p[4 * i + 2] = fluid.z[size_t(i)], p[4 * i + 3] = fluid.density[size_t(i)];
+    }
+}
+
 // rate[i] for the fluid and, with pressure walls, rate_wall[b] for the active walls b.
 void density_rates(const FluidState& fluid, DfsphState& state, float* rate, float* rate_wall) {
     const DfsphState::Walls& w = state.walls;
@@ -350,6 +364,25 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
         for (long i = 0; i < n; ++i) state.alpha[size_t(i)] = std::min(state.alpha[size_t(i)], cap);
     }
     return density_stats(params, fluid);
+}
+
+bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                                        FluidState& fluid, DfsphState& state) {
+    // Surface tension needs the colour field's sums, which the grid pass adds up with the
+    // rest; the walls' and bodies' no-slip terms come from the grid pass's per-particle half.
+    const bool pairs_serve = simd_mode() != SimdMode::Scalar && params.surface_tension <= 0.0f &&
+                             state.pairs.size() == fluid.size();
+    if (!pairs_serve) {
+        compute_accelerations(sets, params, fluid, /*pressure=*/false);
+        return false;
+    }
+    std::fill(fluid.pressure.begin(), fluid.pressure.end(), 0.0f);
+    pack_positions(fluid, state.position4);
+    pack_velocities(fluid, state.velocity4);
+    simd_viscous_accelerations(state.pairs, state.position4.data(), state.velocity4.data(), params,
+                               fluid);
+    simd_add_boundary_forces_and_gravity(sets, params, fluid, /*pressure=*/false);
+    return true;
 }
 
 SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef& settings,

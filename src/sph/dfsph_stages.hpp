@@ -31,6 +31,8 @@ struct DfsphState {
     // Scratch of the SIMD density rates: the fluid's velocities as (x, y, z, 0), one 4-lane
     // load per neighbour (sph/pair_gradients.hpp), packed before each rate pass.
     std::vector<float> velocity4;
+    // Scratch of the SIMD non-pressure accelerations: (x, y, z, rho) per particle, likewise.
+    std::vector<float> position4;
     // Largest alpha allowed (0: none): kAlphaCapFactor times the alpha of a particle inside
     // a full lattice (lattice_alpha). A particle whose gradients nearly cancel, as one pushed
     // in among wall particles does, would otherwise get an alpha a thousand times the usual
@@ -68,9 +70,10 @@ struct DfsphState {
     void resize(size_t n) {
         alpha.resize(n), kappa_density.resize(n, 0.0f), kappa_divergence.resize(n, 0.0f);
         applied.resize(n, 0.0f), source.resize(n), velocity4.resize(4 * n);
+        position4.resize(4 * n);
     }
     // Bytes per particle of the arrays above, the pairs' left out (PairGradients::bytes).
-    static constexpr size_t bytes_per_particle = 9 * sizeof(float);
+    static constexpr size_t bytes_per_particle = 13 * sizeof(float);
 };
 
 struct SolveStats {
@@ -94,6 +97,15 @@ constexpr float kAlphaCapFactor = 5.0f;
 DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
                                         FluidState& fluid, DfsphState& state,
                                         const std::vector<float>* wall_share = nullptr);
+
+// The step's non-pressure accelerations (viscosity, artificial viscosity, surface tension,
+// gravity), every fluid pressure set to 0: compute_accelerations(sets, params, fluid, false).
+// On the SIMD path, where the scene has no surface tension and no no-slip wall or body, the
+// same terms are summed over the fluid pairs that compute_density_and_factor stored in
+// state.pairs (nothing has moved since), instead of walking the grid again. Returns whether
+// the pairs served.
+bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                                        FluidState& fluid, DfsphState& state);
 
 // Makes the velocity field divergence-free: D rho_i / Dt = 0 where the fluid is compressing
 // (Bender & Koschier 2017, sec. 4.1). dt converts the stored kappa to impulses.

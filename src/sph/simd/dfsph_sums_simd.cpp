@@ -9,6 +9,9 @@
 
 #include <hwy/highway.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "sph/dfsph_stages.hpp"
 #include "sph/simd/dfsph_sums_simd.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
@@ -393,6 +396,138 @@ void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const flo
     }
 }
 
+// DFSPH's non-pressure accelerations over the step's fluid pairs (nothing has moved since
+// they were gathered): the viscosity and the artificial viscosity of the WCSPH force pass,
+//   a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij   (Müller et al. 2003, eq. 14),
+//   a_i -= m Pi_ij grad W_ij with Pi_ij = -nu min(u_ij . x_ij, 0) / (|x_ij|^2 + 0.01 h^2),
+//          nu = 2 alpha h_s c / (rho_i + rho_j)      (Monaghan 1992, eq. 4.2),
+// as sph/wcsph_stages.cpp sums them. The stored m grad W_ij gives the artificial term directly; the
+// viscosity needs r, from the neighbour's position. Four pairs at a time: their neighbours' (x, y,
+// z, rho) and (vx, vy, vz, 0) are loaded as 4-lane rows and transposed, so that each term runs on
+// four pairs per instruction.
+struct ViscousConstants {
+    float m_mu_lap;   // m mu 45 / (pi h^6), times (h - r) / (rho_i rho_j)
+    float alpha_hc2;  // 2 alpha h_s c, h_s = h / 2 (as the force pass)
+    float h, eps_h2, r2_min;
+    bool artificial;
+};
+
+ViscousConstants viscous_constants(const FluidParams& params, float mass) {
+    const KernelConstants& k = params.kernel;
+    ViscousConstants c;
+    c.m_mu_lap = mass * params.viscosity * k.visc_lap;
+    c.alpha_hc2 = params.artificial_viscosity * k.h * params.speed_of_sound;
+    c.artificial = c.alpha_hc2 > 0.0f;
+    c.h = k.h, c.eps_h2 = 0.01f * k.h2, c.r2_min = 1e-12f * k.h2;
+    return c;
+}
+
+#if HWY_TARGET == HWY_SCALAR
+// One pair at a time, the same terms.
+void ViscousBlock(const PairGradients& pairs, const float* position4, const float* velocity4,
+                  const FluidParams& params, FluidState& fluid, size_t begin, size_t end) {
+    const ViscousConstants c = viscous_constants(params, fluid.mass);
+    for (size_t i = begin; i < end; ++i) {
+        const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
+        const float* pi = position4 + kQuad * i;
+        const float* vi = velocity4 + kQuad * i;
+        const float visc_i = c.m_mu_lap / pi[3];
+        float ax = 0.0f, ay = 0.0f, az = 0.0f;
+        for (uint32_t p = pairs.first[i]; p < pairs.split[i]; ++p) {
+            const size_t j = size_t(b.neighbour(p));
+            const float* g = b.gradient(p);
+            const float* pj = position4 + kQuad * j;
+            const float* vj = velocity4 + kQuad * j;
+            const float dx = pi[0] - pj[0], dy = pi[1] - pj[1], dz = pi[2] - pj[2];
+            const float dvx = vi[0] - vj[0], dvy = vi[1] - vj[1], dvz = vi[2] - vj[2];
+            const float r2 = (dx * dx + dy * dy) + dz * dz;
+            const float r = std::sqrt(std::max(r2, c.r2_min));
+            const float fv = visc_i * ((c.h - r) / pj[3]);
+            float coef = 0.0f;
+            const float approach = dvx * dx + dvy * dy + dvz * dz;
+            if (c.artificial && approach < 0.0f)
+                coef = c.alpha_hc2 * approach / ((pi[3] + pj[3]) * (r2 + c.eps_h2));
+            ax += coef * g[0] - fv * dvx, ay += coef * g[1] - fv * dvy;
+            az += coef * g[2] - fv * dvz;
+        }
+        fluid.ax[i] = ax, fluid.ay[i] = ay, fluid.az[i] = az;
+    }
+}
+#else
+// Rows a, b, c, e of four lanes each become its columns.
+HWY_INLINE void transpose_quads(QuadV& a, QuadV& b, QuadV& c, QuadV& e) {
+    const hn::FixedTag<float, 4> d;
+    const QuadV t0 = hn::InterleaveLower(d, a, b), t1 = hn::InterleaveLower(d, c, e);
+    const QuadV t2 = hn::InterleaveUpper(d, a, b), t3 = hn::InterleaveUpper(d, c, e);
+    a = hn::ConcatLowerLower(d, t1, t0), b = hn::ConcatUpperUpper(d, t1, t0);
+    c = hn::ConcatLowerLower(d, t3, t2), e = hn::ConcatUpperUpper(d, t3, t2);
+}
+
+void ViscousBlock(const PairGradients& pairs, const float* position4, const float* velocity4,
+                  const FluidParams& params, FluidState& fluid, size_t begin, size_t end) {
+    const hn::FixedTag<float, 4> d;
+    using V = QuadV;
+    const ViscousConstants c = viscous_constants(params, fluid.mass);
+    const KernelVectors<decltype(d)> k(d, params.kernel);
+    const V vmin = hn::Set(d, c.r2_min), eps_h2 = hn::Set(d, c.eps_h2);
+    const V alpha_hc2 = hn::Set(d, c.alpha_hc2);
+    for (size_t i = begin; i < end; ++i) {
+        const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
+        const float* pi = position4 + kQuad * i;
+        const float* vi = velocity4 + kQuad * i;
+        const V xi = hn::Set(d, pi[0]), yi = hn::Set(d, pi[1]), zi = hn::Set(d, pi[2]);
+        const V rhoi = hn::Set(d, pi[3]);
+        const V vxi = hn::Set(d, vi[0]), vyi = hn::Set(d, vi[1]), vzi = hn::Set(d, vi[2]);
+        const V visc_i = hn::Set(d, c.m_mu_lap / pi[3]);
+        V ax = hn::Zero(d), ay = ax, az = ax;
+        // Pairs [p, p + n), n <= 4; a missing pair's lanes take particle i itself (r = 0,
+        // finite) and are masked off.
+        auto four_pairs = [&](uint32_t p, uint32_t n) HWY_ATTR {
+            V g[4], pj[4], vj[4];
+            for (uint32_t q = 0; q < 4; ++q) {
+                const bool pair = q < n;
+                const size_t j = pair ? size_t(b.neighbour(p + q)) : i;
+                g[q] = pair ? load_quad(b.gradient(p + q)) : hn::Zero(d);
+                pj[q] = load_quad(position4 + kQuad * j);
+                vj[q] = load_quad(velocity4 + kQuad * j);
+            }
+            transpose_quads(g[0], g[1], g[2], g[3]);      // m grad W: x, y, z, (index bits)
+            transpose_quads(pj[0], pj[1], pj[2], pj[3]);  // x, y, z, rho of the neighbours
+            transpose_quads(vj[0], vj[1], vj[2], vj[3]);  // vx, vy, vz, 0
+            const auto lanes = hn::FirstN(d, n);
+            const V dx = hn::Sub(xi, pj[0]), dy = hn::Sub(yi, pj[1]), dz = hn::Sub(zi, pj[2]);
+            const V dvx = hn::Sub(vxi, vj[0]), dvy = hn::Sub(vyi, vj[1]), dvz = hn::Sub(vzi, vj[2]);
+            const V r2 = squared_norm(dx, dy, dz);
+            const V safe_r2 = hn::Max(r2, vmin);
+            const V r = hn::Mul(safe_r2, reciprocal_sqrt(d, safe_r2));
+            const V fv = hn::IfThenElseZero(
+                lanes, hn::Mul(visc_i, hn::Mul(hn::Sub(k.h, r), reciprocal(d, pj[3]))));
+            ax = hn::NegMulAdd(fv, dvx, ax);
+            ay = hn::NegMulAdd(fv, dvy, ay);
+            az = hn::NegMulAdd(fv, dvz, az);
+            if (c.artificial) {
+                const V approach = hn::MulAdd(dvx, dx, hn::MulAdd(dvy, dy, hn::Mul(dvz, dz)));
+                const V coef =
+                    hn::Mul(hn::Mul(alpha_hc2, approach),
+                            reciprocal(d, hn::Mul(hn::Add(rhoi, pj[3]), hn::Add(r2, eps_h2))));
+                const V applied =
+                    hn::IfThenElseZero(hn::And(lanes, hn::Lt(approach, k.zero)), coef);
+                ax = hn::MulAdd(applied, g[0], ax);
+                ay = hn::MulAdd(applied, g[1], ay);
+                az = hn::MulAdd(applied, g[2], az);
+            }
+        };
+        const uint32_t split = pairs.split[i];
+        uint32_t p = pairs.first[i];
+        for (; p + 4 <= split; p += 4) four_pairs(p, 4);
+        if (p < split) four_pairs(p, split - p);
+        fluid.ax[i] = hn::GetLane(hn::SumOfLanes(d, ax));
+        fluid.ay[i] = hn::GetLane(hn::SumOfLanes(d, ay));
+        fluid.az[i] = hn::GetLane(hn::SumOfLanes(d, az));
+    }
+}
+#endif
+
 }  // namespace HWY_NAMESPACE
 }  // namespace buoy
 HWY_AFTER_NAMESPACE();
@@ -405,6 +540,7 @@ HWY_EXPORT(GatherWallBlock);
 HWY_EXPORT(RateBlock);
 HWY_EXPORT(WallRateBlock);
 HWY_EXPORT(ImpulseBlock);
+HWY_EXPORT(ViscousBlock);
 
 void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
                        FluidState& fluid, PairGradients& pairs, float* alpha) {
@@ -444,6 +580,15 @@ void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* k
     simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
+    });
+}
+
+void simd_viscous_accelerations(const PairGradients& pairs, const float* position4,
+                                const float* velocity4, const FluidParams& params,
+                                FluidState& fluid) {
+    simd_dispatched_target();
+    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(ViscousBlock)(pairs, position4, velocity4, params, fluid, begin, end);
     });
 }
 

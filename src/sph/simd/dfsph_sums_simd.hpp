@@ -30,4 +30,11 @@ void simd_density_rate(const PairGradients& pairs, const float* velocity4, const
 void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
                             const float* kappa_wall, FluidState& fluid);
 
+// a_i = the fluid pairs' viscosity and artificial viscosity (the fluid-fluid share of the
+// WCSPH force pass with every pressure zero, surface tension left out: the pairs do not hold
+// the colour field); position4: (x, y, z, rho) per particle, velocity4 as above.
+void simd_viscous_accelerations(const PairGradients& pairs, const float* position4,
+                                const float* velocity4, const FluidParams& params,
+                                FluidState& fluid);
+
 }  // namespace buoy

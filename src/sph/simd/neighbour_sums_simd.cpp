@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "sph/simd/neighbour_sums_simd.hpp"
@@ -730,6 +731,19 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, sums, begin, end);
+    });
+}
+
+void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
+                                          FluidState& fluid, bool pressure) {
+    simd_dispatched_target();
+    if (params.surface_tension > 0.0f)
+        throw std::logic_error(
+            "simd_add_boundary_forces_and_gravity: surface tension needs "
+            "the colour field's pair sums (simd_accelerate)");
+    const PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
+    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, sums, begin, end);
     });
 }

@@ -22,6 +22,10 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
 // fluid.ax, ay, az (as accelerate).
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure = true);
+// simd_accelerate's second half, without surface tension: fluid.ax, ay, az hold the fluid
+// pairs' share (summed elsewhere) and get the walls', the bodies' and gravity added.
+void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
+                                          FluidState& fluid, bool pressure);
 
 // HWY_TARGET of the target the calls above dispatch to now.
 int64_t simd_dispatched_target();
