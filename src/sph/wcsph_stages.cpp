@@ -318,19 +318,19 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
         const float* pb = sets.boundary.pressure.data();
         const float* rhob = sets.boundary.density.data();
         if (pressure || no_slip)
-            for_each_neighbour(sets.grid, sets.boundary_cells, bx, by, bz, xi, yi, zi, k.h2,
-                               [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                                   if (r2 < r2_min) return;
-                                   const float r = std::sqrt(r2);
-                                   const float fp = boundary_pressure_factor<Kernels>(
-                                       k, r, psi[b], pi_over_rho2, pb[b] / (rhob[b] * rhob[b]));
-                                   apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                                   if (no_slip) {  // static wall: u_b = 0
-                                       const float fv =
-                                           boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
-                                       avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
-                                   }
-                               });
+            for_each_neighbour(
+                sets.grid, sets.boundary_cells, bx, by, bz, xi, yi, zi, k.h2,
+                [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                    if (r2 < r2_min) return;
+                    const float r = std::sqrt(r2);
+                    const float fp = boundary_pressure_factor<Kernels>(
+                        k, r, psi[b], pi_over_rho2, pressure ? pb[b] / (rhob[b] * rhob[b]) : 0.0f);
+                    apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                    if (no_slip) {  // static wall: u_b = 0
+                        const float fv = boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
+                        avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
+                    }
+                });
         // Rigid bodies' particles: the same pressure term, and viscosity against the velocity
         // of the body's surface (Akinci et al. 2012, eqs. 10 and 11). The bodies receive the
         // opposite forces (bodies/pressure_coupling.cpp).
@@ -341,21 +341,21 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
             const float* qvx = body->vx.data();
             const float* qvy = body->vy.data();
             const float* qvz = body->vz.data();
-            for_each_neighbour(sets.grid, *sets.body_cells, body->particles.x.data(),
-                               body->particles.y.data(), body->particles.z.data(), xi, yi, zi, k.h2,
-                               [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                                   if (r2 < r2_min) return;
-                                   const float r = std::sqrt(r2);
-                                   const float fp = boundary_pressure_factor<Kernels>(
-                                       k, r, qpsi[b], pi_over_rho2, qp[b] / (qrho[b] * qrho[b]));
-                                   apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                                   if (body_no_slip) {
-                                       const float fv =
-                                           boundary_viscous_factor(k, r, qpsi[b], mu, rhoi, rho0);
-                                       avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
-                                           avz -= fv * (vzi - qvz[b]);
-                                   }
-                               });
+            for_each_neighbour(
+                sets.grid, *sets.body_cells, body->particles.x.data(), body->particles.y.data(),
+                body->particles.z.data(), xi, yi, zi, k.h2,
+                [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                    if (r2 < r2_min) return;
+                    const float r = std::sqrt(r2);
+                    const float fp = boundary_pressure_factor<Kernels>(
+                        k, r, qpsi[b], pi_over_rho2, pressure ? qp[b] / (qrho[b] * qrho[b]) : 0.0f);
+                    apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                    if (body_no_slip) {
+                        const float fv = boundary_viscous_factor(k, r, qpsi[b], mu, rhoi, rho0);
+                        avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
+                            avz -= fv * (vzi - qvz[b]);
+                    }
+                });
         }
 
         float asx = 0.0f, asy = 0.0f, asz = 0.0f;

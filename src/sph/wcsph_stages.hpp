@@ -66,9 +66,10 @@ void compute_pressure(const FluidParams& params, const std::vector<float>& densi
 
 // a_i = pressure + viscosity + surface tension + gravity (see wcsph_stages.cpp for the
 // formulas and their sources).
-// With `pressure` false (DFSPH's non-pressure forces) the fluid's pressures are set to 0 and
-// the loops over walls and bodies are skipped where they would then add nothing (free slip):
-// the result is that of the full call with every pressure 0.
+// With `pressure` false (DFSPH's non-pressure forces) the fluid's pressures are set to 0, the
+// boundary's pressures are not applied, and the loops over walls and bodies are skipped where
+// they would then add nothing (free slip): the result is that of the full call with every
+// pressure, the fluid's and the boundary's, 0.
 void compute_accelerations(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                            bool pressure = true);
 

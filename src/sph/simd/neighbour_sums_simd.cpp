@@ -496,9 +496,9 @@ void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, cons
 template <class Kernels, int G>
 HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& cells,
                                     const BoundaryParticles& b, const float* bvx, const float* bvy,
-                                    const float* bvz, bool no_slip, const KernelConstants& kc,
-                                    const ForceConstants& c, const ForceGroup<G>& group,
-                                    float (*out)[7]) {
+                                    const float* bvz, bool pressure, bool no_slip,
+                                    const KernelConstants& kc, const ForceConstants& c,
+                                    const ForceGroup<G>& group, float (*out)[7]) {
     const float* x = b.x.data();
     const float* y = b.y.data();
     const float* z = b.z.data();
@@ -525,7 +525,8 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
                 const V* r, const V* inv_r) {
                 const V psib = hn::LoadU(d, psi + j);
                 const V inv_rhob = reciprocal(d, hn::LoadU(d, rhob + j));
-                const V pb_over_rho2 = hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob));
+                const V pb_over_rho2 =
+                    pressure ? hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob)) : k.zero;
                 V ubx = k.zero, uby = k.zero, ubz = k.zero;
                 if (no_slip && bvx)
                     ubx = hn::LoadU(d, bvx + j), uby = hn::LoadU(d, bvy + j),
@@ -556,11 +557,95 @@ HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& 
     });
 }
 
-// The walls' and bodies' forces, surface tension and gravity, added to the fluid pairs' sums
-// (`sums`) for the particles [begin, end); the result in fluid.ax, ay, az.
+// The walls of the x-column [begin, end) with their fluid neighbours: each fluid-wall pair's
+// acceleration (add_boundary_forces' terms: the pressure term when `pressure`, the no-slip
+// viscous one when the walls are no-slip) added to the fluid particle's sums in `out`. From
+// the walls' side the pairs are denser in the candidate vectors: a fluid group near a wall
+// walks the runs of both wall layers and of the walls beside it, a wall group the fluid's runs
+// above it, and walls far from the fluid walk nothing.
+template <class Kernels>
+void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                        const FluidState& fluid, const PairForceSums& out, size_t begin,
+                        size_t end) {
+    const KernelConstants& kc = params.kernel;
+    const ForceConstants c = force_constants(sets, params, fluid);
+    const BoundaryParticles& walls = sets.boundary;
+    const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
+    const float* rho = fluid.density.data();
+    const float* p = fluid.pressure.data();
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
+    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
+        constexpr int G = decltype(size)::value;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            V psib[G], pb_over_rho2[G];
+            for (int q = 0; q < G; ++q) {
+                const size_t w = b + size_t(q);
+                psib[q] = hn::Set(d, walls.psi[w]);
+                pb_over_rho2[q] =
+                    hn::Set(d, walls.pressure[w] / (walls.density[w] * walls.density[w]));
+            }
+            const V visc = hn::Set(d, c.mu / c.rho0 * kc.visc_lap);  // times psi (h - r) / rho_j
+            for_each_pair_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
+                tx + b, ty + b, tz + b, c.r2_min,
+                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                    const V* r, const V* inv_r) {
+                    // (dx, dy, dz) = x_b - x_j: a_j += F (x_b - x_j) is the fluid side's
+                    // a_j += -psi_b (p_j/rho_j^2 + p_b/rho_b^2) grad W_jb.
+                    const V inv_rhoj = reciprocal(d, hn::LoadU(d, rho + j));
+                    V pj_over_rho2 = k.zero;
+                    if (pressure)
+                        pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
+                    V ax = k.zero, ay = k.zero, az = k.zero, viscous = k.zero;
+                    M any = pair[0];
+                    for (int q = 0; q < G; ++q) {
+                        if (q > 0) any = hn::Or(any, pair[q]);
+                        if (pressure) {
+                            const V f = hn::IfThenElseZero(
+                                pair[q],
+                                hn::Mul(psib[q], hn::Mul(hn::Add(pj_over_rho2, pb_over_rho2[q]),
+                                                         Kernels::grad_over_r(k, r[q], inv_r[q]))));
+                            ax = hn::MulAdd(f, dx[q], ax);
+                            ay = hn::MulAdd(f, dy[q], ay);
+                            az = hn::MulAdd(f, dz[q], az);
+                        }
+                        if (c.wall_no_slip)
+                            viscous = hn::Add(
+                                viscous,
+                                hn::IfThenElseZero(pair[q], hn::Mul(psib[q], hn::Sub(k.h, r[q]))));
+                    }
+                    if (c.wall_no_slip) {
+                        // a_j -= psi_b mu / (rho_j rho0) lap W_jb u_j, the walls at rest.
+                        const V fv = hn::Mul(hn::Mul(visc, viscous), inv_rhoj);
+                        ax = hn::NegMulAdd(fv, hn::LoadU(d, vx + j), ax);
+                        ay = hn::NegMulAdd(fv, hn::LoadU(d, vy + j), ay);
+                        az = hn::NegMulAdd(fv, hn::LoadU(d, vz + j), az);
+                    }
+                    add_to_lanes(d, any, ax, out.ax + j);
+                    add_to_lanes(d, any, ay, out.ay + j);
+                    add_to_lanes(d, any, az, out.az + j);
+                });
+        });
+    });
+}
+
+void WallForcesColumn(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                      const FluidState& fluid, const PairForceSums& out, size_t begin, size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        wall_forces_column<decltype(kernels)>(sets, params, pressure, fluid, out, begin, end);
+    });
+}
+
+// The bodies' forces, surface tension and gravity (and the walls', unless walls_done: the
+// wall pass added them), added to the fluid pairs' sums (`sums`) for the particles
+// [begin, end); the result in fluid.ax, ay, az.
 template <class Kernels>
 void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                      FluidState& fluid, const PairForceSums& sums, size_t begin, size_t end) {
+                      bool walls_done, FluidState& fluid, const PairForceSums& sums, size_t begin,
+                      size_t end) {
     const KernelConstants& k = params.kernel;
     const ForceConstants c = force_constants(sets, params, fluid);
     const float sigma = params.surface_tension;
@@ -582,13 +667,14 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
                 s[q][6] = sums.lap[i] + (c.m / group.p[q].rho) * k.poly6_laplacian(0.0f);
             }
         }
-        if (pressure || c.wall_no_slip)
+        if (!walls_done && (pressure || c.wall_no_slip))
             add_boundary_forces<Kernels, G>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
-                                            nullptr, nullptr, c.wall_no_slip, k, c, group, s);
+                                            nullptr, nullptr, pressure, c.wall_no_slip, k, c, group,
+                                            s);
         if (body && (pressure || c.body_no_slip))
             add_boundary_forces<Kernels, G>(sets.grid, *sets.body_cells, body->particles,
                                             body->vx.data(), body->vy.data(), body->vz.data(),
-                                            c.body_no_slip, k, c, group, s);
+                                            pressure, c.body_no_slip, k, c, group, s);
         for (int q = 0; q < G; ++q) {
             const size_t i = first + size_t(q);
             const float* sq = s[q];
@@ -609,9 +695,11 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
 }
 
 void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                     FluidState& fluid, const PairForceSums& sums, size_t begin, size_t end) {
+                     bool walls_done, FluidState& fluid, const PairForceSums& sums, size_t begin,
+                     size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        accelerate_block<decltype(kernels)>(sets, params, pressure, fluid, sums, begin, end);
+        accelerate_block<decltype(kernels)>(sets, params, pressure, walls_done, fluid, sums, begin,
+                                            end);
     });
 }
 
@@ -631,6 +719,7 @@ HWY_EXPORT(DensityBlock);
 HWY_EXPORT(WallDensityColumn);
 HWY_EXPORT(BoundaryDensityBlock);
 HWY_EXPORT(PairForcesColumn);
+HWY_EXPORT(WallForcesColumn);
 HWY_EXPORT(AccelerateBlock);
 HWY_EXPORT(DispatchedTarget);
 
@@ -664,6 +753,22 @@ class Scratch {
 void fill_zero(float* a, size_t n) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < long(n); ++i) a[i] = 0.0f;
+}
+
+// The walls' share of the accelerations, added to sums by the walls in three phases of
+// x-columns (a wall writes into the fluid's columns beside its own, as in the density pass),
+// so that every fluid particle receives it in an order fixed by the grid. Returns whether
+// there was any (walls' pressure, or no-slip walls).
+bool add_wall_forces(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                     const PairForceSums& sums, bool pressure) {
+    if (!pressure && !params.no_slip) return false;
+    if (sets.boundary.size() == 0) return true;
+    for_each_column_in_phases(
+        sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end, long c) {
+            if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
+            HWY_DYNAMIC_DISPATCH(WallForcesColumn)(sets, params, pressure, fluid, sums, begin, end);
+        });
+    return true;
 }
 
 }  // namespace
@@ -730,8 +835,10 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
+    const bool walls_done = add_wall_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, sums, begin, end);
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)
+        (sets, params, pressure, walls_done, fluid, sums, begin, end);
     });
 }
 
@@ -743,8 +850,10 @@ void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const Fluid
             "simd_add_boundary_forces_and_gravity: surface tension needs "
             "the colour field's pair sums (simd_accelerate)");
     const PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
+    const bool walls_done = add_wall_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, pressure, fluid, sums, begin, end);
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)
+        (sets, params, pressure, walls_done, fluid, sums, begin, end);
     });
 }
 
