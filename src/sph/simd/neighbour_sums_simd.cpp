@@ -491,86 +491,24 @@ void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, cons
     });
 }
 
-// Boundary neighbours (walls, or bodies with their surface velocity): the symmetric pressure
-// term with the boundary's own density and pressure, and the no-slip viscous term.
-template <class Kernels, int G>
-HWY_INLINE void add_boundary_forces(const GridGeometry& grid, const CellRanges& cells,
-                                    const BoundaryParticles& b, const float* bvx, const float* bvy,
-                                    const float* bvz, bool pressure, bool no_slip,
-                                    const KernelConstants& kc, const ForceConstants& c,
-                                    const ForceGroup<G>& group, float (*out)[7]) {
-    const float* x = b.x.data();
-    const float* y = b.y.data();
-    const float* z = b.z.data();
-    const float* psi = b.psi.data();
-    const float* pb = b.pressure.data();
-    const float* rhob = b.density.data();
-    with_lanes_for(b.size(), [&](auto d) {
-        using V = hn::Vec<decltype(d)>;
-        using M = hn::Mask<decltype(d)>;
-        const KernelVectors<decltype(d)> k(d, kc);
-        V vxi[G], vyi[G], vzi[G], pi_over_rho2[G], visc_i[G];
-        for (int q = 0; q < G; ++q) {
-            const ForceParticle& pi = group.p[q];
-            vxi[q] = hn::Set(d, pi.vx), vyi[q] = hn::Set(d, pi.vy), vzi[q] = hn::Set(d, pi.vz);
-            pi_over_rho2[q] = hn::Set(d, pi.p_over_rho2);
-            // times psi (h - r)
-            visc_i[q] = hn::Set(d, c.mu / (pi.rho * c.rho0) * kc.visc_lap);
-        }
-        ForceSums<decltype(d)> s[G];
-        for (int q = 0; q < G; ++q) s[q].clear(d);
-        for_each_pair_vector_of_group<G>(
-            d, k, grid, cells, x, y, z, group.x, group.y, group.z, c.r2_min,
-            [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
-                const V* r, const V* inv_r) {
-                const V psib = hn::LoadU(d, psi + j);
-                const V inv_rhob = reciprocal(d, hn::LoadU(d, rhob + j));
-                const V pb_over_rho2 =
-                    pressure ? hn::Mul(hn::LoadU(d, pb + j), hn::Mul(inv_rhob, inv_rhob)) : k.zero;
-                V ubx = k.zero, uby = k.zero, ubz = k.zero;
-                if (no_slip && bvx)
-                    ubx = hn::LoadU(d, bvx + j), uby = hn::LoadU(d, bvy + j),
-                    ubz = hn::LoadU(d, bvz + j);
-                for (int q = 0; q < G; ++q) {
-                    // a_i += -psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib (boundary_terms.hpp).
-                    const V f = hn::IfThenElseZero(
-                        pair[q],
-                        hn::Neg(hn::Mul(psib, hn::Mul(hn::Add(pi_over_rho2[q], pb_over_rho2),
-                                                      Kernels::grad_over_r(k, r[q], inv_r[q])))));
-                    s[q].ax = hn::MulAdd(f, dx[q], s[q].ax);
-                    s[q].ay = hn::MulAdd(f, dy[q], s[q].ay);
-                    s[q].az = hn::MulAdd(f, dz[q], s[q].az);
-                    if (no_slip) {
-                        // a_i -= psi_b mu / (rho_i rho0) lap W_ib (u_i - u_b).
-                        const V fv = hn::IfThenElseZero(
-                            pair[q], hn::Mul(visc_i[q], hn::Mul(psib, hn::Sub(k.h, r[q]))));
-                        V ux = vxi[q], uy = vyi[q], uz = vzi[q];
-                        if (bvx)
-                            ux = hn::Sub(ux, ubx), uy = hn::Sub(uy, uby), uz = hn::Sub(uz, ubz);
-                        s[q].ax = hn::NegMulAdd(fv, ux, s[q].ax);
-                        s[q].ay = hn::NegMulAdd(fv, uy, s[q].ay);
-                        s[q].az = hn::NegMulAdd(fv, uz, s[q].az);
-                    }
-                }
-            });
-        for (int q = 0; q < G; ++q) s[q].add_to(d, out[q]);
-    });
-}
-
-// The walls of the x-column [begin, end) with their fluid neighbours: each fluid-wall pair's
-// acceleration (add_boundary_forces' terms: the pressure term when `pressure`, the no-slip
-// viscous one when the walls are no-slip) added to the fluid particle's sums in `out`. From
-// the walls' side the pairs are denser in the candidate vectors: a fluid group near a wall
-// walks the runs of both wall layers and of the walls beside it, a wall group the fluid's runs
-// above it, and walls far from the fluid walk nothing.
+// The boundary particles (walls, or bodies with their surface velocities u_b) of the x-column
+// [begin, end) with their fluid neighbours: each fluid-boundary pair's acceleration added to
+// the fluid particle's sums in `out`, the symmetric pressure term with the boundary's own
+// density and pressure (boundary_terms.hpp) when `pressure`, the no-slip viscous term when
+// no_slip:
+//   a_j += -psi_b (p_j/rho_j^2 + p_b/rho_b^2) grad W_jb - psi_b mu / (rho_j rho0) lap W_jb (u_j -
+//   u_b).
+// From the boundary's side the pairs fill the candidate vectors better: a fluid group next to
+// a wall walks the runs of both wall layers and of the walls beside it, a wall group the
+// fluid's runs next to it, and walls far from the fluid walk nothing.
 template <class Kernels>
-void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                        const FluidState& fluid, const PairForceSums& out, size_t begin,
-                        size_t end) {
+void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                            bool no_slip, const BoundaryParticles& set, const float* ux,
+                            const float* uy, const float* uz, const FluidState& fluid,
+                            const PairForceSums& out, size_t begin, size_t end) {
     const KernelConstants& kc = params.kernel;
     const ForceConstants c = force_constants(sets, params, fluid);
-    const BoundaryParticles& walls = sets.boundary;
-    const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
+    const float *tx = set.x.data(), *ty = set.y.data(), *tz = set.z.data();
     const float* rho = fluid.density.data();
     const float* p = fluid.pressure.data();
     const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
@@ -580,12 +518,13 @@ void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bo
             using V = hn::Vec<decltype(d)>;
             using M = hn::Mask<decltype(d)>;
             const KernelVectors<decltype(d)> k(d, kc);
-            V psib[G], pb_over_rho2[G];
+            V psib[G], pb_over_rho2[G], ubx[G], uby[G], ubz[G];
             for (int q = 0; q < G; ++q) {
                 const size_t w = b + size_t(q);
-                psib[q] = hn::Set(d, walls.psi[w]);
-                pb_over_rho2[q] =
-                    hn::Set(d, walls.pressure[w] / (walls.density[w] * walls.density[w]));
+                psib[q] = hn::Set(d, set.psi[w]);
+                pb_over_rho2[q] = hn::Set(d, set.pressure[w] / (set.density[w] * set.density[w]));
+                ubx[q] = hn::Set(d, ux ? ux[w] : 0.0f), uby[q] = hn::Set(d, uy ? uy[w] : 0.0f);
+                ubz[q] = hn::Set(d, uz ? uz[w] : 0.0f);
             }
             const V visc = hn::Set(d, c.mu / c.rho0 * kc.visc_lap);  // times psi (h - r) / rho_j
             for_each_pair_vector_of_group<G>(
@@ -593,13 +532,15 @@ void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bo
                 tx + b, ty + b, tz + b, c.r2_min,
                 [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
                     const V* r, const V* inv_r) {
-                    // (dx, dy, dz) = x_b - x_j: a_j += F (x_b - x_j) is the fluid side's
-                    // a_j += -psi_b (p_j/rho_j^2 + p_b/rho_b^2) grad W_jb.
+                    // (dx, dy, dz) = x_b - x_j = -(x_j - x_b): the pressure term is
+                    // a_j += psi_b (p_j/rho_j^2 + p_b/rho_b^2) (W'(r) / r) (x_b - x_j).
                     const V inv_rhoj = reciprocal(d, hn::LoadU(d, rho + j));
                     V pj_over_rho2 = k.zero;
                     if (pressure)
                         pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
-                    V ax = k.zero, ay = k.zero, az = k.zero, viscous = k.zero;
+                    V ax = k.zero, ay = k.zero, az = k.zero;
+                    // sum_b psi_b (h - r) and sum_b psi_b (h - r) u_b of the no-slip term
+                    V viscous = k.zero, vux = k.zero, vuy = k.zero, vuz = k.zero;
                     M any = pair[0];
                     for (int q = 0; q < G; ++q) {
                         if (q > 0) any = hn::Or(any, pair[q]);
@@ -612,17 +553,24 @@ void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bo
                             ay = hn::MulAdd(f, dy[q], ay);
                             az = hn::MulAdd(f, dz[q], az);
                         }
-                        if (c.wall_no_slip)
-                            viscous = hn::Add(
-                                viscous,
-                                hn::IfThenElseZero(pair[q], hn::Mul(psib[q], hn::Sub(k.h, r[q]))));
+                        if (no_slip) {
+                            const V w =
+                                hn::IfThenElseZero(pair[q], hn::Mul(psib[q], hn::Sub(k.h, r[q])));
+                            viscous = hn::Add(viscous, w);
+                            if (ux) {
+                                vux = hn::MulAdd(w, ubx[q], vux);
+                                vuy = hn::MulAdd(w, uby[q], vuy);
+                                vuz = hn::MulAdd(w, ubz[q], vuz);
+                            }
+                        }
                     }
-                    if (c.wall_no_slip) {
-                        // a_j -= psi_b mu / (rho_j rho0) lap W_jb u_j, the walls at rest.
-                        const V fv = hn::Mul(hn::Mul(visc, viscous), inv_rhoj);
-                        ax = hn::NegMulAdd(fv, hn::LoadU(d, vx + j), ax);
-                        ay = hn::NegMulAdd(fv, hn::LoadU(d, vy + j), ay);
-                        az = hn::NegMulAdd(fv, hn::LoadU(d, vz + j), az);
+                    if (no_slip) {
+                        // -mu / (rho_j rho0) lap (sum_b psi_b (h - r) u_j - sum_b psi_b (h - r)
+                        // u_b)
+                        const V fv = hn::Mul(visc, inv_rhoj);
+                        ax = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vx + j), vux), ax);
+                        ay = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vy + j), vuy), ay);
+                        az = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vz + j), vuz), az);
                     }
                     add_to_lanes(d, any, ax, out.ax + j);
                     add_to_lanes(d, any, ay, out.ay + j);
@@ -632,25 +580,34 @@ void wall_forces_column(const NeighbourSets& sets, const FluidParams& params, bo
     });
 }
 
-void WallForcesColumn(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                      const FluidState& fluid, const PairForceSums& out, size_t begin, size_t end) {
+// boundary_forces_column over the walls (bodies false) or the bodies' particles.
+void BoundaryForcesColumn(const NeighbourSets& sets, const FluidParams& params, bool pressure,
+                          bool bodies, const FluidState& fluid, const PairForceSums& out,
+                          size_t begin, size_t end) {
+    const ForceConstants c = force_constants(sets, params, fluid);
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        wall_forces_column<decltype(kernels)>(sets, params, pressure, fluid, out, begin, end);
+        using Kernels = decltype(kernels);
+        if (bodies) {
+            const BodyBoundary& body = *sets.bodies;
+            boundary_forces_column<Kernels>(sets, params, pressure, c.body_no_slip, body.particles,
+                                            body.vx.data(), body.vy.data(), body.vz.data(), fluid,
+                                            out, begin, end);
+        } else {
+            boundary_forces_column<Kernels>(sets, params, pressure, c.wall_no_slip, sets.boundary,
+                                            nullptr, nullptr, nullptr, fluid, out, begin, end);
+        }
     });
 }
 
-// The bodies' forces, surface tension and gravity (and the walls', unless walls_done: the
-// wall pass added them), added to the fluid pairs' sums (`sums`) for the particles
-// [begin, end); the result in fluid.ax, ay, az.
+// Surface tension and gravity added to the fluid pairs' and the boundary's sums (`sums`) for
+// the particles [begin, end); the result in fluid.ax, ay, az.
 template <class Kernels>
-void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                      bool walls_done, FluidState& fluid, const PairForceSums& sums, size_t begin,
-                      size_t end) {
+void accelerate_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                      const PairForceSums& sums, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
     const ForceConstants c = force_constants(sets, params, fluid);
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
-    const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
     const size_t max_group = force_group_limit(c);
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
@@ -667,14 +624,6 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
                 s[q][6] = sums.lap[i] + (c.m / group.p[q].rho) * k.poly6_laplacian(0.0f);
             }
         }
-        if (!walls_done && (pressure || c.wall_no_slip))
-            add_boundary_forces<Kernels, G>(sets.grid, sets.boundary_cells, sets.boundary, nullptr,
-                                            nullptr, nullptr, pressure, c.wall_no_slip, k, c, group,
-                                            s);
-        if (body && (pressure || c.body_no_slip))
-            add_boundary_forces<Kernels, G>(sets.grid, *sets.body_cells, body->particles,
-                                            body->vx.data(), body->vy.data(), body->vz.data(),
-                                            pressure, c.body_no_slip, k, c, group, s);
         for (int q = 0; q < G; ++q) {
             const size_t i = first + size_t(q);
             const float* sq = s[q];
@@ -694,12 +643,10 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, bool
     });
 }
 
-void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, bool pressure,
-                     bool walls_done, FluidState& fluid, const PairForceSums& sums, size_t begin,
-                     size_t end) {
+void AccelerateBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
+                     const PairForceSums& sums, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        accelerate_block<decltype(kernels)>(sets, params, pressure, walls_done, fluid, sums, begin,
-                                            end);
+        accelerate_block<decltype(kernels)>(sets, params, fluid, sums, begin, end);
     });
 }
 
@@ -719,7 +666,7 @@ HWY_EXPORT(DensityBlock);
 HWY_EXPORT(WallDensityColumn);
 HWY_EXPORT(BoundaryDensityBlock);
 HWY_EXPORT(PairForcesColumn);
-HWY_EXPORT(WallForcesColumn);
+HWY_EXPORT(BoundaryForcesColumn);
 HWY_EXPORT(AccelerateBlock);
 HWY_EXPORT(DispatchedTarget);
 
@@ -755,20 +702,24 @@ void fill_zero(float* a, size_t n) {
     for (long i = 0; i < long(n); ++i) a[i] = 0.0f;
 }
 
-// The walls' share of the accelerations, added to sums by the walls in three phases of
-// x-columns (a wall writes into the fluid's columns beside its own, as in the density pass),
-// so that every fluid particle receives it in an order fixed by the grid. Returns whether
-// there was any (walls' pressure, or no-slip walls).
-bool add_wall_forces(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                     const PairForceSums& sums, bool pressure) {
-    if (!pressure && !params.no_slip) return false;
-    if (sets.boundary.size() == 0) return true;
-    for_each_column_in_phases(
-        sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end, long c) {
+// The walls' and the bodies' shares of the accelerations, added to sums by each set's particles
+// in three phases of x-columns (a boundary particle writes into the fluid's columns beside its
+// own, as in the walls' density pass), so that every fluid particle receives them in an order
+// fixed by the grid. Without pressure, free-slip boundaries add nothing.
+void add_boundary_forces(const NeighbourSets& sets, const FluidParams& params,
+                         const FluidState& fluid, const PairForceSums& sums, bool pressure) {
+    for (const bool bodies : {false, true}) {
+        const bool no_slip = bodies ? sets.body_no_slip : params.no_slip;
+        if (!pressure && !no_slip) continue;
+        if (bodies && !sets.has_bodies()) continue;
+        const CellRanges& cells = bodies ? *sets.body_cells : sets.boundary_cells;
+        if ((bodies ? sets.bodies->particles.size() : sets.boundary.size()) == 0) continue;
+        for_each_column_in_phases(sets.grid, cells, 3, [&](size_t begin, size_t end, long c) {
             if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
-            HWY_DYNAMIC_DISPATCH(WallForcesColumn)(sets, params, pressure, fluid, sums, begin, end);
+            HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
+            (sets, params, pressure, bodies, fluid, sums, begin, end);
         });
-    return true;
+    }
 }
 
 }  // namespace
@@ -835,10 +786,9 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
-    const bool walls_done = add_wall_forces(sets, params, fluid, sums, pressure);
+    add_boundary_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)
-        (sets, params, pressure, walls_done, fluid, sums, begin, end);
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });
 }
 
@@ -850,10 +800,9 @@ void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const Fluid
             "simd_add_boundary_forces_and_gravity: surface tension needs "
             "the colour field's pair sums (simd_accelerate)");
     const PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
-    const bool walls_done = add_wall_forces(sets, params, fluid, sums, pressure);
+    add_boundary_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)
-        (sets, params, pressure, walls_done, fluid, sums, begin, end);
+        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });
 }
 
