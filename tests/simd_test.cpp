@@ -74,9 +74,10 @@ struct Outputs {
 Outputs evaluate(const World& world, const FluidParams& params, const Outputs* reference) {
     Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles};
     const NeighbourSets sets = world.neighbour_sets();
-    // As the world's step computes them (the SIMD path: the fluid-wall pairs once for both).
-    compute_fluid_and_wall_density(sets, params, out.fluid, out.walls, &world.wall_share());
-    compute_boundary_density(sets, params, out.fluid, out.bodies);
+    // As the world's step computes them (the SIMD path: the fluid-wall and fluid-body pairs
+    // once for both).
+    compute_fluid_and_wall_density(sets, params, out.fluid, out.walls, &world.wall_share(),
+                                   &out.bodies);
     FluidState forces_in = world.fluid();
     if (reference) {
         forces_in.density = reference->fluid.density;

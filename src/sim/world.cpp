@@ -354,8 +354,8 @@ void World::update_density_and_pressure() {
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {
-        d = compute_fluid_and_wall_density(sets, params_, fluid_, boundary_, &wall_share_);
-        compute_boundary_density(sets, params_, fluid_, body_particles);
+        d = compute_fluid_and_wall_density(sets, params_, fluid_, boundary_, &wall_share_,
+                                           &body_particles);
         t.density += clock.lap();
         compute_pressure(params_, fluid_.density, fluid_.pressure);
         compute_pressure(params_, boundary_.density, boundary_.pressure);

@@ -72,13 +72,16 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
 
 DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
                                             FluidState& fluid, BoundaryParticles& walls,
-                                            const std::vector<float>* wall_share) {
+                                            const std::vector<float>* wall_share,
+                                            BoundaryParticles* bodies) {
     if (simd_mode() == SimdMode::Scalar) {
         const DensityStats stats = compute_density(sets, params, fluid);
         compute_boundary_density(sets, params, fluid, walls, wall_share);
+        if (bodies) compute_boundary_density(sets, params, fluid, *bodies);
         return stats;
     }
-    simd_sum_density(sets, params, fluid, &walls, wall_share ? wall_share->data() : nullptr);
+    simd_sum_density(sets, params, fluid, &walls, wall_share ? wall_share->data() : nullptr,
+                     bodies);
     return density_stats(params, fluid);
 }
 

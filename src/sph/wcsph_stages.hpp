@@ -39,10 +39,12 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
                              FluidState& fluid);
 // compute_density, and compute_boundary_density(sets, params, fluid, walls, wall_share) for
 // the walls (`walls` is sets.boundary), in one go: the SIMD path evaluates each fluid-wall
-// pair once for both densities.
+// pair once for both densities. With bodies (sets.bodies->particles) also
+// compute_boundary_density(sets, params, fluid, *bodies), each fluid-body pair likewise once.
 DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
                                             FluidState& fluid, BoundaryParticles& walls,
-                                            const std::vector<float>* wall_share);
+                                            const std::vector<float>* wall_share,
+                                            BoundaryParticles* bodies = nullptr);
 // The statistics of densities and neighbour counts already computed.
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
 

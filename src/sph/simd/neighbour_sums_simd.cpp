@@ -156,16 +156,19 @@ HWY_INLINE void finish_boundary_density(const NeighbourSets& sets, const FluidPa
 
 // rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
 // for the particles [begin, end); fluid.density holds pair_sum_i on entry. With wall_sum the
-// walls' shares and neighbours are in wall_sum and pair_count already (the wall pass).
+// walls' shares and neighbours are in wall_sum and pair_count already (the wall pass), and
+// with bodies_done the bodies' too (the bodies' pass).
 template <class Kernels>
 void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                   const float* pair_count, const float* wall_sum, size_t begin, size_t end) {
+                   const float* pair_count, const float* wall_sum, bool bodies_done, size_t begin,
+                   size_t end) {
     const KernelConstants& k = params.kernel;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
     const BoundaryParticles& walls = sets.boundary;
-    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
+    const BoundaryParticles* body =
+        sets.has_bodies() && !bodies_done ? &sets.bodies->particles : nullptr;
     const hn::CappedTag<float, 1> d1;
     const float self = hn::GetLane(Kernels::density(KernelVectors(d1, k), hn::Zero(d1)));
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i, auto size) {
@@ -192,15 +195,18 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
 }
 
 void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  const float* pair_count, const float* wall_sum, size_t begin, size_t end) {
+                  const float* pair_count, const float* wall_sum, bool bodies_done, size_t begin,
+                  size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, begin, end);
+        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, bodies_done,
+                                         begin, end);
     });
 }
 
-// The walls of the x-column [begin, end) with their fluid neighbours, each fluid-wall pair
-// once for both: the wall's density (as boundary_density_block), and the fluid's share of
-// it, wall_sum_j += psi_b W_bj and count_j += 1.
+// The walls (or the bodies' particles, wall_share null) of the x-column [begin, end) with
+// their fluid neighbours, each fluid-boundary pair once for both: the boundary particle's
+// density (as boundary_density_block), and the fluid's share of it, wall_sum_j += psi_b W_bj
+// and count_j += 1.
 template <class Kernels>
 void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
@@ -729,7 +735,8 @@ void add_boundary_forces(const NeighbourSets& sets, const FluidParams& params,
 // fluid-wall pair once, for the wall's density and the fluid's); then, per particle, the
 // walls (when not done), the bodies and the sum.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                      BoundaryParticles* walls, const float* wall_share) {
+                      BoundaryParticles* walls, const float* wall_share,
+                      BoundaryParticles* bodies) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
     const Scratch scratch(sets, n, walls ? 2 : 1);
@@ -755,8 +762,23 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                 HWY_DYNAMIC_DISPATCH(WallDensityColumn)
                 (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
             });
+    // The bodies' particles likewise (their walls' share is summed: they move), after the
+    // walls, so that each fluid particle adds its shares in an order fixed by the grid.
+    const bool bodies_done = walls && bodies && sets.has_bodies();
+    if (bodies_done)
+        for_each_column_in_phases(
+            sets.grid, *sets.body_cells, 3, [&](size_t begin, size_t end, long c) {
+                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
+                    std::fill(bodies->density.begin() + long(begin),
+                              bodies->density.begin() + long(end), params.rest_density);
+                    return;
+                }
+                HWY_DYNAMIC_DISPATCH(WallDensityColumn)
+                (sets, params, fluid, *bodies, nullptr, wall_sum, pair_count, begin, end);
+            });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(DensityBlock)(sets, params, fluid, pair_count, wall_sum, begin, end);
+        HWY_DYNAMIC_DISPATCH(DensityBlock)
+        (sets, params, fluid, pair_count, wall_sum, bodies_done, begin, end);
     });
 }
 
