@@ -171,6 +171,13 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
         sets.has_bodies() && !bodies_done ? &sets.bodies->particles : nullptr;
     const hn::CappedTag<float, 1> d1;
     const float self = hn::GetLane(Kernels::density(KernelVectors(d1, k), hn::Zero(d1)));
+    if (wall_sum && !body) {  // nothing left to walk: one particle at a time, no groups
+        for (size_t p = begin; p < end; ++p) {
+            fluid.density[p] = fluid.mass * (self + fluid.density[p]) + wall_sum[p];
+            fluid.neighbours[p] = uint16_t(std::min<size_t>(size_t(pair_count[p]), 65535));
+        }
+        return;
+    }
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i, auto size) {
         constexpr int G = decltype(size)::value;
         float boundary_sum[G] = {};
@@ -615,6 +622,14 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const size_t max_group = force_group_limit(c);
+    if (!c.tension) {  // gravity alone
+        for (size_t i = begin; i < end; ++i) {
+            fluid.ax[i] = sums.ax[i] + params.gravity.x;
+            fluid.ay[i] = sums.ay[i] + params.gravity.y;
+            fluid.az[i] = sums.az[i] + params.gravity.z;
+        }
+        return;
+    }
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;
