@@ -184,9 +184,12 @@ World::World(const WorldDef& def) : def_(def) {
     dfsph_.walls.alpha_cap = dfsph_.alpha_cap;
 
     // Domain: the container with room for the wall layers, and as much again above an open
-    // top for splashes; particles leaving it are removed and counted.
+    // top for splashes; particles leaving it are removed and counted. The room is a whole
+    // number of cells, so that the cells' edges lie on the container's walls: fluid sampled
+    // on the lattice from a wall then fills whole cells (2 x 2 x 1 particles at h = 2 s), as
+    // do the wall layers, and the cell groups of the SIMD sums are full.
     const int layers = boundary_layers(s, h);
-    const glm::vec3 pad(float(layers + 1) * s);
+    const glm::vec3 pad(std::ceil(float(layers + 1) * s / h) * h);
     glm::vec3 lo = def.container.box.min - pad, hi = def.container.box.max + pad;
     if (def.container.open_top) hi.y += def.container.box.extent().y;
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
