@@ -196,30 +196,29 @@ void impulses(const PairGradients& pairs, float dt, const float* kappa, const fl
         simd_pressure_impulses(pairs, dt, kappa, kappa_wall, fluid);
 }
 
-// The SIMD rate passes read each neighbour's velocity as one 4-lane vector: packed here,
-// after the last impulses.
-void pack_velocities(const FluidState& fluid, std::vector<float>& velocity4) {
-    const long n = long(fluid.size());
-    velocity4.resize(4 * size_t(n));  // no allocation: DfsphState::resize sized it
-    float* v = velocity4.data();
+// out[4 i ... 4 i + 3] = (a[i], b[i], c[i], w ? w[i] : 0): the 4-lane record of each particle
+// that the SIMD pair passes load for a neighbour in one go.
+void pack_records(size_t n, const float* a, const float* b, const float* c, const float* w,
+                  std::vector<float>& out) {
+    out.resize(4 * n);  // no allocation: DfsphState::resize sized it
+    float* r = out.data();
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-        v[4 * i] = fluid.vx[size_t(i)], v[4 * i + 1] = fluid.vy[size_t(i)];
-        v[4 * i + 2] = fluid.vz[size_t(i)], v[4 * i + 3] = 0.0f;
+    for (long il = 0; il < long(n); ++il) {
+        const size_t i = size_t(il);
+        r[4 * i] = a[i], r[4 * i + 1] = b[i], r[4 * i + 2] = c[i], r[4 * i + 3] = w ? w[i] : 0.0f;
     }
 }
 
-// The SIMD non-pressure accelerations read each neighbour's position and density as one
-// 4-lane vector: (x, y, z, rho).
+// The rate passes' velocities (x, y, z, 0), packed after the last impulses.
+void pack_velocities(const FluidState& fluid, std::vector<float>& velocity4) {
+    pack_records(fluid.size(), fluid.vx.data(), fluid.vy.data(), fluid.vz.data(), nullptr,
+                 velocity4);
+}
+
+// The non-pressure accelerations' positions and densities (x, y, z, rho).
 void pack_positions(const FluidState& fluid, std::vector<float>& position4) {
-    const long n = long(fluid.size());
-    position4.resize(4 * size_t(n));  // no allocation: DfsphState::resize sized it
-    float* p = position4.data();
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-        p[4 * i] = fluid.x[size_t(i)], p[4 * i + 1] = fluid.y[size_t(i)];
-        p[4 * i + 2] = fluid.z[size_t(i)], p[4 * i + 3] = fluid.density[size_t(i)];
-    }
+    pack_records(fluid.size(), fluid.x.data(), fluid.y.data(), fluid.z.data(), fluid.density.data(),
+                 position4);
 }
 
 // rate[i] for the fluid and, with pressure walls, rate_wall[b] for the active walls b.

@@ -253,10 +253,6 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
     const float* vz = fluid.vz.data();
     const float* rho = fluid.density.data();
     const float* p = fluid.pressure.data();
-    const float* bx = sets.boundary.x.data();
-    const float* by = sets.boundary.y.data();
-    const float* bz = sets.boundary.z.data();
-    const float* psi = sets.boundary.psi.data();
     float* ax = fluid.ax.data();
     float* ay = fluid.ay.data();
     float* az = fluid.az.data();
@@ -318,48 +314,36 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
         // no net work, and a uniform pressure exerts no force next to a wall. Akinci's own
         // p_i/rho_i^2 term alone pulls such a particle into the wall, and "mirroring"
         // p_b = p_i is not a gradient and makes a still tank boil (docs/validation.md).
-        const float* pb = sets.boundary.pressure.data();
-        const float* rhob = sets.boundary.density.data();
-        if (pressure || no_slip)
-            for_each_neighbour(
-                sets.grid, sets.boundary_cells, bx, by, bz, xi, yi, zi, k.h2,
-                [&](uint32_t b, float dx, float dy, float dz, float r2) {
-                    if (r2 < r2_min) return;
-                    const float r = std::sqrt(r2);
-                    const float fp = boundary_pressure_factor<Kernels>(
-                        k, r, psi[b], pi_over_rho2, pressure ? pb[b] / (rhob[b] * rhob[b]) : 0.0f);
-                    apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                    if (no_slip) {  // static wall: u_b = 0
-                        const float fv = boundary_viscous_factor(k, r, psi[b], mu, rhoi, rho0);
-                        avx -= fv * vxi, avy -= fv * vyi, avz -= fv * vzi;
-                    }
-                });
         // Rigid bodies' particles: the same pressure term, and viscosity against the velocity
-        // of the body's surface (Akinci et al. 2012, eqs. 10 and 11). The bodies receive the
-        // opposite forces (bodies/pressure_coupling.cpp).
-        if (body && (pressure || body_no_slip)) {
-            const float* qpsi = body->particles.psi.data();
-            const float* qp = body->particles.pressure.data();
-            const float* qrho = body->particles.density.data();
-            const float* qvx = body->vx.data();
-            const float* qvy = body->vy.data();
-            const float* qvz = body->vz.data();
+        // of the body's surface u_b (Akinci et al. 2012, eqs. 10 and 11; the walls' u_b is 0).
+        // The bodies receive the opposite forces (bodies/pressure_coupling.cpp).
+        auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells,
+                                const float* ux, const float* uy, const float* uz, bool viscous) {
+            const float* psi_b = set.psi.data();
+            const float* pb = set.pressure.data();
+            const float* rhob = set.density.data();
             for_each_neighbour(
-                sets.grid, *sets.body_cells, body->particles.x.data(), body->particles.y.data(),
-                body->particles.z.data(), xi, yi, zi, k.h2,
+                sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi, zi, k.h2,
                 [&](uint32_t b, float dx, float dy, float dz, float r2) {
                     if (r2 < r2_min) return;
                     const float r = std::sqrt(r2);
                     const float fp = boundary_pressure_factor<Kernels>(
-                        k, r, qpsi[b], pi_over_rho2, pressure ? qp[b] / (qrho[b] * qrho[b]) : 0.0f);
+                        k, r, psi_b[b], pi_over_rho2,
+                        pressure ? pb[b] / (rhob[b] * rhob[b]) : 0.0f);
                     apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                    if (body_no_slip) {
-                        const float fv = boundary_viscous_factor(k, r, qpsi[b], mu, rhoi, rho0);
-                        avx -= fv * (vxi - qvx[b]), avy -= fv * (vyi - qvy[b]),
-                            avz -= fv * (vzi - qvz[b]);
+                    if (viscous) {
+                        const float fv = boundary_viscous_factor(k, r, psi_b[b], mu, rhoi, rho0);
+                        const float ubx = ux ? ux[b] : 0.0f, uby = uy ? uy[b] : 0.0f,
+                                    ubz = uz ? uz[b] : 0.0f;
+                        avx -= fv * (vxi - ubx), avy -= fv * (vyi - uby), avz -= fv * (vzi - ubz);
                     }
                 });
-        }
+        };
+        if (pressure || no_slip)
+            add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr, no_slip);
+        if (body && (pressure || body_no_slip))
+            add_boundary(body->particles, *sets.body_cells, body->vx.data(), body->vy.data(),
+                         body->vz.data(), body_no_slip);
 
         float asx = 0.0f, asy = 0.0f, asz = 0.0f;
         if (tension) {
