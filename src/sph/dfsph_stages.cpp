@@ -368,7 +368,7 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
 bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidParams& params,
                                         FluidState& fluid, DfsphState& state) {
     // Surface tension needs the colour field's sums, which the grid pass adds up with the
-    // rest; the walls' and bodies' no-slip terms come from the grid pass's per-particle half.
+    // rest; the walls' and bodies' no-slip terms come from their own passes either way.
     const bool pairs_serve = simd_mode() != SimdMode::Scalar && params.surface_tension <= 0.0f &&
                              state.pairs.size() == fluid.size();
     if (!pairs_serve) {

@@ -100,10 +100,10 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
 
 // The step's non-pressure accelerations (viscosity, artificial viscosity, surface tension,
 // gravity), every fluid pressure set to 0: compute_accelerations(sets, params, fluid, false).
-// On the SIMD path, where the scene has no surface tension and no no-slip wall or body, the
-// same terms are summed over the fluid pairs that compute_density_and_factor stored in
-// state.pairs (nothing has moved since), instead of walking the grid again. Returns whether
-// the pairs served.
+// On the SIMD path, where the scene has no surface tension, the fluid pairs' terms are summed
+// over the pairs that compute_density_and_factor stored in state.pairs (nothing has moved
+// since) instead of walking the grid again, and the walls' and bodies' no-slip terms and
+// gravity come from the force sums' boundary passes. Returns whether the pairs served.
 bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidParams& params,
                                         FluidState& fluid, DfsphState& state);
 

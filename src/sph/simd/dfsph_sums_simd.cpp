@@ -401,10 +401,10 @@ void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const flo
 //   a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij   (Müller et al. 2003, eq. 14),
 //   a_i -= m Pi_ij grad W_ij with Pi_ij = -nu min(u_ij . x_ij, 0) / (|x_ij|^2 + 0.01 h^2),
 //          nu = 2 alpha h_s c / (rho_i + rho_j)      (Monaghan 1992, eq. 4.2),
-// as sph/wcsph_stages.cpp sums them. The stored m grad W_ij gives the artificial term directly; the
-// viscosity needs r, from the neighbour's position. Four pairs at a time: their neighbours' (x, y,
-// z, rho) and (vx, vy, vz, 0) are loaded as 4-lane rows and transposed, so that each term runs on
-// four pairs per instruction.
+// as sph/wcsph_stages.cpp sums them. The stored m grad W_ij gives the artificial term
+// directly; the viscosity needs r, from the neighbour's position. Four pairs at a time: the
+// neighbours' (x, y, z, rho) and (vx, vy, vz, 0) are loaded as 4-lane rows and transposed,
+// so that each term runs on four pairs per instruction.
 struct ViscousConstants {
     float m_mu_lap;   // m mu 45 / (pi h^6), times (h - r) / (rho_i rho_j)
     float alpha_hc2;  // 2 alpha h_s c, h_s = h / 2 (as the force pass)

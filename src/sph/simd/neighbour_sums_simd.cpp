@@ -509,8 +509,8 @@ void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, cons
 // the fluid particle's sums in `out`, the symmetric pressure term with the boundary's own
 // density and pressure (boundary_terms.hpp) when `pressure`, the no-slip viscous term when
 // no_slip:
-//   a_j += -psi_b (p_j/rho_j^2 + p_b/rho_b^2) grad W_jb - psi_b mu / (rho_j rho0) lap W_jb (u_j -
-//   u_b).
+//   a_j += -psi_b (p_j/rho_j^2 + p_b/rho_b^2) grad W_jb
+//          - psi_b mu / (rho_j rho0) lap W_jb (u_j - u_b).
 // From the boundary's side the pairs fill the candidate vectors better: a fluid group next to
 // a wall walks the runs of both wall layers and of the walls beside it, a wall group the
 // fluid's runs next to it, and walls far from the fluid walk nothing.
@@ -535,7 +535,8 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
             for (int q = 0; q < G; ++q) {
                 const size_t w = b + size_t(q);
                 psib[q] = hn::Set(d, set.psi[w]);
-                pb_over_rho2[q] = hn::Set(d, set.pressure[w] / (set.density[w] * set.density[w]));
+                pb_over_rho2[q] = hn::Set(
+                    d, pressure ? set.pressure[w] / (set.density[w] * set.density[w]) : 0.0f);
                 ubx[q] = hn::Set(d, ux ? ux[w] : 0.0f), uby[q] = hn::Set(d, uy ? uy[w] : 0.0f);
                 ubz[q] = hn::Set(d, uz ? uz[w] : 0.0f);
             }
@@ -578,8 +579,7 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                         }
                     }
                     if (no_slip) {
-                        // -mu / (rho_j rho0) lap (sum_b psi_b (h - r) u_j - sum_b psi_b (h - r)
-                        // u_b)
+                        // a_j -= mu lap / (rho_j rho0) sum_b psi_b (h - r) (u_j - u_b)
                         const V fv = hn::Mul(visc, inv_rhoj);
                         ax = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vx + j), vux), ax);
                         ay = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vy + j), vuy), ay);
@@ -747,8 +747,9 @@ void add_boundary_forces(const NeighbourSets& sets, const FluidParams& params,
 
 // The fluid pairs once each, column by column in two phases (their shares go to both
 // particles); with walls, then the walls with their fluid neighbours in three phases (each
-// fluid-wall pair once, for the wall's density and the fluid's); then, per particle, the
-// walls (when not done), the bodies and the sum.
+// fluid-wall pair once, for the wall's density and the fluid's); with walls and bodies, the
+// bodies' particles likewise; then, per particle, what is left (the walls' and bodies' shares
+// not summed yet) and the sum.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls, const float* wall_share,
                       BoundaryParticles* bodies) {
@@ -807,8 +808,9 @@ void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& par
     });
 }
 
-// The fluid pairs once each, column by column in two phases; then, per particle, the walls,
-// the bodies, surface tension and gravity.
+// The fluid pairs once each, column by column in two phases; then the walls' and the bodies'
+// shares from their side (add_boundary_forces); then, per particle, surface tension and
+// gravity.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure) {
     simd_dispatched_target();
