@@ -225,8 +225,8 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
 }
 
 // DFSPH's non-pressure accelerations over its stored fluid pairs (viscosity, artificial
-// viscosity), with the walls' and bodies' no-slip terms added by the grid pass, equal the
-// grid pass's with every pressure zero (the scalar reference), within 1e-5 of the field.
+// viscosity), with the walls' and bodies' no-slip terms added by their own passes, equal the
+// scalar grid loop's with every pressure zero, within 1e-5 of the field.
 // Gravity is left out so that the field compared is the viscous one alone.
 TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
     SimdGuard guard;
