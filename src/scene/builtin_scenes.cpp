@@ -1,7 +1,6 @@
 #include "scene/builtin_scenes.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace buoy {

@@ -166,12 +166,9 @@ void compute_boundary_density(const NeighbourSets& sets, const FluidParams& para
                               const FluidState& fluid, BoundaryParticles& target,
                               const std::vector<float>* wall_share) {
     const float* share = wall_share ? wall_share->data() : nullptr;
-    if (simd_mode() == SimdMode::Scalar)
-        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-            sum_boundary_density<decltype(kernels)>(sets, params, fluid, target, share);
-        });
-    else
-        simd_sum_boundary_density(sets, params, fluid, target, share);
+    with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+        sum_boundary_density<decltype(kernels)>(sets, params, fluid, target, share);
+    });
 }
 
 void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,

@@ -53,6 +53,8 @@ DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
 // no force). `target` is sets.boundary or sets.bodies->particles.
 // The walls' share, sum_k psi_k W(x_bk) over the walls, is constant for particles that do not
 // move: pass it as wall_share (from compute_wall_share, once) and it is not summed again.
+// The scalar loop on every path: the SIMD path computes the walls' and the bodies' densities
+// inside compute_fluid_and_wall_density, each fluid-boundary pair once for both sides.
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, BoundaryParticles& target,
                               const std::vector<float>* wall_share = nullptr);

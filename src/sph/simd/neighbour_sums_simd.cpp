@@ -212,12 +212,14 @@ void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidSta
 
 // The walls (or the bodies' particles, wall_share null) of the x-column [begin, end) with
 // their fluid neighbours, each fluid-boundary pair once for both: the boundary particle's
-// density (as boundary_density_block), and the fluid's share of it, wall_sum_j += psi_b W_bj
+// density (as sum_boundary_density in wcsph_stages.cpp), and the fluid's share of it,
+// wall_sum_j += psi_b W_bj
 // and count_j += 1.
 template <class Kernels>
-void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
-                         const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
-                         float* wall_sum, float* count, size_t begin, size_t end) {
+void boundary_density_column(const NeighbourSets& sets, const FluidParams& params,
+                             const FluidState& fluid, BoundaryParticles& walls,
+                             const float* wall_share, float* wall_sum, float* count, size_t begin,
+                             size_t end) {
     const KernelConstants& kc = params.kernel;
     const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
     for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
@@ -254,38 +256,13 @@ void wall_density_column(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-void WallDensityColumn(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, BoundaryParticles& walls, const float* wall_share,
-                       float* wall_sum, float* count, size_t begin, size_t end) {
+void BoundaryDensityColumn(const NeighbourSets& sets, const FluidParams& params,
+                           const FluidState& fluid, BoundaryParticles& walls,
+                           const float* wall_share, float* wall_sum, float* count, size_t begin,
+                           size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        wall_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
-                                               count, begin, end);
-    });
-}
-
-template <class Kernels>
-void boundary_density_block(const NeighbourSets& sets, const FluidParams& params,
-                            const FluidState& fluid, BoundaryParticles& target,
-                            const float* wall_share, size_t begin, size_t end) {
-    const float *tx = target.x.data(), *ty = target.y.data(), *tz = target.z.data();
-    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
-        constexpr int G = decltype(size)::value;
-        float fluid_sum[G] = {};
-        size_t reached[G] = {};
-        add_density_over_set<Kernels, G>(sets.grid, sets.fluid_cells, fluid.x.data(),
-                                         fluid.y.data(), fluid.z.data(), nullptr, fluid.size(),
-                                         params.kernel, tx + b, ty + b, tz + b, fluid_sum, reached);
-        finish_boundary_density<Kernels, G>(sets, params, fluid, target, wall_share, b, fluid_sum,
-                                            reached);
-    });
-}
-
-void BoundaryDensityBlock(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, BoundaryParticles& target,
-                          const float* wall_share, size_t begin, size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        boundary_density_block<decltype(kernels)>(sets, params, fluid, target, wall_share, begin,
-                                                  end);
+        boundary_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
+                                                   count, begin, end);
     });
 }
 
@@ -312,10 +289,6 @@ struct ForceSums {
     using V = hn::Vec<D>;
     V ax, ay, az, nx, ny, nz, lap;
     void clear(D d) { ax = ay = az = nx = ny = nz = lap = hn::Zero(d); }
-    void add_to(D d, float out[7]) const {
-        const V all[7] = {ax, ay, az, nx, ny, nz, lap};
-        for (int c = 0; c < 7; ++c) out[c] += hn::GetLane(hn::SumOfLanes(d, all[c]));
-    }
 };
 
 // A group's particles, positions as separate arrays (what the group loops take).
@@ -684,8 +657,7 @@ namespace buoy {
 
 HWY_EXPORT(PairDensityColumn);
 HWY_EXPORT(DensityBlock);
-HWY_EXPORT(WallDensityColumn);
-HWY_EXPORT(BoundaryDensityBlock);
+HWY_EXPORT(BoundaryDensityColumn);
 HWY_EXPORT(PairForcesColumn);
 HWY_EXPORT(BoundaryForcesColumn);
 HWY_EXPORT(AccelerateBlock);
@@ -775,7 +747,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                               walls->density.begin() + long(end), params.rest_density);
                     return;
                 }
-                HWY_DYNAMIC_DISPATCH(WallDensityColumn)
+                HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
                 (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
             });
     // The bodies' particles likewise (their walls' share is summed: they move), after the
@@ -789,22 +761,12 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                               bodies->density.begin() + long(end), params.rest_density);
                     return;
                 }
-                HWY_DYNAMIC_DISPATCH(WallDensityColumn)
+                HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
                 (sets, params, fluid, *bodies, nullptr, wall_sum, pair_count, begin, end);
             });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)
         (sets, params, fluid, pair_count, wall_sum, bodies_done, begin, end);
-    });
-}
-
-void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                               const FluidState& fluid, BoundaryParticles& target,
-                               const float* wall_share) {
-    simd_dispatched_target();
-    for_each_particle_block(target.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(BoundaryDensityBlock)
-        (sets, params, fluid, target, wall_share, begin, end);
     });
 }
 

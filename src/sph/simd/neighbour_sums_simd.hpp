@@ -11,16 +11,12 @@
 namespace buoy {
 
 // fluid.density and fluid.neighbours (as sum_density in wcsph_stages.cpp); with walls (the
-// sets' boundary) also walls->density, as simd_sum_boundary_density(sets, params, fluid,
-// *walls, wall_share) gives it, and with walls and bodies (the bodies' particles) also
-// bodies->density, as simd_sum_boundary_density(sets, params, fluid, *bodies, nullptr).
+// sets' boundary) also walls->density, as sum_boundary_density gives it with wall_share, and
+// with walls and bodies (the bodies' particles) also bodies->density, as sum_boundary_density
+// gives it without.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls = nullptr, const float* wall_share = nullptr,
                       BoundaryParticles* bodies = nullptr);
-// target.density (as sum_boundary_density); wall_share may be null.
-void simd_sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                               const FluidState& fluid, BoundaryParticles& target,
-                               const float* wall_share);
 // fluid.ax, ay, az (as accelerate).
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure = true);

@@ -21,6 +21,11 @@ void for_each_particle_block(size_t n, Block&& block) {
     }
 }
 
+// The first sorted index of x-column c (0 <= c <= nx: column nx's is the set's size).
+inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, long c) {
+    return cells.start[uint32_t(c) * uint32_t(g.ny) * uint32_t(g.nz)];
+}
+
 // Calls column(begin, end, c) for the index range [begin, end) of each x-column c of cells of
 // a cell-sorted set that holds particles, in `phases` phases, each on all threads: column c in
 // phase c mod phases. The symmetric fluid pair sums visit each pair from its lower index,
@@ -28,11 +33,6 @@ void for_each_particle_block(size_t n, Block&& block) {
 // of one phase never write into each other's; a wall visiting its fluid neighbours writes into
 // the fluid's columns c - 1 ... c + 1, which 3 phases keep apart. Every particle then receives
 // its shares in an order fixed by the grid alone, whatever the number of threads.
-// The first sorted index of x-column c (0 <= c <= nx: column nx's is the set's size).
-inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, long c) {
-    return cells.start[uint32_t(c) * uint32_t(g.ny) * uint32_t(g.nz)];
-}
-
 template <class Column>
 void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
                                Column&& column) {
