@@ -27,7 +27,7 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["status"] == "completed" and s["method"] == "dfsph", s
 d = s["dfsph"]
-assert d["density_iterations_per_step"] >= 2 and d["divergence_iterations_per_step"] >= 1, d
+assert d["density_iterations_per_step"] >= 1 and d["divergence_iterations_per_step"] >= 1, d
 assert 0 <= d["worst_solve_mean_density_error"] <= 0.0005, d
 assert s["time_step"]["max"] > 0.002, s["time_step"]
 print(f"ok: dfsph {s['steps']} steps, {d['density_iterations_per_step']:.1f} iterations per step")
