@@ -133,7 +133,7 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
             V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx, rho = sx;
             for_each_near_vector_in(
                 d, k, fluid_runs, x, y, z, px, py, pz,
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
+                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     count += hn::CountTrue(d, near);
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
@@ -159,7 +159,7 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
                 V sx = hn::Zero(d), sy = sx, sz = sx, sf = sx, rho = sx;
                 for_each_near_vector_in(
                     d, k, runs, set.x, set.y, set.z, px, py, pz,
-                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
+                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                         const V psi = hn::LoadU(d, set.psi + j);
                         rho = hn::Add(
                             rho, hn::IfThenElseZero(near, hn::Mul(Kernels::density(k, r2), psi)));
@@ -287,7 +287,7 @@ void RateBlock(const PairGradients& pairs, const float* velocity4, float* rate, 
         const QuadV vi = load_quad(velocity4 + kQuad * i);
         const QuadV sum =
             sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
-                      [&](size_t j, QuadV g, QuadV acc) {
+                      [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                           return mul_add(sub(vi, load_quad(velocity4 + kQuad * j)), g, acc);
                       });
         float v[4];
@@ -304,12 +304,12 @@ void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, cons
         const float ki = kappa[i];
         const QuadV vki = splat_quad(ki);
         QuadV sum = sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
-                              [&](size_t j, QuadV g, QuadV acc) {
+                              [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                                   return mul_add(add(vki, splat_quad(kappa[j])), g, acc);
                               });
         // The pressure walls' own kappa_b (sph/dfsph_stages.hpp).
         sum = sum_pairs(pairs, i, pairs.split[i], pairs.last[i], sum,
-                        [&](size_t b, QuadV g, QuadV acc) {
+                        [&](size_t b, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                             return mul_add(splat_quad(kappa_wall[b]), g, acc);
                         });
         // The boundary mirrors kappa_i (sph/dfsph_stages.cpp).
@@ -361,7 +361,8 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
             const V vm = hn::Set(d, m), vmin = hn::Set(d, r2_min);
             V sq = hn::Zero(d), rho = sq;
             for_each_near_vector_in(
-                d, k, runs, x, y, z, px, py, pz, [&](size_t j, auto near, V dx, V dy, V dz, V r2) {
+                d, k, runs, x, y, z, px, py, pz,
+                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                     rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);
@@ -389,7 +390,7 @@ void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const flo
                    float* rate, size_t begin, size_t end) {
     for (size_t a = begin; a < end; ++a) {
         const QuadV sum = sum_pairs(pairs, a, pairs.first[a], pairs.last[a], zero_quad(),
-                                    [&](size_t j, QuadV g, QuadV acc) {
+                                    [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                                         return mul_add(load_quad(velocity4 + kQuad * j), g, acc);
                                     });
         rate[active[a]] = -quad_sum(sum);

@@ -57,15 +57,16 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
         for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
         for_each_near_vector_of_group<G>(
             d, k, g, cells, x, y, z, px, py, pz,
-            [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
-                const V wj = weight ? hn::LoadU(d, weight + j) : k.one;
-                for (int q = 0; q < G; ++q) {
-                    V w = Kernels::density(k, r2[q]);
-                    if (weight) w = hn::Mul(w, wj);
-                    acc[q] = hn::Add(acc[q], hn::IfThenElseZero(near[q], w));
-                    found[q] += hn::CountTrue(d, near[q]);
-                }
-            });
+            [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                BUOY_LAMBDA_INLINE {
+                    const V wj = weight ? hn::LoadU(d, weight + j) : k.one;
+                    for (int q = 0; q < G; ++q) {
+                        V w = Kernels::density(k, r2[q]);
+                        if (weight) w = hn::Mul(w, wj);
+                        acc[q] = hn::Add(acc[q], hn::IfThenElseZero(near[q], w));
+                        found[q] += hn::CountTrue(d, near[q]);
+                    }
+                });
         for (int q = 0; q < G; ++q) {
             sum[q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
             count[q] += found[q];
@@ -92,20 +93,21 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
             for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
             for_each_forward_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
-                    V wj = hn::Zero(d), cj = hn::Zero(d);
-                    M any = near[0];
-                    for (int q = 0; q < G; ++q) {
-                        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
-                        acc[q] = hn::Add(acc[q], w);
-                        found[q] += hn::CountTrue(d, near[q]);
-                        wj = hn::Add(wj, w);
-                        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
-                        if (q > 0) any = hn::Or(any, near[q]);
-                    }
-                    add_to_lanes(d, any, wj, sum + j);
-                    add_to_lanes(d, any, cj, count + j);
-                });
+                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                    BUOY_LAMBDA_INLINE {
+                        V wj = hn::Zero(d), cj = hn::Zero(d);
+                        M any = near[0];
+                        for (int q = 0; q < G; ++q) {
+                            const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
+                            acc[q] = hn::Add(acc[q], w);
+                            found[q] += hn::CountTrue(d, near[q]);
+                            wj = hn::Add(wj, w);
+                            cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
+                            if (q > 0) any = hn::Or(any, near[q]);
+                        }
+                        add_to_lanes(d, any, wj, sum + j);
+                        add_to_lanes(d, any, cj, count + j);
+                    });
             for (int q = 0; q < G; ++q) {
                 sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
                 count[i0 + q] += float(found[q]);
@@ -235,20 +237,21 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2) {
-                    V wj = hn::Zero(d), cj = hn::Zero(d);
-                    M any = near[0];
-                    for (int q = 0; q < G; ++q) {
-                        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
-                        acc[q] = hn::Add(acc[q], w);
-                        reached[q] += hn::CountTrue(d, near[q]);
-                        wj = hn::MulAdd(psi[q], w, wj);
-                        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
-                        if (q > 0) any = hn::Or(any, near[q]);
-                    }
-                    add_to_lanes(d, any, wj, wall_sum + j);
-                    add_to_lanes(d, any, cj, count + j);
-                });
+                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                    BUOY_LAMBDA_INLINE {
+                        V wj = hn::Zero(d), cj = hn::Zero(d);
+                        M any = near[0];
+                        for (int q = 0; q < G; ++q) {
+                            const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
+                            acc[q] = hn::Add(acc[q], w);
+                            reached[q] += hn::CountTrue(d, near[q]);
+                            wj = hn::MulAdd(psi[q], w, wj);
+                            cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
+                            if (q > 0) any = hn::Or(any, near[q]);
+                        }
+                        add_to_lanes(d, any, wj, wall_sum + j);
+                        add_to_lanes(d, any, cj, count + j);
+                    });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
         finish_boundary_density<Kernels, G>(sets, params, fluid, walls, wall_share, b, fluid_sum,
@@ -374,7 +377,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         ForceSums<decltype(d)> s[G];
         for (int q = 0; q < G; ++q) s[q].clear(d);
         auto visit = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
-                         const V* r2, const V* r, const V* inv_r) {
+                         const V* r2, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
             const V rhoj = hn::LoadU(d, rho + j);
             const V inv_rhoj = reciprocal(d, rhoj);
             const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
@@ -383,6 +386,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             ForceSums<decltype(d)> sj;  // the neighbours' shares
             sj.clear(d);
             M any = pair[0];
+#pragma GCC unroll 4
             for (int q = 0; q < G; ++q) {
                 if (q > 0) any = hn::Or(any, pair[q]);
                 const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
@@ -518,7 +522,7 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b, c.r2_min,
                 [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
-                    const V* r, const V* inv_r) {
+                    const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                     // (dx, dy, dz) = x_b - x_j = -(x_j - x_b): the pressure term is
                     // a_j += psi_b (p_j/rho_j^2 + p_b/rho_b^2) (W'(r) / r) (x_b - x_j).
                     const V inv_rhoj = reciprocal(d, hn::LoadU(d, rho + j));

@@ -20,6 +20,12 @@
 #include "sph/grid.hpp"
 #include "sph/kernel_pairs.hpp"
 
+// A lambda that the compiler must inline where it is called: the neighbour loops' visits,
+// whose per-particle sums then stay in registers across the candidate vectors.
+#ifndef BUOY_LAMBDA_INLINE
+#define BUOY_LAMBDA_INLINE __attribute__((always_inline))
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace buoy {
 namespace HWY_NAMESPACE {
@@ -189,7 +195,7 @@ HWY_INLINE void for_each_near_vector_in(D d, const KernelVectors<D>& k, const Ne
                                         float py, float pz, Visit&& visit) {
     using V = hn::Vec<D>;
     const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
-    for_each_candidate_vector_in(d, runs, [&](size_t j, auto lanes) {
+    for_each_candidate_vector_in(d, runs, [&](size_t j, auto lanes) BUOY_LAMBDA_INLINE {
         const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
         const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
         const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
@@ -262,20 +268,21 @@ HWY_INLINE void for_each_near_vector_of_group(D d, const KernelVectors<D>& k, co
     V vx[G], vy[G], vz[G];
     for (int q = 0; q < G; ++q)
         vx[q] = hn::Set(d, px[q]), vy[q] = hn::Set(d, py[q]), vz[q] = hn::Set(d, pz[q]);
-    for_each_candidate_vector(d, g, cells, px[0], py[0], pz[0], [&](size_t j, auto lanes) {
-        const V xj = hn::LoadU(d, x + j), yj = hn::LoadU(d, y + j), zj = hn::LoadU(d, z + j);
-        V dx[G], dy[G], dz[G], r2[G];
-        M near[G];
-        for (int q = 0; q < G; ++q) {
-            dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
-            r2[q] = squared_norm(dx[q], dy[q], dz[q]);
-            near[q] = hn::And(lanes, hn::Lt(r2[q], k.h2));
-        }
-        M any = near[0];
-        for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
-        if (hn::AllFalse(d, any)) return;
-        visit(j, near, dx, dy, dz, r2);
-    });
+    for_each_candidate_vector(
+        d, g, cells, px[0], py[0], pz[0], [&](size_t j, auto lanes) BUOY_LAMBDA_INLINE {
+            const V xj = hn::LoadU(d, x + j), yj = hn::LoadU(d, y + j), zj = hn::LoadU(d, z + j);
+            V dx[G], dy[G], dz[G], r2[G];
+            M near[G];
+            for (int q = 0; q < G; ++q) {
+                dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
+                r2[q] = squared_norm(dx[q], dy[q], dz[q]);
+                near[q] = hn::And(lanes, hn::Lt(r2[q], k.h2));
+            }
+            M any = near[0];
+            for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
+            if (hn::AllFalse(d, any)) return;
+            visit(j, near, dx, dy, dz, r2);
+        });
 }
 
 // Turns the visit of a pair sum into that of a near-vector walk: visit(j, pair, dx, dy, dz,
@@ -286,7 +293,7 @@ HWY_INLINE auto pair_visit(D d, float r2_min, Visit& visit) {
     using V = hn::Vec<D>;
     using M = hn::Mask<D>;
     return [d, &visit, vmin = hn::Set(d, r2_min)](size_t j, const M* near, const V* dx, const V* dy,
-                                                  const V* dz, const V* r2) {
+                                                  const V* dz, const V* r2) BUOY_LAMBDA_INLINE {
         M pair[G];
         V r[G], inv_r[G];
         for (int q = 0; q < G; ++q) {
@@ -331,7 +338,7 @@ HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D
     for (int q = 0; q < G; ++q)
         vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
     // The vector at start, with lanes[q] the lanes that hold candidates for particle q.
-    auto test = [&](size_t start, const M* lanes) {
+    auto test = [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
         const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
                 zj = hn::LoadU(d, z + start);
         V dx[G], dy[G], dz[G], r2[G];
