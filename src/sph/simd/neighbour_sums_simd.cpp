@@ -341,10 +341,11 @@ ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
 }
 
 // The fluid pairs of one group [i0, i0 + G) with the fluid above it, each pair once: pressure,
-// viscosity, artificial viscosity and colour field. All three accelerations are
-// antisymmetric for equal masses (a_j gets -F_ij), the colour field's terms swap the
-// neighbour's volume m / rho for the particle's own.
-template <class Kernels, int G>
+// viscosity, artificial viscosity and, with Tension (c.tension), the colour field. All three
+// accelerations are antisymmetric for equal masses (a_j gets -F_ij), the colour field's terms
+// swap the neighbour's volume m / rho for the particle's own. Tension is a template argument
+// so that without it the colour field's four sums per particle hold no registers.
+template <class Kernels, int G, bool Tension>
 HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelConstants& kc,
                                       const ForceConstants& c, const FluidState& fluid, size_t i0,
                                       const ForceGroup<G>& group, const PairForceSums& out) {
@@ -414,7 +415,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                 s[q].ax = hn::Add(s[q].ax, fx), sj.ax = hn::Sub(sj.ax, fx);
                 s[q].ay = hn::Add(s[q].ay, fy), sj.ay = hn::Sub(sj.ay, fy);
                 s[q].az = hn::Add(s[q].az, fz), sj.az = hn::Sub(sj.az, fz);
-                if (c.tension) {
+                if constexpr (Tension) {
                     // grad c_i += m/rho_j grad W_ij, grad c_j += m/rho_i grad W_ji = -(...).
                     const V vj = hn::IfThenElseZero(pair[q], hn::Mul(m, inv_rhoj));
                     const V vi = hn::IfThenElseZero(pair[q], volume_i[q]);
@@ -435,7 +436,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             add_to_lanes(d, any, sj.ax, out.ax + j);
             add_to_lanes(d, any, sj.ay, out.ay + j);
             add_to_lanes(d, any, sj.az, out.az + j);
-            if (c.tension) {
+            if constexpr (Tension) {
                 add_to_lanes(d, any, sj.nx, out.nx + j);
                 add_to_lanes(d, any, sj.ny, out.ny + j);
                 add_to_lanes(d, any, sj.nz, out.nz + j);
@@ -449,7 +450,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             out.ax[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ax));
             out.ay[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ay));
             out.az[i] += hn::GetLane(hn::SumOfLanes(d, s[q].az));
-            if (c.tension) {
+            if constexpr (Tension) {
                 out.nx[i] += hn::GetLane(hn::SumOfLanes(d, s[q].nx));
                 out.ny[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ny));
                 out.nz[i] += hn::GetLane(hn::SumOfLanes(d, s[q].nz));
@@ -466,12 +467,21 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
                         size_t end) {
     const ForceConstants c = force_constants(sets, params, fluid);
     const size_t max_group = force_group_limit(c);
-    for_each_cell_group(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(), begin, end,
-                        max_group, [&](size_t first, auto size) {
-                            constexpr int G = decltype(size)::value;
-                            add_fluid_pair_forces<Kernels, G>(sets, params.kernel, c, fluid, first,
-                                                              force_group<G>(fluid, first), out);
-                        });
+    auto pairs = [&](auto tension) {
+        constexpr bool Tension = decltype(tension)::value;
+        constexpr size_t MaxGroup = Tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+        for_each_cell_group<MaxGroup>(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(),
+                                      begin, end, max_group, [&](size_t first, auto size) {
+                                          constexpr int G = decltype(size)::value;
+                                          add_fluid_pair_forces<Kernels, G, Tension>(
+                                              sets, params.kernel, c, fluid, first,
+                                              force_group<G>(fluid, first), out);
+                                      });
+    };
+    if (c.tension)
+        pairs(std::true_type{});
+    else
+        pairs(std::false_type{});
 }
 
 void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,

@@ -230,27 +230,29 @@ constexpr size_t kMaxGroup = 4;
 constexpr size_t kMaxGroup = 1;
 #endif
 
-// Calls f(std::integral_constant<int, n>) for n = 1 ... kMaxGroup.
-template <class F>
+// Calls f(std::integral_constant<int, n>) for n = 1 ... MaxGroup (n at most MaxGroup).
+template <size_t MaxGroup = kMaxGroup, class F>
 HWY_INLINE void with_group_size(size_t n, F&& f) {
-    if constexpr (kMaxGroup >= 4) {
+    if constexpr (MaxGroup >= 4)
         if (n == 4) return f(std::integral_constant<int, 4>{});
+    if constexpr (MaxGroup >= 3)
         if (n == 3) return f(std::integral_constant<int, 3>{});
+    if constexpr (MaxGroup >= 2)
         if (n == 2) return f(std::integral_constant<int, 2>{});
-    }
     f(std::integral_constant<int, 1>{});
 }
 
 // Calls group(first, size) over the particles [begin, end) of a cell-sorted set at x, y, z,
-// in groups of consecutive particles of one query cell, at most max_group each, with size an
-// integral_constant.
-template <class Group>
+// in groups of consecutive particles of one query cell, at most max_group (and MaxGroup)
+// each, with size an integral_constant.
+template <size_t MaxGroup = kMaxGroup, class Group>
 HWY_INLINE void for_each_cell_group(const GridGeometry& g, const float* x, const float* y,
                                     const float* z, size_t begin, size_t end, size_t max_group,
                                     Group&& group) {
+    max_group = std::min(max_group, MaxGroup);
     for (size_t i = begin; i < end;) {
         const size_t n = same_cell_count(g, x, y, z, i, std::min(end, i + max_group));
-        with_group_size(n, [&](auto size) { group(i, size); });
+        with_group_size<MaxGroup>(n, [&](auto size) { group(i, size); });
         i += n;
     }
 }
