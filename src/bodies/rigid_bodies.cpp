@@ -36,11 +36,8 @@ void RigidBodies::place_particles(const GridGeometry& grid) {
     plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_);
     const auto& order = plan_.new_to_old;
     BoundaryParticles& q = sorted_.particles;
-    gather(order, wx_, q.x);
-    gather(order, wy_, q.y);
-    gather(order, wz_, q.z);
-    gather(order, local_psi_, q.psi);
-    gather(order, owner_, sorted_.body);
+    gather(order, gather_pair(wx_, q.x), gather_pair(wy_, q.y), gather_pair(wz_, q.z),
+           gather_pair(local_psi_, q.psi), gather_pair(owner_, sorted_.body));
     const size_t m = order.size();
     q.density.resize(m), q.pressure.resize(m);
     sorted_.vx.resize(m), sorted_.vy.resize(m), sorted_.vz.resize(m);

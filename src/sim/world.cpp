@@ -131,10 +131,8 @@ void sort_boundary(const GridGeometry& grid, BoundaryParticles& b, CellRanges& c
     SortPlan plan;
     plan_cell_sort(grid, b.x, b.y, b.z, plan, cells);
     BoundaryParticles sorted;
-    gather(plan.new_to_old, b.x, sorted.x);
-    gather(plan.new_to_old, b.y, sorted.y);
-    gather(plan.new_to_old, b.z, sorted.z);
-    gather(plan.new_to_old, b.psi, sorted.psi);
+    gather(plan.new_to_old, gather_pair(b.x, sorted.x), gather_pair(b.y, sorted.y),
+           gather_pair(b.z, sorted.z), gather_pair(b.psi, sorted.psi));
     sorted.density.assign(sorted.x.size(), 0.0f);
     sorted.pressure.assign(sorted.x.size(), 0.0f);
     b = std::move(sorted);
@@ -312,13 +310,10 @@ NeighbourSets World::neighbour_sets() const {
 void World::sort_fluid() {
     plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_);
     const auto& order = plan_.new_to_old;
-    gather(order, fluid_.x, scratch_.x);
-    gather(order, fluid_.y, scratch_.y);
-    gather(order, fluid_.z, scratch_.z);
-    gather(order, fluid_.vx, scratch_.vx);
-    gather(order, fluid_.vy, scratch_.vy);
-    gather(order, fluid_.vz, scratch_.vz);
-    gather(order, fluid_.id, scratch_.id);
+    gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
+           gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
+           gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
+           gather_pair(fluid_.id, scratch_.id));
     std::swap(fluid_.x, scratch_.x);
     std::swap(fluid_.y, scratch_.y);
     std::swap(fluid_.z, scratch_.z);
@@ -330,13 +325,12 @@ void World::sort_fluid() {
     if (def_.solver.is_dfsph()) {
         // The solvers' kappa travel with their particles (warm start); alpha is recomputed.
         dfsph_.resize(plan_.keys.size());
-        for (auto [carried, buffer] :
-             {std::pair{&dfsph_.kappa_density, &scratch_.kappa_density},
-              std::pair{&dfsph_.kappa_divergence, &scratch_.kappa_divergence},
-              std::pair{&dfsph_.applied, &scratch_.applied}}) {
-            gather(order, *carried, *buffer);
-            std::swap(*carried, *buffer);
-        }
+        gather(order, gather_pair(dfsph_.kappa_density, scratch_.kappa_density),
+               gather_pair(dfsph_.kappa_divergence, scratch_.kappa_divergence),
+               gather_pair(dfsph_.applied, scratch_.applied));
+        std::swap(dfsph_.kappa_density, scratch_.kappa_density);
+        std::swap(dfsph_.kappa_divergence, scratch_.kappa_divergence);
+        std::swap(dfsph_.applied, scratch_.applied);
         dfsph_.resize(order.size());
     }
     stats_.particles_lost += long(plan_.removed);

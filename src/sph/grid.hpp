@@ -84,15 +84,34 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges);
 
-// out[i] = in[plan.new_to_old[i]] for every kept particle.
+// One array to gather: out[i] = in[new_to_old[i]].
+template <class T>
+struct GatherPair {
+    const std::vector<T>* in;
+    std::vector<T>* out;
+};
+template <class T>
+GatherPair<T> gather_pair(const std::vector<T>& in, std::vector<T>& out) {
+    return {&in, &out};
+}
+
+// out[i] = in[new_to_old[i]] for every kept particle, for each (in, out) pair, in one pass over
+// the order (one OpenMP region for all the arrays of a set).
+template <class... T>
+void gather(const std::vector<uint32_t>& new_to_old, GatherPair<T>... arrays) {
+    const long n = long(new_to_old.size());
+    (arrays.out->resize(size_t(n)), ...);
+    // A small set (a body's particles) on one thread: the team costs more than it saves.
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (long i = 0; i < n; ++i) {
+        const uint32_t from = new_to_old[size_t(i)];
+        (((*arrays.out)[size_t(i)] = (*arrays.in)[from]), ...);
+    }
+}
 template <class T>
 void gather(const std::vector<uint32_t>& new_to_old, const std::vector<T>& in,
             std::vector<T>& out) {
-    const long n = long(new_to_old.size());
-    out.resize(size_t(n));
-    // A small set (a body's particles) on one thread: the team costs more than it saves.
-#pragma omp parallel for schedule(static) if (n > 4096)
-    for (long i = 0; i < n; ++i) out[size_t(i)] = in[new_to_old[size_t(i)]];
+    gather(new_to_old, gather_pair(in, out));
 }
 
 // The up to 9 contiguous index ranges (columns of 2 z_split + 1 z-cells) that cover the

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
@@ -704,9 +705,17 @@ class Scratch {
     std::array<std::vector<float>, 4> own_;
 };
 
-void fill_zero(float* a, size_t n) {
+// a[i] = 0 for i < n in each of the arrays given (null ones skipped), in one OpenMP region.
+void fill_zero(std::initializer_list<float*> arrays, size_t n) {
+    std::array<float*, 8> a{};
+    size_t count = 0;
+    for (float* p : arrays)
+        if (p && count < a.size()) a[count++] = p;
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < long(n); ++i) a[i] = 0.0f;
+    for (long b = 0; b < long((n + kSimdBlock - 1) / kSimdBlock); ++b) {
+        const size_t begin = size_t(b) * kSimdBlock, end = std::min(n, begin + kSimdBlock);
+        for (size_t k = 0; k < count; ++k) std::fill(a[k] + begin, a[k] + end, 0.0f);
+    }
 }
 
 // The walls' and the bodies' shares of the accelerations, added to sums by each set's particles
@@ -745,8 +754,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     float* pair_sum = fluid.density.data();
     float* pair_count = scratch[0];
     float* wall_sum = walls ? scratch[1] : nullptr;
-    for (float* a : {pair_sum, pair_count, wall_sum})
-        if (a) fill_zero(a, n);
+    fill_zero({pair_sum, pair_count, wall_sum}, n);
     for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
         (sets, params, fluid, pair_sum, pair_count, begin, end);
@@ -796,8 +804,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
     if (tension)
         sums.nx = scratch[0], sums.ny = scratch[1], sums.nz = scratch[2], sums.lap = scratch[3];
-    for (float* a : {sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap})
-        if (a) fill_zero(a, n);
+    fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap}, n);
     for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
     });
