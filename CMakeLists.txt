@@ -38,6 +38,9 @@ if(BUOY_SANITIZE)
   # suite several times slower; -O1 keeps every check and the stack traces usable.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1)
   add_link_options(-fsanitize=address,undefined)
+  # The neighbour loops' forced inlining (BUOY_LAMBDA_INLINE) is for speed; instrumented, it
+  # took the SIMD sums' compile from 3.4 to 7.5 minutes. The checks do not need it.
+  add_compile_definitions(BUOY_LAMBDA_INLINE=)
 endif()
 
 file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
