@@ -388,7 +388,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             ForceSums<decltype(d)> sj;  // the neighbours' shares
             sj.clear(d);
             M any = pair[0];
-#pragma GCC unroll 4
+#pragma GCC unroll 4  // the group's particles one after the other, no loop counter
             for (int q = 0; q < G; ++q) {
                 if (q > 0) any = hn::Or(any, pair[q]);
                 const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
@@ -708,9 +708,10 @@ class Scratch {
 // a[i] = 0 for i < n in each of the arrays given (null ones skipped), in one OpenMP region.
 void fill_zero(std::initializer_list<float*> arrays, size_t n) {
     std::array<float*, 8> a{};
+    if (arrays.size() > a.size()) throw std::logic_error("fill_zero: more than 8 arrays");
     size_t count = 0;
     for (float* p : arrays)
-        if (p && count < a.size()) a[count++] = p;
+        if (p) a[count++] = p;
 #pragma omp parallel for schedule(static)
     for (long b = 0; b < long((n + kSimdBlock - 1) / kSimdBlock); ++b) {
         const size_t begin = size_t(b) * kSimdBlock, end = std::min(n, begin + kSimdBlock);
