@@ -2,15 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <set>
+#include <thread>
 #include <vector>
 
+#include <omp.h>
 #include <glm/vec3.hpp>
 
 #include "sph/grid.hpp"
+#include "sph/simd/particle_blocks.hpp"
 
 namespace buoy {
 namespace {
@@ -310,6 +314,58 @@ TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
     EXPECT_GT(grouped, sx.size() / 2);  // about 2.5 particles per cell here
     // A bound on the group is respected.
     EXPECT_LE(same_cell_count(g, sx.data(), sy.data(), sz.data(), 0, 2), 2u);
+}
+
+// The column passes' schedule (sph/simd/particle_blocks.hpp): each x-column holding particles
+// is visited once, and the columns that write into the same particles (closer than the number
+// of phases) do so in phase order, the same order on any number of threads. Each visit here
+// writes as the passes do: into its own column and the next (2 phases: the fluid pairs) or
+// into the columns beside it (3 phases: the walls), and takes a moment, so that threads overlap.
+TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
+    const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
+    ASSERT_EQ(g.nx, 13);
+    const long nx = g.nx, per_column = long(g.ny) * long(g.nz);
+    CellRanges cells;
+    cells.start.assign(g.cell_count() + 1, 0);
+    uint32_t total = 0;
+    for (long c = 0; c < nx; ++c)
+        for (long k = 0; k < per_column; ++k) {
+            cells.start[size_t(c * per_column + k)] = total;
+            total += c == 6 ? 0 : 3;  // column 6 is empty
+        }
+    cells.start.back() = total;
+    const int threads_before = omp_get_max_threads();
+    for (const int phases : {2, 3}) {
+        std::vector<std::vector<long>> reference;
+        for (const int threads : {1, 2, 4}) {
+            omp_set_num_threads(threads);
+            std::vector<std::vector<long>> writers(
+                static_cast<size_t>(nx));  // who wrote into each column
+            std::vector<int> visits(size_t(nx), 0);
+            for_each_column_in_phases(g, cells, phases, [&](size_t begin, size_t end, long c) {
+                EXPECT_EQ(begin, size_t(column_start(g, cells, c)));
+                EXPECT_EQ(end, size_t(column_start(g, cells, c + 1)));
+                ++visits[size_t(c)];
+                for (long t = std::max(0L, c - (phases - 2)); t <= std::min(nx - 1, c + 1); ++t) {
+                    writers[size_t(t)].push_back(c);
+                    std::this_thread::sleep_for(std::chrono::microseconds(200));
+                }
+            });
+            for (long c = 0; c < nx; ++c) {
+                EXPECT_EQ(visits[size_t(c)], c == 6 ? 0 : 1) << "column " << c;
+                const std::vector<long>& w = writers[size_t(c)];
+                for (size_t k = 1; k < w.size(); ++k)
+                    EXPECT_LT(w[k - 1] % phases, w[k] % phases)
+                        << phases << " phases, " << threads << " threads: column " << c
+                        << " written by " << w[k - 1] << " then " << w[k];
+            }
+            if (threads == 1)
+                reference = writers;
+            else
+                EXPECT_EQ(writers, reference) << phases << " phases, " << threads << " threads";
+        }
+    }
+    omp_set_num_threads(threads_before);
 }
 
 }  // namespace
