@@ -321,8 +321,8 @@ ForceConstants force_constants(const NeighbourSets& sets, const FluidParams& par
 
 // The largest cell group of the force sums: with surface tension a particle has 7 sums, not
 // 3, and groups of 2 keep them in registers.
-size_t force_group_limit(const ForceConstants& c) {
-    return c.tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+constexpr size_t force_group_limit(bool tension) {
+    return tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
 }
 
 // A group of G particles of one query cell from `first`, as the force sums take it.
@@ -467,12 +467,11 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
                         const FluidState& fluid, const PairForceSums& out, size_t begin,
                         size_t end) {
     const ForceConstants c = force_constants(sets, params, fluid);
-    const size_t max_group = force_group_limit(c);
     auto pairs = [&](auto tension) {
         constexpr bool Tension = decltype(tension)::value;
-        constexpr size_t MaxGroup = Tension ? std::min<size_t>(2, kMaxGroup) : kMaxGroup;
+        constexpr size_t MaxGroup = force_group_limit(Tension);
         for_each_cell_group<MaxGroup>(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                                      begin, end, max_group, [&](size_t first, auto size) {
+                                      begin, end, MaxGroup, [&](size_t first, auto size) {
                                           constexpr int G = decltype(size)::value;
                                           add_fluid_pair_forces<Kernels, G, Tension>(
                                               sets, params.kernel, c, fluid, first,
@@ -609,7 +608,7 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
     const ForceConstants c = force_constants(sets, params, fluid);
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
-    const size_t max_group = force_group_limit(c);
+    const size_t max_group = force_group_limit(c.tension);
     if (!c.tension) {  // gravity alone
         for (size_t i = begin; i < end; ++i) {
             fluid.ax[i] = sums.ax[i] + params.gravity.x;
