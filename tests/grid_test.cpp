@@ -38,9 +38,7 @@ void expect_same_as_brute_force(const Cloud& c, const GridGeometry& g, float h,
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
     EXPECT_EQ(plan.removed, expected_removed);
     std::vector<float> sx, sy, sz;
-    gather(plan.new_to_old, c.x, sx);
-    gather(plan.new_to_old, c.y, sy);
-    gather(plan.new_to_old, c.z, sz);
+    gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     ASSERT_EQ(cells.start.back(), sx.size());
 
     const float h2 = h * h;
@@ -197,9 +195,7 @@ TEST(Grid, QueriesAroundASmallSetMatchBruteForce) {
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
     ASSERT_TRUE(cells.window);  // the small-set sort
     std::vector<float> sx, sy, sz;
-    gather(plan.new_to_old, c.x, sx);
-    gather(plan.new_to_old, c.y, sy);
-    gather(plan.new_to_old, c.z, sz);
+    gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     size_t queries_with_neighbours = 0;
     for (float qx = 0.01f; qx < 1.0f; qx += 0.023f)
         for (float qy = 0.01f; qy < 1.0f; qy += 0.031f)
@@ -284,9 +280,7 @@ TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
     CellRanges cells;
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
     std::vector<float> sx, sy, sz;
-    gather(plan.new_to_old, c.x, sx);
-    gather(plan.new_to_old, c.y, sy);
-    gather(plan.new_to_old, c.z, sz);
+    gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     auto runs_equal = [](const NeighbourRuns& a, const NeighbourRuns& b) {
         if (a.count != b.count) return false;
         for (int r = 0; r < a.count; ++r)

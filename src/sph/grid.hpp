@@ -108,11 +108,6 @@ void gather(const std::vector<uint32_t>& new_to_old, GatherPair<T>... arrays) {
         (((*arrays.out)[size_t(i)] = (*arrays.in)[from]), ...);
     }
 }
-template <class T>
-void gather(const std::vector<uint32_t>& new_to_old, const std::vector<T>& in,
-            std::vector<T>& out) {
-    gather(new_to_old, gather_pair(in, out));
-}
 
 // The up to 9 contiguous index ranges (columns of 2 z_split + 1 z-cells) that cover the
 // cells within one support radius of the cell containing (px, py, pz), empty ones left out;
