@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "scene/mesh_shape.hpp"
@@ -264,7 +265,16 @@ void check_mesh_box_like_box(const std::string& method) {
     // The same box as a primitive and as an OBJ mesh, let go in still water: the same
     // boundary lattice, so the same fluid force and motion (to float rounding). Placed off
     // the fluid lattice, so that no fluid point lies exactly half a spacing from a face
-    // (where float rounding would decide whether it is created).
+    // (where float rounding would decide whether it is created). The speed compared is the
+    // mean over the last 50 ms: under impulse coupling the instantaneous one jumps with each
+    // step's contacts, by 3 % between float roundings of the same primitive box (-0.1743,
+    // -0.1771 and -0.1794 m/s at 0.25 s for three orders of the same sums), more than the
+    // 2 % this test allows for the mesh's own rounding.
+    struct Motion {
+        BodyState end;
+        double mean_vy;
+        size_t sampled;
+    };
     auto run = [&](const std::string& shape) {
         World w = world_from(R"({
           "solver": {"particle_spacing": 0.025, "speed_of_sound": 20, "viscosity": 0.05},
@@ -276,17 +286,25 @@ void check_mesh_box_like_box(const std::string& method) {
           "coupling": {"method": ")" +
                              method + R"("}
         })");
+        run_until(w, 0.2);
+        const double y0 = w.bodies().state(0).position.y;
         run_until(w, 0.25);
-        return std::make_pair(w.bodies().state(0), w.bodies().sampled_particles());
+        const BodyState end = w.bodies().state(0);
+        return Motion{end, (double(end.position.y) - y0) / 0.05, w.bodies().sampled_particles()};
     };
-    const auto [primitive, n_box] = run(R"("shape": "box", "size": [0.15, 0.075, 0.15])");
-    const auto [mesh, n_mesh] =
+    const Motion primitive = run(R"("shape": "box", "size": [0.15, 0.075, 0.15])");
+    const Motion mesh =
         run(R"("shape": "mesh", "mesh": ")" BUOY_SOURCE_DIR R"(/tests/data/box_150x75x150.obj")");
-    EXPECT_EQ(n_box, n_mesh);                          // (none for impulse coupling)
-    EXPECT_LT(primitive.position.y, 0.165f - 0.005f);  // it did move (down into the water)
-    EXPECT_NEAR(mesh.position.y, primitive.position.y, 1e-4);
-    EXPECT_NEAR(mesh.velocity.y, primitive.velocity.y,
-                0.02 * std::abs(primitive.velocity.y) + 1e-4);
+    std::printf(
+        "%s coupling: primitive box y %.5f m, mean vy %.4f m/s; mesh box y %.5f m, "
+        "mean vy %.4f m/s\n",
+        method.c_str(), primitive.end.position.y, primitive.mean_vy, mesh.end.position.y,
+        mesh.mean_vy);
+    EXPECT_EQ(primitive.sampled, mesh.sampled);            // (none for impulse coupling)
+    EXPECT_LT(primitive.end.position.y, 0.165f - 0.005f);  // it did move (down into the water)
+    EXPECT_LT(primitive.mean_vy, -0.05);                   // and still sinks
+    EXPECT_NEAR(mesh.end.position.y, primitive.end.position.y, 1e-4);
+    EXPECT_NEAR(mesh.mean_vy, primitive.mean_vy, 0.02 * std::abs(primitive.mean_vy) + 1e-4);
 }
 
 TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBoxPressureCoupling) {

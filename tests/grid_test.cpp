@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -357,6 +358,73 @@ TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
                 reference = writers;
             else
                 EXPECT_EQ(writers, reference) << phases << " phases, " << threads << " threads";
+        }
+    }
+    omp_set_num_threads(threads_before);
+}
+
+// Passes in one schedule (for_each_column_of_passes): the fluid pairs' pass (2 phases, into
+// its own sums) runs beside the walls' (3 phases, into theirs), and the bodies' pass follows
+// the walls' (into the same sums): every column of each pass once, and within the walls'
+// sums each column written by the walls' columns in phase order, then by the bodies' in phase
+// order, the same on 1, 2 and 4 threads.
+TEST(ColumnPhases, AFollowingPassWritesAfterThePassBeforeItOnAnyThreadCount) {
+    const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
+    ASSERT_EQ(g.nx, 13);
+    const long nx = g.nx, per_column = long(g.ny) * long(g.nz);
+    auto ranges = [&](long empty) {
+        CellRanges cells;
+        cells.start.assign(g.cell_count() + 1, 0);
+        uint32_t total = 0;
+        for (long c = 0; c < nx; ++c)
+            for (long k = 0; k < per_column; ++k) {
+                cells.start[size_t(c * per_column + k)] = total;
+                total += c == empty ? 0 : 2;
+            }
+        cells.start.back() = total;
+        return cells;
+    };
+    const CellRanges fluid = ranges(6), walls = ranges(-1), bodies = ranges(3);
+    const int threads_before = omp_get_max_threads();
+    using Writes = std::vector<std::vector<std::pair<int, long>>>;  // (pass, column) per column
+    Writes fluid_reference, boundary_reference;
+    for (const int threads : {1, 2, 4}) {
+        omp_set_num_threads(threads);
+        Writes fluid_sums(static_cast<size_t>(nx)), boundary_sums(static_cast<size_t>(nx));
+        std::vector<int> visits(size_t(3 * nx), 0);
+        auto writer = [&](int pass, Writes& sums, long from, long to) {
+            return [&, pass, from, to](size_t, size_t, long c) {
+                ++visits[size_t(pass * nx + c)];
+                for (long t = std::max(0L, c + from); t <= std::min(nx - 1, c + to); ++t) {
+                    sums[size_t(t)].emplace_back(pass, c);
+                    std::this_thread::sleep_for(std::chrono::microseconds(200));
+                }
+            };
+        };
+        for_each_column_of_passes(g, column_pass(fluid, 2, writer(0, fluid_sums, 0, 1)),
+                                  column_pass(walls, 3, writer(1, boundary_sums, -1, 1)),
+                                  column_pass(bodies, 3, writer(2, boundary_sums, -1, 1), true));
+        for (long c = 0; c < nx; ++c) {
+            EXPECT_EQ(visits[size_t(c)], c == 6 ? 0 : 1) << "fluid column " << c;
+            EXPECT_EQ(visits[size_t(nx + c)], 1) << "wall column " << c;
+            EXPECT_EQ(visits[size_t(2 * nx + c)], c == 3 ? 0 : 1) << "body column " << c;
+            const auto& f = fluid_sums[size_t(c)];
+            for (size_t k = 1; k < f.size(); ++k)
+                EXPECT_LT(f[k - 1].second % 2, f[k].second % 2) << threads << " threads";
+            const auto& w = boundary_sums[size_t(c)];
+            for (size_t k = 1; k < w.size(); ++k) {
+                const auto [pass0, c0] = w[k - 1];
+                const auto [pass1, c1] = w[k];
+                EXPECT_TRUE(pass0 < pass1 || (pass0 == pass1 && c0 % 3 < c1 % 3))
+                    << threads << " threads: column " << c << " written by pass " << pass0
+                    << " column " << c0 << ", then by pass " << pass1 << " column " << c1;
+            }
+        }
+        if (threads == 1) {
+            fluid_reference = fluid_sums, boundary_reference = boundary_sums;
+        } else {
+            EXPECT_EQ(fluid_sums, fluid_reference) << threads << " threads";
+            EXPECT_EQ(boundary_sums, boundary_reference) << threads << " threads";
         }
     }
     omp_set_num_threads(threads_before);

@@ -96,9 +96,11 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
         def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
             ? double(DfsphState::Walls::bytes_per_particle) + 0.5 * pair_bytes
             : 0.0;
-    const double bytes = fluid * (double(kBytesPerFluidParticle) + dfsph_bytes) +
-                         boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) +
-                         cells * 4.0 * double(1 + omp_get_max_threads());
+    const double bytes =
+        fluid *
+            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + dfsph_bytes) +
+        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) +
+        cells * 4.0 * double(1 + omp_get_max_threads());
     const double available = available_memory_bytes();
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
@@ -301,9 +303,13 @@ NeighbourSets World::neighbour_sets() const {
                        &bodies_->particles(),
                        &bodies_->cells(),
                        def_.coupling.slip == Slip::NoSlip};
-    sets.scratch = {scratch_.x.data(), scratch_.y.data(), scratch_.z.data(), scratch_.vx.data()};
-    sets.scratch_size =
-        std::min({scratch_.x.size(), scratch_.y.size(), scratch_.z.size(), scratch_.vx.size()});
+    // The force sums take 3 arrays, 7 with surface tension.
+    if (params_.surface_tension > 0.0f) scratch_.spare.resize(fluid_.size());
+    sets.scratch = {scratch_.x.data(),    scratch_.y.data(),  scratch_.z.data(),
+                    scratch_.vx.data(),   scratch_.vy.data(), scratch_.vz.data(),
+                    scratch_.spare.data()};
+    sets.scratch_size = std::min({scratch_.x.size(), scratch_.y.size(), scratch_.z.size(),
+                                  scratch_.vx.size(), scratch_.vy.size(), scratch_.vz.size()});
     return sets;
 }
 

@@ -25,10 +25,13 @@ class SimulationBlowUp : public std::runtime_error {
 };
 
 // Memory a World holds per particle: for a fluid particle its state, the re-sort buffers (6
-// floats and the id) and the sort plan (key and order); for a wall particle its position,
-// psi, density, pressure and own share of density. Used by the memory check and reported by `buoy
-// bench`.
+// floats and the id), the sort plan (key and order) and, with surface tension, a spare scratch
+// float; for a wall particle its position, psi, density, pressure and own share of density.
+// Used by the memory check and reported by `buoy bench`.
 constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 2 * 4;
+constexpr size_t bytes_per_fluid_particle(bool surface_tension) {
+    return kBytesPerFluidParticle + (surface_tension ? 4 : 0);
+}
 constexpr size_t kBytesPerWallParticle = 7 * 4;
 
 // z-cells per support radius of the neighbour grid (grid.hpp): measured fastest for the
@@ -132,6 +135,7 @@ class World {
         std::vector<float> x, y, z, vx, vy, vz;
         std::vector<uint32_t> id;
         std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only
+        std::vector<float> spare;  // with surface tension: the force sums' 7th array
     } scratch_;
     DfsphState dfsph_;  // DFSPH only
     BoundaryParticles boundary_;

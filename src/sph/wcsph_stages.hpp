@@ -22,7 +22,7 @@ struct NeighbourSets {
     // Float arrays of at least scratch_size elements that the SIMD sums may overwrite (the
     // world lends its re-sort buffers, idle between two sorts); where they are absent or too
     // small for the fluid, the sums allocate their own.
-    std::array<float*, 4> scratch{};
+    std::array<float*, 7> scratch{};
     size_t scratch_size = 0;
 
     bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }

@@ -97,7 +97,7 @@ int bench_command(const BenchOptions& o) {
                                double(fluid);
         }
         const double bytes_per_particle =
-            double(kBytesPerFluidParticle) + dfsph_bytes +
+            double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + dfsph_bytes +
             (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
 
         nlohmann::ordered_json j;

@@ -27,10 +27,12 @@
 namespace buoy {
 
 // Per-particle accumulators of the symmetric fluid force sums: acceleration, and the colour
-// field's gradient and Laplacian (null without surface tension).
+// field's gradient and Laplacian (null without surface tension); the walls' and bodies'
+// accelerations where they are summed apart (null where they add into ax, ay, az).
 struct PairForceSums {
     float *ax, *ay, *az;
     float *nx = nullptr, *ny = nullptr, *nz = nullptr, *lap = nullptr;
+    float *boundary_ax = nullptr, *boundary_ay = nullptr, *boundary_az = nullptr;
 };
 
 }  // namespace buoy
@@ -159,12 +161,12 @@ HWY_INLINE void finish_boundary_density(const NeighbourSets& sets, const FluidPa
 
 // rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
 // for the particles [begin, end); fluid.density holds pair_sum_i on entry. With wall_sum the
-// walls' shares and neighbours are in wall_sum and pair_count already (the wall pass), and
+// walls' shares and neighbours are in wall_sum and wall_count already (the wall pass), and
 // with bodies_done the bodies' too (the bodies' pass).
 template <class Kernels>
 void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                   const float* pair_count, const float* wall_sum, bool bodies_done, size_t begin,
-                   size_t end) {
+                   const float* pair_count, const float* wall_sum, const float* wall_count,
+                   bool bodies_done, size_t begin, size_t end) {
     const KernelConstants& k = params.kernel;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
@@ -177,7 +179,8 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
     if (wall_sum && !body) {  // nothing left to walk: one particle at a time, no groups
         for (size_t p = begin; p < end; ++p) {
             fluid.density[p] = fluid.mass * (self + fluid.density[p]) + wall_sum[p];
-            fluid.neighbours[p] = uint16_t(std::min<size_t>(size_t(pair_count[p]), 65535));
+            fluid.neighbours[p] =
+                uint16_t(std::min<size_t>(size_t(pair_count[p] + wall_count[p]), 65535));
         }
         return;
     }
@@ -186,7 +189,9 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
         float boundary_sum[G] = {};
         size_t count[G] = {};
         if (wall_sum)
-            for (int q = 0; q < G; ++q) boundary_sum[q] = wall_sum[i + size_t(q)];
+            for (int q = 0; q < G; ++q)
+                boundary_sum[q] = wall_sum[i + size_t(q)],
+                count[q] = size_t(wall_count[i + size_t(q)]);
         else
             add_density_over_set<Kernels, G>(
                 sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(), walls.z.data(),
@@ -205,11 +210,11 @@ void density_block(const NeighbourSets& sets, const FluidParams& params, FluidSt
 }
 
 void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  const float* pair_count, const float* wall_sum, bool bodies_done, size_t begin,
-                  size_t end) {
+                  const float* pair_count, const float* wall_sum, const float* wall_count,
+                  bool bodies_done, size_t begin, size_t end) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, bodies_done,
-                                         begin, end);
+        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, wall_count,
+                                         bodies_done, begin, end);
     });
 }
 
@@ -609,12 +614,20 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
     const float sigma = params.surface_tension;
     const float threshold2 = params.surface_threshold * params.surface_threshold;
     const size_t max_group = force_group_limit(c.tension);
+    const bool apart = sums.boundary_ax != nullptr;
     if (!c.tension) {  // gravity alone
-        for (size_t i = begin; i < end; ++i) {
-            fluid.ax[i] = sums.ax[i] + params.gravity.x;
-            fluid.ay[i] = sums.ay[i] + params.gravity.y;
-            fluid.az[i] = sums.az[i] + params.gravity.z;
-        }
+        if (apart)
+            for (size_t i = begin; i < end; ++i) {
+                fluid.ax[i] = sums.ax[i] + sums.boundary_ax[i] + params.gravity.x;
+                fluid.ay[i] = sums.ay[i] + sums.boundary_ay[i] + params.gravity.y;
+                fluid.az[i] = sums.az[i] + sums.boundary_az[i] + params.gravity.z;
+            }
+        else
+            for (size_t i = begin; i < end; ++i) {
+                fluid.ax[i] = sums.ax[i] + params.gravity.x;
+                fluid.ay[i] = sums.ay[i] + params.gravity.y;
+                fluid.az[i] = sums.az[i] + params.gravity.z;
+            }
         return;
     }
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
@@ -626,6 +639,9 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
         for (int q = 0; q < G; ++q) {
             const size_t i = first + size_t(q);
             s[q][0] = sums.ax[i], s[q][1] = sums.ay[i], s[q][2] = sums.az[i];
+            if (apart)
+                s[q][0] += sums.boundary_ax[i], s[q][1] += sums.boundary_ay[i],
+                    s[q][2] += sums.boundary_az[i];
             for (int n = 3; n < 7; ++n) s[q][n] = 0.0f;
             if (c.tension) {
                 s[q][3] = sums.nx[i], s[q][4] = sums.ny[i], s[q][5] = sums.nz[i];
@@ -700,14 +716,14 @@ class Scratch {
     float* operator[](int a) const { return arrays_[size_t(a)]; }
 
   private:
-    std::array<float*, 4> arrays_{};
-    std::array<std::vector<float>, 4> own_;
+    std::array<float*, 7> arrays_{};
+    std::array<std::vector<float>, 7> own_;
 };
 
 // a[i] = 0 for i < n in each of the arrays given (null ones skipped), in one OpenMP region.
 void fill_zero(std::initializer_list<float*> arrays, size_t n) {
-    std::array<float*, 8> a{};
-    if (arrays.size() > a.size()) throw std::logic_error("fill_zero: more than 8 arrays");
+    std::array<float*, 12> a{};
+    if (arrays.size() > a.size()) throw std::logic_error("fill_zero: more than 12 arrays");
     size_t count = 0;
     for (float* p : arrays)
         if (p) a[count++] = p;
@@ -718,24 +734,40 @@ void fill_zero(std::initializer_list<float*> arrays, size_t n) {
     }
 }
 
-// The walls' and the bodies' shares of the accelerations, added to sums by each set's particles
-// in three phases of x-columns (a boundary particle writes into the fluid's columns beside its
-// own, as in the walls' density pass), so that every fluid particle receives them in an order
-// fixed by the grid. Without pressure, free-slip boundaries add nothing.
-void add_boundary_forces(const NeighbourSets& sets, const FluidParams& params,
-                         const FluidState& fluid, const PairForceSums& sums, bool pressure) {
-    for (const bool bodies : {false, true}) {
-        const bool no_slip = bodies ? sets.body_no_slip : params.no_slip;
-        if (!pressure && !no_slip) continue;
-        if (bodies && !sets.has_bodies()) continue;
-        const CellRanges& cells = bodies ? *sets.body_cells : sets.boundary_cells;
-        if ((bodies ? sets.bodies->particles.size() : sets.boundary.size()) == 0) continue;
-        for_each_column_in_phases(sets.grid, cells, 3, [&](size_t begin, size_t end, long c) {
-            if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
-            HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
-            (sets, params, pressure, bodies, fluid, sums, begin, end);
-        });
-    }
+// Runs the `leading` column passes and those of the walls' and the bodies' shares of the
+// accelerations in one schedule. The boundary particles add their shares to out's
+// boundary arrays (or, where null, to ax, ay, az) in three phases of x-columns (a boundary
+// particle writes into the fluid's columns beside its own, as in the walls' density pass), the
+// bodies after the walls, so that every fluid particle receives them in an order fixed by the
+// grid. Without pressure, free-slip boundaries add nothing.
+template <class... Leading>
+void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& params,
+                              const FluidState& fluid, const PairForceSums& sums, bool pressure,
+                              ColumnPass<Leading>... leading) {
+    PairForceSums out = sums;
+    if (sums.boundary_ax)
+        out.ax = sums.boundary_ax, out.ay = sums.boundary_ay, out.az = sums.boundary_az;
+    auto boundary = [&](bool bodies, bool follows) {
+        return column_pass(
+            bodies ? *sets.body_cells : sets.boundary_cells, 3,
+            [&, bodies](size_t begin, size_t end, long c) {
+                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
+                HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
+                (sets, params, pressure, bodies, fluid, out, begin, end);
+            },
+            follows);
+    };
+    const bool walls = (pressure || params.no_slip) && sets.boundary.size() > 0;
+    const bool bodies = (pressure || sets.body_no_slip) && sets.has_bodies();
+    if (walls && bodies)
+        for_each_column_of_passes(sets.grid, leading..., boundary(false, false),
+                                  boundary(true, true));
+    else if (walls)
+        for_each_column_of_passes(sets.grid, leading..., boundary(false, false));
+    else if (bodies)
+        for_each_column_of_passes(sets.grid, leading..., boundary(true, false));
+    else if constexpr (sizeof...(Leading) > 0)
+        for_each_column_of_passes(sets.grid, leading...);
 }
 
 }  // namespace
@@ -750,45 +782,52 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                       BoundaryParticles* bodies) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
-    const Scratch scratch(sets, n, walls ? 2 : 1);
+    const Scratch scratch(sets, n, walls ? 3 : 1);
     float* pair_sum = fluid.density.data();
     float* pair_count = scratch[0];
+    // The walls and bodies sum into arrays of their own, so that their pass runs beside the
+    // fluid pairs' (the counts are whole numbers: their sum is exact in any order).
     float* wall_sum = walls ? scratch[1] : nullptr;
-    fill_zero({pair_sum, pair_count, wall_sum}, n);
-    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
+    float* wall_count = walls ? scratch[2] : nullptr;
+    fill_zero({pair_sum, pair_count, wall_sum, wall_count}, n);
+    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
         (sets, params, fluid, pair_sum, pair_count, begin, end);
     });
-    if (walls)
-        for_each_column_in_phases(
-            sets.grid, sets.boundary_cells, 3, [&](size_t begin, size_t end, long c) {
-                // A wall's fluid neighbours lie in its x-column or the two beside it. Without
-                // any there (most of a tank at first), its density is rest density.
+    // A boundary particle's fluid neighbours lie in its x-column or the two beside it. Without
+    // any there (most of a tank at first), its density is rest density.
+    auto boundary_pass = [&](const CellRanges& cells, BoundaryParticles& particles,
+                             const float* own_share, bool follows) {
+        BoundaryParticles* set = &particles;
+        return column_pass(
+            cells, 3,
+            [&, set, own_share](size_t begin, size_t end, long c) {
                 if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
-                    std::fill(walls->density.begin() + long(begin),
-                              walls->density.begin() + long(end), params.rest_density);
+                    std::fill(set->density.begin() + long(begin), set->density.begin() + long(end),
+                              params.rest_density);
                     return;
                 }
                 HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
-                (sets, params, fluid, *walls, wall_share, wall_sum, pair_count, begin, end);
-            });
-    // The bodies' particles likewise (their walls' share is summed: they move), after the
-    // walls, so that each fluid particle adds its shares in an order fixed by the grid.
+                (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end);
+            },
+            follows);
+    };
+    // The bodies' particles (their walls' share is summed: they move) add into the walls'
+    // sums after the walls, so that each fluid particle adds its shares in an order fixed by
+    // the grid.
     const bool bodies_done = walls && bodies && sets.has_bodies();
     if (bodies_done)
-        for_each_column_in_phases(
-            sets.grid, *sets.body_cells, 3, [&](size_t begin, size_t end, long c) {
-                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
-                    std::fill(bodies->density.begin() + long(begin),
-                              bodies->density.begin() + long(end), params.rest_density);
-                    return;
-                }
-                HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
-                (sets, params, fluid, *bodies, nullptr, wall_sum, pair_count, begin, end);
-            });
+        for_each_column_of_passes(sets.grid, fluid_pairs,
+                                  boundary_pass(sets.boundary_cells, *walls, wall_share, false),
+                                  boundary_pass(*sets.body_cells, *bodies, nullptr, true));
+    else if (walls)
+        for_each_column_of_passes(sets.grid, fluid_pairs,
+                                  boundary_pass(sets.boundary_cells, *walls, wall_share, false));
+    else
+        for_each_column_of_passes(sets.grid, fluid_pairs);
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)
-        (sets, params, fluid, pair_count, wall_sum, bodies_done, begin, end);
+        (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);
     });
 }
 
@@ -800,15 +839,20 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     simd_dispatched_target();
     const size_t n = fluid.size();
     const bool tension = params.surface_tension > 0.0f;
-    const Scratch scratch(sets, n, tension ? 4 : 0);
+    const Scratch scratch(sets, n, tension ? 7 : 3);
     PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
     if (tension)
-        sums.nx = scratch[0], sums.ny = scratch[1], sums.nz = scratch[2], sums.lap = scratch[3];
-    fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap}, n);
-    for_each_column_in_phases(sets.grid, sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
-        HWY_DYNAMIC_DISPATCH(PairForcesColumn)(sets, params, fluid, sums, begin, end);
-    });
-    add_boundary_forces(sets, params, fluid, sums, pressure);
+        sums.nx = scratch[3], sums.ny = scratch[4], sums.nz = scratch[5], sums.lap = scratch[6];
+    // The walls and bodies sum apart, so that their passes run beside the fluid pairs'.
+    sums.boundary_ax = scratch[0], sums.boundary_ay = scratch[1], sums.boundary_az = scratch[2];
+    fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap, sums.boundary_ax,
+               sums.boundary_ay, sums.boundary_az},
+              n);
+    run_with_boundary_forces(sets, params, fluid, sums, pressure,
+                             column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
+                                 HWY_DYNAMIC_DISPATCH(PairForcesColumn)
+                                 (sets, params, fluid, sums, begin, end);
+                             }));
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });
@@ -822,7 +866,7 @@ void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const Fluid
             "simd_add_boundary_forces_and_gravity: surface tension needs "
             "the colour field's pair sums (simd_accelerate)");
     const PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
-    add_boundary_forces(sets, params, fluid, sums, pressure);
+    run_with_boundary_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });

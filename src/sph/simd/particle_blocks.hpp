@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sph/grid.hpp"
@@ -26,25 +28,46 @@ void for_each_particle_block(size_t n, Block&& block) {
     }
 }
 
-// The x-columns of a pass in phase order and whether each is done, per calling thread (kept
-// between passes: no allocation once warm). A pass marks its columns with its own generation,
-// so nothing is cleared between passes.
+// One pass of a column schedule: column(begin, end, c) over the index range [begin, end) of
+// each x-column c of a cell-sorted set (`cells`) that holds particles, in `phases` phases:
+// column c in phase c mod phases. With `follows`, the pass adds into what the pass before it
+// wrote, so its columns also wait for that pass's columns that write into the same particles.
+template <class Column>
+struct ColumnPass {
+    const CellRanges* cells;
+    int phases;
+    bool follows;
+    Column column;
+};
+
+template <class Column>
+ColumnPass<Column> column_pass(const CellRanges& cells, int phases, Column&& column,
+                               bool follows = false) {
+    return {&cells, phases, follows, std::forward<Column>(column)};
+}
+
+// The columns of a schedule's passes in order (pass 0's phase 0, its phase 1, ..., then pass
+// 1's) and whether each is done, per calling thread (kept between calls: no allocation once
+// warm). A call marks its columns with its own generation, so nothing is cleared between calls.
 struct ColumnSchedule {
-    std::vector<long> order;                        // phase 0's columns, then phase 1's, ...
-    std::unique_ptr<std::atomic<uint64_t>[]> done;  // the generation that finished column c
+    static constexpr int kMaxPasses = 4;
+    std::vector<long> order;                        // pass * columns + column
+    std::unique_ptr<std::atomic<uint64_t>[]> done;  // the generation that finished an entry
+    size_t capacity = 0;
     long columns = 0;
-    int phases = 0;
+    int passes = 0;
+    int phases[kMaxPasses] = {};
     uint64_t generation = 0;
 
-    void wait_for(long c) const {
-        for (int spins = 0; done[size_t(c)].load(std::memory_order_acquire) != generation;) {
+    void wait_for(long entry) const {
+        for (int spins = 0; done[size_t(entry)].load(std::memory_order_acquire) != generation;) {
             if (++spins < 4096)
                 spin_pause();
             else
                 std::this_thread::yield();  // more threads than cores: let the holder run
         }
     }
-    void finish(long c) { done[size_t(c)].store(generation, std::memory_order_release); }
+    void finish(long entry) { done[size_t(entry)].store(generation, std::memory_order_release); }
     static void spin_pause() {
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
@@ -52,20 +75,28 @@ struct ColumnSchedule {
     }
 };
 
-// This thread's schedule for a pass over `columns` x-columns in `phases` phases, with a new
+// This thread's schedule for passes of `columns` x-columns in the given phases, with a new
 // generation.
-inline ColumnSchedule& column_schedule(long columns, int phases) {
+inline ColumnSchedule& column_schedule(long columns, const int* phases, int passes) {
     thread_local ColumnSchedule s;
-    if (s.columns != columns || s.phases != phases) {
+    if (passes > ColumnSchedule::kMaxPasses)
+        throw std::logic_error("column_schedule: more than 4 passes");
+    if (s.columns != columns || s.passes != passes ||
+        !std::equal(phases, phases + passes, s.phases)) {
         s.order.clear();
-        for (long p = 0; p < phases; ++p)
-            for (long c = p; c < columns; c += phases) s.order.push_back(c);
-        if (s.columns < columns) {
-            s.done.reset(new std::atomic<uint64_t>[size_t(columns)]);
-            for (long c = 0; c < columns; ++c) s.done[size_t(c)].store(0);
+        for (int pass = 0; pass < passes; ++pass)
+            for (long p = 0; p < phases[pass]; ++p)
+                for (long c = p; c < columns; c += phases[pass])
+                    s.order.push_back(pass * columns + c);
+        const size_t entries = size_t(passes) * size_t(columns);
+        if (s.capacity < entries) {
+            s.done.reset(new std::atomic<uint64_t>[entries]);
+            for (size_t e = 0; e < entries; ++e) s.done[e].store(0);
+            s.capacity = entries;
             s.generation = 0;
         }
-        s.columns = columns, s.phases = phases;
+        s.columns = columns, s.passes = passes;
+        std::copy(phases, phases + passes, s.phases);
     }
     ++s.generation;
     return s;
@@ -76,35 +107,61 @@ inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, lon
     return cells.start[uint32_t(c) * uint32_t(g.ny) * uint32_t(g.nz)];
 }
 
-// Calls column(begin, end, c) for the index range [begin, end) of each x-column c of cells of
-// a cell-sorted set that holds particles, in `phases` phases: column c in phase c mod phases.
+// Runs the passes' columns on all threads in one parallel region, each column once.
 // The symmetric fluid pair sums visit each pair from its lower index, whose neighbours above it
 // lie in its own x-column or the next, so with 2 phases the columns of one phase never write
 // into each other's; a wall visiting its fluid neighbours writes into the fluid's columns
-// c - 1 ... c + 1, which 3 phases keep apart. Columns less than `phases` apart may write into
-// the same particles, so a column waits for those of earlier phases beside it (not for the
-// whole earlier phase: seed20k's dam fills 9 columns, which whole phases would share out 5
-// and 4). Every particle then receives its shares in phase order, an order fixed by the grid
-// alone, whatever the number of threads.
-template <class Column>
-void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
-                               Column&& column) {
-    ColumnSchedule& s = column_schedule(long(g.nx), phases);
+// c - 1 ... c + 1, which 3 phases keep apart. Columns of a pass less than `phases` apart may
+// write into the same particles, so a column waits for those of earlier phases beside it (not
+// for the whole earlier phase: seed20k's dam fills 9 columns, which whole phases would share
+// out 5 and 4). A following pass's column c also waits for the pass before's columns less than
+// max(phases) apart. Passes that write into different arrays run side by side: a thread done
+// with one pass's last columns takes the next pass's first ones instead of waiting at a
+// barrier. Every particle then receives its shares in an order fixed by the grid alone,
+// whatever the number of threads.
+template <class... Column>
+void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... passes) {
+    constexpr int kPasses = int(sizeof...(Column));
+    const CellRanges* cells[] = {passes.cells...};
+    const int phases[] = {passes.phases...};
+    const bool follows[] = {passes.follows...};
+    const long nx = long(g.nx);
+    ColumnSchedule& s = column_schedule(nx, phases, kPasses);
     const long n = long(s.order.size());
-    const long reach = phases - 1;  // columns closer than `phases` may share particles
     std::atomic<long> next{0};
 #pragma omp parallel
     for (long k = next.fetch_add(1, std::memory_order_relaxed); k < n;
          k = next.fetch_add(1, std::memory_order_relaxed)) {
-        const long c = s.order[size_t(k)];
-        // The columns beside c of earlier phases come earlier in the order: another thread
-        // holds each of them or has finished it.
-        for (long b = std::max(0L, c - reach); b <= std::min(long(g.nx) - 1, c + reach); ++b)
-            if (b % phases < c % phases) s.wait_for(b);
-        const uint32_t begin = column_start(g, cells, c), end = column_start(g, cells, c + 1);
-        if (begin < end) column(size_t(begin), size_t(end), c);
-        s.finish(c);
+        const long entry = s.order[size_t(k)];
+        const int pass = int(entry / nx);
+        const long c = entry % nx;
+        const int ph = phases[pass];
+        // Every column waited for comes earlier in the order: another thread holds it or has
+        // finished it.
+        for (long b = std::max(0L, c - (ph - 1)); b <= std::min(nx - 1, c + (ph - 1)); ++b)
+            if (b % ph < c % ph) s.wait_for(pass * nx + b);
+        if constexpr (kPasses > 1) {
+            if (pass > 0 && follows[pass]) {
+                const long reach = std::max(ph, phases[pass - 1]) - 1;
+                for (long b = std::max(0L, c - reach); b <= std::min(nx - 1, c + reach); ++b)
+                    s.wait_for((pass - 1) * nx + b);
+            }
+        }
+        const uint32_t begin = column_start(g, *cells[pass], c),
+                       end = column_start(g, *cells[pass], c + 1);
+        if (begin < end) {
+            int i = 0;
+            ((i++ == pass ? passes.column(size_t(begin), size_t(end), c) : void()), ...);
+        }
+        s.finish(entry);
     }
+}
+
+// One pass alone: column(begin, end, c) for each x-column c in `phases` phases.
+template <class Column>
+void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
+                               Column&& column) {
+    for_each_column_of_passes(g, column_pass(cells, phases, std::forward<Column>(column)));
 }
 
 // Whether a cell-sorted set has particles in the x-columns [first, last) (clamped to the grid).
