@@ -105,9 +105,16 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
     const std::string where = def.source + ": solver.particle_spacing: " + std::to_string(s);
-    if (fluid + boundary > 2.0e9 || cells > 4.0e9)
+    if (fluid + boundary > 2.0e9)
         throw SceneError(where + " gives " + count +
                          " particles, beyond the 2e9 this build supports");
+    // The sort's cell keys are ints (assign_keys in sph/grid.cpp).
+    if (cells > 2.0e9) {
+        char grid_cells[64];
+        std::snprintf(grid_cells, sizeof grid_cells, "%.3g", cells);
+        throw SceneError(where + " gives a grid of " + grid_cells +
+                         " cells, beyond the 2e9 this build supports");
+    }
     if (bytes > 0.9 * available)
         throw SceneError(where + " needs " + count + " particles (about " + human_bytes(bytes) +
                          "), more than the " + human_bytes(available) + " of memory available");

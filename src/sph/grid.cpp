@@ -1,5 +1,6 @@
 #include "sph/grid.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include <omp.h>
@@ -33,20 +34,43 @@ struct KeySpan {
 };
 
 // keys[i] for the particles [begin, end) (kOutside for those outside the domain), and their span.
+// GridGeometry::key_of without branches or selects, so that the loop vectorizes: the
+// coordinates are clamped into the grid before the conversion (NaN to 0), and a mask of the
+// points inside (NaN fails every comparison) turns the others' keys into kOutside, all ones.
+// Keys fit an int: the grid has fewer than 2^31 cells (check_size in sim/world.cpp).
 KeySpan assign_keys(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, size_t begin,
                     size_t end, std::vector<uint32_t>& keys) {
-    KeySpan span;
+    const float ox = grid.origin.x, oy = grid.origin.y, oz = grid.origin.z;
+    const float inv = grid.inv_cell, inv_z = grid.inv_cell_z;
+    const float fnx = float(grid.nx), fny = float(grid.ny), fnz = float(grid.nz);
+    const float last_x = float(grid.nx - 1), last_y = float(grid.ny - 1),
+                last_z = float(grid.nz - 1);
+    const int ny = grid.ny, nz = grid.nz;
+    const float* __restrict px = x.data();
+    const float* __restrict py = y.data();
+    const float* __restrict pz = z.data();
+    uint32_t* __restrict out = keys.data();
+    int lo = std::numeric_limits<int>::max(), hi = -1;
+    uint32_t kept = 0;
     for (size_t i = begin; i < end; ++i) {
-        uint32_t k;
-        if (grid.key_of(x[i], y[i], z[i], k)) {
-            keys[i] = k;
-            span.lo = std::min(span.lo, k), span.hi = std::max(span.hi, k);
-            ++span.kept;
-        } else {
-            keys[i] = kOutside;
-        }
+        const float fx = (px[i] - ox) * inv, fy = (py[i] - oy) * inv, fz = (pz[i] - oz) * inv_z;
+        const int inside = (fx >= 0.0f) & (fy >= 0.0f) & (fz >= 0.0f) & (fx < fnx) & (fy < fny) &
+                           (fz < fnz);
+        // Clamped, the coordinates convert exactly (truncation is the floor).
+        const float cx = fx > 0.0f ? (fx < last_x ? fx : last_x) : 0.0f;
+        const float cy = fy > 0.0f ? (fy < last_y ? fy : last_y) : 0.0f;
+        const float cz = fz > 0.0f ? (fz < last_z ? fz : last_z) : 0.0f;
+        const int k = (int(cx) * ny + int(cy)) * nz + int(cz);
+        const int mask = -inside;  // all ones inside
+        out[i] = uint32_t(k | ~mask);
+        lo = std::min(lo, (k & mask) | (std::numeric_limits<int>::max() & ~mask));
+        hi = std::max(hi, k | ~mask);  // -1 outside
+        kept += uint32_t(inside);
     }
+    KeySpan span;
+    if (kept > 0) span.lo = uint32_t(lo), span.hi = uint32_t(hi);
+    span.kept = kept;
     return span;
 }
 
