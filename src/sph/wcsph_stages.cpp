@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "sph/boundary_terms.hpp"
 #include "sph/reduce.hpp"
@@ -85,23 +87,45 @@ DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const Flu
     return density_stats(params, fluid);
 }
 
+// One pass over the particles: per chunk of kReduceChunk the neighbour count, the sum of the
+// compression and its largest value, added in chunk order (as deterministic_sum does).
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid) {
-    const long n = long(fluid.size());
+    const size_t n = fluid.size();
     const float* rho = fluid.density.data();
     const uint16_t* count_out = fluid.neighbours.data();
     DensityStats stats;
     if (n == 0) return stats;
     const float rho0 = params.rest_density;
-    stats.mean_neighbours =
-        deterministic_sum(size_t(n), [&](size_t i) { return double(count_out[i]); }) / double(n);
-    stats.mean_density_error =
-        deterministic_sum(size_t(n),
-                          [&](size_t i) { return double(std::max(0.0f, rho[i] - rho0) / rho0); }) /
-        double(n);
+    struct Partial {
+        uint64_t neighbours;
+        double error;
+        float worst;
+    };
+    const size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
+    thread_local std::vector<Partial> partial;  // the caller's, grown once
+    partial.resize(chunks);
+    Partial* out = partial.data();
+#pragma omp parallel for schedule(static)
+    for (long c = 0; c < long(chunks); ++c) {
+        const size_t begin = size_t(c) * kReduceChunk, end = std::min(n, begin + kReduceChunk);
+        uint64_t neighbours = 0;
+        double error = 0.0;
+        float worst = -std::numeric_limits<float>::infinity();
+        for (size_t i = begin; i < end; ++i) {
+            neighbours += count_out[i];
+            error += double(std::max(0.0f, rho[i] - rho0) / rho0);
+            worst = std::max(worst, (rho[i] - rho0) / rho0);
+        }
+        out[c] = {neighbours, error, worst};
+    }
+    uint64_t neighbours = 0;
+    double error = 0.0;
     float worst = 0.0f;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-    for (long i = 0; i < n; ++i) worst = std::max(worst, (rho[i] - rho0) / rho0);
-    stats.max_density_error = std::max(0.0f, worst);
+    for (const Partial& p : partial)
+        neighbours += p.neighbours, error += p.error, worst = std::max(worst, p.worst);
+    stats.mean_neighbours = double(neighbours) / double(n);
+    stats.mean_density_error = error / double(n);
+    stats.max_density_error = worst;
     return stats;
 }
 
