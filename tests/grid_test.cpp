@@ -316,19 +316,27 @@ TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
 // of phases) do so in phase order, the same order on any number of threads. Each visit here
 // writes as the passes do: into its own column and the next (2 phases: the fluid pairs) or
 // into the columns beside it (3 phases: the walls), and takes a moment, so that threads overlap.
-TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
-    const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
-    ASSERT_EQ(g.nx, 13);
-    const long nx = g.nx, per_column = long(g.ny) * long(g.nz);
+// The cell ranges of a set with `per_cell` particles in every cell but those of the x-column
+// `empty`.
+CellRanges ranges_with_empty_column(const GridGeometry& g, uint32_t per_cell, long empty) {
+    const long per_column = long(g.ny) * long(g.nz);
     CellRanges cells;
     cells.start.assign(g.cell_count() + 1, 0);
     uint32_t total = 0;
-    for (long c = 0; c < nx; ++c)
+    for (long c = 0; c < long(g.nx); ++c)
         for (long k = 0; k < per_column; ++k) {
             cells.start[size_t(c * per_column + k)] = total;
-            total += c == 6 ? 0 : 3;  // column 6 is empty
+            total += c == empty ? 0 : per_cell;
         }
     cells.start.back() = total;
+    return cells;
+}
+
+TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
+    const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
+    ASSERT_EQ(g.nx, 13);
+    const long nx = g.nx;
+    const CellRanges cells = ranges_with_empty_column(g, 3, 6);
     const int threads_before = omp_get_max_threads();
     for (const int phases : {2, 3}) {
         std::vector<std::vector<long>> reference;
@@ -371,20 +379,10 @@ TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
 TEST(ColumnPhases, AFollowingPassWritesAfterThePassBeforeItOnAnyThreadCount) {
     const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
     ASSERT_EQ(g.nx, 13);
-    const long nx = g.nx, per_column = long(g.ny) * long(g.nz);
-    auto ranges = [&](long empty) {
-        CellRanges cells;
-        cells.start.assign(g.cell_count() + 1, 0);
-        uint32_t total = 0;
-        for (long c = 0; c < nx; ++c)
-            for (long k = 0; k < per_column; ++k) {
-                cells.start[size_t(c * per_column + k)] = total;
-                total += c == empty ? 0 : 2;
-            }
-        cells.start.back() = total;
-        return cells;
-    };
-    const CellRanges fluid = ranges(6), walls = ranges(-1), bodies = ranges(3);
+    const long nx = g.nx;
+    const CellRanges fluid = ranges_with_empty_column(g, 2, 6),
+                     walls = ranges_with_empty_column(g, 2, -1),
+                     bodies = ranges_with_empty_column(g, 2, 3);
     const int threads_before = omp_get_max_threads();
     using Writes = std::vector<std::vector<std::pair<int, long>>>;  // (pass, column) per column
     Writes fluid_reference, boundary_reference;
