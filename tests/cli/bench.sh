@@ -18,6 +18,22 @@ assert j["threads"] == 2 and 15 < j["mean_neighbours"] < 40, j
 assert 0 < j["bytes_per_particle"] < 400, j
 print(f"ok: {j['particles']} particles, {j['steps_per_s']:.0f} steps/s, {j['mean_neighbours']:.1f} neighbours")
 PY
+# --baseline: the single-thread scalar loops timed in the same run, reported beside the run's
+# own figures, which keep their own SIMD target and thread count.
+based=$("$buoy" bench --particles 1000 --steps 3 --warmup 1 --repeats 3 --threads 2 --baseline --json) || { echo "FAIL: --baseline: exit $?"; exit 1; }
+"$python" - "$based" <<'PY' || exit 1
+import json, sys
+j = json.loads(sys.argv[1])
+b = j["baseline"]
+assert b["simd"] == "scalar" and b["threads"] == 1, b
+assert b["steps_per_s_min"] <= b["steps_per_s"] <= b["steps_per_s_max"] and b["steps_per_s"] > 0, b
+assert set(b["ms_per_stage"]) == set(j["ms_per_stage"]) and b["ms_per_stage"]["forces"] > 0, b
+assert j["speedup_over_baseline"] > 0, j
+assert j["simd"] != "scalar" and j["threads"] == 2, j
+print(f"ok: baseline {b['steps_per_s']:.0f} steps/s, this run {j['speedup_over_baseline']:.2f} x that")
+PY
+line=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --baseline | grep -c "baseline, 1 thread, scalar loops")
+[ "$line" = 1 ] || { echo "FAIL: --baseline printed no baseline line"; exit 1; }
 err=$("$buoy" bench --scene no/such.json 2>&1 >/dev/null)
 code=$?
 [ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }

@@ -36,6 +36,48 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// One configuration's world (SIMD mode and thread count) and its timed repeats.
+struct TimedRun {
+    SimdMode mode;
+    int threads;
+    std::optional<World> world;
+    RunStatistics before;
+    double time_before = 0.0;
+    std::vector<double> rates;
+
+    // Both are process-wide: set them before each of this run's stretches.
+    void use() const {
+        set_simd_mode(mode);
+        omp_set_num_threads(threads);
+    }
+    void warm_up(const WorldDef& def, int steps) {
+        use();
+        world.emplace(def);
+        for (int i = 0; i < steps; ++i) world->step();
+        before = world->stats();
+        time_before = world->time();
+    }
+    void repeat(int steps) {
+        use();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < steps; ++i) world->step();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        rates.push_back(double(steps) / wall);
+    }
+    double measured_steps() const { return double(world->stats().steps - before.steps); }
+    double ms(double StageSeconds::*stage) const {
+        return 1e3 * (world->stats().stage_seconds.*stage - before.stage_seconds.*stage) /
+               measured_steps();
+    }
+    nlohmann::ordered_json ms_per_stage() const {
+        return {
+            {"grid", ms(&StageSeconds::grid)},         {"density", ms(&StageSeconds::density)},
+            {"pressure", ms(&StageSeconds::pressure)}, {"forces", ms(&StageSeconds::forces)},
+            {"coupling", ms(&StageSeconds::coupling)}, {"integrate", ms(&StageSeconds::integrate)}};
+    }
+};
+
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
@@ -53,27 +95,29 @@ int bench_command(const BenchOptions& o) {
     }
     if (o.threads > 0) omp_set_num_threads(o.threads);
     const int threads = omp_get_max_threads();
+    const std::string simd_name = active_simd_name();
 
-    std::optional<World> world;
+    // With --baseline, the scalar loops on one thread in a world of their own, their repeats
+    // taking turns with the measured ones: both see the VM in the same moods.
+    TimedRun run{simd_mode(), threads, {}, {}, 0.0, {}};
+    std::optional<TimedRun> baseline;
+    if (o.baseline) baseline.emplace(TimedRun{SimdMode::Scalar, 1, {}, {}, 0.0, {}});
     try {
-        world.emplace(def);
-        for (int i = 0; i < o.warmup; ++i) world->step();
-        const RunStatistics before = world->stats();
-        const double time_before = world->time();
-        std::vector<double> rates;
+        run.warm_up(def, o.warmup);
+        if (baseline) baseline->warm_up(def, o.warmup);
         for (int r = 0; r < o.repeats; ++r) {
-            const auto t0 = std::chrono::steady_clock::now();
-            for (int i = 0; i < o.steps; ++i) world->step();
-            const double wall =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            rates.push_back(double(o.steps) / wall);
+            if (baseline) baseline->repeat(o.steps);
+            run.repeat(o.steps);
         }
+        run.use();
+        std::optional<World>& world = run.world;
+        const std::vector<double>& rates = run.rates;
+        const RunStatistics& before = run.before;
+        const double time_before = run.time_before;
         const RunStatistics& after = world->stats();
-        const double measured = double(after.steps - before.steps);
+        const double measured = run.measured_steps();
         const double sim_per_step = (world->time() - time_before) / measured;
-        auto ms = [&](double StageSeconds::*stage) {
-            return 1e3 * (after.stage_seconds.*stage - before.stage_seconds.*stage) / measured;
-        };
+        auto ms = [&](double StageSeconds::*stage) { return run.ms(stage); };
         const double steps_per_s = median(rates);
         const double evals = double(after.density_evaluations - before.density_evaluations);
         const double mean_neighbours =
@@ -105,7 +149,7 @@ int bench_command(const BenchOptions& o) {
         j["particles"] = fluid;
         j["boundary_particles"] = wall;
         j["threads"] = threads;
-        j["simd"] = active_simd_name();
+        j["simd"] = simd_name;
         const std::string cpu = cpu_name();
         j["cpu"] = cpu;
         j["steps_per_repeat"] = o.steps;
@@ -113,10 +157,7 @@ int bench_command(const BenchOptions& o) {
         j["steps_per_s"] = steps_per_s;
         j["steps_per_s_min"] = *std::min_element(rates.begin(), rates.end());
         j["steps_per_s_max"] = *std::max_element(rates.begin(), rates.end());
-        j["ms_per_stage"] = {
-            {"grid", ms(&StageSeconds::grid)},         {"density", ms(&StageSeconds::density)},
-            {"pressure", ms(&StageSeconds::pressure)}, {"forces", ms(&StageSeconds::forces)},
-            {"coupling", ms(&StageSeconds::coupling)}, {"integrate", ms(&StageSeconds::integrate)}};
+        j["ms_per_stage"] = run.ms_per_stage();
         j["mean_neighbours"] = mean_neighbours;
         j["mean_density_error"] = mean_density_error;
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
@@ -129,6 +170,22 @@ int bench_command(const BenchOptions& o) {
             j["divergence_iterations_per_step"] =
                 double(after.divergence_iterations - before.divergence_iterations) / measured;
             j["pairs_per_particle"] = double(world->dfsph().pairs.pairs()) / double(fluid);
+        }
+        // The speed-up over the baseline: the median of the paired repeats' ratios.
+        double speedup = 0.0;
+        if (baseline) {
+            std::vector<double> ratios;
+            for (size_t r = 0; r < rates.size(); ++r)
+                ratios.push_back(rates[r] / baseline->rates[r]);
+            speedup = median(ratios);
+            const std::vector<double>& b = baseline->rates;
+            j["baseline"] = {{"simd", "scalar"},
+                             {"threads", 1},
+                             {"steps_per_s", median(b)},
+                             {"steps_per_s_min", *std::min_element(b.begin(), b.end())},
+                             {"steps_per_s_max", *std::max_element(b.begin(), b.end())},
+                             {"ms_per_stage", baseline->ms_per_stage()}};
+            j["speedup_over_baseline"] = speedup;
         }
         std::optional<RenderTiming> render;
         if (o.render_width > 0) {
@@ -148,7 +205,7 @@ int bench_command(const BenchOptions& o) {
             return kExitOk;
         }
         std::printf("buoy bench: %s, %zu fluid + %zu wall particles, %d threads, SIMD %s, %s\n",
-                    o.scene.c_str(), fluid, wall, threads, active_simd_name().c_str(), cpu.c_str());
+                    o.scene.c_str(), fluid, wall, threads, simd_name.c_str(), cpu.c_str());
         std::printf("  steps/s: %.1f (median of %d x %d steps; min %.1f, max %.1f)\n", steps_per_s,
                     o.repeats, o.steps, double(j["steps_per_s_min"]), double(j["steps_per_s_max"]));
         std::printf(
@@ -161,6 +218,13 @@ int bench_command(const BenchOptions& o) {
             "%.0f bytes per particle\n",
             mean_neighbours, 100.0 * mean_density_error, steps_per_s * sim_per_step,
             bytes_per_particle);
+        if (baseline)
+            std::printf(
+                "  baseline, 1 thread, scalar loops, repeats taking turns with these: %.1f "
+                "steps/s (median; min %.1f, max %.1f); this run is %.2f times as fast (median "
+                "of the paired repeats)\n",
+                double(j["baseline"]["steps_per_s"]), double(j["baseline"]["steps_per_s_min"]),
+                double(j["baseline"]["steps_per_s_max"]), speedup);
         if (def.solver.is_dfsph())
             std::printf(
                 "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step, "

@@ -12,6 +12,9 @@ struct BenchOptions {
     int threads = 0;
     std::string method;  // empty: the scene's; "wcsph" or "dfsph"
     bool json = false;
+    // Also time the single-thread scalar loops (the reference) in the same run, their repeats
+    // taking turns with the measured ones, and report the speed-up.
+    bool baseline = false;
     // --render WxH: also time the renderer offscreen on the last state (0: not).
     int render_width = 0, render_height = 0;
 };
