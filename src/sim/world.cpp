@@ -250,6 +250,7 @@ World::World(const WorldDef& def) : def_(def) {
          {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy, &scratch_.vz})
         a->reserve(size_t(capacity));
     scratch_.id.reserve(size_t(capacity));
+    if (params_.surface_tension > 0.0f) scratch_.spare.reserve(size_t(capacity));
     for (size_t i = 0; i < def.emitters.size(); ++i) {
         emitters_.emplace_back(def.emitters[i], s, def.obstacles);
         const Emitter& e = emitters_.back();

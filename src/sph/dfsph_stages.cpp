@@ -242,16 +242,26 @@ void density_rates(const FluidState& fluid, DfsphState& state, float* rate, floa
 }
 
 // The active walls: those in some fluid particle's wall pairs (the relation within h is
-// symmetric), in ascending order.
+// symmetric), in ascending order. The marks are set on all threads (a mark is only ever set
+// to 1, so the order of the stores does not matter); the list is then read off in order.
 void find_active_walls(const PairGradients& pairs, DfsphState::Walls& walls) {
-    std::fill(walls.reached.begin(), walls.reached.end(), uint8_t(0));
-    for (size_t i = 0; i < pairs.size(); ++i) {
-        const PairGradients::Block& b = PairGradients::block_of(pairs.blocks, i);
-        for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p) walls.reached[b.neighbour(p)] = 1;
+    uint8_t* reached = walls.reached.data();
+    const long walls_count = long(walls.reached.size()), n = long(pairs.size());
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+        for (long b = 0; b < walls_count; ++b) reached[b] = 0;
+#pragma omp for schedule(static)
+        for (long il = 0; il < n; ++il) {
+            const size_t i = size_t(il);
+            const PairGradients::Block& block = PairGradients::block_of(pairs.blocks, i);
+            for (uint32_t p = pairs.split[i]; p < pairs.last[i]; ++p)
+                __atomic_store_n(&reached[block.neighbour(p)], uint8_t(1), __ATOMIC_RELAXED);
+        }
     }
     walls.active.clear();
-    for (size_t b = 0; b < walls.reached.size(); ++b)
-        if (walls.reached[b]) walls.active.push_back(uint32_t(b));
+    for (long b = 0; b < walls_count; ++b)
+        if (reached[b]) walls.active.push_back(uint32_t(b));
 }
 
 // The solvers' shared iteration: source[i] is the error to remove (an excess density, or a
