@@ -55,8 +55,8 @@ KeySpan assign_keys(const GridGeometry& grid, const std::vector<float>& x,
     uint32_t kept = 0;
     for (size_t i = begin; i < end; ++i) {
         const float fx = (px[i] - ox) * inv, fy = (py[i] - oy) * inv, fz = (pz[i] - oz) * inv_z;
-        const int inside = (fx >= 0.0f) & (fy >= 0.0f) & (fz >= 0.0f) & (fx < fnx) & (fy < fny) &
-                           (fz < fnz);
+        const int inside =
+            (fx >= 0.0f) & (fy >= 0.0f) & (fz >= 0.0f) & (fx < fnx) & (fy < fny) & (fz < fnz);
         // Clamped, the coordinates convert exactly (truncation is the floor).
         const float cx = fx > 0.0f ? (fx < last_x ? fx : last_x) : 0.0f;
         const float cy = fy > 0.0f ? (fy < last_y ? fy : last_y) : 0.0f;
