@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
     bench_cmd->add_flag("--baseline", bench.baseline,
                         "Also time the scalar loops on 1 thread, repeats taking turns with these, "
                         "and report the speed-up");
+    bench_cmd->add_flag("--scaling", bench.scaling,
+                        "Also time the same SIMD path on 1 thread, repeats taking turns with "
+                        "these, and report the speed-up");
     bench_cmd->add_option("--simd", simd, simd_help);
     std::string bench_render;
     bench_cmd->add_option("--render", bench_render,

@@ -34,6 +34,16 @@ print(f"ok: baseline {b['steps_per_s']:.0f} steps/s, this run {j['speedup_over_b
 PY
 line=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --baseline | grep -c "baseline, 1 thread, scalar loops")
 [ "$line" = 1 ] || { echo "FAIL: --baseline printed no baseline line"; exit 1; }
+# --scaling: the same SIMD path on 1 thread in the same run.
+scaled=$("$buoy" bench --particles 1000 --steps 3 --warmup 1 --repeats 3 --threads 2 --scaling --json) || { echo "FAIL: --scaling: exit $?"; exit 1; }
+"$python" - "$scaled" <<'PY' || exit 1
+import json, sys
+j = json.loads(sys.argv[1])
+o = j["one_thread"]
+assert o["simd"] == j["simd"] != "scalar" and o["threads"] == 1 and j["threads"] == 2, (o, j["simd"])
+assert o["steps_per_s"] > 0 and j["speedup_over_one_thread"] > 0 and "baseline" not in j, j
+print(f"ok: 1 thread {o['steps_per_s']:.0f} steps/s, 2 threads {j['speedup_over_one_thread']:.2f} x that")
+PY
 err=$("$buoy" bench --scene no/such.json 2>&1 >/dev/null)
 code=$?
 [ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }

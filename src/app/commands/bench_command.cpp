@@ -97,16 +97,27 @@ int bench_command(const BenchOptions& o) {
     const int threads = omp_get_max_threads();
     const std::string simd_name = active_simd_name();
 
-    // With --baseline, the scalar loops on one thread in a world of their own, their repeats
-    // taking turns with the measured ones: both see the VM in the same moods.
+    // With --baseline the scalar loops, with --scaling the same SIMD path, on one thread, each
+    // in a world of its own, their repeats taking turns with the measured ones: all see the VM
+    // in the same moods.
     TimedRun run{simd_mode(), threads, {}, {}, 0.0, {}};
-    std::optional<TimedRun> baseline;
-    if (o.baseline) baseline.emplace(TimedRun{SimdMode::Scalar, 1, {}, {}, 0.0, {}});
+    struct Reference {
+        const char* key;    // in the JSON
+        const char* label;  // in the printout
+        TimedRun run;
+    };
+    std::vector<Reference> references;
+    if (o.baseline)
+        references.push_back({"baseline", "baseline, 1 thread, scalar loops",
+                              TimedRun{SimdMode::Scalar, 1, {}, {}, 0.0, {}}});
+    if (o.scaling)
+        references.push_back(
+            {"one_thread", "the same on 1 thread", TimedRun{simd_mode(), 1, {}, {}, 0.0, {}}});
     try {
         run.warm_up(def, o.warmup);
-        if (baseline) baseline->warm_up(def, o.warmup);
+        for (Reference& ref : references) ref.run.warm_up(def, o.warmup);
         for (int r = 0; r < o.repeats; ++r) {
-            if (baseline) baseline->repeat(o.steps);
+            for (Reference& ref : references) ref.run.repeat(o.steps);
             run.repeat(o.steps);
         }
         run.use();
@@ -171,21 +182,21 @@ int bench_command(const BenchOptions& o) {
                 double(after.divergence_iterations - before.divergence_iterations) / measured;
             j["pairs_per_particle"] = double(world->dfsph().pairs.pairs()) / double(fluid);
         }
-        // The speed-up over the baseline: the median of the paired repeats' ratios.
-        double speedup = 0.0;
-        if (baseline) {
+        // Each reference's figures, and the speed-up over it: the median of the paired repeats'
+        // ratios.
+        std::vector<double> speedups;
+        for (const Reference& ref : references) {
             std::vector<double> ratios;
-            for (size_t r = 0; r < rates.size(); ++r)
-                ratios.push_back(rates[r] / baseline->rates[r]);
-            speedup = median(ratios);
-            const std::vector<double>& b = baseline->rates;
-            j["baseline"] = {{"simd", "scalar"},
-                             {"threads", 1},
-                             {"steps_per_s", median(b)},
-                             {"steps_per_s_min", *std::min_element(b.begin(), b.end())},
-                             {"steps_per_s_max", *std::max_element(b.begin(), b.end())},
-                             {"ms_per_stage", baseline->ms_per_stage()}};
-            j["speedup_over_baseline"] = speedup;
+            for (size_t r = 0; r < rates.size(); ++r) ratios.push_back(rates[r] / ref.run.rates[r]);
+            speedups.push_back(median(ratios));
+            const std::vector<double>& b = ref.run.rates;
+            j[ref.key] = {{"simd", ref.run.mode == SimdMode::Scalar ? "scalar" : simd_name},
+                          {"threads", ref.run.threads},
+                          {"steps_per_s", median(b)},
+                          {"steps_per_s_min", *std::min_element(b.begin(), b.end())},
+                          {"steps_per_s_max", *std::max_element(b.begin(), b.end())},
+                          {"ms_per_stage", ref.run.ms_per_stage()}};
+            j[std::string("speedup_over_") + ref.key] = speedups.back();
         }
         std::optional<RenderTiming> render;
         if (o.render_width > 0) {
@@ -218,13 +229,14 @@ int bench_command(const BenchOptions& o) {
             "%.0f bytes per particle\n",
             mean_neighbours, 100.0 * mean_density_error, steps_per_s * sim_per_step,
             bytes_per_particle);
-        if (baseline)
+        for (size_t k = 0; k < references.size(); ++k) {
+            const nlohmann::ordered_json& r = j[references[k].key];
             std::printf(
-                "  baseline, 1 thread, scalar loops, repeats taking turns with these: %.1f "
-                "steps/s (median; min %.1f, max %.1f); this run is %.2f times as fast (median "
-                "of the paired repeats)\n",
-                double(j["baseline"]["steps_per_s"]), double(j["baseline"]["steps_per_s_min"]),
-                double(j["baseline"]["steps_per_s_max"]), speedup);
+                "  %s, repeats taking turns with these: %.1f steps/s (median; min %.1f, max "
+                "%.1f); this run is %.2f times as fast (median of the paired repeats)\n",
+                references[k].label, double(r["steps_per_s"]), double(r["steps_per_s_min"]),
+                double(r["steps_per_s_max"]), speedups[k]);
+        }
         if (def.solver.is_dfsph())
             std::printf(
                 "  dfsph: mean dt %.2f ms, %.1f density and %.1f divergence iterations per step, "

@@ -15,6 +15,8 @@ struct BenchOptions {
     // Also time the single-thread scalar loops (the reference) in the same run, their repeats
     // taking turns with the measured ones, and report the speed-up.
     bool baseline = false;
+    // Also time the same SIMD path on 1 thread in the same run: the thread scaling.
+    bool scaling = false;
     // --render WxH: also time the renderer offscreen on the last state (0: not).
     int render_width = 0, render_height = 0;
 };
