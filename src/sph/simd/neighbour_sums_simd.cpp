@@ -77,6 +77,31 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
     });
 }
 
+// One candidate vector of a density sum that serves both sides of each pair: W within h into
+// the group's own sums acc[q] and counts found[q], and, into the candidates' sum and count at
+// sum_j and count_j, the group's W (each times weight[q] when there are weights: a boundary
+// particle's psi) and how many group particles reached them.
+template <class Kernels, int G, class D>
+HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::Mask<D>* near,
+                                      const hn::Vec<D>* r2, const hn::Vec<D>* weight,
+                                      hn::Vec<D>* acc, size_t* found, float* sum_j,
+                                      float* count_j) {
+    using V = hn::Vec<D>;
+    using M = hn::Mask<D>;
+    V wj = hn::Zero(d), cj = hn::Zero(d);
+    M any = near[0];
+    for (int q = 0; q < G; ++q) {
+        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
+        acc[q] = hn::Add(acc[q], w);
+        found[q] += hn::CountTrue(d, near[q]);
+        wj = weight ? hn::MulAdd(weight[q], w, wj) : hn::Add(wj, w);
+        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
+        if (q > 0) any = hn::Or(any, near[q]);
+    }
+    add_to_lanes(d, any, wj, sum_j);
+    add_to_lanes(d, any, cj, count_j);
+}
+
 // The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
 // sum[i] += W_ij and count[i] += 1 for both particles of every pair within h.
 template <class Kernels>
@@ -98,18 +123,8 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
                 [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
-                        V wj = hn::Zero(d), cj = hn::Zero(d);
-                        M any = near[0];
-                        for (int q = 0; q < G; ++q) {
-                            const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
-                            acc[q] = hn::Add(acc[q], w);
-                            found[q] += hn::CountTrue(d, near[q]);
-                            wj = hn::Add(wj, w);
-                            cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
-                            if (q > 0) any = hn::Or(any, near[q]);
-                        }
-                        add_to_lanes(d, any, wj, sum + j);
-                        add_to_lanes(d, any, cj, count + j);
+                        add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found,
+                                                          sum + j, count + j);
                     });
             for (int q = 0; q < G; ++q) {
                 sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
@@ -245,18 +260,8 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
                 tx + b, ty + b, tz + b,
                 [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
-                        V wj = hn::Zero(d), cj = hn::Zero(d);
-                        M any = near[0];
-                        for (int q = 0; q < G; ++q) {
-                            const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
-                            acc[q] = hn::Add(acc[q], w);
-                            reached[q] += hn::CountTrue(d, near[q]);
-                            wj = hn::MulAdd(psi[q], w, wj);
-                            cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
-                            if (q > 0) any = hn::Or(any, near[q]);
-                        }
-                        add_to_lanes(d, any, wj, wall_sum + j);
-                        add_to_lanes(d, any, cj, count + j);
+                        add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
+                                                          wall_sum + j, count + j);
                     });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
