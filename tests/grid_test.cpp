@@ -345,15 +345,17 @@ TEST(ColumnPhases, ColumnsThatShareParticlesRunInPhaseOrderOnAnyThreadCount) {
             std::vector<std::vector<long>> writers(
                 static_cast<size_t>(nx));  // who wrote into each column
             std::vector<int> visits(size_t(nx), 0);
-            for_each_column_in_phases(g, cells, phases, [&](size_t begin, size_t end, long c) {
-                EXPECT_EQ(begin, size_t(column_start(g, cells, c)));
-                EXPECT_EQ(end, size_t(column_start(g, cells, c + 1)));
-                ++visits[size_t(c)];
-                for (long t = std::max(0L, c - (phases - 2)); t <= std::min(nx - 1, c + 1); ++t) {
-                    writers[size_t(t)].push_back(c);
-                    std::this_thread::sleep_for(std::chrono::microseconds(200));
-                }
-            });
+            for_each_column_of_passes(
+                g, column_pass(cells, phases, [&](size_t begin, size_t end, long c) {
+                    EXPECT_EQ(begin, size_t(column_start(g, cells, c)));
+                    EXPECT_EQ(end, size_t(column_start(g, cells, c + 1)));
+                    ++visits[size_t(c)];
+                    for (long t = std::max(0L, c - (phases - 2)); t <= std::min(nx - 1, c + 1);
+                         ++t) {
+                        writers[size_t(t)].push_back(c);
+                        std::this_thread::sleep_for(std::chrono::microseconds(200));
+                    }
+                }));
             for (long c = 0; c < nx; ++c) {
                 EXPECT_EQ(visits[size_t(c)], c == 6 ? 0 : 1) << "column " << c;
                 const std::vector<long>& w = writers[size_t(c)];

@@ -34,8 +34,9 @@ struct GridGeometry {
         if (!(c >= 0.0f)) return 0;
         return c >= float(n) ? n - 1 : int(c);
     }
-    // True and the key when the point lies inside the domain (NaN is outside). Inline: the
-    // sort calls it once per particle.
+    // True and the key when the point lies inside the domain (NaN is outside): the definition,
+    // which the sort's assign_keys (sph/grid.cpp) computes without branches and the grid tests
+    // check the sort against.
     bool key_of(float x, float y, float z, uint32_t& out) const {
         const float fx = (x - origin.x) * inv_cell;
         const float fy = (y - origin.y) * inv_cell;

@@ -157,13 +157,6 @@ void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... pass
     }
 }
 
-// One pass alone: column(begin, end, c) for each x-column c in `phases` phases.
-template <class Column>
-void for_each_column_in_phases(const GridGeometry& g, const CellRanges& cells, int phases,
-                               Column&& column) {
-    for_each_column_of_passes(g, column_pass(cells, phases, std::forward<Column>(column)));
-}
-
 // Whether a cell-sorted set has particles in the x-columns [first, last) (clamped to the grid).
 inline bool columns_hold_particles(const GridGeometry& g, const CellRanges& cells, long first,
                                    long last) {
