@@ -36,9 +36,11 @@ class StageClock {
 // A run is stopped as diverged when a particle moves faster than this many speeds of sound.
 constexpr float kBlowUpSpeedFactor = 10.0f;
 
-long lattice_count(const Aabb& box, float s) {
-    long n = 1;
-    for (int a = 0; a < 3; ++a) n *= std::max(1L, std::lround(box.extent()[a] / s));
+// Lattice points in a block at spacing s. In double: a tiny spacing in a scene must give a
+// count that check_size can refuse, not an integer overflow.
+double lattice_count(const Aabb& box, float s) {
+    double n = 1.0;
+    for (int a = 0; a < 3; ++a) n *= std::max(1.0, std::round(double(box.extent()[a]) / s));
     return n;
 }
 
@@ -67,7 +69,7 @@ std::string human_bytes(double b) {
 void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     const float s = def.solver.particle_spacing;
     double fluid = 0.0;
-    for (const auto& b : def.fluid) fluid += double(lattice_count(b.box, s));
+    for (const auto& b : def.fluid) fluid += lattice_count(b.box, s);
     for (const auto& e : def.emitters) fluid += double(e.max_particles);
     double boundary = 0.0;
     {
@@ -78,7 +80,7 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
             outer *= std::max(1.0, std::round(double(e[a]) / s)) + 2.0 * layers;
         }
         boundary += outer - inner;
-        for (const auto& o : def.obstacles) boundary += double(lattice_count(o.box, s));
+        for (const auto& o : def.obstacles) boundary += lattice_count(o.box, s);
     }
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
     // Plus, per cell, the range array and the sort's per-thread cursors.
@@ -104,7 +106,9 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     const double available = available_memory_bytes();
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
-    const std::string where = def.source + ": solver.particle_spacing: " + std::to_string(s);
+    char spacing[32];
+    std::snprintf(spacing, sizeof spacing, "%g", double(s));
+    const std::string where = def.source + ": solver.particle_spacing: " + spacing;
     if (fluid + boundary > 2.0e9)
         throw SceneError(where + " gives " + count +
                          " particles, beyond the 2e9 this build supports");
@@ -217,8 +221,8 @@ World::World(const WorldDef& def) : def_(def) {
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
-    long capacity = 0;
-    for (const auto& b : def.fluid) capacity += lattice_count(b.box, s);
+    long capacity = 0;  // within check_size's 2e9
+    for (const auto& b : def.fluid) capacity += long(lattice_count(b.box, s));
     for (const auto& e : def.emitters) capacity += e.max_particles;
     fluid_.mass = params_.mass;
     fluid_.reserve(size_t(capacity));

@@ -30,6 +30,8 @@ printf '{%s, "solver": {"viscosity": "thick"}}' "$ok" > "$dir/type.json"
 printf '{%s, "gravity": [0, -9.81, 0]}' "$ok" > "$dir/unknown.json"
 printf '{"container": {"min": [0,0,0], "max": [1,1,0.5]}, "fluid": [{"box": {"min": [0,0,0], "max": [2,0.3,0.5]}}]}' > "$dir/outside.json"
 printf '{%s, "solver": {"particle_spacing": 0.00005}}' "$ok" > "$dir/huge.json"
+# So fine that the particle count overflows 64-bit integers: refused, not wrapped round.
+printf '{%s, "solver": {"particle_spacing": 1e-9}}' "$ok" > "$dir/tiny.json"
 
 printf '{%s, "bodies": [{"name": "ball", "shape": "cone", "radius": 0.1, "density": 500, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/shape.json"
 printf '{%s, "bodies": [{"name": "ball", "shape": "sphere", "radius": -0.1, "density": 500, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/radius.json"
@@ -45,6 +47,7 @@ expect type "solver.viscosity: must be a number (got \"thick\")" -- run "$dir/ty
 expect unknown "gravity: unknown key" -- run "$dir/unknown.json" --out "$dir/o"
 expect outside "fluid[0].box: block lies (partly) outside the container" -- run "$dir/outside.json" --out "$dir/o"
 expect huge "solver.particle_spacing: " -- run "$dir/huge.json" --out "$dir/o"
+expect tiny "solver.particle_spacing: 1e-09 gives 4.5e+25 particles, beyond the 2e9" -- run "$dir/tiny.json" --out "$dir/o"
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
 expect subcommand "" -- frobnicate
