@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "scene/mesh_shape.hpp"
@@ -259,6 +260,30 @@ TEST(MeshBodies, InsideOutAndOpenMeshes) {
     std::vector<glm::vec3> flat = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {1, 0, 1}};
     EXPECT_FALSE(make_mesh_shape(flat, {0, 1, 2, 1, 3, 2, 0, 2, 1, 1, 2, 3}, error));
     EXPECT_NE(error.find("not a closed surface"), std::string::npos) << error;
+    // The cube with one face's two triangles missing is open; with one triangle wound the
+    // other way, its volume and inside test would be wrong: both refused, naming an edge.
+    std::vector<uint32_t> open(inward.begin(), inward.end() - 6);
+    EXPECT_FALSE(make_mesh_shape(v, open, error));
+    EXPECT_NE(error.find("has a face on one side only"), std::string::npos) << error;
+    std::vector<uint32_t> twisted = inward;
+    std::swap(twisted[1], twisted[2]);
+    EXPECT_FALSE(make_mesh_shape(v, twisted, error));
+    EXPECT_NE(error.find("the faces beside it are wound against each other"), std::string::npos)
+        << error;
+    // A vertex that is not a number.
+    std::vector<glm::vec3> bad = v;
+    bad[5].y = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(make_mesh_shape(bad, inward, error));
+    EXPECT_NE(error.find("not a finite number (vertex 6)"), std::string::npos) << error;
+    // Each triangle with corners of its own, as some exporters write them (the positions are
+    // welded for the check), plus a triangle of no area: the same closed cube.
+    std::vector<glm::vec3> split;
+    std::vector<uint32_t> own;
+    for (uint32_t k : inward) own.push_back(uint32_t(split.size())), split.push_back(v[k]);
+    own.insert(own.end(), {0, 0, 1});
+    const auto welded = make_mesh_shape(split, own, error);
+    ASSERT_TRUE(welded) << error;
+    EXPECT_NEAR(welded->volume, 1.0, 1e-6);
 }
 
 void check_mesh_box_like_box(const std::string& method) {
@@ -373,6 +398,15 @@ TEST(Bodies, BadBodiesNameTheBodyAndTheKey) {
          "bodies[0].mesh: body \"b\": only a \"mesh\" body takes it"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5], "colour": 1}])",
          "bodies[0].colour: unknown key"},
+        // Thinner than two particle spacings (the default 0.02 m): the fluid cannot see it.
+        {R"([{"name": "b", "shape": "sphere", "radius": 0.019, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].radius: body \"b\": is 0.038 m across at its thinnest, less than 2 particle "
+         "spacings (0.04 m): the fluid cannot resolve it (got 0.019)"},
+        {R"([{"name": "b", "shape": "box", "size": [0.3, 0.03, 0.3], "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].size: body \"b\": is 0.03 m across at its thinnest"},
+        {R"([{"name": "b", "shape": "mesh", "mesh": ")" BUOY_SOURCE_DIR
+         R"(/tests/data/box_150x75x150.obj", "scale": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
+         "bodies[0].scale: body \"b\": is 0.0075 m across at its thinnest"},
         {R"([{"name": "b", "shape": "sphere", "radius": 0.1, "density": 1, "position": [0.5, 0.5, 0.5]}])",
          "coupling.method: must be \"pressure\" or \"impulse\" (got \"glue\")"},
     };

@@ -3,8 +3,12 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <map>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -31,6 +35,57 @@ glm::vec3 closest_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c
         return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
     const float denom = 1.0f / (va + vb + vc);
     return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Each vertex's first vertex at the same position: files often repeat a corner for each face
+// it belongs to (with other normals or texture coordinates).
+std::vector<uint32_t> welded_vertices(const std::vector<glm::vec3>& vertices) {
+    std::map<std::array<float, 3>, uint32_t> first;
+    std::vector<uint32_t> weld(vertices.size());
+    for (size_t v = 0; v < vertices.size(); ++v)
+        weld[v] = first.try_emplace({vertices[v].x, vertices[v].y, vertices[v].z}, uint32_t(v))
+                      .first->second;
+    return weld;
+}
+
+// Triangles with two corners at one position have no area: they add nothing to the volume
+// or the surface, and would make the edge check below see edges of no length.
+void drop_degenerate_triangles(const std::vector<glm::vec3>& vertices,
+                               std::vector<uint32_t>& triangles) {
+    const std::vector<uint32_t> weld = welded_vertices(vertices);
+    size_t kept = 0;
+    for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        const uint32_t a = weld[triangles[t]], b = weld[triangles[t + 1]],
+                       c = weld[triangles[t + 2]];
+        if (a == b || b == c || a == c) continue;
+        for (int k = 0; k < 3; ++k) triangles[kept + k] = triangles[t + k];
+        kept += 3;
+    }
+    triangles.resize(kept);
+}
+
+// A closed surface wound one way round: every edge is crossed as often in one direction as in
+// the other (once each way on a manifold mesh). An open surface, or a triangle wound against
+// its neighbours, makes the volume, the inside test and the signed distance meaningless.
+bool check_closed(const std::vector<glm::vec3>& vertices, const std::vector<uint32_t>& triangles,
+                  std::string& error) {
+    const std::vector<uint32_t> weld = welded_vertices(vertices);
+    std::map<std::pair<uint32_t, uint32_t>, int> crossings;  // (low, high): +1 up, -1 down
+    for (size_t t = 0; t < triangles.size(); t += 3)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = weld[triangles[t + k]], b = weld[triangles[t + (k + 1) % 3]];
+            crossings[{std::min(a, b), std::max(a, b)}] += a < b ? 1 : -1;
+        }
+    for (const auto& [edge, balance] : crossings)
+        if (balance != 0) {
+            error = "is not a closed surface wound one way round: the edge from vertex " +
+                    std::to_string(edge.first + 1) + " to vertex " +
+                    std::to_string(edge.second + 1) +
+                    (std::abs(balance) == 1 ? " has a face on one side only"
+                                            : ": the faces beside it are wound against each other");
+            return false;
+        }
+    return true;
 }
 
 }  // namespace
@@ -78,10 +133,19 @@ float MeshShape::signed_distance(glm::vec3 p, glm::vec3& normal) const {
 std::shared_ptr<const MeshShape> make_mesh_shape(std::vector<glm::vec3> vertices,
                                                  std::vector<uint32_t> triangles,
                                                  std::string& error) {
+    for (size_t v = 0; v < vertices.size(); ++v)
+        if (!std::isfinite(vertices[v].x) || !std::isfinite(vertices[v].y) ||
+            !std::isfinite(vertices[v].z)) {
+            error =
+                "has a vertex that is not a finite number (vertex " + std::to_string(v + 1) + ")";
+            return nullptr;
+        }
+    drop_degenerate_triangles(vertices, triangles);
     if (triangles.size() < 12) {
         error = "has fewer than 4 triangles: not a closed surface";
         return nullptr;
     }
+    if (!check_closed(vertices, triangles, error)) return nullptr;
     // Volume, centre and second moments from signed tetrahedra with the origin
     // (divergence theorem): C = sum v/20 (a a^T + b b^T + c c^T + s s^T), s = a + b + c.
     double volume = 0.0;

@@ -1,8 +1,11 @@
 #include "scene/scene_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -172,8 +175,19 @@ bool body_inside(const BodyDef& b, const ContainerDef& c) {
     return true;
 }
 
+// The body's thinnest extent: its diameter, its shortest edge, or a mesh's thinnest side of
+// its bounding box in its own frame.
+float thinnest_extent(const BodyDef& b) {
+    if (b.shape == BodyShape::Sphere) return 2.0f * b.radius;
+    if (b.shape == BodyShape::Box) return std::min({b.size.x, b.size.y, b.size.z});
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : b.mesh->vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+    const glm::vec3 e = hi - lo;
+    return std::min({e.x, e.y, e.z});
+}
+
 std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container,
-                                 const std::string& file) {
+                                 float spacing, const std::string& file) {
     std::vector<BodyDef> bodies;
     std::set<std::string> names;
     for (size_t i = 0; i < list.array_size(); ++i) {
@@ -249,6 +263,21 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
         b.restitution = float(r.number("restitution", b.restitution));
         if (!(b.restitution >= 0.0f && b.restitution <= 1.0f))
             r.fail("restitution", where + "must be between 0 and 1");
+        // Boundary particles a spacing apart sample the body's surface: across less than two
+        // spacings, the fluid sees a few particles, not the body (a 1 um ball of half water's
+        // density sank, with one particle).
+        if (const float thinnest = thinnest_extent(b); !(thinnest >= 2.0f * spacing)) {
+            char what[160];
+            std::snprintf(what, sizeof what,
+                          "is %.3g m across at its thinnest, less than 2 particle spacings "
+                          "(%.3g m): the fluid cannot resolve it",
+                          double(thinnest), 2.0 * double(spacing));
+            r.fail(b.shape == BodyShape::Sphere ? "radius"
+                   : b.shape == BodyShape::Box  ? "size"
+                   : r.has("scale")             ? "scale"
+                                                : "mesh",
+                   where + what);
+        }
         if (!body_inside(b, container))
             r.fail("position", where + "the body lies (partly) outside the container");
         bodies.push_back(b);
@@ -388,7 +417,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             w.probes.push_back(probe);
         }
     }
-    if (top.has("bodies")) w.bodies = read_bodies(top.child("bodies"), w.container, file);
+    if (top.has("bodies"))
+        w.bodies = read_bodies(top.child("bodies"), w.container, w.solver.particle_spacing, file);
     if (top.has("coupling")) {
         const JsonReader c = top.child("coupling");
         c.expect_object({"method", "slip", "restitution"});
