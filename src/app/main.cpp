@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--threads", bench.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object");
+    bench_cmd->add_flag("--quiet", bench.quiet, "No progress output");
     bench_cmd->add_flag("--baseline", bench.baseline,
                         "Also time the scalar loops on 1 thread, repeats taking turns with these, "
                         "and report the speed-up");

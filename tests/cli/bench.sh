@@ -44,6 +44,14 @@ assert o["simd"] == j["simd"] != "scalar" and o["threads"] == 1 and j["threads"]
 assert o["steps_per_s"] > 0 and j["speedup_over_one_thread"] > 0 and "baseline" not in j, j
 print(f"ok: 1 thread {o['steps_per_s']:.0f} steps/s, 2 threads {j['speedup_over_one_thread']:.2f} x that")
 PY
+# Progress on stderr: plain lines in a log, up to 100 % of every run's steps (warm-ups and
+# the baseline's included); nothing with --quiet.
+log=$("$buoy" bench --particles 1000 --steps 5 --warmup 2 --repeats 2 --baseline 2>&1 >/dev/null)
+grep -q "^buoy bench: seed20k: 2 runs of 12 steps (2 of them warm-up), taking turns$" <<<"$log" || { echo "FAIL: no bench header on stderr: $log"; exit 1; }
+grep -q "^buoy: 100%  24/24 steps .*ETA" <<<"$log" || { echo "FAIL: bench progress does not reach 24/24 steps: $log"; exit 1; }
+quiet=$("$buoy" bench --particles 1000 --steps 5 --warmup 2 --repeats 2 --quiet 2>&1 >/dev/null)
+[ -z "$quiet" ] || { echo "FAIL: bench --quiet printed: $quiet"; exit 1; }
+echo "ok: bench progress in a log, silence with --quiet"
 err=$("$buoy" bench --scene no/such.json 2>&1 >/dev/null)
 code=$?
 [ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }

@@ -10,6 +10,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/progress.hpp"
 #include "app/commands/run_command.hpp"
 #include "render/render_benchmark.hpp"
 #include "render/render_error.hpp"
@@ -50,17 +51,20 @@ struct TimedRun {
         set_simd_mode(mode);
         omp_set_num_threads(threads);
     }
-    void warm_up(const WorldDef& def, int steps) {
+    // `counted()` after each step: the bench's progress.
+    template <class Counted>
+    void warm_up(const WorldDef& def, int steps, Counted&& counted) {
         use();
         world.emplace(def);
-        for (int i = 0; i < steps; ++i) world->step();
+        for (int i = 0; i < steps; ++i) world->step(), counted(*world);
         before = world->stats();
         time_before = world->time();
     }
-    void repeat(int steps) {
+    template <class Counted>
+    void repeat(int steps, Counted&& counted) {
         use();
         const auto t0 = std::chrono::steady_clock::now();
-        for (int i = 0; i < steps; ++i) world->step();
+        for (int i = 0; i < steps; ++i) world->step(), counted(*world);
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         rates.push_back(double(steps) / wall);
@@ -113,13 +117,31 @@ int bench_command(const BenchOptions& o) {
     if (o.scaling)
         references.push_back(
             {"one_thread", "the same on 1 thread", TimedRun{simd_mode(), 1, {}, {}, 0.0, {}}});
+    // Progress over every run's steps, warm-ups included (a large --particles spends minutes
+    // there); its drawing costs well under a microsecond per step.
+    const Progress::Style style = Progress::detect(o.quiet);
+    const double total_steps =
+        double(references.size() + 1) * (double(o.warmup) + double(o.repeats) * double(o.steps));
+    if (style != Progress::Style::Quiet) {
+        const size_t runs = references.size() + 1;
+        std::fprintf(stderr, "buoy bench: %s: %zu run%s of %d steps (%d of them warm-up)%s\n",
+                     o.scene.c_str(), runs, runs == 1 ? "" : "s", o.warmup + o.repeats * o.steps,
+                     o.warmup, runs == 1 ? "" : ", taking turns");
+    }
+    Progress progress(style, total_steps, Progress::Unit::Steps);
+    long steps_done = 0;
+    auto counted = [&](const World& w) {
+        ++steps_done;
+        progress.update(double(steps_done), steps_done, w.fluid().size());
+    };
     try {
-        run.warm_up(def, o.warmup);
-        for (Reference& ref : references) ref.run.warm_up(def, o.warmup);
+        run.warm_up(def, o.warmup, counted);
+        for (Reference& ref : references) ref.run.warm_up(def, o.warmup, counted);
         for (int r = 0; r < o.repeats; ++r) {
-            for (Reference& ref : references) ref.run.repeat(o.steps);
-            run.repeat(o.steps);
+            for (Reference& ref : references) ref.run.repeat(o.steps, counted);
+            run.repeat(o.steps, counted);
         }
+        progress.finish(double(steps_done), steps_done, run.world->fluid().size());
         run.use();
         std::optional<World>& world = run.world;
         const std::vector<double>& rates = run.rates;

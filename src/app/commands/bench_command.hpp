@@ -12,6 +12,7 @@ struct BenchOptions {
     int threads = 0;
     std::string method;  // empty: the scene's; "wcsph" or "dfsph"
     bool json = false;
+    bool quiet = false;  // no progress on stderr
     // Also time the single-thread scalar loops (the reference) in the same run, their repeats
     // taking turns with the measured ones, and report the speed-up.
     bool baseline = false;
