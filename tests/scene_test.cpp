@@ -106,6 +106,15 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
                       "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"speed\": -1}], \"fluid\""),
          "emitters[0].speed: must be > 0 (got -1)"},
         {"[1, 2]", "bad.json: (top level): must be an object"},
+        // Beyond float range: would be infinity in the solver.
+        {minimal_with("\"container\"", "\"solver\": {\"viscosity\": 3.5e38}, \"container\""),
+         "solver.viscosity: must be finite (at most 3.4e38 in size) (got 3.5e+38)"},
+        {minimal_with("[0.3,0.6,0.5]", "[0.3,0.6,3.5e38]"),
+         "fluid[0].box.max: must be an array of 3 finite numbers"},
+        {minimal_with("\"fluid\"",
+                      "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"max_particles\": "
+                      "10000000000000000000}], \"fluid\""),
+         "emitters[0].max_particles: is too large (got 10000000000000000000)"},
         {R"({"container": {"min": [0,0,0], "max": [1,1,1]}})",
          "the scene has neither fluid nor bodies"},
     };

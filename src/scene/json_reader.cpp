@@ -1,5 +1,6 @@
 #include "scene/json_reader.hpp"
 
+#include <climits>
 #include <cmath>
 
 namespace buoy {
@@ -63,7 +64,9 @@ void JsonReader::expect_object(std::initializer_list<std::string_view> allowed) 
 double JsonReader::as_number(const nlohmann::json& v, std::string_view key) const {
     if (!v.is_number()) fail(key, "must be a number");
     const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(key, "must be finite");
+    // The solver keeps most values as floats: 3.5e38 would become infinity there.
+    if (!std::isfinite(d) || !std::isfinite(float(d)))
+        fail(key, "must be finite (at most 3.4e38 in size)");
     return d;
 }
 
@@ -81,6 +84,8 @@ long JsonReader::integer(std::string_view key, long fallback) const {
     if (!value_.contains(key)) return fallback;
     const auto& v = value_.at(key);
     if (!v.is_number_integer()) fail(key, "must be an integer");
+    if (v.is_number_unsigned() && v.get<unsigned long>() > (unsigned long)LONG_MAX)
+        fail(key, "is too large");
     return v.get<long>();
 }
 
@@ -107,7 +112,7 @@ glm::vec3 JsonReader::as_vec3(const nlohmann::json& v, std::string_view key) con
     if (!v.is_array() || v.size() != 3) fail(key, "must be an array of 3 numbers");
     glm::vec3 out;
     for (int i = 0; i < 3; ++i) {
-        if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<double>()))
+        if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<float>()))
             fail(key, "must be an array of 3 finite numbers");
         out[i] = v[size_t(i)].get<float>();
     }

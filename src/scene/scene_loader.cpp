@@ -246,7 +246,8 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
             float q[4];
             for (size_t k = 0; k < 4; ++k) {
                 const auto& v = o.value()[k];
-                if (!v.is_number()) o.fail_here(where + "must hold numbers");
+                if (!v.is_number() || !std::isfinite(v.get<float>()))
+                    o.fail_here(where + "must hold finite numbers");
                 q[k] = v.get<float>();
             }
             const float len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -396,7 +397,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             const size_t n = pos.array_size();
             auto coord = [&](size_t k) {
                 const auto& v = pos.value()[k];
-                if (!v.is_number()) pos.fail_here("must hold numbers");
+                if (!v.is_number() || !std::isfinite(v.get<float>()))
+                    pos.fail_here("must hold finite numbers");
                 return v.get<float>();
             };
             if (type == "height") {
