@@ -463,6 +463,9 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
 }
 
 WorldDef load_scene(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw SceneError(path + ": is a folder, not a scene file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw SceneError(path + ": cannot open scene file");
     std::stringstream ss;

@@ -49,6 +49,7 @@ expect outside "fluid[0].box: block lies (partly) outside the container" -- run 
 expect huge "solver.particle_spacing: " -- run "$dir/huge.json" --out "$dir/o"
 expect tiny "solver.particle_spacing: 1e-09 gives 4.5e+25 particles, beyond the 2e9" -- run "$dir/tiny.json" --out "$dir/o"
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
+expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
 expect subcommand "" -- frobnicate
 exit $((failures > 0))
