@@ -50,9 +50,8 @@ std::vector<uint32_t> welded_vertices(const std::vector<glm::vec3>& vertices) {
 
 // Triangles with two corners at one position have no area: they add nothing to the volume
 // or the surface, and would make the edge check below see edges of no length.
-void drop_degenerate_triangles(const std::vector<glm::vec3>& vertices,
+void drop_degenerate_triangles(const std::vector<uint32_t>& weld,
                                std::vector<uint32_t>& triangles) {
-    const std::vector<uint32_t> weld = welded_vertices(vertices);
     size_t kept = 0;
     for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
         const uint32_t a = weld[triangles[t]], b = weld[triangles[t + 1]],
@@ -67,9 +66,8 @@ void drop_degenerate_triangles(const std::vector<glm::vec3>& vertices,
 // A closed surface wound one way round: every edge is crossed as often in one direction as in
 // the other (once each way on a manifold mesh). An open surface, or a triangle wound against
 // its neighbours, makes the volume, the inside test and the signed distance meaningless.
-bool check_closed(const std::vector<glm::vec3>& vertices, const std::vector<uint32_t>& triangles,
+bool check_closed(const std::vector<uint32_t>& weld, const std::vector<uint32_t>& triangles,
                   std::string& error) {
-    const std::vector<uint32_t> weld = welded_vertices(vertices);
     std::map<std::pair<uint32_t, uint32_t>, int> crossings;  // (low, high): +1 up, -1 down
     for (size_t t = 0; t < triangles.size(); t += 3)
         for (int k = 0; k < 3; ++k) {
@@ -140,12 +138,13 @@ std::shared_ptr<const MeshShape> make_mesh_shape(std::vector<glm::vec3> vertices
                 "has a vertex that is not a finite number (vertex " + std::to_string(v + 1) + ")";
             return nullptr;
         }
-    drop_degenerate_triangles(vertices, triangles);
+    const std::vector<uint32_t> weld = welded_vertices(vertices);
+    drop_degenerate_triangles(weld, triangles);
     if (triangles.size() < 12) {
         error = "has fewer than 4 triangles: not a closed surface";
         return nullptr;
     }
-    if (!check_closed(vertices, triangles, error)) return nullptr;
+    if (!check_closed(weld, triangles, error)) return nullptr;
     // Volume, centre and second moments from signed tetrahedra with the origin
     // (divergence theorem): C = sum v/20 (a a^T + b b^T + c c^T + s s^T), s = a + b + c.
     double volume = 0.0;

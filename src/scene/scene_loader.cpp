@@ -250,9 +250,12 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
                     o.fail_here(where + "must hold finite numbers");
                 q[k] = v.get<float>();
             }
-            const float len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-            if (!(len > 1e-6f)) o.fail_here(where + "must not be the zero quaternion");
-            b.orientation = glm::quat(q[0] / len, q[1] / len, q[2] / len, q[3] / len);
+            // In double: the squares of large floats would overflow to infinity.
+            const double len = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] +
+                                         double(q[2]) * q[2] + double(q[3]) * q[3]);
+            if (!(len > 1e-6)) o.fail_here(where + "must not be the zero quaternion");
+            b.orientation = glm::quat(float(q[0] / len), float(q[1] / len), float(q[2] / len),
+                                      float(q[3] / len));
         }
         b.velocity = r.vec3("velocity", b.velocity);
         b.angular_velocity = r.vec3("angular_velocity", b.angular_velocity);
