@@ -58,6 +58,7 @@ target_compile_definitions(buoy PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX
 add_executable(buoy_cli src/app/main.cpp)
 set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)
 target_link_libraries(buoy_cli PRIVATE buoy)
+target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 add_subdirectory(tests)

@@ -17,6 +17,7 @@
 int main(int argc, char** argv) {
     CLI::App app{"Buoy: SPH fluid simulation with rigid-body coupling"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("buoy ") + BUOY_VERSION);
 
     buoy::RunOptions run;
     double duration = -1.0;
@@ -109,6 +110,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         // One line, like every other input error.

@@ -52,4 +52,6 @@ expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
 expect subcommand "" -- frobnicate
+# Not an error: --version prints the version and exits 0.
+version=$("$buoy" --version) && grep -qx "buoy [0-9]*\.[0-9]*\.[0-9]*" <<<"$version" || { echo "FAIL version: '$version'"; failures=$((failures + 1)); }
 exit $((failures > 0))
