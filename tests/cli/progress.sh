@@ -16,4 +16,16 @@ lines=$(grep -c '^buoy: .*% .*steps/s.*ETA' "$dir/log.txt")
 [ "$lines" -ge 5 ] || { echo "FAIL: $lines progress lines in a log"; cat "$dir/log.txt"; exit 1; }
 "$buoy" run $scene --duration 0.05 --out "$dir/quiet" --quiet > "$dir/quiet.txt" 2>&1
 [ ! -s "$dir/quiet.txt" ] || { echo "FAIL: --quiet printed"; cat "$dir/quiet.txt"; exit 1; }
-echo "ok: bar on a terminal, $lines plain lines in a log, silence with --quiet"
+# Particles thrown out above an open top are removed, and the run says how many, as
+# summary.json counts them.
+cat > "$dir/spray.json" <<'JSON'
+{"solver": {"particle_spacing": 0.02, "speed_of_sound": 30},
+ "container": {"min": [0, 0, 0], "max": [0.4, 0.2, 0.2], "open_top": true},
+ "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.1, 0.2]}, "velocity": [0, 6, 0]}],
+ "output": {"fps": 10, "particles": "none"}}
+JSON
+"$buoy" run "$dir/spray.json" --duration 0.2 --out "$dir/spray" > "$dir/spray.txt" 2>/dev/null
+lost=$(sed -n 's/.*"particles_lost": \([0-9]*\).*/\1/p' "$dir/spray/summary.json")
+[ -n "$lost" ] && [ "$lost" -gt 0 ] || { echo "FAIL: the spray scene lost no particles ($lost)"; exit 1; }
+grep -q "^buoy: $lost particles left the domain above the open top and were removed" "$dir/spray.txt" || { echo "FAIL: no line for the $lost particles lost"; cat "$dir/spray.txt"; exit 1; }
+echo "ok: bar on a terminal, $lines plain lines in a log, silence with --quiet, $lost lost particles reported"

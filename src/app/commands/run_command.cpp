@@ -273,6 +273,13 @@ int run_command(const RunOptions& options) {
             "%zu frames in %s\n",
             status.c_str(), world->fluid().size(), s.steps, world->time(), wall(),
             wall() > 0 ? double(s.steps) / wall() : 0.0, threads, frames, out.c_str());
+    // Spray thrown above an open top's headroom leaves the grid and is removed: say so, not
+    // only in summary.json.
+    if (s.particles_lost > 0 && (!options.quiet || code != kExitOk))
+        std::printf(
+            "buoy: %ld particles left the domain above the open top and were removed "
+            "(particles_lost in summary.json)\n",
+            s.particles_lost);
     if (recorder && (!options.quiet || code != kExitOk))
         std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
                     recorder->frames(), options.render->width, options.render->height,
