@@ -46,6 +46,10 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
         h, p_bottom, expect_bottom, 100 * (p_bottom / expect_bottom - 1), p_mid, expect_mid,
         100 * (p_mid / expect_mid - 1));
     EXPECT_NEAR(h, 0.2, 0.2 * 0.02);  // the column keeps its height within 2 %
+    // The probe sits in the first particle layer, whose packing after settling depends on the
+    // float order of the sums: -1.73 % on AVX-512 and +1.36 % on the scalar path at 315c1a7,
+    // and -3.0 ... +0.6 % (mean -0.9 %) for nine probes across the floor (docs/validation.md).
+    // A change that only reorders sums can move this figure by that much.
     EXPECT_NEAR(p_bottom, expect_bottom, 0.02 * expect_bottom);
     EXPECT_NEAR(p_mid, expect_mid, 0.03 * expect_mid);
 
