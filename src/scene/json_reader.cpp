@@ -61,13 +61,14 @@ void JsonReader::expect_object(std::initializer_list<std::string_view> allowed) 
     }
 }
 
+bool JsonReader::is_finite_float(const nlohmann::json& v) {
+    return v.is_number() && std::isfinite(v.get<double>()) && std::isfinite(v.get<float>());
+}
+
 double JsonReader::as_number(const nlohmann::json& v, std::string_view key) const {
     if (!v.is_number()) fail(key, "must be a number");
-    const double d = v.get<double>();
-    // The solver keeps most values as floats: 3.5e38 would become infinity there.
-    if (!std::isfinite(d) || !std::isfinite(float(d)))
-        fail(key, "must be finite (at most 3.4e38 in size)");
-    return d;
+    if (!is_finite_float(v)) fail(key, "must be finite (at most 3.4e38 in size)");
+    return v.get<double>();
 }
 
 double JsonReader::number(std::string_view key, double fallback) const {
@@ -112,8 +113,7 @@ glm::vec3 JsonReader::as_vec3(const nlohmann::json& v, std::string_view key) con
     if (!v.is_array() || v.size() != 3) fail(key, "must be an array of 3 numbers");
     glm::vec3 out;
     for (int i = 0; i < 3; ++i) {
-        if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<float>()))
-            fail(key, "must be an array of 3 finite numbers");
+        if (!is_finite_float(v[size_t(i)])) fail(key, "must be an array of 3 finite numbers");
         out[i] = v[size_t(i)].get<float>();
     }
     return out;

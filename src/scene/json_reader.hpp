@@ -39,6 +39,10 @@ class JsonReader {
     glm::vec3 vec3(std::string_view key, glm::vec3 fallback) const;
     glm::vec3 required_vec3(std::string_view key) const;
 
+    // A number that a float holds as a finite value: the solver keeps most values as floats,
+    // where 3.5e38 would be infinity.
+    static bool is_finite_float(const nlohmann::json& v);
+
     [[noreturn]] void fail(std::string_view key, std::string_view message) const;
     [[noreturn]] void fail_here(std::string_view message) const;
 

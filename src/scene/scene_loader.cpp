@@ -246,7 +246,7 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
             float q[4];
             for (size_t k = 0; k < 4; ++k) {
                 const auto& v = o.value()[k];
-                if (!v.is_number() || !std::isfinite(v.get<float>()))
+                if (!JsonReader::is_finite_float(v))
                     o.fail_here(where + "must hold finite numbers");
                 q[k] = v.get<float>();
             }
@@ -400,8 +400,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             const size_t n = pos.array_size();
             auto coord = [&](size_t k) {
                 const auto& v = pos.value()[k];
-                if (!v.is_number() || !std::isfinite(v.get<float>()))
-                    pos.fail_here("must hold finite numbers");
+                if (!JsonReader::is_finite_float(v)) pos.fail_here("must hold finite numbers");
                 return v.get<float>();
             };
             if (type == "height") {
