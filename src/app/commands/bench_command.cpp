@@ -276,6 +276,8 @@ int bench_command(const BenchOptions& o) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
     } catch (const SimulationBlowUp& e) {
+        // Ends the bar's line first, so that the error does not land on it.
+        progress.finish(double(steps_done), steps_done, run.world ? run.world->fluid().size() : 0);
         std::fprintf(stderr, "buoy: error: %s\n", e.what());
         return kExitBlewUp;
     }
