@@ -117,12 +117,6 @@ TEST_P(Archimedes, DoubleDensitySphereSinksToTheFloorAndStays) {
         "the floor: %.4f), max speed over the last 0.5 s %.4f m/s\n",
         GetParam().c_str(), s.final_y, r, s.max_speed);
     EXPECT_NEAR(s.final_y, r, 0.002);
-    if (GetParam() == "dfsph-impulse")
-        GTEST_SKIP() << "rest speed not asserted under DFSPH with impulse coupling: the ball "
-                        "rolls on the floor at 0.009 to 0.026 m/s (with the path's rounding and "
-                        "the solver's settings); "
-                        "the impulses have no tangential part to couple its rolling to the "
-                        "water (docs/validation.md)";
     EXPECT_LT(s.max_speed, 0.01);
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "bodies/impulse_coupling.hpp"
 #include "scene/mesh_shape.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
@@ -197,6 +198,48 @@ TEST(Bodies, AFixedBodyStaysAndTheFluidFlowsAroundIt) {
     for (size_t i = 0; i < f.size(); ++i)
         ASSERT_GT(glm::length(glm::vec3(f.x[i], f.y[i], f.z[i]) - s.position),
                   0.08f - 0.5f * 0.02f);
+}
+
+// Impulse coupling: a fluid particle against a body counts the body's share of its density
+// (body_density_share.hpp). Without it the layer next to a body misses about 15 % of rest
+// density (the lattice's part beyond a flat face, 150 kg/m^3 half a spacing from it) and
+// reads as a free surface. Fluid on the lattice round a box whose faces lie on the lattice's
+// cell faces, as fluid does against a wall: the layer against a face, away from the box's
+// edges and the walls, must sum to rest density.
+TEST(Bodies, FluidAgainstABodyHasItsRestDensityImpulseCoupling) {
+    World w = world_from(R"({
+      "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0]},
+      "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
+      "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}}],
+      "bodies": [{"name": "b", "shape": "box", "size": [0.2, 0.2, 0.2], "density": 500,
+                  "position": [0.2, 0.2, 0.2], "dynamic": false}],
+      "coupling": {"method": "impulse"}
+    })");
+    w.refresh();
+    const FluidState& f = w.fluid();
+    const float s = 0.02f, half = 0.1f;
+    double sum = 0.0, worst = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+        const glm::vec3 q = glm::abs(glm::vec3(f.x[i], f.y[i], f.z[i]) - glm::vec3(0.2f));
+        // Half a spacing off one face, at least a support radius (2 s) from its edges.
+        int on_face = 0, inside_face = 0;
+        for (int a = 0; a < 3; ++a) {
+            on_face += int(std::abs(q[a] - half - 0.5f * s) < 0.1f * s);
+            inside_face += int(q[a] < half - 2.0f * s);
+        }
+        if (on_face != 1 || inside_face != 2) continue;
+        const double error = f.density[i] / 1000.0 - 1.0;
+        sum += error, worst = std::max(worst, std::abs(error)), ++n;
+    }
+    std::printf(
+        "%d particles against the box's faces: density error mean %+.4f %%, worst %.4f %%\n", n,
+        100 * sum / n, 100 * worst);
+    // 36 on each face whose layer was created: a lattice point exactly half a spacing off a
+    // face is kept or not with the rounding of its coordinates (3 of the 6 faces here).
+    ASSERT_GE(n, 36);
+    EXPECT_EQ(n % 36, 0);
+    EXPECT_LT(worst, 0.001);
 }
 
 TEST(Bodies, FluidIsNotCreatedInsideABody) {

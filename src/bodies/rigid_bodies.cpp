@@ -11,6 +11,8 @@ RigidBodies::RigidBodies(const WorldDef& def, const FluidParams& params, int lay
     : defs_(def.bodies), coupling_(def.coupling), rigid_(def) {
     for (size_t k = 0; k < defs_.size(); ++k) {
         const BodyDef& b = defs_[k];
+        if (coupling_.method == CouplingMethod::Impulse)
+            density_shares_.emplace_back(b, params.spacing, layers, params.mass, params.kernel.h);
         if (coupling_.method != CouplingMethod::Pressure) continue;
         const BodySamples s = sample_body(b, params.spacing, layers, params.mass);
         local_.insert(local_.end(), s.local.begin(), s.local.end());
@@ -64,6 +66,11 @@ void RigidBodies::sum_fluid_forces(const NeighbourSets& sets, const FluidParams&
         force_[k] += f;
         torque_[k] += glm::cross(r, f);
     }
+}
+
+void RigidBodies::add_density_share(const FluidParams& params, FluidState& fluid) const {
+    for (size_t k = 0; k < density_shares_.size(); ++k)
+        density_shares_[k].add_to(rigid_.state(k), params, fluid);
 }
 
 float RigidBodies::max_surface_speed() const {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "bodies/body_density_share.hpp"
 #include "bodies/body_sampling.hpp"
 #include "bodies/impulse_coupling.hpp"
 #include "bodies/rigid_world.hpp"
@@ -44,6 +45,10 @@ class RigidBodies {
     // Pressure coupling: the fluid's force and torque on each body for the current state.
     void sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid);
+    // Impulse coupling: whether the bodies add their share to the fluid's density, and adding
+    // it (call after the density sum, before the pressures; body_density_share.hpp).
+    bool shares_density() const { return !density_shares_.empty(); }
+    void add_density_share(const FluidParams& params, FluidState& fluid) const;
     // Largest speed of any body surface point (for the time step).
     float max_surface_speed() const;
     // Advances the bodies by dt from `time` (gravity, fluid forces, contacts); with impulse
@@ -70,6 +75,7 @@ class RigidBodies {
     std::vector<float> fx_, fy_, fz_;  // fluid force on each sorted particle
     std::vector<glm::dvec3> force_, torque_;
     ImpulseScratch impulse_scratch_;
+    std::vector<BodyDensityShare> density_shares_;  // impulse coupling, one per body
 };
 
 }  // namespace buoy

@@ -366,11 +366,13 @@ void World::update_density_and_pressure() {
     DensityStats d;
     if (def_.solver.is_dfsph()) {
         d = compute_density_and_factor(sets, params_, fluid_, dfsph_, &wall_share_);
+        d = add_body_density_share(d);
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {
         d = compute_fluid_and_wall_density(sets, params_, fluid_, boundary_, &wall_share_,
                                            &body_particles);
+        d = add_body_density_share(d);
         t.density += clock.lap();
         compute_pressure(params_, fluid_.density, fluid_.pressure);
         compute_pressure(params_, boundary_.density, boundary_.pressure);
@@ -383,6 +385,13 @@ void World::update_density_and_pressure() {
     stats_.sum_mean_density_error += d.mean_density_error;
     stats_.max_density_error = std::max(stats_.max_density_error, d.max_density_error);
     fresh_ = true;
+}
+
+// Impulse coupling: the bodies' share of the density next to them (body_density_share.hpp).
+DensityStats World::add_body_density_share(const DensityStats& fluid_and_walls) {
+    if (!bodies_->shares_density()) return fluid_and_walls;
+    bodies_->add_density_share(params_, fluid_);
+    return density_stats(params_, fluid_);
 }
 
 void World::refresh() {

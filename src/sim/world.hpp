@@ -123,6 +123,7 @@ class World {
     void set_dfsph_pressures();
     void throw_if_diverged(const MotionStats& motion) const;
     void update_density_and_pressure();
+    DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
 
     WorldDef def_;
     FluidParams params_;
