@@ -35,6 +35,9 @@ class StageClock {
 
 // A run is stopped as diverged when a particle moves faster than this many speeds of sound.
 constexpr float kBlowUpSpeedFactor = 10.0f;
+// A gravity above this (about 100 g, more than any planet's surface) is named in the
+// blow-up message as the likely cause.
+constexpr double kImplausibleGravity = 1000.0;
 
 // Lattice points in a block at spacing s. In double: a tiny spacing in a scene must give a
 // count that check_size can refuse, not an integer overflow.
@@ -400,14 +403,44 @@ void World::refresh() {
 
 void World::throw_if_diverged(const MotionStats& motion) const {
     if (motion.finite && motion.max_speed <= kBlowUpSpeedFactor * params_.speed_of_sound) return;
-    char msg[320];
-    const std::string what = motion.finite
-                                 ? "max speed " + std::to_string(motion.max_speed) + " m/s"
-                                 : std::string("non-finite positions or velocities");
-    std::snprintf(msg, sizeof msg,
-                  "simulation blew up at step %ld, t = %.6f s: %s (speed of sound %.3g m/s); "
-                  "try a smaller time step or a larger speed_of_sound",
-                  stats_.steps, time_, what.c_str(), double(params_.speed_of_sound));
+    const SolverDef& sd = def_.solver;
+    char what[128];
+    if (motion.finite)
+        std::snprintf(what, sizeof what, "max speed %.4g m/s (speed of sound %.3g m/s)",
+                      double(motion.max_speed), double(params_.speed_of_sound));
+    else
+        std::snprintf(what, sizeof what, "non-finite positions or velocities");
+    // Advice in terms of the scene's own keys and values.
+    char advice[256];
+    if (sd.time_step_mode == TimeStepMode::Fixed)
+        std::snprintf(advice, sizeof advice,
+                      "try a smaller solver.time_step.fixed (now %g s) or \"mode\": \"cfl\"",
+                      double(sd.time_step_fixed));
+    else if (sd.is_dfsph())
+        std::snprintf(advice, sizeof advice,
+                      "try a smaller solver.time_step.max (now %g s) or time_step.cfl (now %g)",
+                      double(sd.time_step_max), double(sd.cfl));
+    else
+        std::snprintf(advice, sizeof advice,
+                      "try a smaller solver.time_step.max (now %g s) or time_step.cfl (now %g), "
+                      "or a larger solver.speed_of_sound",
+                      double(sd.time_step_max), double(sd.cfl));
+    std::string msg = "simulation blew up at step " + std::to_string(stats_.steps) + ", t = ";
+    char time[32];
+    std::snprintf(time, sizeof time, "%.6f s: ", time_);
+    msg += time;
+    msg += what;
+    // A gravity far beyond any planet's is more likely the cause than the step.
+    const double g = glm::length(glm::dvec3(params_.gravity));
+    if (g > kImplausibleGravity) {
+        char gravity[160];
+        std::snprintf(gravity, sizeof gravity,
+                      "; solver.gravity is %.3g m/s^2 (Earth's is 9.81): check it, or ", g);
+        msg += gravity;
+    } else {
+        msg += "; ";
+    }
+    msg += advice;
     throw SimulationBlowUp(msg);
 }
 
