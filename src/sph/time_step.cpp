@@ -23,4 +23,27 @@ float choose_time_step(const SolverDef& solver, const FluidParams& params,
     return dt;
 }
 
+StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidParams& params) {
+    if (solver.time_step_mode == TimeStepMode::Fixed)
+        return {solver.time_step_fixed, "solver.time_step.fixed", solver.time_step_fixed,
+                "the fixed step"};
+    const float s = params.spacing;
+    StaticTimeStepBound b{solver.time_step_max, "solver.time_step.max", solver.time_step_max,
+                          "the largest step"};
+    auto consider = [&](float dt, const char* key, double value, const char* rule) {
+        if (dt < b.dt) b = {dt, key, value, rule};
+    };
+    if (!solver.is_dfsph() && params.speed_of_sound > 0.0f)
+        consider(solver.cfl * s / params.speed_of_sound, "solver.speed_of_sound",
+                 params.speed_of_sound, "cfl s / c");
+    const float g =
+        std::sqrt(params.gravity.x * params.gravity.x + params.gravity.y * params.gravity.y +
+                  params.gravity.z * params.gravity.z);
+    if (g > 0.0f) consider(0.25f * std::sqrt(s / g), "solver.gravity", g, "0.25 sqrt(s / |g|)");
+    if (params.viscosity > 0.0f)
+        consider(0.125f * s * s * params.rest_density / params.viscosity, "solver.viscosity",
+                 params.viscosity, "0.125 s^2 rho0 / mu");
+    return b;
+}
+
 }  // namespace buoy

@@ -13,4 +13,14 @@ namespace buoy {
 float choose_time_step(const SolverDef& solver, const FluidParams& params,
                        const MotionStats& motion);
 
+// The longest step the scene's constants alone allow (the fluid at rest, gravity its only
+// acceleration), and the scene key whose value sets it: what a run's steps can be at best.
+struct StaticTimeStepBound {
+    float dt = 0.0f;
+    const char* key = "";   // e.g. "solver.speed_of_sound"
+    double value = 0.0;     // that key's value, in SI units
+    const char* rule = "";  // the criterion, e.g. "cfl s / c"
+};
+StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidParams& params);
+
 }  // namespace buoy

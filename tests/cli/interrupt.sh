@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Ctrl-C (SIGINT) finishes the current frame, leaves every file valid and exits 130.
+# Ctrl-C (SIGINT) finishes the current frame, leaves every file valid and exits 130; SIGTERM
+# stops after the current step, with the same files.
 set -u
 buoy=$1 python=$2
 dir=$(mktemp -d)
@@ -20,3 +21,22 @@ rows=$(($(wc -l < "$dir/probes.csv") - 1))
 frames=$(grep -c '<DataSet' "$dir/particles.pvd")
 [ "$rows" -eq "$frames" ] || { echo "FAIL: $rows probe rows but $frames frames"; exit 1; }
 "$python" tests/cli/check_vtk.py "$dir" --min-frames 3
+
+# SIGTERM in the middle of a long frame (1 simulated second each): stops within the frame.
+sed 's/"fps": 20/"fps": 1/' tests/scenes/small_dam.json > "$dir/long_frames.json"
+"$buoy" run "$dir/long_frames.json" --duration 60 --out "$dir/term" --quiet &
+pid=$!
+for _ in $(seq 1 600); do
+    [ -f "$dir/term/particles_00000.vtu" ] && break
+    sleep 0.1
+done
+sleep 0.5
+kill -TERM $pid
+start=$(date +%s)
+wait $pid
+code=$?
+took=$(($(date +%s) - start))
+[ $code -eq 130 ] || { echo "FAIL: exit $code after SIGTERM, expected 130"; exit 1; }
+[ $took -le 10 ] || { echo "FAIL: SIGTERM took $took s to stop the run"; exit 1; }
+grep -q '"status": "interrupted"' "$dir/term/summary.json" || { echo "FAIL: SIGTERM summary"; exit 1; }
+"$python" tests/cli/check_vtk.py "$dir/term" --min-frames 1

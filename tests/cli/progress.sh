@@ -28,4 +28,11 @@ JSON
 lost=$(sed -n 's/.*"particles_lost": \([0-9]*\).*/\1/p' "$dir/spray/summary.json")
 [ -n "$lost" ] && [ "$lost" -gt 0 ] || { echo "FAIL: the spray scene lost no particles ($lost)"; exit 1; }
 grep -q "^buoy: $lost particles left the domain above the open top and were removed" "$dir/spray.txt" || { echo "FAIL: no line for the $lost particles lost"; cat "$dir/spray.txt"; exit 1; }
-echo "ok: bar on a terminal, $lines plain lines in a log, silence with --quiet, $lost lost particles reported"
+# A speed of sound that forces steps of picoseconds: one warning line naming the key and value.
+sed 's/"speed_of_sound": 30/"speed_of_sound": 4.3e9/' $scene > "$dir/stiff.json"
+"$buoy" run "$dir/stiff.json" --duration 1e-10 --out "$dir/stiff" --quiet 2> "$dir/stiff.txt"
+code=$?
+[ $code -eq 0 ] || { echo "FAIL: the stiff scene exited $code"; cat "$dir/stiff.txt"; exit 1; }
+grep -q "^buoy: warning: .*stiff.json: solver.speed_of_sound = 4.3e+09 limits the time step to 1.86e-12 s (cfl s / c): each simulated second takes 5.37e+11 steps$" "$dir/stiff.txt" || { echo "FAIL: no warning for tiny steps"; cat "$dir/stiff.txt"; exit 1; }
+grep -q warning "$dir/log.txt" && { echo "FAIL: a warning for an ordinary scene"; exit 1; }
+echo "ok: bar on a terminal, $lines plain lines in a log, silence with --quiet, $lost lost particles reported, tiny steps warned of"

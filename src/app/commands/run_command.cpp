@@ -23,14 +23,18 @@
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
 #include "sph/simd/simd_mode.hpp"
+#include "sph/time_step.hpp"
 
 namespace buoy {
 namespace {
 
 std::atomic<int> g_interrupts{0};
 
-extern "C" void on_interrupt(int) {
-    g_interrupts.fetch_add(1);
+// SIGINT (Ctrl-C) counts once: the run finishes its frame, and a second one stops it at
+// once. SIGTERM (kill, timeout, a batch system's end of time) counts as both: a frame can
+// take minutes, and whoever sends it will not wait that long before SIGKILL.
+extern "C" void on_interrupt(int signal) {
+    g_interrupts.fetch_add(signal == SIGTERM ? 2 : 1);
 }
 
 void install_interrupt_handler() {
@@ -130,6 +134,18 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
+// A scene whose constants force steps of a microsecond or less runs for a very long time
+// (a speed of sound of 4e9 m/s: steps of 1e-12 s). It may be meant; say which key does it.
+void warn_if_steps_are_tiny(const World& world, const std::string& scene) {
+    constexpr float kTinyStep = 1e-6f;  // a million steps per simulated second
+    const StaticTimeStepBound b = static_time_step_bound(world.def().solver, world.params());
+    if (b.dt >= kTinyStep) return;
+    std::fprintf(stderr,
+                 "buoy: warning: %s: %s = %g limits the time step to %.3g s (%s): each "
+                 "simulated second takes %.3g steps\n",
+                 scene.c_str(), b.key, b.value, double(b.dt), b.rule, 1.0 / double(b.dt));
+}
+
 }  // namespace
 
 std::optional<WorldDef> load_scene_or_report(const std::string& path) {
@@ -156,6 +172,8 @@ int run_command(const RunOptions& options) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
     }
+
+    warn_if_steps_are_tiny(*world, options.scene);
 
     const std::string out =
         options.out_dir.empty() ? default_out_dir(options.scene) : options.out_dir;
@@ -241,9 +259,10 @@ int run_command(const RunOptions& options) {
                     progress.update(world->time(), world->stats().steps, world->fluid().size());
                     if (g_interrupts.load() >= 2) break;  // second Ctrl-C: stop now
                 }
-                if (g_interrupts.load() >= 2) break;
+                // The frame's end, or, stopped within it, the time it stopped: the files then
+                // end where the run did (the summary's state is the last frame's).
                 write_frame();
-                if (g_interrupts.load() >= 1) break;  // first Ctrl-C: this frame was the last
+                if (g_interrupts.load() >= 1) break;  // a first Ctrl-C: this frame was the last
             }
         } catch (const SimulationBlowUp& e) {
             status = "blew_up";
