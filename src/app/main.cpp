@@ -1,6 +1,7 @@
 // The `buoy` command: `buoy run SCENE` (headless simulation with output files, optionally
 // rendered offscreen), `buoy view [SCENE]` (the real-time viewer) and `buoy bench` (steps per
 // second of a built-in or given scene, and the renderer's ms per frame).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -14,6 +15,25 @@
 #include "sph/simd/simd_mode.hpp"
 #include "viewer/viewer_app.hpp"
 
+namespace {
+
+// Seconds: a finite number, above zero or at least zero. (CLI11's PositiveNumber lets "nan"
+// through, and names the end of its range in 309 digits.)
+CLI::Validator seconds(bool zero_allowed) {
+    return CLI::Validator(
+        [zero_allowed](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            const bool number = end != text.c_str() && *end == '\0' && std::isfinite(v);
+            if (number && (zero_allowed ? v >= 0.0 : v > 0.0)) return {};
+            return std::string("must be a finite number of seconds ") +
+                   (zero_allowed ? ">= 0" : "> 0") + " (got '" + text + "')";
+        },
+        zero_allowed ? "SECONDS >= 0" : "SECONDS > 0");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"Buoy: SPH fluid simulation with rigid-body coupling"};
     app.require_subcommand(1);
@@ -26,7 +46,7 @@ int main(int argc, char** argv) {
     run_cmd->add_option("scene", run.scene, "Scene file (JSON, see docs/scene-format.md)")
         ->required();
     run_cmd->add_option("--duration", duration, "Simulated seconds (default: the scene's duration)")
-        ->check(CLI::PositiveNumber);
+        ->check(seconds(false));
     run_cmd->add_option("--out", run.out_dir, "Output folder (default: out/<scene name>)");
     run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
@@ -101,10 +121,24 @@ int main(int argc, char** argv) {
     view_cmd
         ->add_option("--screenshot-after", screenshot_after,
                      "Take a screenshot once this many seconds are simulated, then quit")
-        ->check(CLI::NonNegativeNumber);
+        ->check(seconds(true));
     view_cmd->add_flag("--paused", view.paused, "Start paused (Space resumes)");
     view_cmd->add_option("--simd", simd, simd_help);
 
+    // CLI11 would say "A subcommand is required" for a misspelt one.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+            known = known || sub->get_name() == argv[1];
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+        }
+        if (!known) {
+            std::fprintf(stderr, "buoy: '%s' is not a command: %s (see buoy --help)\n", argv[1],
+                         names.c_str());
+            return buoy::kExitBadInput;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

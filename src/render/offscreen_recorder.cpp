@@ -1,5 +1,6 @@
 #include "render/offscreen_recorder.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -81,7 +82,10 @@ std::optional<std::string> parse_recording_options(const std::string& target,
         float yaw = 0, pitch = 0, distance = 0;
         char tail = 0;
         const int n = std::sscanf(camera.c_str(), "%f,%f,%f%c", &yaw, &pitch, &distance, &tail);
-        if (n < 2 || n > 3 || pitch < -89.0f || pitch > 89.0f || (n == 3 && !(distance > 0.0f)))
+        // Written so that NaN fails each test.
+        const bool pitch_ok = pitch >= -89.0f && pitch <= 89.0f;
+        const bool distance_ok = n == 2 || (distance > 0.0f && std::isfinite(distance));
+        if (n < 2 || n > 3 || !std::isfinite(yaw) || !pitch_ok || !distance_ok)
             return "--camera: '" + camera +
                    "' is not YAW,PITCH[,DISTANCE] (degrees, pitch within +-89, metres > 0)";
         o.yaw = yaw;

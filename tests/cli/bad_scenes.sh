@@ -51,7 +51,10 @@ expect tiny "solver.particle_spacing: 1e-09 gives 4.5e+25 particles, beyond the 
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
-expect subcommand "" -- frobnicate
+expect duration_nan "--duration: must be a finite number of seconds > 0 (got 'nan')" -- run tests/scenes/small_dam.json --duration nan
+expect duration_zero "--duration: must be a finite number of seconds > 0 (got '0')" -- run tests/scenes/small_dam.json --duration 0
+expect screenshot_after "--screenshot-after: must be a finite number of seconds >= 0 (got '-1')" -- view tests/scenes/small_dam.json --screenshot-after -1
+expect subcommand "'frobnicate' is not a command: run, bench, view" -- frobnicate
 # Not an error: --version prints the version and exits 0.
 version=$("$buoy" --version) && grep -qx "buoy [0-9]*\.[0-9]*\.[0-9]*" <<<"$version" || { echo "FAIL version: '$version'"; failures=$((failures + 1)); }
 exit $((failures > 0))

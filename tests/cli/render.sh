@@ -49,4 +49,6 @@ expect_refused --render "$dir/png" --render-size 12x7
 expect_refused --render "$dir/png" --render-view fancy
 expect_refused --render "$dir/png" --camera 10
 expect_refused --render "$dir/png" --camera 10,95
+expect_refused --render "$dir/png" --camera nan,0
+expect_refused --render "$dir/png" --camera 0,0,inf
 echo "render: all checks passed"
