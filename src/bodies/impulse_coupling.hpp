@@ -3,7 +3,8 @@
 // has the normal component of its velocity relative to the body's surface reflected (with a
 // restitution), its tangential component kept; the body takes the opposite impulse at the
 // contact point, so linear and angular momentum are conserved. The particle is then moved
-// out to the contact distance (a position change, no momentum).
+// out to the contact distance (a position change, no momentum). The fluid's density next to
+// the body counts the body's share (body_density_share.hpp), but only these impulses push.
 #include <vector>
 
 #include <glm/vec3.hpp>
