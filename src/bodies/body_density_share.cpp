@@ -22,8 +22,19 @@ BodyDensityShare::BodyDensityShare(const BodyDef& body, float spacing, int layer
     }
     reach_ = farthest + support;
     origin_ = lo;
-    inverse_cell_ = 1.0f / support;
-    for (int a = 0; a < 3; ++a) cells_[a] = 1 + int((hi[a] - lo[a]) * inverse_cell_);
+    // Cells of one support radius, or larger where a big body would need more cells than it
+    // has samples (8 a sample at most): each particle still reads its 27 cells.
+    const glm::vec3 extent = hi - lo;
+    const double cap = 8.0 * double(std::max<size_t>(s.local.size(), 8));
+    double cell = support;
+    auto count = [&](double c) {
+        double total = 1.0;
+        for (int a = 0; a < 3; ++a) total *= 1.0 + std::floor(double(extent[a]) / c);
+        return total;
+    };
+    while (count(cell) > cap) cell *= 1.25;
+    inverse_cell_ = float(1.0 / cell);
+    for (int a = 0; a < 3; ++a) cells_[a] = 1 + int(extent[a] * inverse_cell_);
     const size_t cell_count = size_t(cells_[0]) * size_t(cells_[1]) * size_t(cells_[2]);
     auto cell_of = [&](glm::vec3 p) {
         int c[3];

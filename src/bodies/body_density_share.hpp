@@ -28,7 +28,7 @@ namespace buoy {
 class BodyDensityShare {
   public:
     // The body's samples (as sample_body with these arguments), sorted once into a grid of
-    // cells one support radius wide in the body's frame, where they do not move.
+    // cells at least one support radius wide in the body's frame, where they do not move.
     BodyDensityShare(const BodyDef& body, float spacing, int layers, float lattice_mass,
                      float support);
 
