@@ -11,9 +11,16 @@
 namespace buoy {
 namespace {
 
+// BUOY_SIMD, for every program that links the library (the tests too): "scalar", "auto" or a
+// target's name. A value that names none is left to the command to report (main.cpp).
 SimdMode initial_mode() {
     const char* env = std::getenv("BUOY_SIMD");
-    return env && std::string(env) == "scalar" ? SimdMode::Scalar : SimdMode::Auto;
+    if (!env) return SimdMode::Auto;
+    const std::string value = env;
+    if (value == "scalar") return SimdMode::Scalar;
+    for (int64_t t : simd_targets())
+        if (simd_target_name(t) == value) restrict_simd_target(t);
+    return SimdMode::Auto;
 }
 
 SimdMode& current_mode() {

@@ -11,7 +11,8 @@ namespace buoy {
 enum class SimdMode { Scalar, Auto };
 
 // Process-wide, like the thread count. The default is Auto, or what the environment
-// variable BUOY_SIMD says ("scalar" or "auto") when it is set.
+// variable BUOY_SIMD says when it is set: "scalar", "auto" or a target's name (restricting
+// the SIMD path to it), in the tests as in the command.
 SimdMode simd_mode();
 void set_simd_mode(SimdMode mode);
 
