@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <optional>
 
 #include <hwy/highway.h>
 #include <hwy/targets.h>
@@ -11,16 +12,27 @@
 namespace buoy {
 namespace {
 
-// BUOY_SIMD, for every program that links the library (the tests too): "scalar", "auto" or a
-// target's name. A value that names none is left to the command to report (main.cpp).
+// A --simd / BUOY_SIMD value: restricts the SIMD path as it says and returns the mode, or
+// nothing (and changes nothing) when it names no choice.
+std::optional<SimdMode> apply_simd_value(const std::string& value) {
+    if (value == "scalar") return SimdMode::Scalar;
+    if (value == "auto") {
+        restrict_simd_target(0);
+        return SimdMode::Auto;
+    }
+    for (int64_t t : simd_targets())
+        if (simd_target_name(t) == value) {
+            restrict_simd_target(t);
+            return SimdMode::Auto;
+        }
+    return std::nullopt;
+}
+
+// BUOY_SIMD, for every program that links the library (the tests too). A value that names
+// no choice is left to the command to report (main.cpp).
 SimdMode initial_mode() {
     const char* env = std::getenv("BUOY_SIMD");
-    if (!env) return SimdMode::Auto;
-    const std::string value = env;
-    if (value == "scalar") return SimdMode::Scalar;
-    for (int64_t t : simd_targets())
-        if (simd_target_name(t) == value) restrict_simd_target(t);
-    return SimdMode::Auto;
+    return env ? apply_simd_value(env).value_or(SimdMode::Auto) : SimdMode::Auto;
 }
 
 SimdMode& current_mode() {
@@ -71,23 +83,9 @@ std::string active_simd_name() {
 }
 
 bool select_simd(const std::string& value) {
-    if (value == "scalar") {
-        set_simd_mode(SimdMode::Scalar);
-        return true;
-    }
-    if (value == "auto") {
-        restrict_simd_target(0);
-        set_simd_mode(SimdMode::Auto);
-        return true;
-    }
-    for (int64_t t : simd_targets()) {
-        if (simd_target_name(t) == value) {
-            restrict_simd_target(t);
-            set_simd_mode(SimdMode::Auto);
-            return true;
-        }
-    }
-    return false;
+    const std::optional<SimdMode> mode = apply_simd_value(value);
+    if (mode) set_simd_mode(*mode);
+    return mode.has_value();
 }
 
 std::string simd_choices() {
