@@ -425,22 +425,15 @@ void World::throw_if_diverged(const MotionStats& motion) const {
                       "try a smaller solver.time_step.max (now %g s) or time_step.cfl (now %g), "
                       "or a larger solver.speed_of_sound",
                       double(sd.time_step_max), double(sd.cfl));
-    std::string msg = "simulation blew up at step " + std::to_string(stats_.steps) + ", t = ";
-    char time[32];
-    std::snprintf(time, sizeof time, "%.6f s: ", time_);
-    msg += time;
-    msg += what;
     // A gravity far beyond any planet's is more likely the cause than the step.
+    char suspect[96] = "";
     const double g = glm::length(glm::dvec3(params_.gravity));
-    if (g > kImplausibleGravity) {
-        char gravity[160];
-        std::snprintf(gravity, sizeof gravity,
-                      "; solver.gravity is %.3g m/s^2 (Earth's is 9.81): check it, or ", g);
-        msg += gravity;
-    } else {
-        msg += "; ";
-    }
-    msg += advice;
+    if (g > kImplausibleGravity)
+        std::snprintf(suspect, sizeof suspect,
+                      "solver.gravity is %.3g m/s^2 (Earth's is 9.81): check it, or ", g);
+    char msg[640];
+    std::snprintf(msg, sizeof msg, "simulation blew up at step %ld, t = %.6f s: %s; %s%s",
+                  stats_.steps, time_, what, suspect, advice);
     throw SimulationBlowUp(msg);
 }
 
