@@ -117,6 +117,10 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "emitters[0].max_particles: is too large (got 10000000000000000000)"},
         {R"({"container": {"min": [0,0,0], "max": [1,1,1]}})",
          "the scene has neither fluid nor bodies"},
+        // Beyond double's range: the JSON library's out_of_range, not a parse_error (it
+        // ended the program before; found by tests/fuzz/scene_fuzzer.cpp).
+        {"{\"container\": {\"min\": [0,0,0],\n \"max\": [1,1,1e400]}}",
+         "bad.json:2:14: malformed JSON: number overflow parsing '1e400'"},
     };
     for (const auto& c : cases) {
         const std::string msg = error_of(c.text);

@@ -292,23 +292,38 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
 }  // namespace
 
 WorldDef parse_scene(const std::string& text, const std::string& file) {
-    nlohmann::json root;
-    try {
-        root = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        // Turn the byte offset into line:column for the message.
+    // The message's line:column for a byte offset into the text.
+    auto position = [&](size_t byte) {
         size_t line = 1, col = 1;
-        for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+        for (size_t i = 0; i < byte && i < text.size(); ++i) {
             if (text[i] == '\n')
                 ++line, col = 1;
             else
                 ++col;
         }
+        return file + ":" + std::to_string(line) + ":" + std::to_string(col);
+    };
+    nlohmann::json root;
+    try {
+        root = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
         std::string what = e.what();
         const auto pos = what.find("parse error");
         if (pos != std::string::npos) what = what.substr(pos);
-        throw SceneError(file + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                         ": malformed JSON: " + what);
+        throw SceneError(position(e.byte == 0 ? 0 : e.byte - 1) + ": malformed JSON: " + what);
+    } catch (const nlohmann::json::exception& e) {
+        // A number beyond double's range (1e400) is not a parse_error and carries no offset;
+        // the message quotes the literal ("number overflow parsing '1e400'"), so find it.
+        std::string what = e.what();
+        const auto pos = what.find("] ");
+        if (pos != std::string::npos) what = what.substr(pos + 2);
+        size_t at = 0;
+        const auto open = what.find('\''), close = what.rfind('\'');
+        if (open != std::string::npos && close > open) {
+            const size_t found = text.find(what.substr(open + 1, close - open - 1));
+            if (found != std::string::npos) at = found;
+        }
+        throw SceneError(position(at) + ": malformed JSON: " + what);
     }
     const JsonReader top(root, file);
     top.expect_object({"name", "description", "duration", "solver", "container", "fluid",
