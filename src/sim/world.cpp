@@ -9,6 +9,7 @@
 
 #include <omp.h>
 #include <unistd.h>
+#include <glm/geometric.hpp>
 
 #include "boundary/box_sampling.hpp"
 #include "boundary/containment.hpp"
@@ -128,9 +129,9 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
 }
 
 float default_speed_of_sound(const WorldDef& def) {
-    const float g = std::sqrt(def.solver.gravity.x * def.solver.gravity.x +
-                              def.solver.gravity.y * def.solver.gravity.y +
-                              def.solver.gravity.z * def.solver.gravity.z);
+    // In double: a float square of an absurd but finite gravity (1e38 m/s^2) would be inf.
+    const glm::dvec3 gravity(def.solver.gravity);
+    const float g = float(std::sqrt(glm::dot(gravity, gravity)));
     const float floor_y = def.container.box.min.y;
     float v = 1.0f;  // never below 1 m/s: a still scene still needs a stiff fluid
     for (const auto& b : def.fluid) {

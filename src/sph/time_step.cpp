@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 namespace buoy {
 namespace {
 
@@ -18,8 +20,14 @@ void for_each_bound(const SolverDef& solver, const FluidParams& params, const Mo
     // (Bender & Koschier 2017, sec. 5).
     const float signal =
         solver.is_dfsph() ? motion.max_speed : params.speed_of_sound + motion.max_speed;
+    // A scene without the key gets 10 x its expected top speed (sim/world.cpp), which gravity,
+    // the blocks' heights and the nozzles' speeds set: the message must not blame a key the
+    // scene does not have.
+    const char* sound_key = solver.speed_of_sound
+                                ? "solver.speed_of_sound"
+                                : "solver.speed_of_sound (not set; 10 x the scene's expected top speed)";
     if (signal > 0.0f)
-        bound(solver.cfl * s / signal, "solver.speed_of_sound", params.speed_of_sound, "cfl s / c");
+        bound(solver.cfl * s / signal, sound_key, params.speed_of_sound, "cfl s / c");
     if (motion.max_acceleration > 0.0f)
         bound(0.25f * std::sqrt(s / motion.max_acceleration), "solver.gravity",
               motion.max_acceleration, "0.25 sqrt(s / |g|)");
@@ -49,9 +57,8 @@ StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidP
     // At rest: no speed, gravity the only acceleration.
     MotionStats rest;
     rest.max_speed = 0.0f;
-    rest.max_acceleration =
-        std::sqrt(params.gravity.x * params.gravity.x + params.gravity.y * params.gravity.y +
-                  params.gravity.z * params.gravity.z);
+    const glm::dvec3 gravity(params.gravity);  // double: 1e38 m/s^2 squared is inf in float
+    rest.max_acceleration = float(std::sqrt(glm::dot(gravity, gravity)));
     for_each_bound(solver, params, rest,
                    [&](float dt, const char* key, double value, const char* rule) {
                        if (dt < b.dt) b = {dt, key, value, rule};

@@ -34,5 +34,10 @@ sed 's/"speed_of_sound": 30/"speed_of_sound": 4.3e9/' $scene > "$dir/stiff.json"
 code=$?
 [ $code -eq 0 ] || { echo "FAIL: the stiff scene exited $code"; cat "$dir/stiff.txt"; exit 1; }
 grep -q "^buoy: warning: .*stiff.json: solver.speed_of_sound = 4.3e+09 limits the time step to 1.86e-12 s (cfl s / c): each simulated second takes 5.37e+11 steps$" "$dir/stiff.txt" || { echo "FAIL: no warning for tiny steps"; cat "$dir/stiff.txt"; exit 1; }
+# Without the key, the speed of sound is derived (10 x the expected top speed, here from a
+# gravity of 1e38 m/s^2): the warning must say so rather than blame a key the scene lacks.
+sed 's/"speed_of_sound": 30/"gravity": [0, -1e38, 0]/' $scene > "$dir/heavy.json"
+"$buoy" run "$dir/heavy.json" --duration 1e-10 --out "$dir/heavy" --quiet 2> "$dir/heavy.txt"
+grep -q "^buoy: warning: .*heavy.json: solver.speed_of_sound (not set; 10 x the scene's expected top speed) = [0-9.]*e+19 limits" "$dir/heavy.txt" || { echo "FAIL: the derived speed of sound is not named as such"; cat "$dir/heavy.txt"; exit 1; }
 grep -q warning "$dir/log.txt" && { echo "FAIL: a warning for an ordinary scene"; exit 1; }
 echo "ok: bar on a terminal, $lines plain lines in a log, silence with --quiet, $lost lost particles reported, tiny steps warned of"
