@@ -121,6 +121,14 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
         // ended the program before; found by tests/fuzz/scene_fuzzer.cpp).
         {"{\"container\": {\"min\": [0,0,0],\n \"max\": [1,1,1e400]}}",
          "bad.json:2:14: malformed JSON: number overflow parsing '1e400'"},
+        // Found by tests/fuzz/world_fuzzer.cpp: an infinite support radius; a nozzle whose
+        // disc of particles would never finish sampling.
+        {minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 3.4e38}, \"container\""),
+         "solver.particle_spacing: must be at most 1000 m (got 3.4e+38)"},
+        {minimal_with("\"fluid\"",
+                      "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"radius\": 3.4e38}], "
+                      "\"fluid\""),
+         "emitters[0].radius: must be at most the container's largest side (1 m) (got 3.4e+38)"},
     };
     for (const auto& c : cases) {
         const std::string msg = error_of(c.text);
@@ -151,6 +159,49 @@ TEST(Scene, MissingFileIsAnError) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: cannot open"),
                   std::string::npos);
     }
+}
+
+// The message of the SceneError that building the world throws, or "" when it builds.
+std::string world_error_of(const std::string& text) {
+    try {
+        World world(parse_scene(text, "bad.json"));
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// Scenes that pass the loader's checks key by key but hold numbers beyond float's range
+// once combined (found by tests/fuzz/world_fuzzer.cpp; the first two were undefined
+// float-to-int conversions, the third a NaN run).
+TEST(Scene, WorldsBeyondFloatRangeAreRefusedWithTheirKey) {
+    // A container of 1e38 m: the grid's cell counts do not fit an int (the wall particles'
+    // count is what the message then names).
+    EXPECT_NE(world_error_of(minimal_with("[1,1,0.5]", "[1,3.4e38,0.5]"))
+                  .find("solver.particle_spacing: 0.02 gives 5.37e+42 particles, beyond the 2e9"),
+              std::string::npos);
+    // A spacing of 1e-8 m in a container of 1e-6 m: few particles, but 1/h^9 is infinite.
+    const std::string tiny =
+        R"({"solver": {"particle_spacing": 1e-8},
+            "container": {"min": [0,0,0], "max": [1e-6,1e-6,1e-6]},
+            "fluid": [{"box": {"min": [0,0,0], "max": [5e-7,5e-7,5e-7]}}]})";
+    EXPECT_NE(world_error_of(tiny).find("bad.json: solver.particle_spacing: 1e-08 (with "
+                                        "solver.rest_density 1000) gives a support radius of "
+                                        "2e-08 m"),
+              std::string::npos)
+        << world_error_of(tiny);
+    // A rest density of 1e-45 kg/m^3 (float's smallest): the particle mass is 0.
+    EXPECT_NE(world_error_of(minimal_with("\"container\"",
+                                          "\"solver\": {\"rest_density\": 1e-45}, \"container\""))
+                  .find("particle mass of 0 kg, beyond float's range"),
+              std::string::npos);
+    // A nozzle pointing along [1e38, 0, 0] is a nozzle pointing along x: its squared length
+    // is taken in double, and it builds.
+    EXPECT_EQ(world_error_of(minimal_with(
+                  "\"fluid\"",
+                  "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"direction\": [3e38, 0, 0]}], "
+                  "\"fluid\"")),
+              "");
 }
 
 TEST(Scene, TooManyParticlesForMemoryIsRefusedBeforeAllocating) {

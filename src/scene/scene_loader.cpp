@@ -9,10 +9,19 @@
 #include <set>
 #include <sstream>
 
+#include <glm/geometric.hpp>
+
 #include "scene/json_reader.hpp"
 
 namespace buoy {
 namespace {
+
+// "%g" of a number, for messages.
+std::string shown_number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
 
 void positive(const JsonReader& r, std::string_view key, double v) {
     if (!(v > 0.0)) r.fail(key, "must be > 0");
@@ -71,6 +80,9 @@ SolverDef read_solver(const JsonReader& r) {
     }
     s.particle_spacing = float(r.number("particle_spacing", s.particle_spacing));
     positive(r, "particle_spacing", s.particle_spacing);
+    // Above this the kernels' constants (1/h^9) and the support radius leave float's range
+    // (a spacing of 3.4e38 m gave an infinite support radius).
+    if (!(s.particle_spacing <= 1000.0f)) r.fail("particle_spacing", "must be at most 1000 m");
     s.support_factor = float(r.number("support_factor", s.support_factor));
     if (!(s.support_factor >= 1.5f && s.support_factor <= 4.0f))
         r.fail("support_factor", "must be between 1.5 and 4");
@@ -370,14 +382,20 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             EmitterDef em;
             em.position = e.required_vec3("position");
             em.direction = e.vec3("direction", em.direction);
-            const float len =
-                std::sqrt(em.direction.x * em.direction.x + em.direction.y * em.direction.y +
-                          em.direction.z * em.direction.z);
-            if (!(len > 1e-6f)) e.fail("direction", "must not be the zero vector");
-            em.direction /= len;
+            // In double: the squares of large floats would overflow to infinity.
+            const glm::dvec3 direction(em.direction);
+            const double len = std::sqrt(glm::dot(direction, direction));
+            if (!(len > 1e-6)) e.fail("direction", "must not be the zero vector");
+            em.direction = glm::vec3(direction / len);
             em.radius = float(e.number("radius", em.radius));
             if (!(em.radius >= 0.5f * s))
                 e.fail("radius", "must be at least half the particle spacing");
+            // The nozzle's disc is sampled at the spacing: a radius of 1e38 m would never end.
+            const glm::vec3 tank_size = tank.extent();
+            const float largest = std::max({tank_size.x, tank_size.y, tank_size.z});
+            if (!(em.radius <= largest))
+                e.fail("radius", "must be at most the container's largest side (" +
+                                     shown_number(largest) + " m)");
             em.speed = float(e.number("speed", em.speed));
             positive(e, "speed", em.speed);
             em.max_particles = e.integer("max_particles", em.max_particles);

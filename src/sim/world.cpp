@@ -128,6 +128,25 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
                          "), more than the " + human_bytes(available) + " of memory available");
 }
 
+// The kernels' constants (1/h^9 at worst) and the particle mass in float: a spacing of 1e-9 m
+// in a container small enough to pass check_size makes them infinite or zero, and the run
+// would be NaN from its first step.
+void check_float_range(const WorldDef& def, const FluidParams& params) {
+    const KernelConstants& k = params.kernel;
+    bool normal = std::isnormal(params.mass);
+    for (float c :
+         {k.h2, k.poly6, k.poly6_grad, k.spiky, k.spiky_grad, k.visc, k.visc_lap, k.cubic})
+        normal = normal && std::isnormal(c);
+    if (normal) return;
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  ": solver.particle_spacing: %g (with solver.rest_density %g) gives a support "
+                  "radius of %g m and a particle mass of %g kg, beyond float's range",
+                  double(def.solver.particle_spacing), double(def.solver.rest_density), double(k.h),
+                  double(params.mass));
+    throw SceneError(def.source + what);
+}
+
 float default_speed_of_sound(const WorldDef& def) {
     // In double: a float square of an absurd but finite gravity (1e38 m/s^2) would be inf.
     const glm::dvec3 gravity(def.solver.gravity);
@@ -209,6 +228,7 @@ World::World(const WorldDef& def) : def_(def) {
     if (def.container.open_top) hi.y += def.container.box.extent().y;
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
     check_size(def, grid_, layers);
+    check_float_range(def, params_);
 
     // Boundary particles, sorted once.
     sample_container_walls(def.container, s, layers, params_.mass, boundary_);

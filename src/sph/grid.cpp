@@ -15,9 +15,14 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
     g.z_split = std::max(1, z_split);
     g.inv_cell_z = float(g.z_split) / support;
     const glm::vec3 extent = hi - lo;
-    g.nx = std::max(1, int(std::ceil(extent.x / support)));
-    g.ny = std::max(1, int(std::ceil(extent.y / support)));
-    g.nz = std::max(1, int(std::ceil(extent.z * g.inv_cell_z)));
+    // Counts beyond an int (a container of 1e38 m) are clamped, not converted (undefined):
+    // check_size in sim/world.cpp then refuses the grid by its number of cells. NaN too.
+    auto cells_along = [](float n) {
+        return n < 2.0e9f ? std::max(1, int(std::ceil(n))) : std::numeric_limits<int>::max();
+    };
+    g.nx = cells_along(extent.x / support);
+    g.ny = cells_along(extent.y / support);
+    g.nz = cells_along(extent.z * g.inv_cell_z);
     return g;
 }
 
