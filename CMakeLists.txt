@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(BUOY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BUOY_FUZZ "Build the scene fuzzer (clang's libFuzzer) and everything under ASan/UBSan" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -43,6 +44,16 @@ if(BUOY_SANITIZE)
   add_compile_definitions(BUOY_LAMBDA_INLINE=)
 endif()
 
+if(BUOY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BUOY_FUZZ needs clang's libFuzzer: configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -O1)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(BUOY_LAMBDA_INLINE=)
+endif()
+
 file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
      src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/viewer/*.cpp
      src/app/commands/*.cpp)
@@ -59,6 +70,14 @@ add_executable(buoy_cli src/app/main.cpp)
 set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)
 target_link_libraries(buoy_cli PRIVATE buoy)
 target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}")
+
+if(BUOY_FUZZ)
+  foreach(fuzzer scene world)
+    add_executable(buoy_${fuzzer}_fuzzer tests/fuzz/${fuzzer}_fuzzer.cpp)
+    target_link_libraries(buoy_${fuzzer}_fuzzer PRIVATE buoy)
+    target_link_options(buoy_${fuzzer}_fuzzer PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 enable_testing()
 add_subdirectory(tests)
