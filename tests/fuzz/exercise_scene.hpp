@@ -1,0 +1,53 @@
+#pragma once
+// What the scene fuzzer (tests/fuzz/scene_fuzzer.cpp) does with each input, shared with the
+// replay test (tests/fuzz_replay_test.cpp) that runs the inputs it once found in every build:
+// parse the text as a scene, build the world, take a few steps, read the probes and write a
+// frame. Bad input may end in SceneError (the command's exit 2) or, once running, in
+// SimulationBlowUp (its blow-up message); anything else (a crash, a sanitizer report, another
+// exception) is a defect.
+#include <cmath>
+#include <string>
+
+#include "io/vtk_writer.hpp"
+#include "scene/scene_error.hpp"
+#include "scene/scene_loader.hpp"
+#include "sim/world.hpp"
+
+namespace buoy::fuzz {
+
+// Lattice sites of the container at the scene's spacing: the fuzzer builds only worlds up to
+// this many, so that each input takes milliseconds (a large valid scene is not a defect).
+inline double container_sites(const WorldDef& def) {
+    const glm::vec3 e = def.container.box.extent() / def.solver.particle_spacing;
+    return double(e.x + 1.0f) * double(e.y + 1.0f) * double(e.z + 1.0f);
+}
+
+// Returns how far the input got: 0 refused by the loader, 1 too large to build here,
+// 2 refused by the world, 3 built and stepped (or stopped by a blow-up).
+inline int exercise_scene(const std::string& text, const std::string& file, double max_sites = 2e5,
+                          int steps = 3) {
+    WorldDef def;
+    try {
+        def = parse_scene(text, file);
+    } catch (const SceneError&) {
+        return 0;
+    }
+    const double sites = container_sites(def);
+    if (!(sites <= max_sites)) return 1;
+    for (const BodyDef& b : def.bodies) {
+        const double r = b.bounding_radius() / def.solver.particle_spacing;
+        if (!(r * r <= max_sites)) return 1;  // its surface samples
+    }
+    try {
+        World world(def);
+        for (int k = 0; k < steps; ++k) world.step(1e-3);
+        (void)world.probe_values();
+        (void)fluid_to_vtu(world.fluid());
+    } catch (const SceneError&) {
+        return 2;
+    } catch (const SimulationBlowUp&) {
+    }
+    return 3;
+}
+
+}  // namespace buoy::fuzz
