@@ -72,7 +72,7 @@ target_link_libraries(buoy_cli PRIVATE buoy)
 target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}")
 
 if(BUOY_FUZZ)
-  foreach(fuzzer scene world)
+  foreach(fuzzer scene world mesh)
     add_executable(buoy_${fuzzer}_fuzzer tests/fuzz/${fuzzer}_fuzzer.cpp)
     target_link_libraries(buoy_${fuzzer}_fuzzer PRIVATE buoy)
     target_link_options(buoy_${fuzzer}_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -60,8 +60,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (in.ConsumeBool()) solver["artificial_viscosity"] = pick(in, 0.0, 0.5);
     if (in.ConsumeBool()) solver["rest_density"] = pick(in, 1.0, 2000.0);
     if (in.ConsumeBool()) solver["kernel"] = in.PickValueInArray({"cubic", "poly6-spiky"});
+    if (in.ConsumeBool()) {
+        json eos = {{"type", in.PickValueInArray({"tait", "linear"})}};
+        if (in.ConsumeBool()) eos["gamma"] = pick(in, 1.0, 7.0);
+        if (in.ConsumeBool()) eos["stiffness"] = pick(in, 1.0, 1e5);
+        solver["equation_of_state"] = eos;
+    }
+    if (in.ConsumeBool()) solver["surface_threshold"] = pick(in, 0.0, 100.0);
     if (in.ConsumeBool())
-        solver["equation_of_state"] = {{"type", in.PickValueInArray({"tait", "linear"})}};
+        solver["dfsph"] = {{"density_error", pick(in, 1e-5, 0.05)},
+                           {"divergence_error", pick(in, 1e-5, 0.05)},
+                           {"max_iterations", in.ConsumeIntegralInRange(1, 200)},
+                           {"min_iterations", in.ConsumeIntegralInRange(0, 3)},
+                           {"warm_start", in.ConsumeBool()},
+                           {"boundary", in.ConsumeBool() ? "pressure" : "mirror"}};
     if (in.ConsumeBool())
         solver["time_step"] = {{"mode", "fixed"}, {"fixed", pick(in, 1e-5, 1e-2)}};
     else
@@ -83,17 +95,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     const int obstacles = in.ConsumeIntegralInRange(0, 2);
     for (int k = 0; k < obstacles; ++k) scene["obstacles"].push_back({{"box", box_in(in, extent)}});
-    if (in.ConsumeBool())
-        scene["emitters"].push_back({{"position", vec(in, 0.0, extent[1])},
-                                     {"direction", vec(in, -1.0, 1.0)},
-                                     {"radius", pick(in, 0.005, 0.1)},
-                                     {"speed", pick(in, 0.1, 5.0)},
-                                     {"max_particles", in.ConsumeIntegralInRange(0, 2000)}});
+    if (in.ConsumeBool()) {
+        json e = {{"position", vec(in, 0.0, extent[1])},
+                  {"direction", vec(in, -1.0, 1.0)},
+                  {"radius", pick(in, 0.005, 0.1)},
+                  {"speed", pick(in, 0.1, 5.0)},
+                  {"max_particles", in.ConsumeIntegralInRange(0, 2000)}};
+        if (in.ConsumeBool()) e["rate"] = pick(in, 1.0, 1e5);
+        if (in.ConsumeBool()) e["start"] = pick(in, 0.0, 0.01);
+        if (in.ConsumeBool()) e["stop"] = pick(in, 0.0, 0.02);
+        scene["emitters"].push_back(e);
+    }
     const int bodies = in.ConsumeIntegralInRange(0, 2);
     for (int k = 0; k < bodies; ++k) {
-        json b = {{"name", "b" + std::to_string(k)},
-                  {"position", vec(in, 0.0, extent[0])},
-                  {"density", pick(in, 10.0, 3000.0)}};
+        json b = {{"name", "b" + std::to_string(k)}, {"position", vec(in, 0.0, extent[0])}};
+        if (in.ConsumeBool())
+            b["density"] = pick(in, 10.0, 3000.0);
+        else
+            b["mass"] = pick(in, 0.001, 100.0);
+        if (in.ConsumeBool()) b["hold_until"] = pick(in, 0.0, 0.01);
+        if (in.ConsumeBool()) b["friction"] = pick(in, 0.0, 1.0);
+        if (in.ConsumeBool()) b["restitution"] = pick(in, 0.0, 1.0);
         if (in.ConsumeBool()) {
             b["shape"] = "sphere";
             b["radius"] = pick(in, 0.005, 0.3);
@@ -110,6 +132,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (bodies > 0 && in.ConsumeBool())
         scene["coupling"] = {{"method", in.ConsumeBool() ? "impulse" : "pressure"},
+                             {"slip", in.ConsumeBool() ? "free" : "no-slip"},
                              {"restitution", pick(in, 0.0, 1.0)}};
     const int probes = in.ConsumeIntegralInRange(0, 2);
     for (int k = 0; k < probes; ++k) {
