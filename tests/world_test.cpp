@@ -8,6 +8,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
+#include "sph/time_step.hpp"
 
 namespace buoy {
 namespace {
@@ -166,6 +167,32 @@ TEST(Walls, NoSlipBrakesASlidingSheetLikeAStokesLayerAndFreeSlipDoesNot) {
     // exact loss at this resolution): asserted within a factor of 3 either way.
     EXPECT_GT(loss, stokes_loss / 3.0);
     EXPECT_LT(loss, stokes_loss * 3.0);
+}
+
+}  // namespace
+}  // namespace buoy
+
+namespace buoy {
+namespace {
+
+// The warning `buoy run` and the viewer print for a scene whose constants force steps under a
+// microsecond: it names the key, its value, the step and the rule; an ordinary scene has none.
+TEST(TimeStep, ConstantsThatForceTinyStepsAreNamedInAWarning) {
+    const char* text = R"({"solver": {"particle_spacing": 0.02, "speed_of_sound": SOUND},
+        "container": {"min": [0,0,0], "max": [0.4,0.4,0.2]},
+        "fluid": [{"box": {"min": [0,0,0], "max": [0.2,0.2,0.2]}}]})";
+    auto warning_for = [&](const std::string& sound) {
+        std::string scene = text;
+        scene.replace(scene.find("SOUND"), 5, sound);
+        const WorldDef def = parse_scene(scene, "tiny.json");
+        const World world(def);
+        return tiny_time_step_warning(def.solver, world.params());
+    };
+    EXPECT_EQ(warning_for("30"), "");
+    // cfl s / c = 0.4 x 0.02 / 4.3e9 = 1.86e-12 s.
+    EXPECT_EQ(warning_for("4.3e9"),
+              "solver.speed_of_sound = 4.3e+09 limits the time step to 1.86e-12 s (cfl s / c): "
+              "each simulated second takes 5.37e+11 steps");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/geometric.hpp>
 
@@ -23,9 +24,10 @@ void for_each_bound(const SolverDef& solver, const FluidParams& params, const Mo
     // A scene without the key gets 10 x its expected top speed (sim/world.cpp), which gravity,
     // the blocks' heights and the nozzles' speeds set: the message must not blame a key the
     // scene does not have.
-    const char* sound_key = solver.speed_of_sound
-                                ? "solver.speed_of_sound"
-                                : "solver.speed_of_sound (not set; 10 x the scene's expected top speed)";
+    const char* sound_key =
+        solver.speed_of_sound
+            ? "solver.speed_of_sound"
+            : "solver.speed_of_sound (not set; 10 x the scene's expected top speed)";
     if (signal > 0.0f)
         bound(solver.cfl * s / signal, sound_key, params.speed_of_sound, "cfl s / c");
     if (motion.max_acceleration > 0.0f)
@@ -64,6 +66,18 @@ StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidP
                        if (dt < b.dt) b = {dt, key, value, rule};
                    });
     return b;
+}
+
+std::string tiny_time_step_warning(const SolverDef& solver, const FluidParams& params) {
+    constexpr float kTinyStep = 1e-6f;  // a million steps per simulated second
+    const StaticTimeStepBound b = static_time_step_bound(solver, params);
+    if (b.dt >= kTinyStep) return "";
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%s = %g limits the time step to %.3g s (%s): each simulated second takes "
+                  "%.3g steps",
+                  b.key, b.value, double(b.dt), b.rule, 1.0 / double(b.dt));
+    return text;
 }
 
 }  // namespace buoy

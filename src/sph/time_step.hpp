@@ -1,4 +1,6 @@
 #pragma once
+#include <string>
+
 #include "scene/world_def.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/wcsph_stages.hpp"
@@ -22,5 +24,11 @@ struct StaticTimeStepBound {
     const char* rule = "";  // the criterion, e.g. "cfl s / c"
 };
 StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidParams& params);
+
+// A scene whose constants force steps under a microsecond runs for a very long time (a speed
+// of sound of 4e9 m/s: steps of 1e-12 s). It may be meant, so it is a warning, not an error:
+// the key and value that set the step, e.g. "solver.speed_of_sound = 4.3e+09 limits the time
+// step to 1.86e-12 s (cfl s / c): each simulated second takes 5.37e+11 steps"; "" otherwise.
+std::string tiny_time_step_warning(const SolverDef& solver, const FluidParams& params);
 
 }  // namespace buoy

@@ -7,6 +7,7 @@
 #include "render/frame_snapshot.hpp"
 #include "scene/scene_error.hpp"
 #include "sim/world.hpp"
+#include "sph/time_step.hpp"
 
 namespace buoy {
 namespace {
@@ -29,6 +30,9 @@ SimulationRunner::SimulationRunner(const WorldDef& def)
       middle_(std::make_unique<FrameSnapshot>()) {
     settings_ = {world_->params().viscosity, world_->params().surface_tension,
                  def.solver.time_step_max};
+    // The panel's first message: the view would otherwise just seem frozen.
+    const std::string slow = tiny_time_step_warning(def.solver, world_->params());
+    if (!slow.empty()) status_.message = "warning: " + slow;
     publish();
     thread_ = std::thread([this] { run(); });
 }

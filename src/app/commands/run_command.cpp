@@ -134,18 +134,6 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
-// A scene whose constants force steps of a microsecond or less runs for a very long time
-// (a speed of sound of 4e9 m/s: steps of 1e-12 s). It may be meant; say which key does it.
-void warn_if_steps_are_tiny(const World& world, const std::string& scene) {
-    constexpr float kTinyStep = 1e-6f;  // a million steps per simulated second
-    const StaticTimeStepBound b = static_time_step_bound(world.def().solver, world.params());
-    if (b.dt >= kTinyStep) return;
-    std::fprintf(stderr,
-                 "buoy: warning: %s: %s = %g limits the time step to %.3g s (%s): each "
-                 "simulated second takes %.3g steps\n",
-                 scene.c_str(), b.key, b.value, double(b.dt), b.rule, 1.0 / double(b.dt));
-}
-
 }  // namespace
 
 std::optional<WorldDef> load_scene_or_report(const std::string& path) {
@@ -173,7 +161,9 @@ int run_command(const RunOptions& options) {
         return kExitBadInput;
     }
 
-    warn_if_steps_are_tiny(*world, options.scene);
+    const std::string slow = tiny_time_step_warning(def.solver, world->params());
+    if (!slow.empty())
+        std::fprintf(stderr, "buoy: warning: %s: %s\n", options.scene.c_str(), slow.c_str());
 
     const std::string out =
         options.out_dir.empty() ? default_out_dir(options.scene) : options.out_dir;
