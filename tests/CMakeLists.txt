@@ -36,9 +36,10 @@ add_test(NAME cli.progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/progress.sh $
 add_test(NAME cli.bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 add_test(NAME cli.bodies_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bodies_output.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 add_test(NAME cli.threads_bitwise COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/threads_bitwise.sh $<TARGET_FILE:buoy_cli>)
+add_test(NAME cli.resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
 set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
-                     cli.render
+                     cli.render cli.resume
                      PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Mesa's software rasteriser keeps a few small allocations to the end and unloads its driver
 # at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression

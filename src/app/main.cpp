@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     run_cmd->add_flag("--quiet", run.quiet, "No progress output");
+    run_cmd->add_flag("--resume", run.resume,
+                      "Continue the run in the output folder from its last frame (its "
+                      "checkpoint.bin), up to --duration");
     std::string render_target, render_size = "1280x720", render_view = "full", camera;
     run_cmd->add_option("--render", render_target,
                         "Render every output frame offscreen: PNG frames into a folder, or a "

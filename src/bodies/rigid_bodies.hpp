@@ -56,6 +56,9 @@ class RigidBodies {
     void advance(double time, float dt, FluidState& fluid, float spacing);
     // Moves a body to `position`, at rest (the viewer's "drop the ball").
     void teleport(size_t body, glm::vec3 position, double time);
+    // The bodies' motion (RigidWorld::save); the rest is rebuilt from it each step.
+    void save(StateWriter& out) const { rigid_.save(out); }
+    void restore(StateReader& in) { rigid_.restore(in); }
 
   private:
     void resolve_contacts(double time, float dt, FluidState& fluid, float spacing);

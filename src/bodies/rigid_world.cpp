@@ -4,6 +4,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace buoy {
 namespace {
@@ -206,6 +207,68 @@ void RigidWorld::step(double time, float dt) {
         b.setLinearVelocity(btVector3(0, 0, 0));
         b.setAngularVelocity(btVector3(0, 0, 0));
         b.clearForces();
+    }
+    read_states();
+}
+
+namespace {
+
+void save_transform(StateWriter& out, const btTransform& t) {
+    btScalar m[16];
+    t.getOpenGLMatrix(m);
+    for (btScalar v : m) out.value(v);
+}
+btTransform read_transform(StateReader& in) {
+    btScalar m[16];
+    for (btScalar& v : m) in.value(v);
+    btTransform t;
+    t.setFromOpenGLMatrix(m);
+    return t;
+}
+void save_vector(StateWriter& out, const btVector3& v) {
+    out.value(v.x()), out.value(v.y()), out.value(v.z());
+}
+btVector3 read_vector(StateReader& in) {
+    const btScalar x = in.value<btScalar>(), y = in.value<btScalar>(), z = in.value<btScalar>();
+    return btVector3(x, y, z);
+}
+
+}  // namespace
+
+void RigidWorld::save(StateWriter& out) const {
+    out.value(uint64_t(defs_.size()));
+    for (size_t i = 0; i < defs_.size(); ++i) {
+        const btRigidBody& b = *bullet_->bodies[i];
+        save_transform(out, b.getWorldTransform());
+        save_transform(out, b.getInterpolationWorldTransform());
+        save_vector(out, b.getLinearVelocity());
+        save_vector(out, b.getAngularVelocity());
+        save_vector(out, b.getInterpolationLinearVelocity());
+        save_vector(out, b.getInterpolationAngularVelocity());
+        out.value(int32_t(b.getActivationState()));
+        out.value(b.getDeactivationTime());
+        out.value(defs_[i].hold_until);
+    }
+}
+
+void RigidWorld::restore(StateReader& in) {
+    if (in.value<uint64_t>() != defs_.size()) throw std::runtime_error("another number of bodies");
+    for (size_t i = 0; i < defs_.size(); ++i) {
+        btRigidBody& b = *bullet_->bodies[i];
+        const btTransform pose = read_transform(in);
+        // Not setWorldTransform: this also turns the world-frame inverse inertia with the body
+        // (a box resumed with its start's tensor spun differently).
+        b.setCenterOfMassTransform(pose);
+        b.getMotionState()->setWorldTransform(pose);
+        b.setInterpolationWorldTransform(read_transform(in));
+        b.setLinearVelocity(read_vector(in));
+        b.setAngularVelocity(read_vector(in));
+        b.setInterpolationLinearVelocity(read_vector(in));
+        b.setInterpolationAngularVelocity(read_vector(in));
+        b.forceActivationState(in.value<int32_t>());
+        b.setDeactivationTime(in.value<btScalar>());
+        b.clearForces();
+        in.value(defs_[i].hold_until);
     }
     read_states();
 }

@@ -1,4 +1,5 @@
 #pragma once
+#include "io/state_stream.hpp"
 // Rigid-body dynamics through Bullet: integration, rotation and contacts between bodies and
 // with the container and the obstacles. The fluid enters only as a force and torque per
 // body per step (pressure coupling) or as impulses (impulse coupling). Bullet's headers stay
@@ -51,6 +52,14 @@ class RigidWorld {
 
     // Advances the bodies from `time` by dt (gravity, the forces added, contacts).
     void step(double time, float dt);
+
+    // Each body's Bullet pose, velocities, interpolation state and sleep timer, and its hold
+    // (the checkpoint's part: io/checkpoint.hpp). Bullet's contact manifolds are not saved;
+    // they rebuild from the poses, and the shipped scenes resume bit for bit (a body resting in
+    // lasting contact with another could differ by rounding, as the cached points warm-start
+    // Bullet's contact solver).
+    void save(StateWriter& out) const;
+    void restore(StateReader& in);
 
   private:
     struct Bullet;

@@ -3,6 +3,9 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 namespace buoy {
 
@@ -13,6 +16,22 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
         std::fprintf(file_, "%s%s", i ? "," : "", header[i].c_str());
     std::fprintf(file_, "\n");
     std::fflush(file_);
+}
+
+CsvWriter::CsvWriter(const std::string& path, uint64_t bytes)
+    : path_(path), file_(std::fopen(path.c_str(), "r+")) {
+    if (!file_) throw std::runtime_error(path + ": cannot continue it: " + std::strerror(errno));
+    std::fseek(file_, 0, SEEK_END);
+    if (uint64_t(std::ftell(file_)) < bytes)
+        throw std::runtime_error(path + ": shorter than at the checkpoint (" +
+                                 std::to_string(bytes) + " bytes)");
+    if (::truncate(path.c_str(), off_t(bytes)) != 0 || std::fseek(file_, long(bytes), SEEK_SET))
+        throw std::runtime_error(path +
+                                 ": cannot cut it back to the checkpoint: " + std::strerror(errno));
+}
+
+uint64_t CsvWriter::bytes() const {
+    return uint64_t(std::ftell(file_));
 }
 
 CsvWriter::~CsvWriter() {

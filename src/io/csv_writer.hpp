@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,6 +11,11 @@ namespace buoy {
 class CsvWriter {
   public:
     CsvWriter(const std::string& path, const std::vector<std::string>& header);
+    // Continues the file an earlier run wrote: cut back to its first `bytes` (the rows up to
+    // a checkpoint), then appends. Throws std::runtime_error when it is shorter than that.
+    CsvWriter(const std::string& path, uint64_t bytes);
+    // Bytes in the file so far.
+    uint64_t bytes() const;
     ~CsvWriter();
     CsvWriter(const CsvWriter&) = delete;
     CsvWriter& operator=(const CsvWriter&) = delete;

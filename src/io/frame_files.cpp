@@ -5,12 +5,17 @@
 namespace buoy {
 
 void remove_frame_files(const std::string& folder, const std::string& prefix,
-                        const std::string& extension) {
+                        const std::string& extension, size_t from) {
     std::error_code ec;
     for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
         const std::string name = entry.path().filename().string();
-        if (name.rfind(prefix, 0) == 0 && entry.path().extension() == extension)
-            std::filesystem::remove(entry.path(), ec);
+        if (name.rfind(prefix, 0) != 0 || entry.path().extension() != extension) continue;
+        const std::string number =
+            name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+        const bool numbered = !number.empty() && number.size() < 19 &&
+                              number.find_first_not_of("0123456789") == std::string::npos;
+        if (from > 0 && !(numbered && std::stoull(number) >= from)) continue;
+        std::filesystem::remove(entry.path(), ec);
     }
 }
 

@@ -112,9 +112,19 @@ std::string fluid_to_vtu(const FluidState& fluid) {
 PvdSeries::PvdSeries(std::string dir, std::string stem)
     : dir_(std::move(dir)), stem_(std::move(stem)) {}
 
-void PvdSeries::add_frame(double time, const std::string& vtu_document) {
+std::string PvdSeries::frame_name(size_t frame) const {
     char name[64];
-    std::snprintf(name, sizeof name, "%s_%05zu.vtu", stem_.c_str(), entries_.size());
+    std::snprintf(name, sizeof name, "%s_%05zu.vtu", stem_.c_str(), frame);
+    return name;
+}
+
+void PvdSeries::continue_after(const std::vector<double>& times) {
+    entries_.clear();
+    for (double t : times) entries_.emplace_back(t, frame_name(entries_.size()));
+}
+
+void PvdSeries::add_frame(double time, const std::string& vtu_document) {
+    const std::string name = frame_name(entries_.size());
     write_file_atomically(dir_ + "/" + name, vtu_document);
     entries_.emplace_back(time, name);
     std::string pvd =

@@ -24,8 +24,12 @@ class PvdSeries {
     // Writes the frame file, then rewrites the collection (both atomically).
     void add_frame(double time, const std::string& vtu_document);
     size_t frames() const { return entries_.size(); }
+    // Continues a series whose first frames (at these times) an earlier run wrote: the next
+    // add_frame is frame number times.size(), and the collection lists them all.
+    void continue_after(const std::vector<double>& times);
 
   private:
+    std::string frame_name(size_t frame) const;
     std::string dir_, stem_;
     std::vector<std::pair<double, std::string>> entries_;
 };

@@ -101,6 +101,15 @@ class World {
     NeighbourSets neighbour_sets() const;
     const std::vector<float>& wall_share() const { return wall_share_; }
 
+    // Everything that carries from one step to the next (io/checkpoint.hpp): the fluid's
+    // positions, velocities and identities in their order, the solvers' warm starts, the
+    // nozzles' progress, the bodies' motion, the clock and the statistics. Call save_state
+    // after refresh() (as a written frame does); restore_state into a world built from the
+    // same scene continues the run: bit for bit where no body touches anything (Bullet's
+    // contact caches are not saved). Throws std::runtime_error on bytes of another scene.
+    std::string save_state() const;
+    void restore_state(const std::string& bytes);
+
     // Live changes (the viewer's controls), in effect from the next step.
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }

@@ -54,4 +54,14 @@ long Emitter::emit(double time, double dt, FluidState& fluid) {
     return added;
 }
 
+void Emitter::save(StateWriter& out) const {
+    out.value(def_.start), out.value(def_.stop), out.value(def_.max_particles);
+    out.value(travelled_), out.value(emitted_);
+}
+
+void Emitter::restore(StateReader& in) {
+    in.value(def_.start), in.value(def_.stop), in.value(def_.max_particles);
+    in.value(travelled_), in.value(emitted_);
+}
+
 }  // namespace buoy

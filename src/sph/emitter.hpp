@@ -1,4 +1,5 @@
 #pragma once
+#include "io/state_stream.hpp"
 // A nozzle that pours fluid: a disc of lattice points (radius r, spacing s) perpendicular
 // to the direction, released as one layer each time the stream has advanced one spacing, so
 // the full flow rate is speed * pi r^2 (about speed * pi r^2 / s^3 particles per second). A
@@ -24,6 +25,9 @@ class Emitter {
     void extend(long particles, double time);
 
     long emitted() const { return emitted_; }
+    // What changes as it pours (the checkpoint's part: io/checkpoint.hpp).
+    void save(StateWriter& out) const;
+    void restore(StateReader& in);
     size_t layer_size() const { return disc_.size(); }
     // Particles per second when a layer leaves every spacing.
     double full_rate() const { return double(def_.speed) * double(disc_.size()) / spacing_; }

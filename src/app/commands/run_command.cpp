@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include <omp.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "app/commands/progress.hpp"
 #include "bodies/equilibrium.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
 #include "io/vtk_writer.hpp"
@@ -51,13 +53,15 @@ std::string default_out_dir(const std::string& scene) {
 }
 
 void write_summary(const std::string& path, World& world, const std::string& status,
-                   const std::string& message, double wall_seconds, size_t frames, int threads) {
+                   const std::string& message, double wall_seconds, size_t frames, int threads,
+                   std::optional<double> resumed_at) {
     const RunStatistics& s = world.stats();
     const double evals = std::max<double>(1.0, double(s.density_evaluations));
     nlohmann::ordered_json j;
     j["status"] = status;
     if (!message.empty()) j["message"] = message;
     j["scene"] = world.def().source;
+    if (resumed_at) j["resumed_at"] = *resumed_at;  // simulated time the last --resume began at
     j["particles"] = world.fluid().size();
     j["initial_particles"] = world.initial_particles();
     j["emitted_particles"] = world.emitted_particles();
@@ -134,6 +138,52 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// The checkpoint of --resume, restored into `world`, or nullopt after printing why it cannot
+// be (exit 2): none there, not a checkpoint, written for another scene, or already at the end.
+std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
+                                                    const std::string& scene, uint64_t fingerprint,
+                                                    const WorldDef& def, World& world) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        std::fprintf(stderr,
+                     "buoy: --resume: %s: no checkpoint there (it is written with each frame "
+                     "of a run; --out names the run's folder)\n",
+                     path.c_str());
+        return std::nullopt;
+    }
+    try {
+        Checkpoint c = decode_checkpoint(read_file(path));
+        if (c.scene_fingerprint != fingerprint) {
+            std::fprintf(stderr,
+                         "buoy: --resume: %s was written for another version of %s: a run "
+                         "continues only with the scene it began with (--duration sets how "
+                         "long it runs)\n",
+                         path.c_str(), scene.c_str());
+            return std::nullopt;
+        }
+        world.restore_state(c.world);
+        if (world.time() >= def.duration - 1e-9) {
+            std::fprintf(stderr,
+                         "buoy: --resume: %s is at t = %g s, and the run ends at %g s: give a "
+                         "longer --duration\n",
+                         path.c_str(), world.time(), def.duration);
+            return std::nullopt;
+        }
+        return c;
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "buoy: --resume: %s: cannot continue from it: %s\n", path.c_str(),
+                     e.what());
+        return std::nullopt;
+    }
+}
+
 }  // namespace
 
 std::optional<WorldDef> load_scene_or_report(const std::string& path) {
@@ -161,6 +211,7 @@ int run_command(const RunOptions& options) {
         return kExitBadInput;
     }
 
+    const uint64_t fingerprint = scene_fingerprint(read_file(options.scene));
     const std::string slow = tiny_time_step_warning(def.solver, world->params());
     if (!slow.empty())
         std::fprintf(stderr, "buoy: warning: %s: %s\n", options.scene.c_str(), slow.c_str());
@@ -174,9 +225,20 @@ int run_command(const RunOptions& options) {
                      ec.message().c_str());
         return kExitBadInput;
     }
-    // Frames of an earlier run in the same folder would mix with ours in ParaView.
-    remove_frame_files(out, "particles_", ".vtu");
-    remove_frame_files(out, "bodies_", ".vtu");
+    // --resume: the run's state and files at its last frame.
+    std::optional<Checkpoint> resumed;
+    const std::string checkpoint_path = out + "/checkpoint.bin";
+    if (options.resume) {
+        resumed =
+            read_checkpoint_or_report(checkpoint_path, options.scene, fingerprint, def, *world);
+        if (!resumed) return kExitBadInput;
+    }
+    // Frames of an earlier run in the same folder would mix with ours in ParaView; a resumed
+    // run keeps those up to its checkpoint.
+    const size_t kept = resumed ? resumed->frame_times.size() : 0;
+    remove_frame_files(out, "particles_", ".vtu", kept);
+    remove_frame_files(out, "bodies_", ".vtu", kept);
+    if (!resumed) std::filesystem::remove(checkpoint_path, ec);
 
     // The renderer first: a missing ffmpeg or OpenGL fails before any simulation time.
     std::optional<OffscreenRecorder> recorder;
@@ -190,6 +252,7 @@ int run_command(const RunOptions& options) {
         }
     }
 
+    const long steps_before = world->stats().steps;
     g_interrupts = 0;
     install_interrupt_handler();
     const auto wall_start = std::chrono::steady_clock::now();
@@ -204,22 +267,36 @@ int run_command(const RunOptions& options) {
         PvdSeries series(out, "particles");
         std::vector<std::string> header{"time"};
         for (const auto& p : def.probes) header.push_back(p.name);
-        CsvWriter probes(out + "/probes.csv", header);
+        std::optional<CsvWriter> probes;
+        if (resumed)
+            probes.emplace(out + "/probes.csv", resumed->probes_bytes);
+        else
+            probes.emplace(out + "/probes.csv", header);
         const RigidBodies& bodies = world->bodies();
         std::optional<CsvWriter> body_rows;
         std::optional<PvdSeries> body_series;
         if (!bodies.empty()) {
-            body_rows.emplace(
-                out + "/bodies.csv",
-                std::vector<std::string>{"time", "name", "x", "y", "z", "qw", "qx", "qy", "qz",
-                                         "vx", "vy", "vz", "wx", "wy", "wz"});
+            if (resumed)
+                body_rows.emplace(out + "/bodies.csv", resumed->bodies_bytes);
+            else
+                body_rows.emplace(
+                    out + "/bodies.csv",
+                    std::vector<std::string>{"time", "name", "x", "y", "z", "qw", "qx", "qy", "qz",
+                                             "vx", "vy", "vz", "wx", "wy", "wz"});
             body_series.emplace(out, "bodies");
         }
+        std::vector<double> frame_times;
+        if (resumed) {
+            frame_times = resumed->frame_times;
+            if (def.output.particles) series.continue_after(frame_times);
+            if (body_series) body_series->continue_after(frame_times);
+        }
+        const double wall_before = resumed ? resumed->wall_seconds : 0.0;
         Progress progress(Progress::detect(options.quiet), def.duration);
 
         auto write_frame = [&] {
             const std::vector<double> values = world->probe_values();  // refreshes density
-            probes.row(world->time(), values);
+            probes->row(world->time(), values);
             if (def.output.particles) series.add_frame(world->time(), fluid_to_vtu(world->fluid()));
             if (!bodies.empty()) {
                 TriangleMesh mesh;
@@ -236,9 +313,22 @@ int run_command(const RunOptions& options) {
             }
             if (recorder) recorder->record(*world);
             ++frames;
+            // After the frame's files: the checkpoint never runs ahead of them.
+            frame_times.push_back(world->time());
+            Checkpoint c;
+            c.scene_fingerprint = fingerprint;
+            c.frame_times = frame_times;
+            c.probes_bytes = probes->bytes();
+            c.bodies_bytes = body_rows ? body_rows->bytes() : 0;
+            c.wall_seconds = wall_before + wall();
+            c.world = world->save_state();
+            write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
 
-        write_frame();
+        if (resumed)
+            frames = resumed->frame_times.size();
+        else
+            write_frame();
         const double frame_dt = 1.0 / def.output.fps;
         const double eps = 1e-9;
         try {
@@ -266,7 +356,9 @@ int run_command(const RunOptions& options) {
             message = "stopped by a signal at t = " + std::to_string(world->time()) + " s";
             code = kExitInterrupted;
         }
-        write_summary(out + "/summary.json", *world, status, message, wall(), frames, threads);
+        write_summary(out + "/summary.json", *world, status, message, wall_before + wall(), frames,
+                      threads,
+                      resumed ? std::optional<double>(resumed->frame_times.back()) : std::nullopt);
     } catch (const std::runtime_error& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitFailure;
@@ -281,7 +373,8 @@ int run_command(const RunOptions& options) {
             "threads); "
             "%zu frames in %s\n",
             status.c_str(), world->fluid().size(), s.steps, world->time(), wall(),
-            wall() > 0 ? double(s.steps) / wall() : 0.0, threads, frames, out.c_str());
+            wall() > 0 ? double(s.steps - steps_before) / wall() : 0.0, threads, frames,
+            out.c_str());
     // Spray thrown above an open top's headroom leaves the grid and is removed: say so, not
     // only in summary.json.
     if (s.particles_lost > 0 && (!options.quiet || code != kExitOk))

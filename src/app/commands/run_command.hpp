@@ -22,6 +22,8 @@ struct RunOptions {
     std::string out_dir;  // empty: out/<scene name>
     int threads = 0;      // 0: OpenMP's default
     bool quiet = false;
+    // --resume: continue the run whose checkpoint.bin is in the output folder.
+    bool resume = false;
     // --render: PNG frames into a folder or an MP4, drawn offscreen at each output frame.
     std::optional<RecordingOptions> render;
 };

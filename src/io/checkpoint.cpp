@@ -1,0 +1,56 @@
+#include "io/checkpoint.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+#include "io/state_stream.hpp"
+
+namespace buoy {
+namespace {
+
+// The file's first 8 bytes; the last two digits are the format's version.
+constexpr char kMagic[9] = "BUOYCK01";
+
+}  // namespace
+
+uint64_t scene_fingerprint(const std::string& text) {
+    uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+std::string encode_checkpoint(const Checkpoint& c) {
+    StateWriter out;
+    for (int k = 0; k < 8; ++k) out.value(kMagic[k]);
+    out.value(c.scene_fingerprint);
+    out.array(c.frame_times);
+    out.value(c.probes_bytes), out.value(c.bodies_bytes), out.value(c.wall_seconds);
+    out.array(std::vector<char>(c.world.begin(), c.world.end()));
+    return out.bytes();
+}
+
+Checkpoint decode_checkpoint(const std::string& bytes) {
+    if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 6) != 0)
+        throw std::runtime_error("not a Buoy checkpoint");
+    if (std::memcmp(bytes.data(), kMagic, 8) != 0)
+        throw std::runtime_error("a checkpoint of another version of Buoy (format " +
+                                 bytes.substr(6, 2) + ", this build reads " + (kMagic + 6) + ")");
+    StateReader in(bytes);
+    for (int k = 0; k < 8; ++k) (void)in.value<char>();
+    Checkpoint c;
+    try {
+        in.value(c.scene_fingerprint);
+        in.array(c.frame_times);
+        in.value(c.probes_bytes), in.value(c.bodies_bytes), in.value(c.wall_seconds);
+        std::vector<char> world;
+        in.array(world);
+        c.world.assign(world.begin(), world.end());
+    } catch (const std::runtime_error&) {
+        throw std::runtime_error("truncated");
+    }
+    if (!in.at_end()) throw std::runtime_error("bytes after its end");
+    if (c.frame_times.empty()) throw std::runtime_error("no frames");
+    return c;
+}
+
+}  // namespace buoy

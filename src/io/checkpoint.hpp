@@ -1,0 +1,28 @@
+#pragma once
+// `checkpoint.bin` in a run's output folder: what `buoy run --resume` needs to continue the
+// run from its last written frame (README, "Headless runs"). Rewritten atomically after each
+// frame, so whatever stops the run, it matches the frames and the CSV rows before it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace buoy {
+
+struct Checkpoint {
+    uint64_t scene_fingerprint = 0;   // of the scene file's text (scene_fingerprint)
+    std::vector<double> frame_times;  // of the frames written, in order
+    uint64_t probes_bytes = 0;        // length of probes.csv at the checkpoint
+    uint64_t bodies_bytes = 0;        // length of bodies.csv (0: the scene has no bodies)
+    double wall_seconds = 0.0;        // of the run so far, earlier resumed parts included
+    std::string world;                // World::save_state
+};
+
+// FNV-1a, 64 bits: any edit of the scene file changes it.
+uint64_t scene_fingerprint(const std::string& text);
+
+std::string encode_checkpoint(const Checkpoint& c);
+// Throws std::runtime_error (what is wrong, without the path) on bytes that are not a
+// checkpoint of this version.
+Checkpoint decode_checkpoint(const std::string& bytes);
+
+}  // namespace buoy
