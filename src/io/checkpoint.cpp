@@ -13,9 +13,9 @@ constexpr char kMagic[9] = "BUOYCK01";
 
 }  // namespace
 
-uint64_t scene_fingerprint(const std::string& text) {
+uint64_t fnv1a(const std::string& bytes) {
     uint64_t h = 14695981039346656037ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
     return h;
 }
 
@@ -26,6 +26,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
     out.array(c.frame_times);
     out.value(c.probes_bytes), out.value(c.bodies_bytes), out.value(c.wall_seconds);
     out.array(std::vector<char>(c.world.begin(), c.world.end()));
+    out.value(fnv1a(out.bytes()));  // checked first by decode_checkpoint
     return out.bytes();
 }
 
@@ -35,8 +36,16 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
     if (std::memcmp(bytes.data(), kMagic, 8) != 0)
         throw std::runtime_error("a checkpoint of another version of Buoy (format " +
                                  bytes.substr(6, 2) + ", this build reads " + (kMagic + 6) + ")");
-    StateReader in(bytes);
-    for (int k = 0; k < 8; ++k) (void)in.value<char>();
+    // The checksum first: a damaged file must not pass for a state (a nozzle's budget of
+    // 1e18 particles, say).
+    uint64_t checksum = 0;
+    if (bytes.size() < 8 + sizeof checksum) throw std::runtime_error("truncated");
+    const size_t body = bytes.size() - sizeof checksum;
+    std::memcpy(&checksum, bytes.data() + body, sizeof checksum);
+    if (checksum != fnv1a(bytes.substr(0, body)))
+        throw std::runtime_error("damaged or truncated (its checksum does not match)");
+    const std::string content = bytes.substr(8, body - 8);
+    StateReader in(content);
     Checkpoint c;
     try {
         in.value(c.scene_fingerprint);

@@ -17,8 +17,12 @@ struct Checkpoint {
     std::string world;                // World::save_state
 };
 
-// FNV-1a, 64 bits: any edit of the scene file changes it.
-uint64_t scene_fingerprint(const std::string& text);
+// FNV-1a, 64 bits: the checkpoint's checksum, and the scene file's fingerprint (any edit of
+// the file changes it).
+uint64_t fnv1a(const std::string& bytes);
+inline uint64_t scene_fingerprint(const std::string& text) {
+    return fnv1a(text);
+}
 
 std::string encode_checkpoint(const Checkpoint& c);
 // Throws std::runtime_error (what is wrong, without the path) on bytes that are not a

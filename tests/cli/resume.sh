@@ -72,8 +72,13 @@ refused "at its end" "is at t = 0.2 s, and the run ends at 0.2 s: give a longer 
     tests/scenes/small_dam.json --duration 0.2 --out "$dir/wcsph-full" --resume
 head -c 1000 "$dir/wcsph-part/checkpoint.bin" > "$dir/wcsph-part/cut" &&
     mv "$dir/wcsph-part/cut" "$dir/wcsph-part/checkpoint.bin"
-refused "truncated" "checkpoint.bin: cannot continue from it: truncated" \
+refused "truncated" "checkpoint.bin: cannot continue from it: damaged or truncated (its checksum does not match)" \
     tests/scenes/small_dam.json --duration 0.3 --out "$dir/wcsph-part" --resume
+"$buoy" run tests/scenes/small_dam.json --duration 0.05 --out "$dir/flip" --quiet
+"$python" -c "
+f = open('$dir/flip/checkpoint.bin', 'r+b'); f.seek(400); b = f.read(1); f.seek(400); f.write(bytes([b[0] ^ 1]))"
+refused "one bit flipped" "cannot continue from it: damaged or truncated" \
+    tests/scenes/small_dam.json --duration 0.3 --out "$dir/flip" --resume
 echo "not a checkpoint" > "$dir/wcsph-part/checkpoint.bin"
 refused "not a checkpoint" "cannot continue from it: not a Buoy checkpoint" \
     tests/scenes/small_dam.json --duration 0.3 --out "$dir/wcsph-part" --resume
