@@ -46,6 +46,8 @@ TEST(Scene, DefaultsMatchTheDocumentation) {
     EXPECT_TRUE(w.container.open_top);
     EXPECT_EQ(w.container.slip, Slip::Free);
     EXPECT_DOUBLE_EQ(w.output.fps, 30.0);
+    EXPECT_TRUE(w.output.particles);
+    EXPECT_TRUE(w.output.checkpoint);
     EXPECT_FALSE(w.solver.speed_of_sound.has_value());
 }
 

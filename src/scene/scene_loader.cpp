@@ -479,7 +479,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     }
     if (top.has("output")) {
         const JsonReader o = top.child("output");
-        o.expect_object({"fps", "particles"});
+        o.expect_object({"fps", "particles", "checkpoint"});
         w.output.fps = o.number("fps", w.output.fps);
         positive(o, "fps", w.output.fps);
         const std::string particles = o.string("particles", "vtk");
@@ -489,6 +489,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             w.output.particles = false;
         else
             o.fail("particles", "must be \"vtk\" or \"none\"");
+        w.output.checkpoint = o.boolean("checkpoint", w.output.checkpoint);
     }
     if (w.fluid.empty() && w.emitters.empty() && w.bodies.empty())
         top.fail("fluid",

@@ -170,6 +170,7 @@ struct CouplingDef {
 struct OutputDef {
     double fps = 30.0;
     bool particles = true;  // "vtk" or "none"
+    bool checkpoint = true;  // checkpoint.bin after each frame, for buoy run --resume
 };
 
 struct WorldDef {

@@ -79,6 +79,11 @@ refused "truncated" "checkpoint.bin: cannot continue from it: damaged or truncat
 f = open('$dir/flip/checkpoint.bin', 'r+b'); f.seek(400); b = f.read(1); f.seek(400); f.write(bytes([b[0] ^ 1]))"
 refused "one bit flipped" "cannot continue from it: damaged or truncated" \
     tests/scenes/small_dam.json --duration 0.3 --out "$dir/flip" --resume
+sed 's/"fps": 20/"fps": 20, "checkpoint": false/' tests/scenes/small_dam.json > "$dir/no_checkpoint.json"
+"$buoy" run "$dir/no_checkpoint.json" --duration 0.05 --out "$dir/nock" --quiet
+[ ! -e "$dir/nock/checkpoint.bin" ] || fail "output.checkpoint false still wrote one"
+refused "output.checkpoint false" "no checkpoint there" \
+    "$dir/no_checkpoint.json" --duration 0.1 --out "$dir/nock" --resume
 echo "not a checkpoint" > "$dir/wcsph-part/checkpoint.bin"
 refused "not a checkpoint" "cannot continue from it: not a Buoy checkpoint" \
     tests/scenes/small_dam.json --duration 0.3 --out "$dir/wcsph-part" --resume

@@ -154,7 +154,8 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
     if (!std::filesystem::is_regular_file(path, ec)) {
         std::fprintf(stderr,
                      "buoy: --resume: %s: no checkpoint there (it is written with each frame "
-                     "of a run; --out names the run's folder)\n",
+                     "of a run unless the scene's output.checkpoint is false; --out names the "
+                     "run's folder)\n",
                      path.c_str());
         return std::nullopt;
     }
@@ -315,6 +316,7 @@ int run_command(const RunOptions& options) {
             ++frames;
             // After the frame's files: the checkpoint never runs ahead of them.
             frame_times.push_back(world->time());
+            if (!def.output.checkpoint) return;
             Checkpoint c;
             c.scene_fingerprint = fingerprint;
             c.frame_times = frame_times;
