@@ -22,7 +22,8 @@ class StateWriter {
     void array(const std::vector<T>& v) {
         static_assert(std::is_trivially_copyable_v<T>);
         value(uint64_t(v.size()));
-        bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+        if (!v.empty())  // an empty vector's data() may be null
+            bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
     const std::string& bytes() const { return bytes_; }
 
@@ -57,6 +58,7 @@ class StateReader {
 
   private:
     void take(void* out, size_t n) {
+        if (n == 0) return;  // out may be an empty vector's null data()
         if (n > bytes_.size() - at_) throw std::runtime_error("truncated");
         std::memcpy(out, bytes_.data() + at_, n);
         at_ += n;
