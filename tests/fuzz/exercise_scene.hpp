@@ -2,10 +2,12 @@
 // What the scene fuzzer (tests/fuzz/scene_fuzzer.cpp) does with each input, shared with the
 // replay test (tests/fuzz_replay_test.cpp) that runs the inputs it once found in every build:
 // parse the text as a scene, build the world, take a few steps, read the probes and write a
-// frame. Bad input may end in SceneError (the command's exit 2) or, once running, in
+// frame (and, when asked, resume a copy from the saved state and compare the next step). Bad
+// input may end in SceneError (the command's exit 2) or, once running, in
 // SimulationBlowUp (its blow-up message); anything else (a crash, a sanitizer report, another
 // exception) is a defect.
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "io/vtk_writer.hpp"
@@ -25,7 +27,7 @@ inline double container_sites(const WorldDef& def) {
 // Returns how far the input got: 0 refused by the loader, 1 too large to build here,
 // 2 refused by the world, 3 built and stepped (or stopped by a blow-up).
 inline int exercise_scene(const std::string& text, const std::string& file, double max_sites = 2e5,
-                          int steps = 3) {
+                          int steps = 3, bool check_resume = false) {
     WorldDef def;
     try {
         def = parse_scene(text, file);
@@ -43,6 +45,20 @@ inline int exercise_scene(const std::string& text, const std::string& file, doub
         for (int k = 0; k < steps; ++k) world.step(1e-3);
         (void)world.probe_values();
         (void)fluid_to_vtu(world.fluid());
+        if (check_resume) {
+            // What --resume does: a world built anew from the saved state must take the same
+            // next step, bit for bit (without bodies: Bullet's contact caches are not saved).
+            World resumed(def);
+            resumed.restore_state(world.save_state());
+            world.step(1e-3);
+            resumed.step(1e-3);
+            const FluidState& a = world.fluid();
+            const FluidState& b = resumed.fluid();
+            const bool same = a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx &&
+                              a.vy == b.vy && a.vz == b.vz && a.id == b.id &&
+                              world.time() == resumed.time();
+            if (!same && def.bodies.empty()) std::abort();  // the fuzzer's report
+        }
     } catch (const SceneError&) {
         return 2;
     } catch (const SimulationBlowUp&) {

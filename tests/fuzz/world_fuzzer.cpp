@@ -148,6 +148,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     // BUOY_FUZZ_PRINT=1 buoy_world_fuzzer CRASH-FILE prints the scene a crash came from.
     if (std::getenv("BUOY_FUZZ_PRINT")) std::fprintf(stderr, "%s\n", scene.dump().c_str());
-    buoy::fuzz::exercise_scene(scene.dump(), "fuzz.json", 2e4, 5);
+    buoy::fuzz::exercise_scene(scene.dump(), "fuzz.json", 2e4, 5, true);
     return 0;
 }
