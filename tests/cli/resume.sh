@@ -66,8 +66,12 @@ cp tests/scenes/small_dam.json "$dir/edited.json"
 sed -i 's/"viscosity": 0.01/"viscosity": 0.02/' "$dir/edited.json"
 refused "edited scene" "was written for another version of $dir/edited.json" \
     "$dir/edited.json" --duration 0.1 --out "$dir/edit" --resume
-refused "no checkpoint" "$dir/none/checkpoint.bin: no checkpoint there" \
+refused "no folder" "$dir/none: no such folder" \
     tests/scenes/small_dam.json --out "$dir/none" --resume
+[ ! -e "$dir/none" ] || fail "a refused --resume created its folder"
+mkdir "$dir/empty"
+refused "no checkpoint" "$dir/empty/checkpoint.bin: no checkpoint there" \
+    tests/scenes/small_dam.json --out "$dir/empty" --resume
 refused "at its end" "is at t = 0.2 s, and the run ends at 0.2 s: give a longer --duration" \
     tests/scenes/small_dam.json --duration 0.2 --out "$dir/wcsph-full" --resume
 head -c 1000 "$dir/wcsph-part/checkpoint.bin" > "$dir/wcsph-part/cut" &&

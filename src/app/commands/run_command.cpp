@@ -220,7 +220,16 @@ int run_command(const RunOptions& options) {
     const std::string out =
         options.out_dir.empty() ? default_out_dir(options.scene) : options.out_dir;
     std::error_code ec;
-    std::filesystem::create_directories(out, ec);
+    // --resume into a folder that is not there: say so (read_checkpoint_or_report) rather
+    // than leave an empty folder behind.
+    if (!options.resume) std::filesystem::create_directories(out, ec);
+    if (options.resume && !std::filesystem::is_directory(out, ec)) {
+        std::fprintf(stderr,
+                     "buoy: --resume: %s: no such folder (--out names the folder of the run to "
+                     "continue)\n",
+                     out.c_str());
+        return kExitBadInput;
+    }
     if (ec || !std::filesystem::is_directory(out)) {
         std::fprintf(stderr, "buoy: --out %s: cannot create the output folder: %s\n", out.c_str(),
                      ec.message().c_str());
