@@ -383,10 +383,9 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             em.position = e.required_vec3("position");
             em.direction = e.vec3("direction", em.direction);
             // In double: the squares of large floats would overflow to infinity.
-            const glm::dvec3 direction(em.direction);
-            const double len = std::sqrt(glm::dot(direction, direction));
+            const double len = glm::length(glm::dvec3(em.direction));
             if (!(len > 1e-6)) e.fail("direction", "must not be the zero vector");
-            em.direction = glm::vec3(direction / len);
+            em.direction = glm::vec3(glm::dvec3(em.direction) / len);
             em.radius = float(e.number("radius", em.radius));
             if (!(em.radius >= 0.5f * s))
                 e.fail("radius", "must be at least half the particle spacing");

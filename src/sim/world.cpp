@@ -149,9 +149,8 @@ void check_float_range(const WorldDef& def, const FluidParams& params) {
 }
 
 float default_speed_of_sound(const WorldDef& def) {
-    // In double: a float square of an absurd but finite gravity (1e38 m/s^2) would be inf.
-    const glm::dvec3 gravity(def.solver.gravity);
-    const float g = float(std::sqrt(glm::dot(gravity, gravity)));
+    // In double, as throw_if_diverged: a float square of 1e38 m/s^2 would be inf.
+    const float g = float(glm::length(glm::dvec3(def.solver.gravity)));
     const float floor_y = def.container.box.min.y;
     float v = 1.0f;  // never below 1 m/s: a still scene still needs a stiff fluid
     for (const auto& b : def.fluid) {

@@ -59,8 +59,8 @@ StaticTimeStepBound static_time_step_bound(const SolverDef& solver, const FluidP
     // At rest: no speed, gravity the only acceleration.
     MotionStats rest;
     rest.max_speed = 0.0f;
-    const glm::dvec3 gravity(params.gravity);  // double: 1e38 m/s^2 squared is inf in float
-    rest.max_acceleration = float(std::sqrt(glm::dot(gravity, gravity)));
+    // In double: 1e38 m/s^2 squared is inf in float.
+    rest.max_acceleration = float(glm::length(glm::dvec3(params.gravity)));
     for_each_bound(solver, params, rest,
                    [&](float dt, const char* key, double value, const char* rule) {
                        if (dt < b.dt) b = {dt, key, value, rule};
