@@ -31,8 +31,8 @@ SimulationRunner::SimulationRunner(const WorldDef& def)
     settings_ = {world_->params().viscosity, world_->params().surface_tension,
                  def.solver.time_step_max};
     // The panel's first message: the view would otherwise just seem frozen.
-    const std::string slow = tiny_time_step_warning(def.solver, world_->params());
-    if (!slow.empty()) status_.message = "warning: " + slow;
+    start_warning_ = tiny_time_step_warning(def.solver, world_->params());
+    if (!start_warning_.empty()) status_.message = "warning: " + start_warning_;
     publish();
     thread_ = std::thread([this] { run(); });
 }

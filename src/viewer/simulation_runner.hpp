@@ -64,6 +64,9 @@ class SimulationRunner {
     // taken; returns whether it did.
     bool take_snapshot(std::unique_ptr<FrameSnapshot>& front);
     RunnerStatus status() const;
+    // tiny_time_step_warning for the scene ("" when its steps are not tiny); the status's
+    // first message shows it too.
+    const std::string& start_warning() const { return start_warning_; }
     const WorldDef& def() const { return def_; }
 
   private:
@@ -73,6 +76,7 @@ class SimulationRunner {
     void rebuild();
 
     WorldDef def_;
+    std::string start_warning_;
     std::unique_ptr<World> world_;
     std::thread thread_;
     std::atomic<bool> stop_{false}, paused_{false};

@@ -513,10 +513,9 @@ int run_viewer(const ViewerOptions& options) {
         SimulationRunner runner(def);
         runner.set_paused(options.paused);
         // The panel shows it too (SimulationRunner); as `buoy run` does, on stderr.
-        const std::string first = runner.status().message;
-        if (first.rfind("warning: ", 0) == 0)
+        if (!runner.start_warning().empty())
             std::fprintf(stderr, "buoy: warning: %s: %s\n", options.scene.c_str(),
-                         first.c_str() + 9);
+                         runner.start_warning().c_str());
         Viewer viewer(options, window, runner);
         glfwSetWindowUserPointer(window, &viewer);
         // Ours first: ImGui's backend calls the callbacks it finds installed.
