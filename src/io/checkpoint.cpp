@@ -13,7 +13,7 @@ constexpr char kMagic[9] = "BUOYCK01";
 
 }  // namespace
 
-uint64_t fnv1a(const std::string& bytes) {
+uint64_t fnv1a(std::string_view bytes) {
     uint64_t h = 14695981039346656037ull;
     for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
     return h;
@@ -25,7 +25,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
     out.value(c.scene_fingerprint);
     out.array(c.frame_times);
     out.value(c.probes_bytes), out.value(c.bodies_bytes), out.value(c.wall_seconds);
-    out.array(std::vector<char>(c.world.begin(), c.world.end()));
+    out.block(c.world);
     out.value(fnv1a(out.bytes()));  // checked first by decode_checkpoint
     return out.bytes();
 }
@@ -42,18 +42,16 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
     if (bytes.size() < 8 + sizeof checksum) throw std::runtime_error("truncated");
     const size_t body = bytes.size() - sizeof checksum;
     std::memcpy(&checksum, bytes.data() + body, sizeof checksum);
-    if (checksum != fnv1a(bytes.substr(0, body)))
+    const std::string_view all(bytes);
+    if (checksum != fnv1a(all.substr(0, body)))
         throw std::runtime_error("damaged or truncated (its checksum does not match)");
-    const std::string content = bytes.substr(8, body - 8);
-    StateReader in(content);
+    StateReader in(all.substr(8, body - 8));
     Checkpoint c;
     try {
         in.value(c.scene_fingerprint);
         in.array(c.frame_times);
         in.value(c.probes_bytes), in.value(c.bodies_bytes), in.value(c.wall_seconds);
-        std::vector<char> world;
-        in.array(world);
-        c.world.assign(world.begin(), world.end());
+        in.block(c.world);
     } catch (const std::runtime_error&) {
         throw std::runtime_error("truncated");
     }

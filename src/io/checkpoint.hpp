@@ -4,6 +4,7 @@
 // frame, so whatever stops the run, it matches the frames and the CSV rows before it.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace buoy {
@@ -19,7 +20,7 @@ struct Checkpoint {
 
 // FNV-1a, 64 bits: the checkpoint's checksum, and the scene file's fingerprint (any edit of
 // the file changes it).
-uint64_t fnv1a(const std::string& bytes);
+uint64_t fnv1a(std::string_view bytes);
 inline uint64_t scene_fingerprint(const std::string& text) {
     return fnv1a(text);
 }

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -25,6 +26,11 @@ class StateWriter {
         if (!v.empty())  // an empty vector's data() may be null
             bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
+    // A block of bytes, its length first (as an array of char).
+    void block(const std::string& b) {
+        value(uint64_t(b.size()));
+        bytes_.append(b);
+    }
     const std::string& bytes() const { return bytes_; }
 
   private:
@@ -34,7 +40,7 @@ class StateWriter {
 // Throws std::runtime_error("truncated") when the bytes run out before a read.
 class StateReader {
   public:
-    explicit StateReader(const std::string& bytes) : bytes_(bytes) {}
+    explicit StateReader(std::string_view bytes) : bytes_(bytes) {}
     template <class T>
     T value() {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -54,6 +60,12 @@ class StateReader {
         v.resize(size_t(n));
         take(v.data(), size_t(n) * sizeof(T));
     }
+    void block(std::string& b) {
+        const uint64_t n = value<uint64_t>();
+        if (n > bytes_.size() - at_) throw std::runtime_error("truncated");
+        b.assign(bytes_.substr(at_, size_t(n)));
+        at_ += size_t(n);
+    }
     bool at_end() const { return at_ == bytes_.size(); }
 
   private:
@@ -63,7 +75,7 @@ class StateReader {
         std::memcpy(out, bytes_.data() + at_, n);
         at_ += n;
     }
-    const std::string& bytes_;
+    std::string_view bytes_;
     size_t at_ = 0;
 };
 
