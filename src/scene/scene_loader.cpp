@@ -4,13 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 
+#include "io/read_file.hpp"
 #include "scene/json_reader.hpp"
 
 namespace buoy {
@@ -497,15 +496,17 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     return w;
 }
 
-WorldDef load_scene(const std::string& path) {
+std::string read_scene_file(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw SceneError(path + ": is a folder, not a scene file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path + ": cannot open scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_scene(ss.str(), path);
+    std::string text;
+    if (!read_file(path, text)) throw SceneError(path + ": cannot open scene file");
+    return text;
+}
+
+WorldDef load_scene(const std::string& path) {
+    return parse_scene(read_scene_file(path), path);
 }
 
 }  // namespace buoy

@@ -6,9 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <omp.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +17,7 @@
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
+#include "io/read_file.hpp"
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"
 #include "scene/scene_error.hpp"
@@ -138,13 +137,6 @@ void write_summary(const std::string& path, World& world, const std::string& sta
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 // The checkpoint of --resume, restored into `world`, or nullopt after printing why it cannot
 // be (exit 2): none there, not a checkpoint, written for another scene, or already at the end.
 std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
@@ -160,7 +152,9 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
         return std::nullopt;
     }
     try {
-        Checkpoint c = decode_checkpoint(read_file(path));
+        std::string bytes;
+        if (!read_file(path, bytes)) throw std::runtime_error("cannot read it");
+        Checkpoint c = decode_checkpoint(bytes);
         if (c.scene_fingerprint != fingerprint) {
             std::fprintf(stderr,
                          "buoy: --resume: %s was written for another version of %s: a run "
@@ -187,9 +181,11 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
 
 }  // namespace
 
-std::optional<WorldDef> load_scene_or_report(const std::string& path) {
+std::optional<WorldDef> load_scene_or_report(const std::string& path, std::string* text) {
     try {
-        return load_scene(path);
+        if (!text) return load_scene(path);
+        *text = read_scene_file(path);
+        return parse_scene(*text, path);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return std::nullopt;
@@ -197,7 +193,8 @@ std::optional<WorldDef> load_scene_or_report(const std::string& path) {
 }
 
 int run_command(const RunOptions& options) {
-    std::optional<WorldDef> loaded = load_scene_or_report(options.scene);
+    std::string scene_text;
+    std::optional<WorldDef> loaded = load_scene_or_report(options.scene, &scene_text);
     if (!loaded) return kExitBadInput;
     WorldDef& def = *loaded;
     if (options.duration) def.duration = *options.duration;
@@ -212,7 +209,7 @@ int run_command(const RunOptions& options) {
         return kExitBadInput;
     }
 
-    const uint64_t fingerprint = scene_fingerprint(read_file(options.scene));
+    const uint64_t fingerprint = scene_fingerprint(scene_text);
     const std::string slow = tiny_time_step_warning(def.solver, world->params());
     if (!slow.empty())
         std::fprintf(stderr, "buoy: warning: %s: %s\n", options.scene.c_str(), slow.c_str());

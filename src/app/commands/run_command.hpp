@@ -31,6 +31,7 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 // The scene file, or nullopt after printing its one-line error ("buoy: FILE: KEY: ...").
-std::optional<WorldDef> load_scene_or_report(const std::string& path);
+// With `text`, also the file's text, read once with the scene.
+std::optional<WorldDef> load_scene_or_report(const std::string& path, std::string* text = nullptr);
 
 }  // namespace buoy
