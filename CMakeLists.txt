@@ -57,7 +57,14 @@ endif()
 file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
      src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/viewer/*.cpp
      src/app/commands/*.cpp)
-add_library(buoy STATIC ${BUOY_LIB_SOURCES})
+# The Highway files (each compiled once per SIMD target) take minutes each under the
+# sanitizers, far longer than the rest: listed first, longest first, they start first and the
+# other files compile beside them.
+set(BUOY_SIMD_SOURCES ${PROJECT_SOURCE_DIR}/src/sph/simd/force_sums_simd.cpp
+                      ${PROJECT_SOURCE_DIR}/src/sph/simd/density_sums_simd.cpp
+                      ${PROJECT_SOURCE_DIR}/src/sph/simd/dfsph_sums_simd.cpp)
+list(REMOVE_ITEM BUOY_LIB_SOURCES ${BUOY_SIMD_SOURCES})
+add_library(buoy STATIC ${BUOY_SIMD_SOURCES} ${BUOY_LIB_SOURCES})
 target_include_directories(buoy PUBLIC src)
 target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
                       PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader PkgConfig::HWY

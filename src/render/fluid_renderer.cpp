@@ -7,6 +7,7 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 
+#include "bodies/body_surface.hpp"
 #include "render/shaders/shader_sources.hpp"
 
 namespace buoy {
@@ -30,16 +31,6 @@ constexpr int kFilterRounds = 2;
 
 void push_quad(std::vector<glm::vec3>& v, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
     v.insert(v.end(), {a, b, c, a, c, d});
-}
-
-void push_box(std::vector<glm::vec3>& v, const Aabb& box) {
-    const glm::vec3 l = box.min, h = box.max;
-    push_quad(v, {l.x, l.y, l.z}, {h.x, l.y, l.z}, {h.x, h.y, l.z}, {l.x, h.y, l.z});
-    push_quad(v, {l.x, l.y, h.z}, {h.x, l.y, h.z}, {h.x, h.y, h.z}, {l.x, h.y, h.z});
-    push_quad(v, {l.x, l.y, l.z}, {l.x, h.y, l.z}, {l.x, h.y, h.z}, {l.x, l.y, h.z});
-    push_quad(v, {h.x, l.y, l.z}, {h.x, h.y, l.z}, {h.x, h.y, h.z}, {h.x, l.y, h.z});
-    push_quad(v, {l.x, l.y, l.z}, {h.x, l.y, l.z}, {h.x, l.y, h.z}, {l.x, l.y, h.z});
-    push_quad(v, {l.x, h.y, l.z}, {h.x, h.y, l.z}, {h.x, h.y, h.z}, {l.x, h.y, h.z});
 }
 
 void push_edges(std::vector<glm::vec3>& v, const Aabb& box) {
@@ -143,7 +134,9 @@ void FluidRenderer::upload(const FrameSnapshot& snapshot) {
     floor_count_ = int(v.size());
     checker_ = std::max(e.x, e.z) / 8.0f;
     obstacle_first_ = int(v.size());
-    for (const Aabb& o : snapshot.obstacles) push_box(v, o);
+    TriangleMesh obstacles;  // the same boxes container.vtu writes
+    for (const Aabb& o : snapshot.obstacles) obstacles.append_box(o, 0);
+    for (uint32_t index : obstacles.triangles) v.push_back(obstacles.vertices[index]);
     obstacle_count_ = int(v.size()) - obstacle_first_;
     body_first_ = int(v.size());
     for (unsigned index : snapshot.body_triangles) v.push_back(snapshot.body_vertices[index]);

@@ -95,7 +95,7 @@ HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P
 }
 
 // Writes the pairs of the particles [begin, end), one block, with their density (as
-// DensityBlock of sph/simd/neighbour_sums_simd.cpp), neighbour count and alpha: the lanes of
+// DensityBlock of sph/simd/density_sums_simd.cpp), neighbour count and alpha: the lanes of
 // each candidate vector that hold a pair are compressed into the block's arrays, in lane
 // order, so the list is the scalar gathering's.
 template <class Kernels>

@@ -1,7 +1,8 @@
 #pragma once
 // Which implementation runs the neighbour sums: the plain scalar loops of wcsph_stages.cpp
-// (the reference) or the Highway SIMD loops of neighbour_sums_simd.cpp, on the best target
-// the CPU supports (chosen at run time) or on one named target, for comparisons and tests.
+// (the reference) or the Highway SIMD loops (density_sums_simd.cpp, force_sums_simd.cpp,
+// dfsph_sums_simd.cpp), on the best target the CPU supports (chosen at run time) or on one
+// named target, for comparisons and tests.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,12 +1,13 @@
-// SIMD neighbour sums of WCSPH, compiled once per Highway target (foreach_target.h
-// re-includes this file) and dispatched at run time to the best one the CPU has. The
-// formulas, and the papers they come from, are those of the scalar reference in
-// sph/wcsph_stages.cpp; here each instruction handles Lanes(d) candidate neighbours of one
-// particle at once. The candidates of a particle are the 9 contiguous index runs of the
-// cell-sorted arrays around it (grid.hpp), so every load is a plain contiguous load, no
-// gather (sph/simd/simd_kernels-inl.h).
+// SIMD force sums of WCSPH (pressure, viscosity, surface tension, the walls' and bodies'
+// shares, gravity), compiled once per Highway target (foreach_target.h re-includes this file)
+// and dispatched at run time to the best one the CPU has. The formulas, and the papers they
+// come from, are those of the scalar reference in sph/wcsph_stages.cpp; here each
+// instruction handles Lanes(d) candidate neighbours of one particle at once, over the 9
+// contiguous index runs of the cell-sorted arrays around it (grid.hpp): plain contiguous
+// loads, no gather (sph/simd/simd_kernels-inl.h). The density sums are in
+// density_sums_simd.cpp.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "sph/simd/neighbour_sums_simd.cpp"
+#define HWY_TARGET_INCLUDE "sph/simd/force_sums_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/highway.h>
@@ -20,6 +21,7 @@
 
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
+#include "sph/simd/scratch_arrays.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 
 #ifndef BUOY_PAIR_FORCE_SUMS  // once, not per target
@@ -42,244 +44,6 @@ HWY_BEFORE_NAMESPACE();
 namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-// Adds sum_j W(x_qj) (weight null) or sum_j w_j W(x_qj) over the set's particles within h
-// of each particle q of a group of G at (px[q], py[q], pz[q]) to sum[q], and how many there
-// were to count[q].
-template <class Kernels, int G>
-HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& cells, const float* x,
-                                     const float* y, const float* z, const float* weight,
-                                     size_t set_size, const KernelConstants& kc, const float* px,
-                                     const float* py, const float* pz, float* sum, size_t* count) {
-    with_lanes_for(set_size, [&](auto d) {
-        using V = hn::Vec<decltype(d)>;
-        using M = hn::Mask<decltype(d)>;
-        const KernelVectors<decltype(d)> k(d, kc);
-        V acc[G];
-        size_t found[G];
-        for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
-        for_each_near_vector_of_group<G>(
-            d, k, g, cells, x, y, z, px, py, pz,
-            [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
-                BUOY_LAMBDA_INLINE {
-                    const V wj = weight ? hn::LoadU(d, weight + j) : k.one;
-                    for (int q = 0; q < G; ++q) {
-                        V w = Kernels::density(k, r2[q]);
-                        if (weight) w = hn::Mul(w, wj);
-                        acc[q] = hn::Add(acc[q], hn::IfThenElseZero(near[q], w));
-                        found[q] += hn::CountTrue(d, near[q]);
-                    }
-                });
-        for (int q = 0; q < G; ++q) {
-            sum[q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
-            count[q] += found[q];
-        }
-    });
-}
-
-// One candidate vector of a density sum that serves both sides of each pair: W within h into
-// the group's own sums acc[q] and counts found[q], and, into the candidates' sum and count at
-// sum_j and count_j, the group's W (each times weight[q] when there are weights: a boundary
-// particle's psi) and how many group particles reached them.
-template <class Kernels, int G, class D>
-HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::Mask<D>* near,
-                                      const hn::Vec<D>* r2, const hn::Vec<D>* weight,
-                                      hn::Vec<D>* acc, size_t* found, float* sum_j,
-                                      float* count_j) {
-    using V = hn::Vec<D>;
-    using M = hn::Mask<D>;
-    V wj = hn::Zero(d), cj = hn::Zero(d);
-    M any = near[0];
-    for (int q = 0; q < G; ++q) {
-        const V w = hn::IfThenElseZero(near[q], Kernels::density(k, r2[q]));
-        acc[q] = hn::Add(acc[q], w);
-        found[q] += hn::CountTrue(d, near[q]);
-        wj = weight ? hn::MulAdd(weight[q], w, wj) : hn::Add(wj, w);
-        cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
-        if (q > 0) any = hn::Or(any, near[q]);
-    }
-    add_to_lanes(d, any, wj, sum_j);
-    add_to_lanes(d, any, cj, count_j);
-}
-
-// The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
-// sum[i] += W_ij and count[i] += 1 for both particles of every pair within h.
-template <class Kernels>
-void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
-                         const FluidState& fluid, float* sum, float* count, size_t begin,
-                         size_t end) {
-    const KernelConstants& kc = params.kernel;
-    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
-        constexpr int G = decltype(size)::value;
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            using M = hn::Mask<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            V acc[G];
-            size_t found[G];
-            for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
-            for_each_forward_near_vector_of_group<G>(
-                d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
-                    BUOY_LAMBDA_INLINE {
-                        add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found,
-                                                          sum + j, count + j);
-                    });
-            for (int q = 0; q < G; ++q) {
-                sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
-                count[i0 + q] += float(found[q]);
-            }
-        });
-    });
-}
-
-void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* sum, float* count, size_t begin,
-                       size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end);
-    });
-}
-
-// Finishes the density of the boundary particles [b, b + G) of target from their fluid sums:
-// rho_b = m fluid_sum + the walls' share (wall_share, or summed) + the bodies' share, or rho0
-// where no fluid is in reach (zero pressure; no fluid feels it).
-template <class Kernels, int G>
-HWY_INLINE void finish_boundary_density(const NeighbourSets& sets, const FluidParams& params,
-                                        const FluidState& fluid, BoundaryParticles& target,
-                                        const float* wall_share, size_t b, const float* fluid_sum,
-                                        const size_t* reached) {
-    const KernelConstants& k = params.kernel;
-    const BoundaryParticles& walls = sets.boundary;
-    const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
-    const float *tx = target.x.data() + b, *ty = target.y.data() + b, *tz = target.z.data() + b;
-    float boundary_sum[G] = {};
-    size_t any_reached = 0, unused[G] = {};
-    for (int q = 0; q < G; ++q) any_reached += reached[q];
-    if (any_reached > 0) {
-        if (wall_share)
-            for (int q = 0; q < G; ++q) boundary_sum[q] = wall_share[b + q];
-        else
-            add_density_over_set<Kernels, G>(sets.grid, sets.boundary_cells, walls.x.data(),
-                                             walls.y.data(), walls.z.data(), walls.psi.data(),
-                                             walls.size(), k, tx, ty, tz, boundary_sum, unused);
-        if (body)
-            add_density_over_set<Kernels, G>(sets.grid, *sets.body_cells, body->x.data(),
-                                             body->y.data(), body->z.data(), body->psi.data(),
-                                             body->size(), k, tx, ty, tz, boundary_sum, unused);
-    }
-    for (int q = 0; q < G; ++q)
-        target.density[b + q] =
-            reached[q] == 0 ? params.rest_density : fluid.mass * fluid_sum[q] + boundary_sum[q];
-}
-
-// rho_i = m (W(0) + pair_sum_i) + the walls' and bodies' shares, and the neighbour count,
-// for the particles [begin, end); fluid.density holds pair_sum_i on entry. With wall_sum the
-// walls' shares and neighbours are in wall_sum and wall_count already (the wall pass), and
-// with bodies_done the bodies' too (the bodies' pass).
-template <class Kernels>
-void density_block(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                   const float* pair_count, const float* wall_sum, const float* wall_count,
-                   bool bodies_done, size_t begin, size_t end) {
-    const KernelConstants& k = params.kernel;
-    const float* x = fluid.x.data();
-    const float* y = fluid.y.data();
-    const float* z = fluid.z.data();
-    const BoundaryParticles& walls = sets.boundary;
-    const BoundaryParticles* body =
-        sets.has_bodies() && !bodies_done ? &sets.bodies->particles : nullptr;
-    const hn::CappedTag<float, 1> d1;
-    const float self = hn::GetLane(Kernels::density(KernelVectors(d1, k), hn::Zero(d1)));
-    if (wall_sum && !body) {  // nothing left to walk: one particle at a time, no groups
-        for (size_t p = begin; p < end; ++p) {
-            fluid.density[p] = fluid.mass * (self + fluid.density[p]) + wall_sum[p];
-            fluid.neighbours[p] =
-                uint16_t(std::min<size_t>(size_t(pair_count[p] + wall_count[p]), 65535));
-        }
-        return;
-    }
-    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i, auto size) {
-        constexpr int G = decltype(size)::value;
-        float boundary_sum[G] = {};
-        size_t count[G] = {};
-        if (wall_sum)
-            for (int q = 0; q < G; ++q)
-                boundary_sum[q] = wall_sum[i + size_t(q)],
-                count[q] = size_t(wall_count[i + size_t(q)]);
-        else
-            add_density_over_set<Kernels, G>(
-                sets.grid, sets.boundary_cells, walls.x.data(), walls.y.data(), walls.z.data(),
-                walls.psi.data(), walls.size(), k, x + i, y + i, z + i, boundary_sum, count);
-        if (body)
-            add_density_over_set<Kernels, G>(
-                sets.grid, *sets.body_cells, body->x.data(), body->y.data(), body->z.data(),
-                body->psi.data(), body->size(), k, x + i, y + i, z + i, boundary_sum, count);
-        for (int q = 0; q < G; ++q) {
-            const size_t p = i + size_t(q);
-            fluid.density[p] = fluid.mass * (self + fluid.density[p]) + boundary_sum[q];
-            fluid.neighbours[p] =
-                uint16_t(std::min<size_t>(size_t(pair_count[p]) + count[q], 65535));
-        }
-    });
-}
-
-void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                  const float* pair_count, const float* wall_sum, const float* wall_count,
-                  bool bodies_done, size_t begin, size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        density_block<decltype(kernels)>(sets, params, fluid, pair_count, wall_sum, wall_count,
-                                         bodies_done, begin, end);
-    });
-}
-
-// The walls (or the bodies' particles, wall_share null) of the x-column [begin, end) with
-// their fluid neighbours, each fluid-boundary pair once for both: the boundary particle's
-// density (as sum_boundary_density in wcsph_stages.cpp), and the fluid's share of it,
-// wall_sum_j += psi_b W_bj
-// and count_j += 1.
-template <class Kernels>
-void boundary_density_column(const NeighbourSets& sets, const FluidParams& params,
-                             const FluidState& fluid, BoundaryParticles& walls,
-                             const float* wall_share, float* wall_sum, float* count, size_t begin,
-                             size_t end) {
-    const KernelConstants& kc = params.kernel;
-    const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
-    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
-        constexpr int G = decltype(size)::value;
-        float fluid_sum[G] = {};
-        size_t reached[G] = {};
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            using M = hn::Mask<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            V acc[G], psi[G];
-            for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), psi[q] = hn::Set(d, walls.psi[b + q]);
-            for_each_near_vector_of_group<G>(
-                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
-                tx + b, ty + b, tz + b,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
-                    BUOY_LAMBDA_INLINE {
-                        add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
-                                                          wall_sum + j, count + j);
-                    });
-            for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
-        });
-        finish_boundary_density<Kernels, G>(sets, params, fluid, walls, wall_share, b, fluid_sum,
-                                            reached);
-    });
-}
-
-void BoundaryDensityColumn(const NeighbourSets& sets, const FluidParams& params,
-                           const FluidState& fluid, BoundaryParticles& walls,
-                           const float* wall_share, float* wall_sum, float* count, size_t begin,
-                           size_t end) {
-    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        boundary_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
-                                                   count, begin, end);
-    });
-}
-
 // Everything the force sums of one particle i need about i.
 struct ForceParticle {
     float x, y, z, vx, vy, vz;
@@ -690,9 +454,6 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace buoy {
 
-HWY_EXPORT(PairDensityColumn);
-HWY_EXPORT(DensityBlock);
-HWY_EXPORT(BoundaryDensityColumn);
 HWY_EXPORT(PairForcesColumn);
 HWY_EXPORT(BoundaryForcesColumn);
 HWY_EXPORT(AccelerateBlock);
@@ -703,41 +464,6 @@ int64_t simd_dispatched_target() {
 }
 
 namespace {
-
-// `count` float arrays of n elements: the sets' lent scratch where it is large enough, else
-// the object's own.
-class Scratch {
-  public:
-    Scratch(const NeighbourSets& sets, size_t n, int count) {
-        for (int a = 0; a < count; ++a) {
-            if (sets.scratch[size_t(a)] && sets.scratch_size >= n) {
-                arrays_[size_t(a)] = sets.scratch[size_t(a)];
-            } else {
-                own_[size_t(a)].resize(n);
-                arrays_[size_t(a)] = own_[size_t(a)].data();
-            }
-        }
-    }
-    float* operator[](int a) const { return arrays_[size_t(a)]; }
-
-  private:
-    std::array<float*, 7> arrays_{};
-    std::array<std::vector<float>, 7> own_;
-};
-
-// a[i] = 0 for i < n in each of the arrays given (null ones skipped), in one OpenMP region.
-void fill_zero(std::initializer_list<float*> arrays, size_t n) {
-    std::array<float*, 12> a{};
-    if (arrays.size() > a.size()) throw std::logic_error("fill_zero: more than 12 arrays");
-    size_t count = 0;
-    for (float* p : arrays)
-        if (p) a[count++] = p;
-#pragma omp parallel for schedule(static)
-    for (long b = 0; b < long((n + kSimdBlock - 1) / kSimdBlock); ++b) {
-        const size_t begin = size_t(b) * kSimdBlock, end = std::min(n, begin + kSimdBlock);
-        for (size_t k = 0; k < count; ++k) std::fill(a[k] + begin, a[k] + end, 0.0f);
-    }
-}
 
 // Runs the `leading` column passes and those of the walls' and the bodies' shares of the
 // accelerations in one schedule. The boundary particles add their shares to out's
@@ -776,65 +502,6 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
 }
 
 }  // namespace
-
-// The fluid pairs once each, column by column in two phases (their shares go to both
-// particles); with walls, then the walls with their fluid neighbours in three phases (each
-// fluid-wall pair once, for the wall's density and the fluid's); with walls and bodies, the
-// bodies' particles likewise; then, per particle, what is left (the walls' and bodies' shares
-// not summed yet) and the sum.
-void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                      BoundaryParticles* walls, const float* wall_share,
-                      BoundaryParticles* bodies) {
-    simd_dispatched_target();  // chooses the target once, before threads dispatch
-    const size_t n = fluid.size();
-    const Scratch scratch(sets, n, walls ? 3 : 1);
-    float* pair_sum = fluid.density.data();
-    float* pair_count = scratch[0];
-    // The walls and bodies sum into arrays of their own, so that their pass runs beside the
-    // fluid pairs' (the counts are whole numbers: their sum is exact in any order).
-    float* wall_sum = walls ? scratch[1] : nullptr;
-    float* wall_count = walls ? scratch[2] : nullptr;
-    fill_zero({pair_sum, pair_count, wall_sum, wall_count}, n);
-    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
-        HWY_DYNAMIC_DISPATCH(PairDensityColumn)
-        (sets, params, fluid, pair_sum, pair_count, begin, end);
-    });
-    // A boundary particle's fluid neighbours lie in its x-column or the two beside it. Without
-    // any there (most of a tank at first), its density is rest density.
-    auto boundary_pass = [&](const CellRanges& cells, BoundaryParticles& particles,
-                             const float* own_share, bool follows) {
-        BoundaryParticles* set = &particles;
-        return column_pass(
-            cells, 3,
-            [&, set, own_share](size_t begin, size_t end, long c) {
-                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
-                    std::fill(set->density.begin() + long(begin), set->density.begin() + long(end),
-                              params.rest_density);
-                    return;
-                }
-                HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
-                (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end);
-            },
-            follows);
-    };
-    // The bodies' particles (their walls' share is summed: they move) add into the walls'
-    // sums after the walls, so that each fluid particle adds its shares in an order fixed by
-    // the grid.
-    const bool bodies_done = walls && bodies && sets.has_bodies();
-    if (bodies_done)
-        for_each_column_of_passes(sets.grid, fluid_pairs,
-                                  boundary_pass(sets.boundary_cells, *walls, wall_share, false),
-                                  boundary_pass(*sets.body_cells, *bodies, nullptr, true));
-    else if (walls)
-        for_each_column_of_passes(sets.grid, fluid_pairs,
-                                  boundary_pass(sets.boundary_cells, *walls, wall_share, false));
-    else
-        for_each_column_of_passes(sets.grid, fluid_pairs);
-    for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(DensityBlock)
-        (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);
-    });
-}
 
 // The fluid pairs once each, column by column in two phases; then the walls' and the bodies'
 // shares from their side (add_boundary_forces); then, per particle, surface tension and
