@@ -3,7 +3,8 @@
 
 The project VM's speed drifts by up to a third within minutes, so two builds timed one after
 the other in separate runs cannot be compared. This runs `buoy bench --json` for every build in
-turn, round after round (short runs, so a round sees one state of the machine), and reports for
+turn, round after round (short runs, so a round sees one state of the machine; each round
+starts with the next build in turn), and reports for
 each build the median over rounds of its steps/s and stage times divided by the first build's
 in the same round, with the spread of those ratios.
 
@@ -65,7 +66,11 @@ def main():
     rounds = []
     for r in range(1, args.rounds + 1):
         results = {}
-        for name, path in builds:
+        # Each round starts with the next build: which runs first in a round moves the
+        # figures by a few per cent on the project VM (measured: 0.934 one way round, 1.025
+        # the other, for two builds of the same solver code).
+        shift = (r - 1) % len(builds)
+        for name, path in builds[shift:] + builds[:shift]:
             results[name] = bench(path, args)
             if out:
                 out.write(json.dumps({"round": r, "build": name, "r": results[name]}) + "\n")
