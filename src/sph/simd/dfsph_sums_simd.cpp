@@ -11,12 +11,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "sph/dfsph_stages.hpp"
 #include "sph/simd/dfsph_sums_simd.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/simd_kernels-inl.h"
+
+#ifndef BUOY_COMPRESS_TABLE  // once, not per target
+#define BUOY_COMPRESS_TABLE
+namespace buoy {
+
+// For each mask of up to 8 lanes (bit l for lane l), the lanes it holds in order, then the
+// others: the permutation that packs a vector's pair lanes to its front. Highway 1.0's
+// Compress keeps its own table of this in a local constexpr array, which GCC 12 copies onto
+// the stack (1 KB by `rep movsq` on AVX2) at every call: that copy was two thirds of DFSPH's
+// pair gathering on AVX2 (perf, seed20k), four times per candidate vector.
+struct CompressOrders {
+    uint8_t lanes[256][8];
+};
+constexpr CompressOrders make_compress_orders() {
+    CompressOrders t{};
+    for (int mask = 0; mask < 256; ++mask) {
+        int k = 0;
+        for (int lane = 0; lane < 8; ++lane)
+            if ((mask >> lane) & 1) t.lanes[mask][k++] = uint8_t(lane);
+        for (int lane = 0; lane < 8; ++lane)
+            if (!((mask >> lane) & 1)) t.lanes[mask][k++] = uint8_t(lane);
+    }
+    return t;
+}
+// A mask below 16 lists lanes 0 … 3 first (its own lanes, then the others among 0 … 3), so
+// 4-lane vectors use the same rows.
+alignas(64) inline constexpr CompressOrders kCompressOrders = make_compress_orders();
+
+}  // namespace buoy
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace buoy {
@@ -77,6 +108,27 @@ struct PairGradient {
     }
 };
 
+// The targets of up to 8 float lanes permute by kCompressOrders; the others (AVX-512's
+// 16 lanes, with its own compress instruction; one lane) keep Highway's Compress.
+template <class D>
+constexpr bool kPermuteCompress = HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128 &&
+                                  hn::MaxLanes(D()) >= 4 && hn::MaxLanes(D()) <= 8;
+
+// The lane order that packs the lanes of `mask` to the front, and how many they are.
+template <class D>
+HWY_INLINE auto compress_permutation(D d, hn::Mask<D> mask) {
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, mask, bits);
+    const hn::Rebind<uint8_t, D> du8;
+    const hn::RebindToSigned<D> di;
+    const auto lanes = hn::PromoteTo(di, hn::LoadU(du8, kCompressOrders.lanes[bits[0]]));
+    struct Packed {
+        decltype(hn::IndicesFromVec(d, lanes)) order;
+        size_t count;
+    };
+    return Packed{hn::IndicesFromVec(d, lanes), size_t(hwy::PopCount(bits[0]))};
+}
+
 // Appends the pair lanes (indices j, j + 1, ... and gradients as (x, y, z, 0)) to the
 // block's arrays, in lane order; the block has room for a full vector
 // (PairGradients::Block::make_room), which is stored whole, the lanes past the pairs to be
@@ -86,12 +138,21 @@ HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P
     const hn::RebindToSigned<D> di;
     // Iota(di, 0) is a constant; Iota(di, j) would fill the lanes through the stack, and the
     // vector load after 16 scalar stores stalls on store forwarding.
-    const auto indices = hn::Add(hn::Iota(di, 0), hn::Set(di, int32_t(j)));
-    hn::StoreInterleaved4(hn::Compress(g.gx, g.pair), hn::Compress(g.gy, g.pair),
-                          hn::Compress(g.gz, g.pair),
-                          hn::BitCast(d, hn::Compress(indices, hn::RebindMask(di, g.pair))), d,
-                          block.g.data() + PairGradients::Block::kGradientFloats * block.used);
-    block.used += hn::CountTrue(d, g.pair);
+    const auto indices = hn::BitCast(d, hn::Add(hn::Iota(di, 0), hn::Set(di, int32_t(j))));
+    float* out = block.g.data() + PairGradients::Block::kGradientFloats * block.used;
+    if constexpr (kPermuteCompress<D>) {
+        // One lane permutation, shared by the four vectors.
+        const auto packed = compress_permutation(d, g.pair);
+        hn::StoreInterleaved4(hn::TableLookupLanes(g.gx, packed.order),
+                              hn::TableLookupLanes(g.gy, packed.order),
+                              hn::TableLookupLanes(g.gz, packed.order),
+                              hn::TableLookupLanes(indices, packed.order), d, out);
+        block.used += packed.count;
+    } else {
+        hn::StoreInterleaved4(hn::Compress(g.gx, g.pair), hn::Compress(g.gy, g.pair),
+                              hn::Compress(g.gz, g.pair), hn::Compress(indices, g.pair), d, out);
+        block.used += hn::CountTrue(d, g.pair);
+    }
 }
 
 // Writes the pairs of the particles [begin, end), one block, with their density (as
