@@ -168,6 +168,8 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     const float dt = 0.002f;
     struct Result {
         std::vector<float> alpha, dvx, dvy, dvz, wall_density;
+        // Each particle's fluid neighbours, then its walls, in the order the pairs were stored.
+        std::vector<std::vector<int32_t>> pair_lists;
         double error = 0.0;
     };
     std::vector<float> wall_density;  // the scalar path's, the same input for every path
@@ -181,7 +183,15 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
         // bits, and the solve's error is rho - rho0, about 1e-3 rho).
         fluid.density = world.fluid().density;
         if (!wall_density.empty()) state.walls.density = wall_density;
-        Result r{state.alpha, {}, {}, {}, state.walls.density, 0.0};
+        Result r{state.alpha, {}, {}, {}, state.walls.density, {}, 0.0};
+        for (size_t i = 0; i < fluid.size(); ++i) {
+            const PairGradients::Block& b = PairGradients::block_of(state.pairs.blocks, i);
+            std::vector<int32_t> list;
+            for (size_t p = state.pairs.first[i]; p < state.pairs.last[i]; ++p)
+                list.push_back(b.neighbour(p));
+            list.push_back(-int32_t(state.pairs.split[i] - state.pairs.first[i]) - 1);
+            r.pair_lists.push_back(std::move(list));
+        }
         r.error = solve_density(params, dt, one_iteration, fluid, state).mean_error;
         for (size_t i = 0; i < fluid.size(); ++i) {
             r.dvx.push_back(fluid.vx[i] - world.fluid().vx[i]);
@@ -205,6 +215,16 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
         SCOPED_TRACE(name);
         ASSERT_TRUE(select_simd(name));
         const Result simd = evaluate();
+        // The same pairs in the same order as the scalar gathering (the SIMD path packs each
+        // candidate vector's pair lanes in lane order).
+        ASSERT_EQ(simd.pair_lists.size(), scalar.pair_lists.size());
+        size_t differing_lists = 0, pairs_seen = 0;
+        for (size_t i = 0; i < scalar.pair_lists.size(); ++i) {
+            differing_lists += simd.pair_lists[i] != scalar.pair_lists[i];
+            pairs_seen += scalar.pair_lists[i].size() - 1;
+        }
+        EXPECT_EQ(differing_lists, 0u) << "of " << scalar.pair_lists.size() << " particles";
+        EXPECT_GT(pairs_seen, 20 * scalar.pair_lists.size());  // a full neighbourhood each
         double worst_alpha = 0.0, worst_dv = 0.0;
         for (size_t i = 0; i < scalar.alpha.size(); ++i) {
             if (scalar.alpha[i] > 0.0f)

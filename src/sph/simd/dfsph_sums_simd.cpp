@@ -110,9 +110,13 @@ struct PairGradient {
 
 // The targets of up to 8 float lanes permute by kCompressOrders; the others (AVX-512's
 // 16 lanes, with its own compress instruction; one lane) keep Highway's Compress.
+#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
+constexpr bool kLanePermutes = false;
+#else
+constexpr bool kLanePermutes = true;
+#endif
 template <class D>
-constexpr bool kPermuteCompress = HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128 &&
-                                  hn::MaxLanes(D()) >= 4 && hn::MaxLanes(D()) <= 8;
+constexpr bool kPermuteCompress = kLanePermutes&& hn::MaxLanes(D()) >= 4 && hn::MaxLanes(D()) <= 8;
 
 // The lane order that packs the lanes of `mask` to the front, and how many they are.
 template <class D>
