@@ -151,6 +151,10 @@ SolverDef read_solver(const JsonReader& r) {
 // Beyond about 1000 g a shaken tank is more likely a typo than a test rig.
 constexpr double kMaxTankAcceleration = 1e4;  // [m/s^2]
 
+// A frame every 0.1 ms at the most: the run loop ends a frame within 1e-9 s of its time, and
+// frames far shorter than a step would be written with no step between them.
+constexpr double kMaxFramesPerSecond = 1e4;
+
 TankMotionDef read_tank_motion(const JsonReader& r) {
     r.expect_object({"axis", "amplitude", "frequency", "start", "cycles"});
     TankMotionDef m;
@@ -514,6 +518,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         o.expect_object({"fps", "particles", "checkpoint", "loads"});
         w.output.fps = o.number("fps", w.output.fps);
         positive(o, "fps", w.output.fps);
+        if (w.output.fps > kMaxFramesPerSecond)
+            o.fail("fps", "must be at most 10000 frames per simulated second");
         const std::string particles = o.string("particles", "vtk");
         if (particles == "vtk")
             w.output.particles = true;
