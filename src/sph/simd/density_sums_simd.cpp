@@ -65,13 +65,13 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
 
 // One candidate vector of a density sum that serves both sides of each pair: W within h into
 // the group's own sums acc[q] and counts found[q], and, into the candidates' sum and count at
-// sum_j and count_j, the group's W (each times weight[q] when there are weights: a boundary
-// particle's psi) and how many group particles reached them.
+// sum + j and count + j, the group's W (each times weight[q] when there are weights: a
+// boundary particle's psi) and how many group particles reached them (owned: add_to_lanes).
 template <class Kernels, int G, class D>
 HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::Mask<D>* near,
                                       const hn::Vec<D>* r2, const hn::Vec<D>* weight,
-                                      hn::Vec<D>* acc, size_t* found, float* sum_j,
-                                      float* count_j) {
+                                      hn::Vec<D>* acc, size_t* found, float* sum, float* count,
+                                      size_t j, const OwnedRange& owned) {
     using V = hn::Vec<D>;
     using M = hn::Mask<D>;
     V wj = hn::Zero(d), cj = hn::Zero(d);
@@ -84,8 +84,8 @@ HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::
         cj = hn::Add(cj, hn::IfThenElseZero(near[q], k.one));
         if (q > 0) any = hn::Or(any, near[q]);
     }
-    add_to_lanes(d, any, wj, sum_j);
-    add_to_lanes(d, any, cj, count_j);
+    add_to_lanes(d, any, wj, sum, j, owned);
+    add_to_lanes(d, any, cj, count, j, owned);
 }
 
 // The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
@@ -93,7 +93,7 @@ HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::
 template <class Kernels>
 void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, float* sum, float* count, size_t begin,
-                         size_t end) {
+                         size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
@@ -109,8 +109,8 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
                 [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
-                        add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found,
-                                                          sum + j, count + j);
+                        add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found, sum,
+                                                          count, j, owned);
                     });
             for (int q = 0; q < G; ++q) {
                 sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
@@ -121,10 +121,10 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
 }
 
 void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* sum, float* count, size_t begin,
-                       size_t end) {
+                       const FluidState& fluid, float* sum, float* count, size_t begin, size_t end,
+                       OwnedRange owned) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end);
+        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end, owned);
     });
 }
 
@@ -228,7 +228,7 @@ template <class Kernels>
 void boundary_density_column(const NeighbourSets& sets, const FluidParams& params,
                              const FluidState& fluid, BoundaryParticles& walls,
                              const float* wall_share, float* wall_sum, float* count, size_t begin,
-                             size_t end) {
+                             size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
     for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
@@ -247,7 +247,7 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
                 [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
-                                                          wall_sum + j, count + j);
+                                                          wall_sum, count, j, owned);
                     });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
@@ -259,10 +259,10 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
 void BoundaryDensityColumn(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, BoundaryParticles& walls,
                            const float* wall_share, float* wall_sum, float* count, size_t begin,
-                           size_t end) {
+                           size_t end, OwnedRange owned) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
         boundary_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
-                                                   count, begin, end);
+                                                   count, begin, end, owned);
     });
 }
 
@@ -295,9 +295,10 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     float* wall_sum = walls ? scratch[1] : nullptr;
     float* wall_count = walls ? scratch[2] : nullptr;
     fill_zero({pair_sum, pair_count, wall_sum, wall_count}, n);
-    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
+    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
-        (sets, params, fluid, pair_sum, pair_count, begin, end);
+        (sets, params, fluid, pair_sum, pair_count, begin, end,
+         owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
     });
     // A boundary particle's fluid neighbours lie in its x-column or the two beside it. Without
     // any there (most of a tank at first), its density is rest density.
@@ -313,7 +314,8 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                     return;
                 }
                 HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
-                (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end);
+                (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
+                 owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2));
             },
             follows);
     };

@@ -30,11 +30,13 @@ namespace buoy {
 
 // Per-particle accumulators of the symmetric fluid force sums: acceleration, and the colour
 // field's gradient and Laplacian (null without surface tension); the walls' and bodies'
-// accelerations where they are summed apart (null where they add into ax, ay, az).
+// accelerations where they are summed apart (null where they add into ax, ay, az); and, in a
+// column's own copy, the range of them that its thread alone writes (add_to_lanes).
 struct PairForceSums {
     float *ax, *ay, *az;
     float *nx = nullptr, *ny = nullptr, *nz = nullptr, *lap = nullptr;
     float *boundary_ax = nullptr, *boundary_ay = nullptr, *boundary_az = nullptr;
+    OwnedRange owned = {};
 };
 
 }  // namespace buoy
@@ -208,14 +210,14 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                     s[q].lap = hn::MulAdd(vj, lap, s[q].lap), sj.lap = hn::MulAdd(vi, lap, sj.lap);
                 }
             }
-            add_to_lanes(d, any, sj.ax, out.ax + j);
-            add_to_lanes(d, any, sj.ay, out.ay + j);
-            add_to_lanes(d, any, sj.az, out.az + j);
+            add_to_lanes(d, any, sj.ax, out.ax, j, out.owned);
+            add_to_lanes(d, any, sj.ay, out.ay, j, out.owned);
+            add_to_lanes(d, any, sj.az, out.az, j, out.owned);
             if constexpr (Tension) {
-                add_to_lanes(d, any, sj.nx, out.nx + j);
-                add_to_lanes(d, any, sj.ny, out.ny + j);
-                add_to_lanes(d, any, sj.nz, out.nz + j);
-                add_to_lanes(d, any, sj.lap, out.lap + j);
+                add_to_lanes(d, any, sj.nx, out.nx, j, out.owned);
+                add_to_lanes(d, any, sj.ny, out.ny, j, out.owned);
+                add_to_lanes(d, any, sj.nz, out.nz, j, out.owned);
+                add_to_lanes(d, any, sj.lap, out.lap, j, out.owned);
             }
         };
         for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
@@ -346,9 +348,9 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                         ay = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vy + j), vuy), ay);
                         az = hn::NegMulAdd(fv, hn::MulSub(viscous, hn::LoadU(d, vz + j), vuz), az);
                     }
-                    add_to_lanes(d, any, ax, out.ax + j);
-                    add_to_lanes(d, any, ay, out.ay + j);
-                    add_to_lanes(d, any, az, out.az + j);
+                    add_to_lanes(d, any, ax, out.ax, j, out.owned);
+                    add_to_lanes(d, any, ay, out.ay, j, out.owned);
+                    add_to_lanes(d, any, az, out.az, j, out.owned);
                 });
         });
     });
@@ -483,8 +485,10 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
             bodies ? *sets.body_cells : sets.boundary_cells, 3,
             [&, bodies](size_t begin, size_t end, long c) {
                 if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
+                PairForceSums column_out = out;
+                column_out.owned = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
                 HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
-                (sets, params, pressure, bodies, fluid, out, begin, end);
+                (sets, params, pressure, bodies, fluid, column_out, begin, end);
             },
             follows);
     };
@@ -520,11 +524,14 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap, sums.boundary_ax,
                sums.boundary_ay, sums.boundary_az},
               n);
-    run_with_boundary_forces(sets, params, fluid, sums, pressure,
-                             column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long) {
-                                 HWY_DYNAMIC_DISPATCH(PairForcesColumn)
-                                 (sets, params, fluid, sums, begin, end);
-                             }));
+    run_with_boundary_forces(
+        sets, params, fluid, sums, pressure,
+        column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
+            PairForceSums column_sums = sums;
+            column_sums.owned = owned_columns(sets.grid, sets.fluid_cells, c, c + 2);
+            HWY_DYNAMIC_DISPATCH(PairForcesColumn)
+            (sets, params, fluid, column_sums, begin, end);
+        }));
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });

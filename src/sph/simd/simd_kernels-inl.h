@@ -19,6 +19,7 @@
 
 #include "sph/grid.hpp"
 #include "sph/kernel_pairs.hpp"
+#include "sph/simd/particle_blocks.hpp"
 
 // A lambda that the compiler must inline where it is called: the neighbour loops' visits,
 // whose per-particle sums then stay in registers across the candidate vectors.
@@ -392,10 +393,27 @@ HWY_INLINE hn::Vec<D> load_lanes(D d, hn::Mask<D> m, const float* p) {
     return hn::IfThenElseZero(m, hn::LoadU(d, p));
 }
 
-// sum[j + l] += v[l] in the lanes of m, writing no other lane.
+// sum[j + l] += v[l] in the lanes of m, the other lanes left as they are. Where the whole
+// vector lies in the range that this thread alone writes (`owned`), it is loaded and stored
+// whole: AVX2's masked store (vmaskmovps) costs about 30 cycles on AMD Zen 3 against 12 for a
+// load, blend and store (a microbenchmark of the pattern, store to load), and the pair passes
+// make one per candidate vector and sum. The stored values are the same either way. AVX-512
+// stores by a mask register at full speed, and keeps the masked store everywhere.
 template <class D>
-HWY_INLINE void add_to_lanes(D d, hn::Mask<D> m, hn::Vec<D> v, float* sum) {
-    hn::BlendedStore(hn::Add(load_lanes(d, m, sum), v), m, d, sum);
+HWY_INLINE void add_to_lanes(D d, hn::Mask<D> m, hn::Vec<D> v, float* sum, size_t j,
+                             const OwnedRange& owned) {
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
+    if constexpr (hn::MaxLanes(D()) >= 4) {
+        if (owned.holds(j, hn::Lanes(d))) {
+            const hn::Vec<D> old = hn::LoadU(d, sum + j);
+            hn::StoreU(hn::IfThenElse(m, hn::Add(old, v), old), d, sum + j);
+            return;
+        }
+    }
+#else
+    (void)owned;
+#endif
+    hn::BlendedStore(hn::Add(load_lanes(d, m, sum + j), v), m, d, sum + j);
 }
 
 // Calls f(d) with full vectors when the set holds at least one, else with one lane.
