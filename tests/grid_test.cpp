@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <random>
 #include <set>
 #include <thread>
@@ -426,6 +427,60 @@ TEST(ColumnPhases, AFollowingPassWritesAfterThePassBeforeItOnAnyThreadCount) {
             EXPECT_EQ(fluid_sums, fluid_reference) << threads << " threads";
             EXPECT_EQ(boundary_sums, boundary_reference) << threads << " threads";
         }
+    }
+    omp_set_num_threads(threads_before);
+}
+
+// add_to_lanes (sph/simd/simd_kernels-inl.h) loads and stores whole vectors within a
+// column's owned range (owned_columns: c ... c + 1 for the fluid pairs' pass, c - 1 ... c + 1
+// for the walls' and the bodies' passes), so no two columns that run at the same time may own
+// overlapping ranges of the same sums: checked on 2 and 4 threads while every column holds
+// its range for a moment. The fluid pairs' sums and the boundary's are different arrays.
+TEST(ColumnPhases, ColumnsRunningTogetherOwnDisjointRanges) {
+    const GridGeometry g = GridGeometry::covering({0, 0, 0}, {1.3f, 0.2f, 0.2f}, 0.1f, 1);
+    ASSERT_EQ(g.nx, 13);
+    const CellRanges fluid = ranges_with_empty_column(g, 2, 6),
+                     walls = ranges_with_empty_column(g, 2, -1),
+                     bodies = ranges_with_empty_column(g, 2, 3);
+    const OwnedRange none = owned_columns(g, fluid, 6, 7);  // the empty column
+    EXPECT_EQ(none.lo, none.hi);
+    EXPECT_FALSE(none.holds(none.lo, 1));
+    const OwnedRange all = owned_columns(g, fluid, -1, 20);  // clamped to the grid
+    EXPECT_EQ(all.lo, 0u);
+    EXPECT_EQ(all.hi, size_t(column_start(g, fluid, g.nx)));
+    EXPECT_TRUE(all.holds(0, all.hi));
+    EXPECT_FALSE(all.holds(1, all.hi));
+    const int threads_before = omp_get_max_threads();
+    for (const int threads : {2, 4}) {
+        omp_set_num_threads(threads);
+        std::mutex mutex;
+        std::vector<OwnedRange> active[2];  // per group of sums: the fluid's, the boundary's
+        size_t overlaps = 0, most_at_once = 0;
+        auto owner = [&](int sums, long from, long to) {
+            return [&, sums, from, to](size_t, size_t, long c) {
+                const OwnedRange mine = owned_columns(g, fluid, c + from, c + to + 1);
+                {
+                    const std::lock_guard<std::mutex> lock(mutex);
+                    for (const OwnedRange& other : active[sums])  // empty ones own nothing
+                        overlaps += mine.lo < mine.hi && mine.lo < other.hi && other.lo < mine.hi;
+                    active[sums].push_back(mine);
+                    most_at_once = std::max(most_at_once, active[0].size() + active[1].size());
+                }
+                std::this_thread::sleep_for(std::chrono::microseconds(500));
+                const std::lock_guard<std::mutex> lock(mutex);
+                auto& list = active[sums];
+                for (size_t k = 0; k < list.size(); ++k)
+                    if (list[k].lo == mine.lo && list[k].hi == mine.hi) {
+                        list.erase(list.begin() + long(k));
+                        break;
+                    }
+            };
+        };
+        for_each_column_of_passes(g, column_pass(fluid, 2, owner(0, 0, 1)),
+                                  column_pass(walls, 3, owner(1, -1, 1)),
+                                  column_pass(bodies, 3, owner(1, -1, 1), true));
+        EXPECT_EQ(overlaps, 0u) << threads << " threads";
+        EXPECT_GE(most_at_once, 2u) << threads << " threads: columns never ran together";
     }
     omp_set_num_threads(threads_before);
 }
