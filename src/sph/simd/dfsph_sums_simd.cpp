@@ -116,7 +116,9 @@ constexpr bool kLanePermutes = false;
 constexpr bool kLanePermutes = true;
 #endif
 template <class D>
-constexpr bool kPermuteCompress = kLanePermutes&& hn::MaxLanes(D()) >= 4 && hn::MaxLanes(D()) <= 8;
+constexpr bool permutes_compress() {
+    return kLanePermutes && hn::MaxLanes(D()) >= 4 && hn::MaxLanes(D()) <= 8;
+}
 
 // The lane order that packs the lanes of `mask` to the front, and how many they are.
 template <class D>
@@ -144,7 +146,7 @@ HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P
     // vector load after 16 scalar stores stalls on store forwarding.
     const auto indices = hn::BitCast(d, hn::Add(hn::Iota(di, 0), hn::Set(di, int32_t(j))));
     float* out = block.g.data() + PairGradients::Block::kGradientFloats * block.used;
-    if constexpr (kPermuteCompress<D>) {
+    if constexpr (permutes_compress<D>()) {
         // One lane permutation, shared by the four vectors.
         const auto packed = compress_permutation(d, g.pair);
         hn::StoreInterleaved4(hn::TableLookupLanes(g.gx, packed.order),
