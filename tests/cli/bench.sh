@@ -54,7 +54,7 @@ quiet=$("$buoy" bench --particles 1000 --steps 5 --warmup 2 --repeats 2 --quiet 
 echo "ok: bench progress in a log, silence with --quiet"
 err=$("$buoy" bench --scene no/such.json 2>&1 >/dev/null)
 code=$?
-[ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }
+[ $code -eq 2 ] && grep -q "no/such.json: cannot open scene file (nor a built-in scene: seed20k)" <<<"$err" || { echo "FAIL: missing scene: exit $code, '$err'"; exit 1; }
 
 # --simd: the scalar reference by name, the default is a SIMD target, a bad value is exit 2
 # with the accepted values named (from the option or from BUOY_SIMD).

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <omp.h>
@@ -97,7 +99,10 @@ int bench_command(const BenchOptions& o) {
         // passes over the fluid a step) are not part of it, like the frames it does not write.
         def.output.loads = false;
     } catch (const SceneError& e) {
-        std::fprintf(stderr, "buoy: %s\n", e.what());
+        // A name that is no file may have meant a built-in scene: say which there are.
+        const bool missing = std::string_view(e.what()).ends_with(": cannot open scene file");
+        std::fprintf(stderr, "buoy: %s%s\n", e.what(),
+                     missing ? " (nor a built-in scene: seed20k)" : "");
         return kExitBadInput;
     }
     if (o.threads > 0) omp_set_num_threads(o.threads);
