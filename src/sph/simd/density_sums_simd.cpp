@@ -308,14 +308,17 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         return column_pass(
             cells, 3,
             [&, set, own_share](size_t begin, size_t end, long c) {
-                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) {
+                // The fluid columns beside it: where its shares go, and no other column's.
+                const OwnedRange fluid_near =
+                    owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
+                if (fluid_near.empty()) {
                     std::fill(set->density.begin() + long(begin), set->density.begin() + long(end),
                               params.rest_density);
                     return;
                 }
                 HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
                 (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
-                 owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2));
+                 fluid_near);
             },
             follows);
     };

@@ -484,9 +484,10 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
         return column_pass(
             bodies ? *sets.body_cells : sets.boundary_cells, 3,
             [&, bodies](size_t begin, size_t end, long c) {
-                if (!columns_hold_particles(sets.grid, sets.fluid_cells, c - 1, c + 2)) return;
                 PairForceSums column_out = out;
+                // The fluid columns beside it: where its shares go, and no other column's.
                 column_out.owned = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
+                if (column_out.owned.empty()) return;
                 HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
                 (sets, params, pressure, bodies, fluid, column_out, begin, end);
             },

@@ -161,9 +161,11 @@ void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... pass
 // while that column of for_each_column_of_passes runs: the set's x-columns [first, last)
 // (clamped to the grid) that the column writes into, which no column running beside it writes
 // into (a pair column c writes into c and c + 1, a boundary column into c - 1 ... c + 1). A
-// vector whose lanes all lie in it may be read and stored back whole (add_to_lanes).
+// vector whose lanes all lie in it may be read and stored back whole (add_to_lanes). Empty
+// when those columns hold no particles.
 struct OwnedRange {
     size_t lo = 0, hi = 0;  // empty: no vector lies in it
+    bool empty() const { return lo >= hi; }
     bool holds(size_t first, size_t lanes) const { return first >= lo && first + lanes <= hi; }
 };
 
@@ -172,13 +174,6 @@ inline OwnedRange owned_columns(const GridGeometry& g, const CellRanges& cells, 
     first = std::max(0L, first), last = std::min(long(g.nx), last);
     if (first >= last) return {};
     return {column_start(g, cells, first), column_start(g, cells, last)};
-}
-
-// Whether a cell-sorted set has particles in the x-columns [first, last) (clamped to the grid).
-inline bool columns_hold_particles(const GridGeometry& g, const CellRanges& cells, long first,
-                                   long last) {
-    first = std::max(0L, first), last = std::min(long(g.nx), last);
-    return first < last && column_start(g, cells, first) < column_start(g, cells, last);
 }
 
 }  // namespace buoy
