@@ -12,6 +12,7 @@
 #include "app/commands/bench_command.hpp"
 #include "app/commands/run_command.hpp"
 #include "render/image_size.hpp"
+#include "scene/builtin_scenes.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "viewer/viewer_app.hpp"
 
@@ -74,7 +75,8 @@ int main(int argc, char** argv) {
     buoy::BenchOptions bench;
     CLI::App* bench_cmd =
         app.add_subcommand("bench", "Measure steps per second and the cost of each stage");
-    bench_cmd->add_option("--scene", bench.scene, "Built-in scene (seed20k) or a scene file");
+    bench_cmd->add_option("--scene", bench.scene,
+                          "Built-in scene (" + buoy::builtin_scene_names() + ") or a scene file");
     bench_cmd
         ->add_option("--particles", bench.particles, "Rescale the scene to about N fluid particles")
         ->check(CLI::Range(100L, 100000000L));

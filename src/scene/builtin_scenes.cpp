@@ -23,11 +23,25 @@ const char* kSeed20k = R"({
   "output": {"fps": 10, "particles": "none"}
 })";
 
+struct BuiltinScene {
+    const char* name;
+    const char* json;
+};
+const BuiltinScene kBuiltinScenes[] = {{"seed20k", kSeed20k}};
+
 }  // namespace
 
 std::optional<std::string> builtin_scene_json(const std::string& name) {
-    if (name == "seed20k") return std::string(kSeed20k);
+    for (const BuiltinScene& s : kBuiltinScenes)
+        if (name == s.name) return std::string(s.json);
     return std::nullopt;
+}
+
+std::string builtin_scene_names() {
+    std::string names;
+    for (const BuiltinScene& s : kBuiltinScenes)
+        names += (names.empty() ? "" : ", ") + std::string(s.name);
+    return names;
 }
 
 void rescale_to_particles(WorldDef& def, long particles) {

@@ -101,8 +101,9 @@ int bench_command(const BenchOptions& o) {
     } catch (const SceneError& e) {
         // A name that is no file may have meant a built-in scene: say which there are.
         const bool missing = std::string_view(e.what()).ends_with(": cannot open scene file");
-        std::fprintf(stderr, "buoy: %s%s\n", e.what(),
-                     missing ? " (nor a built-in scene: seed20k)" : "");
+        const std::string hint =
+            missing ? " (nor a built-in scene: " + builtin_scene_names() + ")" : "";
+        std::fprintf(stderr, "buoy: %s%s\n", e.what(), hint.c_str());
         return kExitBadInput;
     }
     if (o.threads > 0) omp_set_num_threads(o.threads);
