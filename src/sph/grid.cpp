@@ -133,35 +133,46 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
     if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges);
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
-    ranges.window = false;
+    // Outside the last window the starts still hold 0 before it and its total after it
+    // (CellRanges::window): only what lies between that and the new window is rewritten.
+    const bool had_window = ranges.window && ranges.start.size() == cells + 1;
+    const uint32_t last_lo = ranges.lo, last_hi = ranges.hi, last_total = ranges.total;
     plan.keys.resize(n);
     ranges.start.resize(cells + 1);
     // Sets of a few thousand on one thread: the team costs more than it saves.
     const int threads = n >= 8192 ? omp_get_max_threads() : 1;
     plan.cursor.resize(size_t(threads) * cells);
-    constexpr size_t kSpanStride = 64 / sizeof(uint32_t);  // a cache line per thread
+    // Per thread, a cache line apart: its smallest and largest key, how many of its particles
+    // are inside, and the sum of the cell counts in its share of the cells.
+    constexpr size_t kSpanStride = 64 / sizeof(uint32_t);
+    enum : size_t { kLo, kHi, kKept, kCellSum };
     plan.key_spans.resize(size_t(threads) * kSpanStride);
     uint32_t* spans = plan.key_spans.data();
-    size_t kept = 0;
+    uint32_t* start = ranges.start.data();
     uint32_t k_lo = 0, k_hi = 0;  // the occupied window of cells [k_lo, k_hi)
+    uint32_t kept = 0;
     // One parallel region: the barriers order the phases, the thread count is fixed inside.
-#pragma omp parallel num_threads(threads) reduction(+ : kept)
+#pragma omp parallel num_threads(threads)
     {
         const size_t team = size_t(omp_get_num_threads());
         const size_t t = size_t(omp_get_thread_num());
+        uint32_t* mine = spans + t * kSpanStride;
         // This thread's share of the particles.
         const size_t begin = n * t / team, end = n * (t + 1) / team;
         const KeySpan span = assign_keys(grid, x, y, z, begin, end, plan.keys);
-        kept += span.kept;
-        spans[t * kSpanStride] = span.lo, spans[t * kSpanStride + 1] = span.hi;
+        mine[kLo] = span.lo, mine[kHi] = span.hi, mine[kKept] = span.kept;
 #pragma omp barrier
 #pragma omp single
         {
-            uint32_t a = kOutside, b = 0;
-            for (size_t u = 0; u < team; ++u)
-                a = std::min(a, spans[u * kSpanStride]),
-                b = std::max(b, spans[u * kSpanStride + 1]);
-            k_lo = a <= b ? a : 0, k_hi = a <= b ? b + 1 : 0;
+            uint32_t a = kOutside, b = 0, total = 0;
+            for (size_t u = 0; u < team; ++u) {
+                const uint32_t* theirs = spans + u * kSpanStride;
+                a = std::min(a, theirs[kLo]), b = std::max(b, theirs[kHi]);
+                total += theirs[kKept];
+            }
+            k_lo = total ? a : 0, k_hi = total ? b + 1 : 0;
+            kept = total;
+            plan.new_to_old.resize(total);
         }
         // Only the occupied cells are counted and summed: a tank is mostly empty at first
         // (seed20k: a third of its 63,000 cells hold the dam).
@@ -173,38 +184,46 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         for (size_t i = begin; i < end; ++i)
             if (plan.keys[i] != kOutside) ++count[plan.keys[i]];
 #pragma omp barrier
-        // Cell totals over the threads, for this thread's cells.
+        // This thread's cells: their totals over the threads, summed from its first cell on.
+        uint32_t run = 0;
         for (size_t c = cell_begin; c < cell_end; ++c) {
-            uint32_t total = 0;
-            for (size_t u = 0; u < team; ++u) total += plan.cursor[u * cells + c];
-            ranges.start[c + 1] = total;
+            for (size_t u = 0; u < team; ++u) run += plan.cursor[u * cells + c];
+            start[c + 1] = run;
         }
+        mine[kCellSum] = run;
 #pragma omp barrier
-#pragma omp single
-        {
-            // Before the window every start is 0, after it every start is the total.
-            std::fill(ranges.start.begin(), ranges.start.begin() + k_lo + 1, 0u);
-            for (size_t c = k_lo; c < k_hi; ++c) ranges.start[c + 1] += ranges.start[c];
-            std::fill(ranges.start.begin() + k_hi + 1, ranges.start.end(), ranges.start[k_hi]);
-        }
-        // Each thread's insertion point in each of its cells: after the cell's start and the
-        // earlier threads' shares.
+        // The cells before this thread's share hold what the earlier threads summed. Then
+        // each thread's insertion point in each of these cells: after the cell's start and
+        // the earlier threads' shares of it.
+        uint32_t offset = 0;
+        for (size_t u = 0; u < t; ++u) offset += spans[u * kSpanStride + kCellSum];
+        uint32_t at = offset;  // start[c], this thread's first cell's from the sums
         for (size_t c = cell_begin; c < cell_end; ++c) {
-            uint32_t at = ranges.start[c];
+            const uint32_t next = start[c + 1] + offset;
             for (size_t u = 0; u < team; ++u) {
                 const uint32_t share = plan.cursor[u * cells + c];
                 plan.cursor[u * cells + c] = at;
                 at += share;
             }
+            start[c + 1] = next;
         }
+        // Before the window every start is 0, after it every start is the total: of these,
+        // only the cells the last window left otherwise, shared out among the threads.
+        auto fill_share = [&](size_t from, size_t to, uint32_t value) {
+            if (to <= from) return;
+            const size_t len = to - from;
+            std::fill(start + from + len * t / team, start + from + len * (t + 1) / team, value);
+        };
+        const bool keep_outside = had_window && last_total == kept;
+        fill_share(keep_outside ? size_t(last_lo) + 1 : 0, size_t(k_lo) + 1, 0u);
+        fill_share(size_t(k_hi) + 1, keep_outside ? size_t(last_hi) : cells + 1, kept);
 #pragma omp barrier
-#pragma omp single
-        plan.new_to_old.resize(ranges.start[cells]);
         for (size_t i = begin; i < end; ++i) {
             const uint32_t k = plan.keys[i];
             if (k != kOutside) plan.new_to_old[count[k]++] = uint32_t(i);
         }
     }
+    ranges.window = true, ranges.lo = k_lo, ranges.hi = k_hi, ranges.total = kept;
     plan.removed = n - kept;
 }
 
