@@ -57,8 +57,8 @@ struct GridGeometry {
 // Prefix array over cells: cell c holds sorted indices [start[c], start[c + 1]).
 struct CellRanges {
     std::vector<uint32_t> start;
-    // After a small set's sort: start[c] is 0 for c <= lo and `total` for c >= hi, so the
-    // next small sort rewrites only what lies between (see plan_cell_sort).
+    // After a sort: start[c] is 0 for c <= lo and `total` for c >= hi, so the next sort of
+    // as many particles rewrites only what lies between (see plan_cell_sort).
     bool window = false;
     uint32_t lo = 0, hi = 0, total = 0;
 };
@@ -78,9 +78,11 @@ struct SortPlan {
 // threads: each thread counts and scatters one contiguous share of the particles, and the
 // shares of a cell are laid out in thread order, so the order is the serial stable one for
 // any thread count. Particles outside the domain are dropped from new_to_old and counted in
-// removed. A small set (a body's particles: a few hundred among tens of thousands of cells)
-// is counted over the cells it occupies only, and of the ranges only the cells between its
-// last and its new extent are rewritten: the same order and ranges, in O(n + extent).
+// removed. Only the cells between the smallest and largest key are counted and summed (a
+// large set's prefix in parallel, each thread its share of them), and of the ranges outside
+// them only what the last sort into the same ranges left otherwise is rewritten. A small set
+// (a body's particles: a few hundred among tens of thousands of cells) is sorted on one
+// thread: the same order and ranges, in O(n + extent).
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
                     CellRanges& ranges);
