@@ -189,11 +189,10 @@ TEST(Grid, LargeSetsSortExactlyWhateverPartOfTheGridTheyFill) {
 TEST(Grid, RangesSortedIntoAgainKeepOnlyWhatStillHolds) {
     const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
     // (centre x, spread, particles, particles placed outside the domain)
-    const float sets[][4] = {{0.15f, 0.1f, 9000, 0},    {0.2f, 0.1f, 9000, 0},
-                             {0.7f, 0.2f, 9000, 0},     {0.5f, 0.05f, 3000, 1000},
-                             {0.9f, 0.05f, 2000, 0},    {0.1f, 0.05f, 3000, 1000},
-                             {0.95f, 0.04f, 9000, 0},   {0.05f, 0.04f, 9000, 0},
-                             {0.5f, 0.45f, 12000, 3000}};
+    const float sets[][4] = {
+        {0.15f, 0.1f, 9000, 0},    {0.2f, 0.1f, 9000, 0},   {0.7f, 0.2f, 9000, 0},
+        {0.5f, 0.05f, 3000, 1000}, {0.9f, 0.05f, 2000, 0},  {0.1f, 0.05f, 3000, 1000},
+        {0.95f, 0.04f, 9000, 0},   {0.05f, 0.04f, 9000, 0}, {0.5f, 0.45f, 12000, 3000}};
     const int threads_before = omp_get_max_threads();
     for (int threads : {1, 2, 3}) {
         omp_set_num_threads(threads);
@@ -206,8 +205,7 @@ TEST(Grid, RangesSortedIntoAgainKeepOnlyWhatStillHolds) {
             const int count = int(s[2]), outside = int(s[3]);
             for (int i = 0; i < count; ++i) {
                 const float lift = i < outside ? 2.0f : 0.0f;  // above the grid's top
-                c.add(s[0] + s[1] * u(rng), 0.5f + 0.4f * u(rng) + lift,
-                      0.25f + 0.2f * u(rng));
+                c.add(s[0] + s[1] * u(rng), 0.5f + 0.4f * u(rng) + lift, 0.25f + 0.2f * u(rng));
             }
             plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
             SCOPED_TRACE(testing::Message() << threads << " threads, set at x = " << s[0]);
