@@ -92,19 +92,27 @@ HWY_INLINE size_t candidate_count(const NeighbourRuns& runs) {
 }
 
 // One candidate vector's gradients: weight grad W(p - x_j) in the lanes of `near` not closer
-// than r2_min (`pair`; no direction closer), zero elsewhere.
+// than r2_min (`pair`; no direction closer), zero elsewhere; and the kernel's value there,
+// from the same 1 / r, one reciprocal square root per vector instead of two. Where
+// r^2 >= r2_min that r is the one Kernels::density takes, and at r = 0 (the particle itself)
+// both give 0: the same densities to the bit.
 template <class Kernels, class D, class M, class V = hn::Vec<D>>
 struct PairGradient {
     M pair;
     V gx, gy, gz;
+    V inv_r;
     HWY_INLINE PairGradient(D d, const KernelVectors<D>& k, M near, V vmin, V weight, V dx, V dy,
                             V dz, V r2)
         : pair(hn::And(near, hn::Ge(r2, vmin))) {
         const V safe_r2 = hn::Max(r2, vmin);
-        const V inv_r = reciprocal_sqrt(d, safe_r2);
+        inv_r = reciprocal_sqrt(d, safe_r2);
         const V grad = hn::IfThenElseZero(
             pair, hn::Mul(weight, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
         gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
+    }
+    // W(r) in the lanes of `near`, zero elsewhere.
+    HWY_INLINE V density(const KernelVectors<D>& k, M near, V r2) const {
+        return hn::IfThenElseZero(near, Kernels::density_at(k, hn::Mul(r2, inv_r), r2));
     }
 };
 
@@ -201,10 +209,10 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
             for_each_near_vector_in(
                 d, k, fluid_runs, x, y, z, px, py, pz,
                 [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                    rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     count += hn::CountTrue(d, near);
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);
+                    rho = hn::Add(rho, g.density(k, near, r2));
                     sx = hn::Add(sx, g.gx), sy = hn::Add(sy, g.gy), sz = hn::Add(sz, g.gz);
                     sq = hn::MulAdd(g.gx, g.gx, hn::MulAdd(g.gy, g.gy, hn::MulAdd(g.gz, g.gz, sq)));
                     append_pairs(d, block, j, g);
@@ -228,11 +236,10 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
                     d, k, runs, set.x, set.y, set.z, px, py, pz,
                     [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                         const V psi = hn::LoadU(d, set.psi + j);
-                        rho = hn::Add(
-                            rho, hn::IfThenElseZero(near, hn::Mul(Kernels::density(k, r2), psi)));
                         count += hn::CountTrue(d, near);
                         const PairGradient<Kernels, decltype(d), decltype(near)> g(
                             d, k, near, vmin, psi, dx, dy, dz, r2);
+                        rho = hn::Add(rho, hn::Mul(g.density(k, near, r2), psi));
                         sx = hn::Add(sx, g.gx), sy = hn::Add(sy, g.gy), sz = hn::Add(sz, g.gz);
                         if (set.ux) {
                             sf = hn::MulAdd(hn::LoadU(d, set.ux + j), g.gx, sf);
@@ -430,9 +437,9 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
             for_each_near_vector_in(
                 d, k, runs, x, y, z, px, py, pz,
                 [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                    rho = hn::Add(rho, hn::IfThenElseZero(near, Kernels::density(k, r2)));
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);
+                    rho = hn::Add(rho, g.density(k, near, r2));
                     sq = hn::MulAdd(g.gx, g.gx, hn::MulAdd(g.gy, g.gy, hn::MulAdd(g.gz, g.gz, sq)));
                     append_pairs(d, block, j, g);
                 });

@@ -106,7 +106,12 @@ struct CubicSimd {
     // W = cubic (6 (q^3 - q^2) + 1) for q <= 1/2, 2 cubic (1 - q)^3 up to q = 1.
     template <class D, class V>
     static V density(const KernelVectors<D>& k, V r2) {
-        const V q = hn::Mul(distance(k, r2), k.inv_h);
+        return density_at(k, distance(k, r2), r2);
+    }
+    // The same from r (and r^2), where the caller has r already.
+    template <class D, class V>
+    static V density_at(const KernelVectors<D>& k, V r, V /*r2*/) {
+        const V q = hn::Mul(r, k.inv_h);
         const V inner = hn::MulAdd(hn::Mul(k.cubic6, hn::Mul(q, q)), hn::Sub(q, k.one), k.cubic);
         const V d = hn::Max(hn::Sub(k.one, q), k.zero);
         const V outer = hn::Mul(k.cubic2, hn::Mul(d, hn::Mul(d, d)));
@@ -127,7 +132,11 @@ struct CubicSimd {
 struct SpikySimd {
     template <class D, class V>
     static V density(const KernelVectors<D>& k, V r2) {
-        const V d = hn::Max(hn::Sub(k.h, distance(k, r2)), k.zero);
+        return density_at(k, distance(k, r2), r2);
+    }
+    template <class D, class V>
+    static V density_at(const KernelVectors<D>& k, V r, V /*r2*/) {
+        const V d = hn::Max(hn::Sub(k.h, r), k.zero);
         return hn::Mul(k.spiky, hn::Mul(d, hn::Mul(d, d)));
     }
     template <class D, class V>
@@ -142,6 +151,10 @@ struct Poly6SpikySimd {
     static V density(const KernelVectors<D>& k, V r2) {
         const V d = hn::Max(hn::Sub(k.h2, r2), k.zero);
         return hn::Mul(k.poly6, hn::Mul(d, hn::Mul(d, d)));
+    }
+    template <class D, class V>
+    static V density_at(const KernelVectors<D>& k, V /*r*/, V r2) {
+        return density(k, r2);
     }
     template <class D, class V>
     static V grad_over_r(const KernelVectors<D>& k, V r, V inv_r) {
