@@ -154,8 +154,9 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         const V three_h2 = hn::Set(d, 3.0f * kc.h2), seven = hn::Set(d, 7.0f);
         ForceSums<decltype(d)> s[G];
         for (int q = 0; q < G; ++q) s[q].clear(d);
-        auto visit = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
-                         const V* r2, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+        const V vmin = hn::Set(d, c.r2_min);
+        auto visit = [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz,
+                         const V* r2) BUOY_LAMBDA_INLINE {
             const V rhoj = hn::LoadU(d, rho + j);
             const V inv_rhoj = reciprocal(d, rhoj);
             const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
@@ -163,11 +164,23 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                     vzj = hn::LoadU(d, vz + j);
             ForceSums<decltype(d)> sj;  // the neighbours' shares
             sj.clear(d);
-            M any = pair[0];
-#pragma GCC unroll 4  // the group's particles one after the other, no loop counter
+            // Only the group's particles with a pair in this vector: of a group of 4, 2.1 on
+            // average in seed20k. The others' terms are all zero, and adding zero changes no
+            // sum, so the sums are those of visiting every particle.
+            M pair[G];
+            unsigned holding = 0;
             for (int q = 0; q < G; ++q) {
-                if (q > 0) any = hn::Or(any, pair[q]);
-                const V grad = Kernels::grad_over_r(k, r[q], inv_r[q]);
+                pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+                holding |= hn::AllFalse(d, pair[q]) ? 0u : 1u << q;
+            }
+            M any = pair[0];
+            for (int q = 1; q < G; ++q) any = hn::Or(any, pair[q]);
+            for (; holding != 0; holding &= holding - 1) {
+                const int q = __builtin_ctz(holding);
+                const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
+                const V inv_r = reciprocal_sqrt(d, safe_r2);
+                const V r = hn::Mul(safe_r2, inv_r);
+                const V grad = Kernels::grad_over_r(k, r, inv_r);
                 // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
                 V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], pj_over_rho2), grad));
                 const V dvx = hn::Sub(vxi[q], vxj);
@@ -185,7 +198,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                 f = hn::IfThenElseZero(pair[q], f);
                 // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
                 const V fv = hn::IfThenElseZero(
-                    pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r[q]), inv_rhoj)));
+                    pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r), inv_rhoj)));
                 const V fx = hn::NegMulAdd(fv, dvx, hn::Mul(f, dx[q]));
                 const V fy = hn::NegMulAdd(fv, dvy, hn::Mul(f, dy[q]));
                 const V fz = hn::NegMulAdd(fv, dvz, hn::Mul(f, dz[q]));
@@ -221,7 +234,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             }
         };
         for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                                                 pair_visit<G>(d, c.r2_min, visit));
+                                                 visit);
         for (int q = 0; q < G; ++q) {
             const size_t i = i0 + size_t(q);
             out.ax[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ax));
