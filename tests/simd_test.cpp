@@ -322,6 +322,61 @@ TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
     }
 }
 
+// The force pass replays the density pass's walk of the fluid pairs (PairVisitLog) when both
+// run over the same particles: on every target the same accelerations to the bit as its own
+// walk gives, the log's bytes all read (a debug build asserts it per column); not over a copy
+// of the particles, nor with surface tension's other groups; and the world's log lapses when
+// its particles move, until its next density pass.
+TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
+    SimdGuard guard;
+    for (const float tension : {0.0f, 0.0728f}) {
+        SCOPED_TRACE(tension);
+        const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
+        const FluidParams& params = world.params();
+        for (int64_t target : simd_targets()) {
+            const std::string name = simd_target_name(target);
+            SCOPED_TRACE(name);
+            ASSERT_TRUE(select_simd(name));
+            FluidState fluid = world.fluid();
+            BoundaryParticles walls = world.boundary();
+            BoundaryParticles bodies = world.bodies().particles().particles;
+            PairVisitLog log;
+            NeighbourSets sets = world.neighbour_sets();
+            sets.visit_log = &log;
+            compute_fluid_and_wall_density(sets, params, fluid, walls, &world.wall_share(),
+                                           &bodies);
+            compute_pressure(params, fluid.density, fluid.pressure);
+            ASSERT_TRUE(log.valid);
+            size_t bytes = 0;
+            for (const PairVisitLog::Column& c : log.columns) bytes += c.used;
+            EXPECT_GT(bytes, fluid.size());  // a byte per candidate vector, several per group
+            // Over a copy of the particles the log is not replayed.
+            FluidState copy = fluid;
+            compute_accelerations(sets, params, copy);
+            EXPECT_EQ(log.replays, 0u);
+            compute_accelerations(sets, params, fluid);
+            EXPECT_EQ(log.replays, tension > 0.0f ? 0u : 1u);
+            NeighbourSets own_walk = sets;
+            own_walk.visit_log = nullptr;
+            FluidState walked = fluid;
+            compute_accelerations(own_walk, params, walked);
+            EXPECT_EQ(fluid.ax, walked.ax);
+            EXPECT_EQ(fluid.ay, walked.ay);
+            EXPECT_EQ(fluid.az, walked.az);
+            EXPECT_EQ(copy.ax, walked.ax);
+        }
+    }
+    set_simd_mode(SimdMode::Auto);
+    WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
+    World world(def);
+    world.refresh();
+    EXPECT_TRUE(world.visit_log().valid);
+    world.step();
+    EXPECT_FALSE(world.visit_log().valid);  // the step moved the particles
+    world.refresh();
+    EXPECT_TRUE(world.visit_log().valid);
+}
+
 TEST(Simd, ChoicesAndNames) {
     SimdGuard guard;
     EXPECT_TRUE(select_simd("scalar"));

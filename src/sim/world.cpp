@@ -311,7 +311,7 @@ void World::pour(const EmitterDef& nozzle, long particles) {
 
 void World::drop_body(size_t body, glm::vec3 position) {
     bodies_->teleport(body, position, time_);
-    fresh_ = false;
+    mark_stale();
 }
 
 void World::shake_tank(const TankMotionDef& motion) {
@@ -354,6 +354,7 @@ NeighbourSets World::neighbour_sets() const {
                     scratch_.spare.data()};
     sets.scratch_size = std::min({scratch_.x.size(), scratch_.y.size(), scratch_.z.size(),
                                   scratch_.vx.size(), scratch_.vy.size(), scratch_.vz.size()});
+    sets.visit_log = &visit_log_;
     return sets;
 }
 
@@ -386,7 +387,15 @@ void World::sort_fluid() {
     stats_.particles_lost += long(plan_.removed);
 }
 
+// The particles moved (or came, went, were replaced): density and pressure are to be redone,
+// and the density pass's record of the pair walk (PairVisitLog) no longer holds.
+void World::mark_stale() {
+    fresh_ = false;
+    visit_log_.valid = false;
+}
+
 void World::update_density_and_pressure() {
+    visit_log_.valid = false;  // until the density pass below records it anew
     StageSeconds& t = stats_.stage_seconds;
     StageClock clock;
     sort_fluid();
@@ -577,7 +586,7 @@ void World::finish_step(float dt) {
     ++stats_.steps;
     stats_.dt_min = std::min(stats_.dt_min, double(dt));
     stats_.dt_max = std::max(stats_.dt_max, double(dt));
-    fresh_ = false;
+    mark_stale();
 }
 
 glm::dvec3 World::fluid_momentum() const {
@@ -657,7 +666,7 @@ void World::restore_state(const std::string& bytes) {
     // The state was saved after a refresh (a written frame): redo it for these arrays (a sort
     // of sorted particles keeps their order), and keep the statistics as saved, which count it.
     const RunStatistics saved = stats_;
-    fresh_ = false;
+    mark_stale();
     refresh();
     stats_ = saved;
 }

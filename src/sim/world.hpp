@@ -14,6 +14,7 @@
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
+#include "sph/pair_visit_log.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
@@ -95,6 +96,7 @@ class World {
     const WorldDef& def() const { return def_; }
     const GridGeometry& grid() const { return grid_; }
     const CellRanges& fluid_cells() const { return fluid_cells_; }
+    const PairVisitLog& visit_log() const { return visit_log_; }
     const CellRanges& boundary_cells() const { return boundary_cells_; }
     const RunStatistics& stats() const { return stats_; }
     const DfsphState& dfsph() const { return dfsph_; }
@@ -143,6 +145,7 @@ class World {
     void set_dfsph_pressures();
     void throw_if_diverged(const MotionStats& motion) const;
     void update_density_and_pressure();
+    void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
 
     WorldDef def_;
@@ -170,6 +173,9 @@ class World {
     double time_ = 0.0;
     float last_dt_ = 0.0f;
     bool fresh_ = false;
+    // The density pass's record of the fluid pairs' walk, for the force pass (it is scratch
+    // that the const neighbour_sets() lends out, as scratch_ is).
+    mutable PairVisitLog visit_log_;
     glm::dvec3 momentum_at_step_start_{0.0};
 };
 

@@ -4,6 +4,7 @@
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
+#include "sph/pair_visit_log.hpp"
 
 #include <array>
 #include <vector>
@@ -24,6 +25,9 @@ struct NeighbourSets {
     // small for the fluid, the sums allocate their own.
     std::array<float*, 7> scratch{};
     size_t scratch_size = 0;
+    // Where the SIMD density pass records, and the force pass of the same step replays, which
+    // fluid pairs' candidate vectors hold pairs (pair_visit_log.hpp); none where null.
+    PairVisitLog* visit_log = nullptr;
 
     bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }
 };

@@ -90,10 +90,11 @@ HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::
 
 // The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
 // sum[i] += W_ij and count[i] += 1 for both particles of every pair within h.
+// With `log`, the column's candidate vectors are recorded there (PairVisitLog).
 template <class Kernels>
 void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, float* sum, float* count, size_t begin,
-                         size_t end, OwnedRange owned) {
+                         size_t end, OwnedRange owned, PairVisitLog::Column* log) {
     const KernelConstants& kc = params.kernel;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
@@ -111,7 +112,8 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found, sum,
                                                           count, j, owned);
-                    });
+                    },
+                log);
             for (int q = 0; q < G; ++q) {
                 sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
                 count[i0 + q] += float(found[q]);
@@ -122,9 +124,10 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
 
 void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
                        const FluidState& fluid, float* sum, float* count, size_t begin, size_t end,
-                       OwnedRange owned) {
+                       OwnedRange owned, PairVisitLog::Column* log) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end, owned);
+        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end, owned,
+                                               log);
     });
 }
 
@@ -295,10 +298,18 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     float* wall_sum = walls ? scratch[1] : nullptr;
     float* wall_count = walls ? scratch[2] : nullptr;
     fill_zero({pair_sum, pair_count, wall_sum, wall_count}, n);
+    // The force pass of the same step replays the fluid pairs' walk from the log.
+    PairVisitLog* log = sets.visit_log;
+    if (log) {
+        log->valid = false;
+        log->columns.resize(size_t(sets.grid.nx));
+        for (PairVisitLog::Column& column : log->columns) column.used = 0;
+    }
     auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
         HWY_DYNAMIC_DISPATCH(PairDensityColumn)
         (sets, params, fluid, pair_sum, pair_count, begin, end,
-         owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
+         owned_columns(sets.grid, sets.fluid_cells, c, c + 2),
+         log ? &log->columns[size_t(c)] : nullptr);
     });
     // A boundary particle's fluid neighbours lie in its x-column or the two beside it. Without
     // any there (most of a tank at first), its density is rest density.
@@ -335,6 +346,12 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                                   boundary_pass(sets.boundary_cells, *walls, wall_share, false));
     else
         for_each_column_of_passes(sets.grid, fluid_pairs);
+    if (log) {
+        log->valid = true;
+        log->target = simd_dispatched_target();
+        log->particles = n;
+        log->positions = fluid.x.data();
+    }
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)
         (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <initializer_list>
 #include <stdexcept>
@@ -125,7 +126,8 @@ ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
 template <class Kernels, int G, bool Tension>
 HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelConstants& kc,
                                       const ForceConstants& c, const FluidState& fluid, size_t i0,
-                                      const ForceGroup<G>& group, const PairForceSums& out) {
+                                      const ForceGroup<G>& group, const PairForceSums& out,
+                                      const uint8_t** log) {
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
@@ -155,86 +157,127 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         ForceSums<decltype(d)> s[G];
         for (int q = 0; q < G; ++q) s[q].clear(d);
         const V vmin = hn::Set(d, c.r2_min);
-        auto visit = [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz,
-                         const V* r2) BUOY_LAMBDA_INLINE {
-            const V rhoj = hn::LoadU(d, rho + j);
-            const V inv_rhoj = reciprocal(d, rhoj);
-            const V pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(inv_rhoj, inv_rhoj));
-            const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j),
-                    vzj = hn::LoadU(d, vz + j);
-            ForceSums<decltype(d)> sj;  // the neighbours' shares
-            sj.clear(d);
-            // Only the group's particles with a pair in this vector: of a group of 4, 2.1 on
-            // average in seed20k. The others' terms are all zero, and adding zero changes no
-            // sum, so the sums are those of visiting every particle.
-            M pair[G];
-            unsigned holding = 0;
-            for (int q = 0; q < G; ++q) {
-                pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
-                holding |= hn::AllFalse(d, pair[q]) ? 0u : 1u << q;
+        // What the pairs of one candidate vector need of its particles j, loaded once for the
+        // group.
+        struct Neighbours {
+            V rhoj, inv_rhoj, pj_over_rho2, vxj, vyj, vzj;
+        };
+        auto load_neighbours = [&](size_t j) BUOY_LAMBDA_INLINE {
+            Neighbours nj;
+            nj.rhoj = hn::LoadU(d, rho + j);
+            nj.inv_rhoj = reciprocal(d, nj.rhoj);
+            nj.pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(nj.inv_rhoj, nj.inv_rhoj));
+            nj.vxj = hn::LoadU(d, vx + j), nj.vyj = hn::LoadU(d, vy + j);
+            nj.vzj = hn::LoadU(d, vz + j);
+            return nj;
+        };
+        // Particle q's pairs in the vector at j (the lanes of `pair`; (dxq, dyq, dzq) = x_q -
+        // x_j): its terms into s[q] and the neighbours' shares into sj.
+        auto add_pair_terms = [&](int q, const Neighbours& nj, M pair, V dxq, V dyq, V dzq, V r2q,
+                                  ForceSums<decltype(d)>& sj) BUOY_LAMBDA_INLINE {
+            const V safe_r2 = hn::Max(r2q, vmin);  // the same in the lanes of `pair`
+            const V inv_r = reciprocal_sqrt(d, safe_r2);
+            const V r = hn::Mul(safe_r2, inv_r);
+            const V grad = Kernels::grad_over_r(k, r, inv_r);
+            // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
+            V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], nj.pj_over_rho2), grad));
+            const V dvx = hn::Sub(vxi[q], nj.vxj);
+            const V dvy = hn::Sub(vyi[q], nj.vyj);
+            const V dvz = hn::Sub(vzi[q], nj.vzj);
+            // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
+            if (c.artificial) {
+                const V approach = hn::MulAdd(dvx, dxq, hn::MulAdd(dvy, dyq, hn::Mul(dvz, dzq)));
+                const V fa = hn::Mul(
+                    hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
+                    reciprocal(d, hn::Mul(hn::Add(rhoi[q], nj.rhoj), hn::Add(r2q, eps_h2))));
+                f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
             }
-            M any = pair[0];
-            for (int q = 1; q < G; ++q) any = hn::Or(any, pair[q]);
-            for (; holding != 0; holding &= holding - 1) {
-                const int q = __builtin_ctz(holding);
-                const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
-                const V inv_r = reciprocal_sqrt(d, safe_r2);
-                const V r = hn::Mul(safe_r2, inv_r);
-                const V grad = Kernels::grad_over_r(k, r, inv_r);
-                // Pressure: a_i -= m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij.
-                V f = hn::Mul(minus_m, hn::Mul(hn::Add(pi_over_rho2[q], pj_over_rho2), grad));
-                const V dvx = hn::Sub(vxi[q], vxj);
-                const V dvy = hn::Sub(vyi[q], vyj);
-                const V dvz = hn::Sub(vzi[q], vzj);
-                // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
-                if (c.artificial) {
-                    const V approach =
-                        hn::MulAdd(dvx, dx[q], hn::MulAdd(dvy, dy[q], hn::Mul(dvz, dz[q])));
-                    const V fa = hn::Mul(
-                        hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
-                        reciprocal(d, hn::Mul(hn::Add(rhoi[q], rhoj), hn::Add(r2[q], eps_h2))));
-                    f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
-                }
-                f = hn::IfThenElseZero(pair[q], f);
-                // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
-                const V fv = hn::IfThenElseZero(
-                    pair[q], hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r), inv_rhoj)));
-                const V fx = hn::NegMulAdd(fv, dvx, hn::Mul(f, dx[q]));
-                const V fy = hn::NegMulAdd(fv, dvy, hn::Mul(f, dy[q]));
-                const V fz = hn::NegMulAdd(fv, dvz, hn::Mul(f, dz[q]));
-                s[q].ax = hn::Add(s[q].ax, fx), sj.ax = hn::Sub(sj.ax, fx);
-                s[q].ay = hn::Add(s[q].ay, fy), sj.ay = hn::Sub(sj.ay, fy);
-                s[q].az = hn::Add(s[q].az, fz), sj.az = hn::Sub(sj.az, fz);
-                if constexpr (Tension) {
-                    // grad c_i += m/rho_j grad W_ij, grad c_j += m/rho_i grad W_ji = -(...).
-                    const V vj = hn::IfThenElseZero(pair[q], hn::Mul(m, inv_rhoj));
-                    const V vi = hn::IfThenElseZero(pair[q], volume_i[q]);
-                    const V dd = hn::Sub(k.h2, r2[q]);
-                    const V gw = hn::Mul(k.poly6_grad, hn::Mul(dd, dd));
-                    const V gi = hn::Mul(vj, gw), gj = hn::Mul(vi, gw);
-                    s[q].nx = hn::MulAdd(gi, dx[q], s[q].nx),
-                    sj.nx = hn::NegMulAdd(gj, dx[q], sj.nx);
-                    s[q].ny = hn::MulAdd(gi, dy[q], s[q].ny),
-                    sj.ny = hn::NegMulAdd(gj, dy[q], sj.ny);
-                    s[q].nz = hn::MulAdd(gi, dz[q], s[q].nz),
-                    sj.nz = hn::NegMulAdd(gj, dz[q], sj.nz);
-                    const V lap =
-                        hn::Mul(hn::Mul(k.poly6_grad, dd), hn::NegMulAdd(seven, r2[q], three_h2));
-                    s[q].lap = hn::MulAdd(vj, lap, s[q].lap), sj.lap = hn::MulAdd(vi, lap, sj.lap);
-                }
-            }
-            add_to_lanes(d, any, sj.ax, out.ax, j, out.owned);
-            add_to_lanes(d, any, sj.ay, out.ay, j, out.owned);
-            add_to_lanes(d, any, sj.az, out.az, j, out.owned);
+            f = hn::IfThenElseZero(pair, f);
+            // Viscosity: a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
+            const V fv =
+                hn::IfThenElseZero(pair, hn::Mul(visc_i[q], hn::Mul(hn::Sub(k.h, r), nj.inv_rhoj)));
+            const V fx = hn::NegMulAdd(fv, dvx, hn::Mul(f, dxq));
+            const V fy = hn::NegMulAdd(fv, dvy, hn::Mul(f, dyq));
+            const V fz = hn::NegMulAdd(fv, dvz, hn::Mul(f, dzq));
+            s[q].ax = hn::Add(s[q].ax, fx), sj.ax = hn::Sub(sj.ax, fx);
+            s[q].ay = hn::Add(s[q].ay, fy), sj.ay = hn::Sub(sj.ay, fy);
+            s[q].az = hn::Add(s[q].az, fz), sj.az = hn::Sub(sj.az, fz);
             if constexpr (Tension) {
-                add_to_lanes(d, any, sj.nx, out.nx, j, out.owned);
-                add_to_lanes(d, any, sj.ny, out.ny, j, out.owned);
-                add_to_lanes(d, any, sj.nz, out.nz, j, out.owned);
-                add_to_lanes(d, any, sj.lap, out.lap, j, out.owned);
+                // grad c_i += m/rho_j grad W_ij, grad c_j += m/rho_i grad W_ji = -(...).
+                const V vj = hn::IfThenElseZero(pair, hn::Mul(m, nj.inv_rhoj));
+                const V vi = hn::IfThenElseZero(pair, volume_i[q]);
+                const V dd = hn::Sub(k.h2, r2q);
+                const V gw = hn::Mul(k.poly6_grad, hn::Mul(dd, dd));
+                const V gi = hn::Mul(vj, gw), gj = hn::Mul(vi, gw);
+                s[q].nx = hn::MulAdd(gi, dxq, s[q].nx), sj.nx = hn::NegMulAdd(gj, dxq, sj.nx);
+                s[q].ny = hn::MulAdd(gi, dyq, s[q].ny), sj.ny = hn::NegMulAdd(gj, dyq, sj.ny);
+                s[q].nz = hn::MulAdd(gi, dzq, s[q].nz), sj.nz = hn::NegMulAdd(gj, dzq, sj.nz);
+                const V lap =
+                    hn::Mul(hn::Mul(k.poly6_grad, dd), hn::NegMulAdd(seven, r2q, three_h2));
+                s[q].lap = hn::MulAdd(vj, lap, s[q].lap), sj.lap = hn::MulAdd(vi, lap, sj.lap);
             }
         };
-        for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                                                 visit);
+        auto add_neighbour_shares = [&](size_t j, M any, const ForceSums<decltype(d)>& sj)
+                                        BUOY_LAMBDA_INLINE {
+                                            add_to_lanes(d, any, sj.ax, out.ax, j, out.owned);
+                                            add_to_lanes(d, any, sj.ay, out.ay, j, out.owned);
+                                            add_to_lanes(d, any, sj.az, out.az, j, out.owned);
+                                            if constexpr (Tension) {
+                                                add_to_lanes(d, any, sj.nx, out.nx, j, out.owned);
+                                                add_to_lanes(d, any, sj.ny, out.ny, j, out.owned);
+                                                add_to_lanes(d, any, sj.nz, out.nz, j, out.owned);
+                                                add_to_lanes(d, any, sj.lap, out.lap, j, out.owned);
+                                            }
+                                        };
+        // Only the group's particles with a pair in a vector get its terms: of a group of 4,
+        // 2.1 on average in seed20k. The others' terms are all zero, and adding zero changes
+        // no sum, so the sums are those of visiting every particle.
+        if (log) {
+            // The density pass's walk replayed: the distances only where there are pairs.
+            for_each_logged_forward_vector_of_group<G>(
+                d, sets.grid, sets.fluid_cells, x, y, z, i0, *log,
+                [&](size_t j, unsigned holding, const M* lanes, V xj, V yj, V zj)
+                    BUOY_LAMBDA_INLINE {
+                        const Neighbours nj = load_neighbours(j);
+                        ForceSums<decltype(d)> sj;  // the neighbours' shares
+                        sj.clear(d);
+                        M any = hn::FirstN(d, 0);
+                        for (; holding != 0; holding &= holding - 1) {
+                            const int q = __builtin_ctz(holding);
+                            const V dxq = hn::Sub(hn::Set(d, group.x[q]), xj);
+                            const V dyq = hn::Sub(hn::Set(d, group.y[q]), yj);
+                            const V dzq = hn::Sub(hn::Set(d, group.z[q]), zj);
+                            const V r2q = squared_norm(dxq, dyq, dzq);
+                            const M near = hn::And(lanes[q], hn::Lt(r2q, k.h2));
+                            const M pair = hn::And(near, hn::Ge(r2q, vmin));
+                            any = hn::Or(any, pair);
+                            add_pair_terms(q, nj, pair, dxq, dyq, dzq, r2q, sj);
+                        }
+                        add_neighbour_shares(j, any, sj);
+                    });
+        } else {
+            for_each_forward_near_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
+                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
+                    BUOY_LAMBDA_INLINE {
+                        const Neighbours nj = load_neighbours(j);
+                        ForceSums<decltype(d)> sj;  // the neighbours' shares
+                        sj.clear(d);
+                        M pair[G];
+                        unsigned holding = 0;
+                        for (int q = 0; q < G; ++q) {
+                            pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+                            holding |= hn::AllFalse(d, pair[q]) ? 0u : 1u << q;
+                        }
+                        M any = pair[0];
+                        for (int q = 1; q < G; ++q) any = hn::Or(any, pair[q]);
+                        for (; holding != 0; holding &= holding - 1) {
+                            const int q = __builtin_ctz(holding);
+                            add_pair_terms(q, nj, pair[q], dx[q], dy[q], dz[q], r2[q], sj);
+                        }
+                        add_neighbour_shares(j, any, sj);
+                    });
+        }
         for (int q = 0; q < G; ++q) {
             const size_t i = i0 + size_t(q);
             out.ax[i] += hn::GetLane(hn::SumOfLanes(d, s[q].ax));
@@ -250,22 +293,28 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
     });
 }
 
-// The fluid pairs of the x-column [begin, end) (particle_blocks.hpp), each once.
+// The fluid pairs of the x-column [begin, end) (particle_blocks.hpp), each once; with `log`,
+// the column's walk as the density pass recorded it (PairVisitLog: its groups are these but
+// for surface tension's smaller ones, which never take a log).
 template <class Kernels>
 void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
-                        const FluidState& fluid, const PairForceSums& out, size_t begin,
-                        size_t end) {
+                        const FluidState& fluid, const PairForceSums& out, size_t begin, size_t end,
+                        const PairVisitLog::Column* log) {
     const ForceConstants c = force_constants(sets, params, fluid);
     auto pairs = [&](auto tension) {
         constexpr bool Tension = decltype(tension)::value;
         constexpr size_t MaxGroup = force_group_limit(Tension);
+        const uint8_t* cursor = log ? log->bytes.data() : nullptr;
+        const uint8_t** replay = Tension || !log ? nullptr : &cursor;
         for_each_cell_group<MaxGroup>(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                                       begin, end, MaxGroup, [&](size_t first, auto size) {
                                           constexpr int G = decltype(size)::value;
                                           add_fluid_pair_forces<Kernels, G, Tension>(
                                               sets, params.kernel, c, fluid, first,
-                                              force_group<G>(fluid, first), out);
+                                              force_group<G>(fluid, first), out, replay);
                                       });
+        // The walk replayed every byte the density pass wrote for this column, no more.
+        assert(!replay || size_t(cursor - log->bytes.data()) == log->used);
     };
     if (c.tension)
         pairs(std::true_type{});
@@ -274,9 +323,10 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
 }
 
 void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                      const PairForceSums& out, size_t begin, size_t end) {
+                      const PairForceSums& out, size_t begin, size_t end,
+                      const PairVisitLog::Column* log) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        pair_forces_column<decltype(kernels)>(sets, params, fluid, out, begin, end);
+        pair_forces_column<decltype(kernels)>(sets, params, fluid, out, begin, end, log);
     });
 }
 
@@ -538,14 +588,22 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap, sums.boundary_ax,
                sums.boundary_ay, sums.boundary_az},
               n);
+    // The density pass's record of the fluid pairs' walk, where it was taken over these very
+    // particles with the same groups.
+    const PairVisitLog* log = sets.visit_log;
+    const bool replay = log && log->valid && !tension && log->target == simd_dispatched_target() &&
+                        log->particles == n && log->positions == fluid.x.data() &&
+                        log->columns.size() == size_t(sets.grid.nx);
     run_with_boundary_forces(
         sets, params, fluid, sums, pressure,
         column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
             PairForceSums column_sums = sums;
             column_sums.owned = owned_columns(sets.grid, sets.fluid_cells, c, c + 2);
             HWY_DYNAMIC_DISPATCH(PairForcesColumn)
-            (sets, params, fluid, column_sums, begin, end);
+            (sets, params, fluid, column_sums, begin, end,
+             replay ? &log->columns[size_t(c)] : nullptr);
         }));
+    if (replay) ++log->replays;
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
     });

@@ -19,6 +19,7 @@
 
 #include "sph/grid.hpp"
 #include "sph/kernel_pairs.hpp"
+#include "sph/pair_visit_log.hpp"
 #include "sph/simd/particle_blocks.hpp"
 
 // A lambda that the compiler must inline where it is called: the neighbour loops' visits,
@@ -339,40 +340,17 @@ HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, co
 // Symmetric sums visit each pair of the fluid once, from its lower index. For a group
 // [i0, i0 + G) of one query cell that is its candidates above i0 + q for particle q. In the
 // cell-sorted order the cells before the group's come first, so those are the runs trimmed to
-// start after i0. visit(j, near, dx, dy, dz, r2) as in for_each_near_vector_of_group; `near`
-// never holds a lane at or below q's index for particle q, so every pair is visited once.
-template <int G, class D, class Visit>
-HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D>& k,
-                                                      const GridGeometry& g,
-                                                      const CellRanges& cells, const float* x,
-                                                      const float* y, const float* z, size_t i0,
-                                                      Visit&& visit) {
-    using V = hn::Vec<D>;
+// start after i0. candidate(start, lanes) for each vector from start, in order, with lanes[q]
+// the lanes that hold candidates for particle q: never a lane at or below q's index, so every
+// pair is visited once.
+template <int G, class D, class Candidate>
+HWY_INLINE void for_each_forward_candidate_of_group(D d, const NeighbourRuns& runs, size_t i0,
+                                                    Candidate&& candidate) {
     using M = hn::Mask<D>;
     const size_t n = hn::Lanes(d);
-    V vx[G], vy[G], vz[G];
-    for (int q = 0; q < G; ++q)
-        vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
-    // The vector at start, with lanes[q] the lanes that hold candidates for particle q.
-    auto test = [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
-        const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
-                zj = hn::LoadU(d, z + start);
-        V dx[G], dy[G], dz[G], r2[G];
-        M near[G];
-        for (int q = 0; q < G; ++q) {
-            dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
-            r2[q] = squared_norm(dx[q], dy[q], dz[q]);
-            near[q] = hn::And(lanes[q], hn::Lt(r2[q], k.h2));
-        }
-        M any = near[0];
-        for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
-        if (hn::AllFalse(d, any)) return;
-        visit(start, near, dx, dy, dz, r2);
-    };
     // The runs from i0 + 1 on. In the group's own run (the one holding i0) particle q takes
     // only the lanes above i0 + q: that drops the group's pairs among itself already visited.
     const size_t after = i0 + G;
-    const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
     for (int r = 0; r < runs.count; ++r) {
         const size_t begin = runs.begin[r], end = runs.end[r];
         if (end <= i0 + 1) continue;
@@ -390,9 +368,91 @@ HWY_INLINE void for_each_forward_near_vector_of_group(D d, const KernelVectors<D
                 const M lane = hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, stop));
                 for (int q = 0; q < G; ++q) lanes[q] = lane;
             }
-            test(start, lanes);
+            candidate(start, lanes);
         }
     }
+}
+
+// At most how many candidate vectors for_each_forward_candidate_of_group calls back for.
+template <class D>
+HWY_INLINE size_t forward_candidate_bound(D d, const NeighbourRuns& runs) {
+    const size_t n = hn::Lanes(d);
+    size_t bound = 0;
+    for (int r = 0; r < runs.count; ++r) bound += (runs.end[r] - runs.begin[r] + n - 1) / n;
+    return bound;
+}
+
+// The group's particles that have a neighbour within h in a candidate vector: bit q for
+// particle q (what PairVisitLog records).
+template <int G, class D>
+HWY_INLINE unsigned holding_particles(D d, const hn::Mask<D>* near) {
+    unsigned holding = 0;
+    for (int q = 0; q < G; ++q) holding |= hn::AllFalse(d, near[q]) ? 0u : 1u << q;
+    return holding;
+}
+
+// visit(j, near, dx, dy, dz, r2) as in for_each_near_vector_of_group, over the forward
+// candidates of the group [i0, i0 + G) (for_each_forward_candidate_of_group). With `log`, one
+// byte per candidate vector is written there (holding_particles: 0 for a vector without
+// pairs), and log is moved past them.
+template <int G, class D, class Visit>
+HWY_INLINE void for_each_forward_near_vector_of_group(
+    D d, const KernelVectors<D>& k, const GridGeometry& g, const CellRanges& cells, const float* x,
+    const float* y, const float* z, size_t i0, Visit&& visit, PairVisitLog::Column* log = nullptr) {
+    using V = hn::Vec<D>;
+    using M = hn::Mask<D>;
+    V vx[G], vy[G], vz[G];
+    for (int q = 0; q < G; ++q)
+        vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
+    const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
+    uint8_t* out = log ? log->room(forward_candidate_bound(d, runs)) : nullptr;
+    uint8_t* const out_begin = out;
+    for_each_forward_candidate_of_group<G>(
+        d, runs, i0, [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
+            const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
+                    zj = hn::LoadU(d, z + start);
+            V dx[G], dy[G], dz[G], r2[G];
+            M near[G];
+            for (int q = 0; q < G; ++q) {
+                dx[q] = hn::Sub(vx[q], xj), dy[q] = hn::Sub(vy[q], yj), dz[q] = hn::Sub(vz[q], zj);
+                r2[q] = squared_norm(dx[q], dy[q], dz[q]);
+                near[q] = hn::And(lanes[q], hn::Lt(r2[q], k.h2));
+            }
+            if (out) {
+                const unsigned holding = holding_particles<G>(d, near);
+                *out++ = uint8_t(holding);
+                if (holding == 0) return;
+            } else {
+                M any = near[0];
+                for (int q = 1; q < G; ++q) any = hn::Or(any, near[q]);
+                if (hn::AllFalse(d, any)) return;
+            }
+            visit(start, near, dx, dy, dz, r2);
+        });
+    if (log) log->used += size_t(out - out_begin);
+}
+
+// The same candidate vectors replayed from a log that for_each_forward_near_vector_of_group
+// wrote for the same group and positions: visit(j, holding, lanes, xj, yj, zj) for those that
+// hold a neighbour of any particle of the group (holding: bit q for particle q; lanes as in
+// for_each_forward_candidate_of_group; x_j loaded), the others skipped unloaded. `log` is moved
+// past the group's bytes.
+template <int G, class D, class Visit>
+HWY_INLINE void for_each_logged_forward_vector_of_group(D d, const GridGeometry& g,
+                                                        const CellRanges& cells, const float* x,
+                                                        const float* y, const float* z, size_t i0,
+                                                        const uint8_t*& log, Visit&& visit) {
+    using M = hn::Mask<D>;
+    const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
+    const uint8_t* in = log;
+    for_each_forward_candidate_of_group<G>(
+        d, runs, i0, [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
+            const unsigned holding = *in++;
+            if (holding == 0) return;
+            visit(start, holding, lanes, hn::LoadU(d, x + start), hn::LoadU(d, y + start),
+                  hn::LoadU(d, z + start));
+        });
+    log = in;
 }
 
 // A vector of the set at p + j with only the lanes of m read (the others 0): lanes outside a
