@@ -92,14 +92,17 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
     // Plus, per cell, the range array and the sort's per-thread cursors.
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
-    // sphere of the support radius, with room for the arrays' growth.
+    // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
+    // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 3.5 a
+    // particle in seed20k), with the same room.
     const double f = def.solver.support_factor;
     const double pair_bytes =
         1.5 * 4.19 * f * f * f * double(PairGradients::Block::kGradientFloats * sizeof(float));
-    const double dfsph_bytes =
+    constexpr double kVisitLogBytes = 8.0;
+    const double method_bytes =
         def.solver.is_dfsph()
             ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes
-            : 0.0;
+            : kVisitLogBytes;
     // Pressure walls: a wall particle's arrays and its fluid pairs (half a sphere, at most).
     const double wall_dfsph_bytes =
         def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
@@ -107,7 +110,7 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
             : 0.0;
     const double bytes =
         fluid *
-            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + dfsph_bytes) +
+            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
         boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) +
         cells * 4.0 * double(1 + omp_get_max_threads());
     const double available = available_memory_bytes();
