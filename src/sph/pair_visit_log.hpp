@@ -5,7 +5,6 @@
 // between the two nothing moves. The force pass then skips the vectors that hold no pair
 // without loading them, and finds the distances only for the particles that have a pair
 // there (seed20k: 69 % of the vectors, and 2.1 of a group's 4 particles in each).
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,10 +17,13 @@ struct PairVisitLog {
     struct Column {
         std::vector<uint8_t> bytes;
         size_t used = 0;
-        // Room for `more` bytes after the used ones (amortized: none once warm).
+        // Room for `more` bytes after the used ones (none allocated once warm).
         uint8_t* room(size_t more) {
-            if (bytes.size() < used + more)
-                bytes.resize(std::max(used + more, bytes.size() + bytes.size() / 2));
+            if (bytes.size() < used + more) {
+                const size_t size = used + more + (used + more) / 8;  // for the flow's growth
+                bytes.reserve(size);  // reserve first: resize alone would double the capacity
+                bytes.resize(size);
+            }
             return bytes.data() + used;
         }
     };

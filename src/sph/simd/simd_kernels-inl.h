@@ -373,13 +373,16 @@ HWY_INLINE void for_each_forward_candidate_of_group(D d, const NeighbourRuns& ru
     }
 }
 
-// At most how many candidate vectors for_each_forward_candidate_of_group calls back for.
+// How many candidate vectors for_each_forward_candidate_of_group calls back for.
 template <class D>
-HWY_INLINE size_t forward_candidate_bound(D d, const NeighbourRuns& runs) {
+HWY_INLINE size_t forward_candidate_count(D d, const NeighbourRuns& runs, size_t i0) {
     const size_t n = hn::Lanes(d);
-    size_t bound = 0;
-    for (int r = 0; r < runs.count; ++r) bound += (runs.end[r] - runs.begin[r] + n - 1) / n;
-    return bound;
+    size_t count = 0;
+    for (int r = 0; r < runs.count; ++r) {
+        const size_t begin = std::max<size_t>(runs.begin[r], i0 + 1), end = runs.end[r];
+        if (end > begin) count += (end - begin + n - 1) / n;
+    }
+    return count;
 }
 
 // The group's particles that have a neighbour within h in a candidate vector: bit q for
@@ -405,7 +408,7 @@ HWY_INLINE void for_each_forward_near_vector_of_group(
     for (int q = 0; q < G; ++q)
         vx[q] = hn::Set(d, x[i0 + q]), vy[q] = hn::Set(d, y[i0 + q]), vz[q] = hn::Set(d, z[i0 + q]);
     const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
-    uint8_t* out = log ? log->room(forward_candidate_bound(d, runs)) : nullptr;
+    uint8_t* out = log ? log->room(forward_candidate_count(d, runs, i0)) : nullptr;
     uint8_t* const out_begin = out;
     for_each_forward_candidate_of_group<G>(
         d, runs, i0, [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
