@@ -122,7 +122,9 @@ ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
 // viscosity, artificial viscosity and, with Tension (c.tension), the colour field. All three
 // accelerations are antisymmetric for equal masses (a_j gets -F_ij), the colour field's terms
 // swap the neighbour's volume m / rho for the particle's own. Tension is a template argument
-// so that without it the colour field's four sums per particle hold no registers.
+// so that without it the colour field's four sums per particle hold no registers. With `log`
+// (a cursor into the density pass's PairVisitLog column) the walk is that log's replay, and
+// the cursor is moved past the group's bytes.
 template <class Kernels, int G, bool Tension>
 HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelConstants& kc,
                                       const ForceConstants& c, const FluidState& fluid, size_t i0,
