@@ -93,8 +93,8 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     // Plus, per cell, the range array and the sort's per-thread cursors.
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
     // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
-    // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 3.5 a
-    // particle in seed20k), with the same room.
+    // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 5 bytes
+    // a particle held in seed20k), with the same room.
     const double f = def.solver.support_factor;
     const double pair_bytes =
         1.5 * 4.19 * f * f * f * double(PairGradients::Block::kGradientFloats * sizeof(float));
@@ -398,7 +398,6 @@ void World::mark_stale() {
 }
 
 void World::update_density_and_pressure() {
-    visit_log_.valid = false;  // until the density pass below records it anew
     StageSeconds& t = stats_.stage_seconds;
     StageClock clock;
     sort_fluid();

@@ -266,11 +266,8 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                         ForceSums<decltype(d)> sj;  // the neighbours' shares
                         sj.clear(d);
                         M pair[G];
-                        unsigned holding = 0;
-                        for (int q = 0; q < G; ++q) {
-                            pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
-                            holding |= hn::AllFalse(d, pair[q]) ? 0u : 1u << q;
-                        }
+                        for (int q = 0; q < G; ++q) pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+                        unsigned holding = holding_particles<G>(d, pair);
                         M any = pair[0];
                         for (int q = 1; q < G; ++q) any = hn::Or(any, pair[q]);
                         for (; holding != 0; holding &= holding - 1) {

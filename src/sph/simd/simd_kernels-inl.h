@@ -385,8 +385,8 @@ HWY_INLINE size_t forward_candidate_count(D d, const NeighbourRuns& runs, size_t
     return count;
 }
 
-// The group's particles that have a neighbour within h in a candidate vector: bit q for
-// particle q (what PairVisitLog records).
+// The group's particles whose masks (near[q]: the neighbours within h, or the pairs) hold a
+// lane of a candidate vector: bit q for particle q (what PairVisitLog records).
 template <int G, class D>
 HWY_INLINE unsigned holding_particles(D d, const hn::Mask<D>* near) {
     unsigned holding = 0;
