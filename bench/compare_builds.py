@@ -77,7 +77,12 @@ def main():
                 out.flush()
         rounds.append(results)
         line = ", ".join(f"{n} {results[n]['steps_per_s']:.1f}" for n, _ in builds)
-        print(f"round {r}/{args.rounds}: steps/s {line}", flush=True)
+        # The machine check of each run (buoy bench on 2 threads or more, builds that have
+        # it): the lowest says whether the vCPUs shared a core during the round.
+        checks = [min(c["before"], c["after"]) for c in
+                  (results[n].get("parallel_compute") for n, _ in builds) if c]
+        check = f"; cores {min(checks):.2f}" if checks else ""
+        print(f"round {r}/{args.rounds}: steps/s {line}{check}", flush=True)
     ref = builds[0][0]
     print(f"\n{args.scene} {args.method}, {args.threads} thread(s), {args.steps} steps a run, "
           f"{args.rounds} rounds; ratios to {ref} in the same round (median, min ... max):")

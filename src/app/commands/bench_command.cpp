@@ -12,6 +12,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/parallel_compute.hpp"
 #include "app/commands/progress.hpp"
 #include "app/commands/run_command.hpp"
 #include "render/render_benchmark.hpp"
@@ -143,6 +144,10 @@ int bench_command(const BenchOptions& o) {
         ++steps_done;
         progress.update(double(steps_done), steps_done, w.fluid().size());
     };
+    // What the machine lets `threads` threads do at once, before and after the repeats (the
+    // project's VMs sometimes put both vCPUs on one core, and move them within minutes).
+    const bool check_cores = threads > 1;
+    const double compute_before = check_cores ? parallel_compute_ratio(threads) : 1.0;
     try {
         run.warm_up(def, o.warmup, counted);
         for (Reference& ref : references) ref.run.warm_up(def, o.warmup, counted);
@@ -151,6 +156,7 @@ int bench_command(const BenchOptions& o) {
             run.repeat(o.steps, counted);
         }
         progress.finish(double(steps_done), steps_done, run.world->fluid().size());
+        const double compute_after = check_cores ? parallel_compute_ratio(threads) : 1.0;
         run.use();
         std::optional<World>& world = run.world;
         const std::vector<double>& rates = run.rates;
@@ -206,6 +212,9 @@ int bench_command(const BenchOptions& o) {
         j["mean_density_error"] = mean_density_error;
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
         j["bytes_per_particle"] = bytes_per_particle;
+        if (check_cores)
+            j["parallel_compute"] = {
+                {"threads", threads}, {"before", compute_before}, {"after", compute_after}};
         j["method"] = def.solver.method;
         j["mean_time_step"] = sim_per_step;
         if (def.solver.is_dfsph()) {
@@ -262,6 +271,11 @@ int bench_command(const BenchOptions& o) {
             "%.0f bytes per particle\n",
             mean_neighbours, 100.0 * mean_density_error, steps_per_s * sim_per_step,
             bytes_per_particle);
+        if (check_cores)
+            std::printf(
+                "  this machine: %d threads do %.2f times the arithmetic of one before the "
+                "repeats, %.2f after (%d where each has a core of its own)\n",
+                threads, compute_before, compute_after, threads);
         for (size_t k = 0; k < references.size(); ++k) {
             const nlohmann::ordered_json& r = j[references[k].key];
             std::printf(

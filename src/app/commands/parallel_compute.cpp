@@ -1,0 +1,105 @@
+// parallel_compute_ratio: chains of multiply-adds in the widest vectors the CPU has (Highway,
+// dynamic dispatch: foreach_target.h compiles this file once per target), timed on one thread
+// and on several at once.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "app/commands/parallel_compute.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+#include "app/commands/parallel_compute.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace buoy {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// `iterations` rounds of 12 independent vector multiply-adds: more chains than the latency
+// of one times the units that issue them, so one thread alone keeps every floating-point
+// unit busy, and a second thread on the same core can only take turns with it. The result
+// (which nothing reads but the caller's sink) keeps the compiler from dropping the loop.
+float MultiplyAddChains(int64_t iterations) {
+    const hn::ScalableTag<float> d;
+    using V = hn::Vec<decltype(d)>;
+    constexpr int kChains = 12;
+    V a[kChains];
+    for (int c = 0; c < kChains; ++c) a[c] = hn::Set(d, 1.0f + 1e-7f * float(c));
+    const V m = hn::Set(d, 0.9999999f), add = hn::Set(d, 1e-7f);
+    for (int64_t i = 0; i < iterations; ++i)
+        for (int c = 0; c < kChains; ++c) a[c] = hn::MulAdd(a[c], m, add);
+    V sum = a[0];
+    for (int c = 1; c < kChains; ++c) sum = hn::Add(sum, a[c]);
+    return hn::GetLane(hn::SumOfLanes(d, sum));
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace buoy
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace buoy {
+HWY_EXPORT(MultiplyAddChains);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Wall seconds for `threads` new threads to run `iterations` each, counted from the moment
+// all of them have started (thread creation is not the arithmetic being measured).
+double time_together(int threads, int64_t iterations) {
+    std::atomic<int> ready{0};
+    std::atomic<bool> go{false};
+    std::vector<float> sinks(size_t(threads), 0.0f);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+            ready.fetch_add(1);
+            while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
+            sinks[size_t(t)] = HWY_DYNAMIC_DISPATCH(MultiplyAddChains)(iterations);
+        });
+    while (ready.load() < threads) std::this_thread::yield();
+    const Clock::time_point t0 = Clock::now();
+    go.store(true, std::memory_order_release);
+    for (std::thread& th : pool) th.join();
+    const double seconds = seconds_since(t0);
+    volatile float sink = 0.0f;
+    for (float s : sinks) sink = sink + s;
+    return seconds;
+}
+
+double median_of_three(double a, double b, double c) {
+    return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
+
+}  // namespace
+
+double parallel_compute_ratio(int threads) {
+    threads = std::max(threads, 1);
+    // About 20 ms of one thread's work: calibrated on a short run of the same loop.
+    const int64_t probe = int64_t(1) << 16;
+    const double probe_seconds = std::max(time_together(1, probe), 1e-6);
+    const int64_t iterations =
+        std::max<int64_t>(probe, int64_t(double(probe) * 0.02 / probe_seconds));
+    double alone[3], together[3];
+    for (int trial = 0; trial < 3; ++trial) {
+        alone[trial] = time_together(1, iterations);
+        together[trial] = time_together(threads, iterations);
+    }
+    const double t1 = median_of_three(alone[0], alone[1], alone[2]);
+    const double tn = median_of_three(together[0], together[1], together[2]);
+    return double(threads) * t1 / tn;
+}
+
+}  // namespace buoy
+#endif  // HWY_ONCE

@@ -1,0 +1,19 @@
+#pragma once
+// A check of the machine under a benchmark: how much arithmetic several threads get done at
+// once, against one thread alone. The project's 2-vCPU VMs sometimes run their two vCPUs on
+// one physical core (SMT siblings): integer code then runs at full speed on both, but the
+// floating-point units are shared, and two threads of the SPH sums do little more than one.
+// The host moves the vCPUs within minutes, so `buoy bench` checks before and after its
+// repeats and reports both, beside the speed-up it measured.
+
+namespace buoy {
+
+// threads x (the time one thread alone takes for a fixed amount of vector multiply-adds) /
+// (the time `threads` threads take when each does that amount at once), the median of three
+// trials of each, taking turns: about `threads` where every thread has a core of its own,
+// about 1 where they share one core's floating-point units. The threads are new ones (not
+// OpenMP's pool), so they run where the calling thread may run. Takes about 0.15 s per
+// thread count; threads below 1 count as 1.
+double parallel_compute_ratio(int threads);
+
+}  // namespace buoy
