@@ -30,6 +30,7 @@ def parse_args():
     p.add_argument("--method", default="wcsph")
     p.add_argument("--scene", default="seed20k")
     p.add_argument("--steps", type=int, default=60, help="timed steps per run")
+    p.add_argument("--warmup", type=int, help="untimed steps first (buoy bench's default: 50)")
     p.add_argument("--pin", type=int, help="run under taskset -c PIN")
     p.add_argument("--out", help="write every run's JSON here, one line each")
     args = p.parse_args()
@@ -49,6 +50,8 @@ def parse_args():
 def bench(path, args):
     cmd = [path, "bench", "--scene", args.scene, "--method", args.method, "--steps",
            str(args.steps), "--repeats", "1", "--threads", str(args.threads), "--json"]
+    if args.warmup is not None:
+        cmd += ["--warmup", str(args.warmup)]
     if args.pin is not None:
         cmd = ["taskset", "-c", str(args.pin)] + cmd
     try:
