@@ -212,6 +212,7 @@ int bench_command(const BenchOptions& o) {
         j["mean_density_error"] = mean_density_error;
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
         j["bytes_per_particle"] = bytes_per_particle;
+        // (-1: the check could not start its threads.)
         if (check_cores)
             j["parallel_compute"] = {
                 {"threads", threads}, {"before", compute_before}, {"after", compute_after}};
@@ -271,11 +272,14 @@ int bench_command(const BenchOptions& o) {
             "%.0f bytes per particle\n",
             mean_neighbours, 100.0 * mean_density_error, steps_per_s * sim_per_step,
             bytes_per_particle);
-        if (check_cores)
+        if (check_cores && compute_before > 0.0 && compute_after > 0.0)
             std::printf(
                 "  this machine: %d threads do %.2f times the arithmetic of one before the "
                 "repeats, %.2f after (%d where each has a core of its own)\n",
                 threads, compute_before, compute_after, threads);
+        else if (check_cores)
+            std::printf("  this machine: could not start %d threads of its own to check it\n",
+                        threads);
         for (size_t k = 0; k < references.size(); ++k) {
             const nlohmann::ordered_json& r = j[references[k].key];
             std::printf(

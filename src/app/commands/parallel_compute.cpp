@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -56,18 +57,27 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Wall seconds for `threads` new threads to run `iterations` each, counted from the moment
-// all of them have started (thread creation is not the arithmetic being measured).
+// all of them have started (thread creation is not the arithmetic being measured); -1 when
+// the system would not start them all (those started are released and joined first).
 double time_together(int threads, int64_t iterations) {
     std::atomic<int> ready{0};
-    std::atomic<bool> go{false};
+    std::atomic<bool> go{false}, cancelled{false};
     std::vector<float> sinks(size_t(threads), 0.0f);
     std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-        pool.emplace_back([&, t] {
-            ready.fetch_add(1);
-            while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
-            sinks[size_t(t)] = HWY_DYNAMIC_DISPATCH(MultiplyAddChains)(iterations);
-        });
+    try {
+        for (int t = 0; t < threads; ++t)
+            pool.emplace_back([&, t] {
+                ready.fetch_add(1);
+                while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
+                if (!cancelled.load())
+                    sinks[size_t(t)] = HWY_DYNAMIC_DISPATCH(MultiplyAddChains)(iterations);
+            });
+    } catch (const std::system_error&) {
+        cancelled.store(true);
+        go.store(true, std::memory_order_release);
+        for (std::thread& th : pool) th.join();
+        return -1.0;
+    }
     while (ready.load() < threads) std::this_thread::yield();
     const Clock::time_point t0 = Clock::now();
     go.store(true, std::memory_order_release);
@@ -86,15 +96,20 @@ double median_of_three(double a, double b, double c) {
 
 double parallel_compute_ratio(int threads) {
     threads = std::max(threads, 1);
-    // About 20 ms of one thread's work: calibrated on a short run of the same loop.
-    const int64_t probe = int64_t(1) << 16;
-    const double probe_seconds = std::max(time_together(1, probe), 1e-6);
-    const int64_t iterations =
-        std::max<int64_t>(probe, int64_t(double(probe) * 0.02 / probe_seconds));
+    // About 20 ms of one thread's work (calibrated on a short run of the same loop), less
+    // where there are more threads than CPUs, so that a trial of them all stays that short.
+    const int64_t probe = int64_t(1) << 14;
+    const double probe_seconds = time_together(1, probe);
+    if (probe_seconds < 0.0) return -1.0;
+    const double cpus = std::max(1.0, double(std::thread::hardware_concurrency()));
+    const double share = std::min(1.0, cpus / double(threads));
+    const int64_t iterations = std::max<int64_t>(
+        probe, int64_t(double(probe) * 0.02 * share / std::max(probe_seconds, 1e-6)));
     double alone[3], together[3];
     for (int trial = 0; trial < 3; ++trial) {
         alone[trial] = time_together(1, iterations);
         together[trial] = time_together(threads, iterations);
+        if (alone[trial] < 0.0 || together[trial] < 0.0) return -1.0;
     }
     const double t1 = median_of_three(alone[0], alone[1], alone[2]);
     const double tn = median_of_three(together[0], together[1], together[2]);
