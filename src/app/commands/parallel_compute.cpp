@@ -88,15 +88,11 @@ double time_together(int threads, int64_t iterations) {
     return seconds;
 }
 
-double median_of_three(double a, double b, double c) {
-    return std::max(std::min(a, b), std::min(std::max(a, b), c));
-}
-
 }  // namespace
 
 double parallel_compute_ratio(int threads) {
     threads = std::max(threads, 1);
-    // About 20 ms of one thread's work (calibrated on a short run of the same loop), less
+    // About 10 ms of one thread's work (calibrated on a short run of the same loop), less
     // where there are more threads than CPUs, so that a trial of them all stays that short.
     const int64_t probe = int64_t(1) << 14;
     const double probe_seconds = time_together(1, probe);
@@ -104,15 +100,16 @@ double parallel_compute_ratio(int threads) {
     const double cpus = std::max(1.0, double(std::thread::hardware_concurrency()));
     const double share = std::min(1.0, cpus / double(threads));
     const int64_t iterations = std::max<int64_t>(
-        probe, int64_t(double(probe) * 0.02 * share / std::max(probe_seconds, 1e-6)));
-    double alone[3], together[3];
-    for (int trial = 0; trial < 3; ++trial) {
-        alone[trial] = time_together(1, iterations);
-        together[trial] = time_together(threads, iterations);
-        if (alone[trial] < 0.0 || together[trial] < 0.0) return -1.0;
+        probe, int64_t(double(probe) * 0.01 * share / std::max(probe_seconds, 1e-6)));
+    // The fastest of five trials of each, taking turns: another process that takes a CPU
+    // now and then (ctest runs two tests at once) slows some trials, and seldom all five.
+    double t1 = 1e30, tn = 1e30;
+    for (int trial = 0; trial < 5; ++trial) {
+        const double alone = time_together(1, iterations);
+        const double together = time_together(threads, iterations);
+        if (alone < 0.0 || together < 0.0) return -1.0;
+        t1 = std::min(t1, alone), tn = std::min(tn, together);
     }
-    const double t1 = median_of_three(alone[0], alone[1], alone[2]);
-    const double tn = median_of_three(together[0], together[1], together[2]);
     return double(threads) * t1 / tn;
 }
 
