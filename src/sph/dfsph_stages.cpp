@@ -187,13 +187,33 @@ void apply_impulses(const PairGradients& pairs, float dt, const float* kappa,
     }
 }
 
-// The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp).
+// r[4 i ... 4 i + 3] = (vx[i], vy[i], vz[i], 0) for i in [begin, end): the velocity records
+// of the SIMD rate passes (pack_velocities).
+void pack_velocity_range(const FluidState& fluid, float* r, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+        r[4 * i] = fluid.vx[i], r[4 * i + 1] = fluid.vy[i], r[4 * i + 2] = fluid.vz[i],
+              r[4 * i + 3] = 0.0f;
+}
+
+// The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp). With
+// velocity4 (the SIMD path only), each block also packs its new velocities there for the rate
+// pass that follows, in the same pass: one loop over the particles fewer per iteration.
 void impulses(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
-              FluidState& fluid) {
-    if (simd_mode() == SimdMode::Scalar)
+              FluidState& fluid, std::vector<float>* velocity4 = nullptr) {
+    if (simd_mode() == SimdMode::Scalar) {
         apply_impulses(pairs, dt, kappa, kappa_wall, fluid);
-    else
-        simd_pressure_impulses(pairs, dt, kappa, kappa_wall, fluid);
+        return;
+    }
+    simd_dispatched_target();  // chooses the target once, before threads dispatch
+    float* packed = nullptr;
+    if (velocity4) {
+        velocity4->resize(4 * fluid.size());  // no allocation: DfsphState::resize sized it
+        packed = velocity4->data();
+    }
+    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
+        simd_pressure_impulses_block(pairs, dt, kappa, kappa_wall, fluid, begin, end);
+        if (packed) pack_velocity_range(fluid, packed, begin, end);
+    });
 }
 
 // out[4 i ... 4 i + 3] = (a[i], b[i], c[i], w ? w[i] : 0): the 4-lane record of each particle
@@ -221,24 +241,48 @@ void pack_positions(const FluidState& fluid, std::vector<float>& position4) {
                  position4);
 }
 
-// rate[i] for the fluid and, with pressure walls, rate_wall[b] for the active walls b.
-void density_rates(const FluidState& fluid, DfsphState& state, float* rate, float* rate_wall) {
+// rate[i] for the fluid and, with pressure walls, rate_wall[b] for the active walls b; then,
+// in the same pass, finish(begin, end) over each block of the fluid's particles and
+// finish_wall(begin, end) over each block of the active walls (positions in w.active), which
+// turn the rates into the solve's errors. `packed`: state.velocity4 holds the velocities
+// already (the impulse pass just packed them). One parallel region: the fluid's and the
+// walls' passes write different arrays.
+template <class Finish, class FinishWall>
+void density_rates(const FluidState& fluid, DfsphState& state, float* rate, float* rate_wall,
+                   bool packed, Finish&& finish, FinishWall&& finish_wall) {
     const DfsphState::Walls& w = state.walls;
-    if (simd_mode() != SimdMode::Scalar) {
-        pack_velocities(fluid, state.velocity4);
-        simd_density_rate(state.pairs, state.velocity4.data(), fluid, rate);
-        if (rate_wall)
-            simd_wall_density_rate(w.pairs, w.active.data(), state.velocity4.data(), rate_wall);
-        return;
+    const bool simd = simd_mode() != SimdMode::Scalar;
+    if (simd) {
+        simd_dispatched_target();
+        if (!packed) pack_velocities(fluid, state.velocity4);
     }
-    const long n = long(fluid.size());
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) rate[i] = density_rate(state.pairs, fluid, size_t(i));
-    if (!rate_wall) return;
-    const long nw = long(w.active.size());
-#pragma omp parallel for schedule(static)
-    for (long a = 0; a < nw; ++a)
-        rate_wall[w.active[a]] = wall_density_rate(w.pairs, fluid, size_t(a));
+    const float* velocity4 = state.velocity4.data();
+    const size_t n = fluid.size(), nw = rate_wall ? w.active.size() : 0;
+    const long blocks = long((n + kSimdBlock - 1) / kSimdBlock);
+    const long wall_blocks = long((nw + kSimdBlock - 1) / kSimdBlock);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+        for (long b = 0; b < blocks; ++b) {
+            const size_t begin = size_t(b) * kSimdBlock, end = std::min(n, begin + kSimdBlock);
+            if (simd)
+                simd_density_rate_block(state.pairs, velocity4, rate, begin, end);
+            else
+                for (size_t i = begin; i < end; ++i) rate[i] = density_rate(state.pairs, fluid, i);
+            finish(begin, end);
+        }
+#pragma omp for schedule(static)
+        for (long b = 0; b < wall_blocks; ++b) {
+            const size_t begin = size_t(b) * kSimdBlock, end = std::min(nw, begin + kSimdBlock);
+            if (simd)
+                simd_wall_density_rate_block(w.pairs, w.active.data(), velocity4, rate_wall, begin,
+                                             end);
+            else
+                for (size_t a = begin; a < end; ++a)
+                    rate_wall[w.active[a]] = wall_density_rate(w.pairs, fluid, a);
+            finish_wall(begin, end);
+        }
+    }
 }
 
 // The active walls: those in some fluid particle's wall pairs (the relation within h is
@@ -278,29 +322,36 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
     const double rho0 = params.rest_density;
     SolveStats stats;
     if (n == 0) return stats;
-    auto error = [&] {
-        measure();
+    // measure(packed): the sources from the present velocities; `packed` as density_rates.
+    auto error = [&](bool packed) {
+        measure(packed);
         return deterministic_sum(size_t(n), [&](size_t i) { return double(state.source[i]); }) /
                (double(n) * rho0);
     };
-    stats.mean_error = error();
+    stats.mean_error = error(false);
     const float inv_dt2 = 1.0f / (dt * dt);
+    // The SIMD path's impulses pack the velocities that the next measure's rates read.
+    std::vector<float>* velocity4 = simd_mode() == SimdMode::Scalar ? nullptr : &state.velocity4;
     while (stats.iterations < max_iterations &&
            (stats.iterations < min_iterations || stats.mean_error > tolerance)) {
-#pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i) {
-            state.source[i] *= state.alpha[i] * inv_dt2;  // now this iteration's kappa
-            total[i] += state.source[i];
-            state.applied[i] += state.source[i];
+        // The fluid's and the walls' kappa: different arrays, one parallel region.
+#pragma omp parallel
+        {
+#pragma omp for schedule(static) nowait
+            for (long i = 0; i < n; ++i) {
+                state.source[i] *= state.alpha[i] * inv_dt2;  // now this iteration's kappa
+                total[i] += state.source[i];
+                state.applied[i] += state.source[i];
+            }
+#pragma omp for schedule(static)
+            for (long a = 0; a < nw; ++a) {
+                const size_t b = w.active[size_t(a)];
+                w.source[b] *= kWallRelaxation * w.alpha[b] * inv_dt2;
+                total_wall[b] += w.source[b];
+            }
         }
-#pragma omp parallel for schedule(static)
-        for (long a = 0; a < nw; ++a) {
-            const size_t b = w.active[size_t(a)];
-            w.source[b] *= kWallRelaxation * w.alpha[b] * inv_dt2;
-            total_wall[b] += w.source[b];
-        }
-        impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid);
-        stats.mean_error = error();
+        impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid, velocity4);
+        stats.mean_error = error(velocity4 != nullptr);
         ++stats.iterations;
     }
     return stats;
@@ -420,13 +471,17 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     std::fill(total.begin(), total.end(), 0.0f);
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: dt max(0, D rho / Dt), compression only, not at the free surface.
-    auto measure = [&] {
-        density_rates(fluid, state, state.source.data(), nullptr);
-#pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i) {
-            const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
-            state.source[i] = inside ? dt * std::max(0.0f, state.source[i]) : 0.0f;
-        }
+    float* source = state.source.data();
+    auto measure = [&](bool packed) {
+        density_rates(
+            fluid, state, source, nullptr, packed,
+            [&](size_t begin, size_t end) {
+                for (size_t i = begin; i < end; ++i) {
+                    const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
+                    source[i] = inside ? dt * std::max(0.0f, source[i]) : 0.0f;
+                }
+            },
+            [](size_t, size_t) {});
     };
     // The walls take no part in the divergence solve (their sources stay 0): in the still
     // tank it did not settle the column better (0.042 against 0.038 m/s at a relaxation of
@@ -453,20 +508,23 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     std::fill(total.begin(), total.end(), 0.0f);
     std::fill(total_wall.begin(), total_wall.end(), 0.0f);
     // Error: the density predicted after dt above rest, rho_i + dt D rho_i / Dt - rho0.
-    auto measure = [&] {
-        density_rates(fluid, state, state.source.data(), nw > 0 ? w.source.data() : nullptr);
-#pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i) {
-            const float predicted = fluid.density[i] + dt * state.source[i];
-            state.source[i] = std::max(0.0f, predicted - rho0);
-        }
-        if (nw == 0) return;
-#pragma omp parallel for schedule(static)
-        for (long a = 0; a < nw; ++a) {
-            const size_t b = w.active[size_t(a)];
-            const float predicted = w.density[b] + dt * w.source[b];
-            w.source[b] = std::max(0.0f, predicted - rho0);
-        }
+    float* source = state.source.data();
+    auto measure = [&](bool packed) {
+        density_rates(
+            fluid, state, source, nw > 0 ? w.source.data() : nullptr, packed,
+            [&](size_t begin, size_t end) {
+                for (size_t i = begin; i < end; ++i) {
+                    const float predicted = fluid.density[i] + dt * source[i];
+                    source[i] = std::max(0.0f, predicted - rho0);
+                }
+            },
+            [&](size_t begin, size_t end) {
+                for (size_t a = begin; a < end; ++a) {
+                    const size_t b = w.active[a];
+                    const float predicted = w.density[b] + dt * w.source[b];
+                    w.source[b] = std::max(0.0f, predicted - rho0);
+                }
+            });
     };
     return iterate(params, dt, settings.density_tolerance, settings.min_iterations,
                    settings.max_iterations, total, total_wall, fluid, state, measure);

@@ -634,28 +634,20 @@ void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params
     });
 }
 
-void simd_wall_density_rate(const PairGradients& pairs, const uint32_t* active,
-                            const float* velocity4, float* rate) {
-    simd_dispatched_target();
-    for_each_particle_block(pairs.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, velocity4, rate, begin, end);
-    });
+void simd_wall_density_rate_block(const PairGradients& pairs, const uint32_t* active,
+                                  const float* velocity4, float* rate, size_t begin, size_t end) {
+    HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, velocity4, rate, begin, end);
 }
 
-void simd_density_rate(const PairGradients& pairs, const float* velocity4, const FluidState& fluid,
-                       float* rate) {
-    simd_dispatched_target();
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, velocity4, rate, begin, end);
-    });
+void simd_density_rate_block(const PairGradients& pairs, const float* velocity4, float* rate,
+                             size_t begin, size_t end) {
+    HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, velocity4, rate, begin, end);
 }
 
-void simd_pressure_impulses(const PairGradients& pairs, float dt, const float* kappa,
-                            const float* kappa_wall, FluidState& fluid) {
-    simd_dispatched_target();
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
-    });
+void simd_pressure_impulses_block(const PairGradients& pairs, float dt, const float* kappa,
+                                  const float* kappa_wall, FluidState& fluid, size_t begin,
+                                  size_t end) {
+    HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
 }
 
 void simd_viscous_accelerations(const PairGradients& pairs, const float* position4,
