@@ -125,8 +125,8 @@ TEST_P(Archimedes, DoubleDensitySphereSinksToTheFloorAndStays) {
     const Settled s = heavy_ball_settled(GetParam());
     EXPECT_NEAR(s.final_y, 0.06, 0.002);
     // DFSPH with impulse coupling does not keep the ball under the bound on every SIMD path
-    // (docs/validation.md, "Floating and sinking bodies": 0.0062 to 0.0121 m/s in runs whose
-    // ball starts a millimetre aside); its bound is DoubleDensitySphereStaysUnderDfsphImpulse
+    // (docs/validation.md, "Not asserted again since 2026-12-22": 0.0057 to 0.0121 m/s in runs
+    // whose ball starts a millimetre aside); its bound is DoubleDensitySphereStaysUnderDfsphImpulse
     // below, disabled until it holds.
     if (GetParam() == "dfsph-impulse") return;
     EXPECT_LT(s.max_speed, kHeavyBallRestSpeed);
