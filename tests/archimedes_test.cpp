@@ -107,8 +107,9 @@ TEST_P(Archimedes, BoxOfDensityRatioPointSixFloatsAtDraftPointSixH) {
 }
 
 // The heavy ball: released at 0.2 s, on the floor by 0.4 s, then the last 0.5 s of 1.2 s.
+constexpr double kHeavyBallRadius = 0.06;  // as in its scene
 Settled heavy_ball_settled(const std::string& method) {
-    const double r = 0.06;
+    const double r = kHeavyBallRadius;
     const Settled s = settle(tank_with(R"({"name": "ball", "shape": "sphere", "radius": 0.06,
         "density": 2000, "position": [0.15, 0.12, 0.15], "hold_until": 0.2})",
                                        method),
@@ -123,7 +124,7 @@ constexpr double kHeavyBallRestSpeed = 0.01;
 
 TEST_P(Archimedes, DoubleDensitySphereSinksToTheFloorAndStays) {
     const Settled s = heavy_ball_settled(GetParam());
-    EXPECT_NEAR(s.final_y, 0.06, 0.002);
+    EXPECT_NEAR(s.final_y, kHeavyBallRadius, 0.002);
     // DFSPH with impulse coupling does not keep the ball under the bound on every SIMD path
     // (docs/validation.md, "Not asserted again since 2026-12-22": 0.0057 to 0.0121 m/s in runs
     // whose ball starts a millimetre aside); its bound is DoubleDensitySphereStaysUnderDfsphImpulse

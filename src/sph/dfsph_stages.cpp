@@ -187,22 +187,33 @@ void apply_impulses(const PairGradients& pairs, float dt, const float* kappa,
     }
 }
 
-// r[4 i ... 4 i + 3] = (vx[i], vy[i], vz[i], 0) for i in [begin, end): the velocity records
-// of the SIMD rate passes (pack_velocities).
-void pack_velocity_range(const FluidState& fluid, float* r, size_t begin, size_t end) {
+// out[4 i ... 4 i + 3] = (a[i], b[i], c[i], w ? w[i] : 0) for i in [begin, end): the 4-lane
+// record of each particle that the SIMD pair passes load for a neighbour in one go.
+void pack_record_range(const float* a, const float* b, const float* c, const float* w, float* out,
+                       size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i)
-        r[4 * i] = fluid.vx[i], r[4 * i + 1] = fluid.vy[i], r[4 * i + 2] = fluid.vz[i],
-              r[4 * i + 3] = 0.0f;
+        out[4 * i] = a[i], out[4 * i + 1] = b[i], out[4 * i + 2] = c[i],
+                out[4 * i + 3] = w ? w[i] : 0.0f;
+}
+
+// pack_record_range over all n particles, on all threads.
+void pack_records(size_t n, const float* a, const float* b, const float* c, const float* w,
+                  std::vector<float>& out) {
+    out.resize(4 * n);  // no allocation: DfsphState::resize sized it
+    float* r = out.data();
+    for_each_particle_block(
+        n, [&](size_t begin, size_t end) { pack_record_range(a, b, c, w, r, begin, end); });
 }
 
 // The passes, on the scalar reference or the SIMD path (sph/simd/dfsph_sums_simd.cpp). With
-// velocity4 (the SIMD path only), each block also packs its new velocities there for the rate
-// pass that follows, in the same pass: one loop over the particles fewer per iteration.
-void impulses(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
+// velocity4, the SIMD path's blocks also pack their new velocities there (as pack_velocities)
+// for the rate pass that follows, in the same pass: one loop over the particles fewer per
+// iteration. Returns whether velocity4 now holds the velocities.
+bool impulses(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
               FluidState& fluid, std::vector<float>* velocity4 = nullptr) {
     if (simd_mode() == SimdMode::Scalar) {
         apply_impulses(pairs, dt, kappa, kappa_wall, fluid);
-        return;
+        return false;
     }
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     float* packed = nullptr;
@@ -210,23 +221,12 @@ void impulses(const PairGradients& pairs, float dt, const float* kappa, const fl
         velocity4->resize(4 * fluid.size());  // no allocation: DfsphState::resize sized it
         packed = velocity4->data();
     }
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         simd_pressure_impulses_block(pairs, dt, kappa, kappa_wall, fluid, begin, end);
-        if (packed) pack_velocity_range(fluid, packed, begin, end);
+        if (packed) pack_record_range(vx, vy, vz, nullptr, packed, begin, end);
     });
-}
-
-// out[4 i ... 4 i + 3] = (a[i], b[i], c[i], w ? w[i] : 0): the 4-lane record of each particle
-// that the SIMD pair passes load for a neighbour in one go.
-void pack_records(size_t n, const float* a, const float* b, const float* c, const float* w,
-                  std::vector<float>& out) {
-    out.resize(4 * n);  // no allocation: DfsphState::resize sized it
-    float* r = out.data();
-#pragma omp parallel for schedule(static)
-    for (long il = 0; il < long(n); ++il) {
-        const size_t i = size_t(il);
-        r[4 * i] = a[i], r[4 * i + 1] = b[i], r[4 * i + 2] = c[i], r[4 * i + 3] = w ? w[i] : 0.0f;
-    }
+    return packed != nullptr;
 }
 
 // The rate passes' velocities (x, y, z, 0), packed after the last impulses.
@@ -330,8 +330,6 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
     };
     stats.mean_error = error(false);
     const float inv_dt2 = 1.0f / (dt * dt);
-    // The SIMD path's impulses pack the velocities that the next measure's rates read.
-    std::vector<float>* velocity4 = simd_mode() == SimdMode::Scalar ? nullptr : &state.velocity4;
     while (stats.iterations < max_iterations &&
            (stats.iterations < min_iterations || stats.mean_error > tolerance)) {
         // The fluid's and the walls' kappa: different arrays, one parallel region.
@@ -350,8 +348,10 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
                 total_wall[b] += w.source[b];
             }
         }
-        impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid, velocity4);
-        stats.mean_error = error(velocity4 != nullptr);
+        // The SIMD path's impulses pack the velocities that the next measure's rates read.
+        const bool packed = impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid,
+                                     &state.velocity4);
+        stats.mean_error = error(packed);
         ++stats.iterations;
     }
     return stats;
