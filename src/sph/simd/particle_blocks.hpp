@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <omp.h>
+
 #include "sph/grid.hpp"
 
 namespace buoy {
@@ -52,6 +54,8 @@ ColumnPass<Column> column_pass(const CellRanges& cells, int phases, Column&& col
 struct ColumnSchedule {
     static constexpr int kMaxPasses = 4;
     std::vector<long> order;                        // pass * columns + column
+    std::vector<uint32_t> segment_start;            // where each pass's phase begins in order,
+                                                    // and order's size last
     std::unique_ptr<std::atomic<uint64_t>[]> done;  // the generation that finished an entry
     size_t capacity = 0;
     long columns = 0;
@@ -84,10 +88,14 @@ inline ColumnSchedule& column_schedule(long columns, const int* phases, int pass
     if (s.columns != columns || s.passes != passes ||
         !std::equal(phases, phases + passes, s.phases)) {
         s.order.clear();
+        s.segment_start.clear();
         for (int pass = 0; pass < passes; ++pass)
-            for (long p = 0; p < phases[pass]; ++p)
+            for (long p = 0; p < phases[pass]; ++p) {
+                s.segment_start.push_back(uint32_t(s.order.size()));
                 for (long c = p; c < columns; c += phases[pass])
                     s.order.push_back(pass * columns + c);
+            }
+        s.segment_start.push_back(uint32_t(s.order.size()));
         const size_t entries = size_t(passes) * size_t(columns);
         if (s.capacity < entries) {
             s.done.reset(new std::atomic<uint64_t>[entries]);
@@ -107,6 +115,51 @@ inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, lon
     return cells.start[uint32_t(c) * uint32_t(g.ny) * uint32_t(g.nz)];
 }
 
+// Hands out a schedule's entries one at a time, a pass's phase after the other: threads of the
+// lower half of the team take each phase's columns from its left end, the others from its
+// right end. A thread thus keeps to the same side of the tank in every pass and step, so the
+// particles it writes stay in its own core's caches (on a VM whose two vCPUs sit on different
+// dies, a cache line the other core wrote costs about 200 ns), and the two sides meet where
+// their work balances. A phase is only begun once all of the phase before it has been taken,
+// so an entry a column waits for is always held by a running thread or finished.
+class PhaseClaims {
+  public:
+    explicit PhaseClaims(const ColumnSchedule& s)
+        : segment_start_(s.segment_start.data()), segments_(s.segment_start.size() - 1) {
+        state_.store(pack(0, segment_start_[0], segment_start_[1]), std::memory_order_relaxed);
+    }
+
+    // The next entry of order for a thread taking from the left (or right) end, or -1 when all
+    // are taken.
+    long next(bool from_left) {
+        uint64_t v = state_.load(std::memory_order_relaxed);
+        for (;;) {
+            const uint64_t segment = v >> 56, lo = (v >> 28) & kMask, hi = v & kMask;
+            if (lo < hi) {
+                const uint64_t taken =
+                    from_left ? pack(segment, lo + 1, hi) : pack(segment, lo, hi - 1);
+                if (state_.compare_exchange_weak(v, taken, std::memory_order_relaxed))
+                    return long(from_left ? lo : hi - 1);
+            } else {
+                if (segment + 1 >= segments_) return -1;
+                const uint64_t opened =
+                    pack(segment + 1, segment_start_[segment + 1], segment_start_[segment + 2]);
+                state_.compare_exchange_weak(v, opened, std::memory_order_relaxed);
+                v = state_.load(std::memory_order_relaxed);
+            }
+        }
+    }
+
+  private:
+    static constexpr uint64_t kMask = (uint64_t(1) << 28) - 1;
+    static uint64_t pack(uint64_t segment, uint64_t lo, uint64_t hi) {
+        return segment << 56 | lo << 28 | hi;
+    }
+    const uint32_t* segment_start_;
+    uint64_t segments_;
+    std::atomic<uint64_t> state_;
+};
+
 // Runs the passes' columns on all threads in one parallel region, each column once.
 // The symmetric fluid pair sums visit each pair from its lower index, whose neighbours above it
 // lie in its own x-column or the next, so with 2 phases the columns of one phase never write
@@ -118,7 +171,7 @@ inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, lon
 // max(phases) apart. Passes that write into different arrays run side by side: a thread done
 // with one pass's last columns takes the next pass's first ones instead of waiting at a
 // barrier. Every particle then receives its shares in an order fixed by the grid alone,
-// whatever the number of threads.
+// whatever the number of threads and whichever thread takes a column.
 template <class... Column>
 void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... passes) {
     constexpr int kPasses = int(sizeof...(Column));
@@ -127,33 +180,34 @@ void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... pass
     const bool follows[] = {passes.follows...};
     const long nx = long(g.nx);
     ColumnSchedule& s = column_schedule(nx, phases, kPasses);
-    const long n = long(s.order.size());
-    std::atomic<long> next{0};
+    PhaseClaims claims(s);
 #pragma omp parallel
-    for (long k = next.fetch_add(1, std::memory_order_relaxed); k < n;
-         k = next.fetch_add(1, std::memory_order_relaxed)) {
-        const long entry = s.order[size_t(k)];
-        const int pass = int(entry / nx);
-        const long c = entry % nx;
-        const int ph = phases[pass];
-        // Every column waited for comes earlier in the order: another thread holds it or has
-        // finished it.
-        for (long b = std::max(0L, c - (ph - 1)); b <= std::min(nx - 1, c + (ph - 1)); ++b)
-            if (b % ph < c % ph) s.wait_for(pass * nx + b);
-        if constexpr (kPasses > 1) {
-            if (pass > 0 && follows[pass]) {
-                const long reach = std::max(ph, phases[pass - 1]) - 1;
-                for (long b = std::max(0L, c - reach); b <= std::min(nx - 1, c + reach); ++b)
-                    s.wait_for((pass - 1) * nx + b);
+    {
+        const bool from_left = 2 * omp_get_thread_num() < omp_get_num_threads();
+        for (long k = claims.next(from_left); k >= 0; k = claims.next(from_left)) {
+            const long entry = s.order[size_t(k)];
+            const int pass = int(entry / nx);
+            const long c = entry % nx;
+            const int ph = phases[pass];
+            // Every column waited for belongs to an earlier phase or pass, all of whose
+            // entries are taken: another thread holds it or has finished it.
+            for (long b = std::max(0L, c - (ph - 1)); b <= std::min(nx - 1, c + (ph - 1)); ++b)
+                if (b % ph < c % ph) s.wait_for(pass * nx + b);
+            if constexpr (kPasses > 1) {
+                if (pass > 0 && follows[pass]) {
+                    const long reach = std::max(ph, phases[pass - 1]) - 1;
+                    for (long b = std::max(0L, c - reach); b <= std::min(nx - 1, c + reach); ++b)
+                        s.wait_for((pass - 1) * nx + b);
+                }
             }
+            const uint32_t begin = column_start(g, *cells[pass], c),
+                           end = column_start(g, *cells[pass], c + 1);
+            if (begin < end) {
+                int i = 0;
+                ((i++ == pass ? passes.column(size_t(begin), size_t(end), c) : void()), ...);
+            }
+            s.finish(entry);
         }
-        const uint32_t begin = column_start(g, *cells[pass], c),
-                       end = column_start(g, *cells[pass], c + 1);
-        if (begin < end) {
-            int i = 0;
-            ((i++ == pass ? passes.column(size_t(begin), size_t(end), c) : void()), ...);
-        }
-        s.finish(entry);
     }
 }
 
