@@ -85,6 +85,11 @@ def main():
         checks = [min(c["before"], c["after"]) for c in
                   (results[n].get("parallel_compute") for n, _ in builds) if c]
         check = f"; cores {min(checks):.2f}" if checks else ""
+        # And the slowest hand-over of a cache line between two threads (builds that have it).
+        handoffs = [max(c["before"], c["after"]) for c in
+                    (results[n].get("cache_line_handoff_ns") for n, _ in builds) if c]
+        if handoffs:
+            check += f"; cache line {max(handoffs):.0f} ns"
         print(f"round {r}/{args.rounds}: steps/s {line}{check}", flush=True)
     ref = builds[0][0]
     print(f"\n{args.scene} {args.method}, {args.threads} thread(s), {args.steps} steps a run, "

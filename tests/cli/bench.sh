@@ -20,12 +20,16 @@ c = j["parallel_compute"]
 # (No range: ctest runs another test beside this one, and with other processes on the CPUs
 # new threads can be favoured over old ones; the confined check below has its range.)
 assert c["threads"] == 2 and all(c[k] > 0 for k in ("before", "after")), c
+h = j["cache_line_handoff_ns"]
+assert all(h[k] > 0 for k in ("before", "after")), h
 print(f"ok: {j['particles']} particles, {j['steps_per_s']:.0f} steps/s, {j['mean_neighbours']:.1f} neighbours, "
-      f"2 threads do {c['before']:.2f} and {c['after']:.2f} x one thread's arithmetic")
+      f"2 threads do {c['before']:.2f} and {c['after']:.2f} x one thread's arithmetic, "
+      f"a cache line crosses in {h['before']:.0f} and {h['after']:.0f} ns")
 PY
 # The machine check sees two threads confined to one CPU take turns: about 1 x one thread's
-# arithmetic, not 2 (1.33 if another test's thread kept running on that CPU throughout), and
-# no check at all on 1 thread.
+# arithmetic, not 2 (1.33 if another test's thread kept running on that CPU throughout); a
+# cache line between them waits for the scheduler (each side spins about 2048 pauses before
+# it yields: microseconds, against 50 to 250 ns between cores); no check at all on 1 thread.
 if command -v taskset >/dev/null; then
     one_cpu=$(taskset -c 0 "$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --threads 2 --json) || { echo "FAIL: taskset -c 0: exit $?"; exit 1; }
     "$python" - "$one_cpu" <<'PY' || exit 1
@@ -34,11 +38,14 @@ c = json.loads(sys.argv[1])["parallel_compute"]
 # The lower of the two: another process on that CPU can slow one check's lone thread more
 # than its pair (seen once in six under two busy loops: 1.63).
 assert 0.6 < min(c["before"], c["after"]) < 1.5, f"2 threads on one CPU: {c}"
-print(f"ok: 2 threads on one CPU do {c['before']:.2f} and {c['after']:.2f} x one thread's arithmetic")
+h = json.loads(sys.argv[1])["cache_line_handoff_ns"]
+assert min(h["before"], h["after"]) > 1000, f"2 threads on one CPU: a cache line in {h} ns"
+print(f"ok: 2 threads on one CPU do {c['before']:.2f} and {c['after']:.2f} x one thread's arithmetic, "
+      f"a cache line between them {h['before']:.0f} and {h['after']:.0f} ns")
 PY
 fi
 single=$("$buoy" bench --particles 1000 --steps 2 --warmup 1 --repeats 1 --threads 1 --json)
-"$python" -c 'import json,sys; j=json.loads(sys.argv[1]); assert "parallel_compute" not in j, j' "$single" || { echo "FAIL: a machine check on 1 thread"; exit 1; }
+"$python" -c 'import json,sys; j=json.loads(sys.argv[1]); assert "parallel_compute" not in j and "cache_line_handoff_ns" not in j, j' "$single" || { echo "FAIL: a machine check on 1 thread"; exit 1; }
 # --baseline: the single-thread scalar loops timed in the same run, reported beside the run's
 # own figures, which keep their own SIMD target and thread count.
 based=$("$buoy" bench --particles 1000 --steps 3 --warmup 1 --repeats 3 --threads 2 --baseline --json) || { echo "FAIL: --baseline: exit $?"; exit 1; }

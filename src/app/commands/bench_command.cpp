@@ -12,6 +12,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/cache_line_handoff.hpp"
 #include "app/commands/parallel_compute.hpp"
 #include "app/commands/progress.hpp"
 #include "app/commands/run_command.hpp"
@@ -146,8 +147,11 @@ int bench_command(const BenchOptions& o) {
     };
     // What the machine lets `threads` threads do at once, before and after the repeats (the
     // project's VMs sometimes put both vCPUs on one core, and move them within minutes).
+    // And how long a cache line takes from one core to another (the 2-thread step hands its
+    // shares' edges across).
     const bool check_cores = threads > 1;
     const double compute_before = check_cores ? parallel_compute_ratio(threads) : 1.0;
+    const double handoff_before = check_cores ? cache_line_handoff_ns() : 0.0;
     try {
         run.warm_up(def, o.warmup, counted);
         for (Reference& ref : references) ref.run.warm_up(def, o.warmup, counted);
@@ -157,6 +161,7 @@ int bench_command(const BenchOptions& o) {
         }
         progress.finish(double(steps_done), steps_done, run.world->fluid().size());
         const double compute_after = check_cores ? parallel_compute_ratio(threads) : 1.0;
+        const double handoff_after = check_cores ? cache_line_handoff_ns() : 0.0;
         run.use();
         std::optional<World>& world = run.world;
         const std::vector<double>& rates = run.rates;
@@ -213,9 +218,11 @@ int bench_command(const BenchOptions& o) {
         j["sim_seconds_per_wall_second"] = steps_per_s * sim_per_step;
         j["bytes_per_particle"] = bytes_per_particle;
         // (-1: the check could not start its threads.)
-        if (check_cores)
+        if (check_cores) {
             j["parallel_compute"] = {
                 {"threads", threads}, {"before", compute_before}, {"after", compute_after}};
+            j["cache_line_handoff_ns"] = {{"before", handoff_before}, {"after", handoff_after}};
+        }
         j["method"] = def.solver.method;
         j["mean_time_step"] = sim_per_step;
         if (def.solver.is_dfsph()) {
@@ -280,6 +287,11 @@ int bench_command(const BenchOptions& o) {
         else if (check_cores)
             std::printf("  this machine: could not start %d threads of its own to check it\n",
                         threads);
+        if (check_cores && handoff_before > 0.0 && handoff_after > 0.0)
+            std::printf(
+                "  between two threads a written cache line takes %.0f ns to arrive before the "
+                "repeats, %.0f after (the speed-up falls as this grows)\n",
+                handoff_before, handoff_after);
         for (size_t k = 0; k < references.size(); ++k) {
             const nlohmann::ordered_json& r = j[references[k].key];
             std::printf(
