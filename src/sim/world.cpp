@@ -413,13 +413,14 @@ void World::update_density_and_pressure() {
         t.density += clock.lap();
         set_dfsph_pressures();  // the last step's, for output and probes
     } else {
-        d = compute_fluid_and_wall_density(sets, params_, fluid_, boundary_, &wall_share_,
-                                           &body_particles);
-        d = add_body_density_share(d);
+        d = compute_density_and_pressure(sets, params_, fluid_, boundary_, &wall_share_,
+                                         &body_particles);
+        // Impulse coupling adds the bodies' share to the fluid's densities afterwards, and so
+        // needs the fluid's pressures again.
+        const bool shared = bodies_->shares_density();
+        if (shared) d = add_body_density_share(d);
         t.density += clock.lap();
-        compute_pressure(params_, fluid_.density, fluid_.pressure);
-        compute_pressure(params_, boundary_.density, boundary_.pressure);
-        compute_pressure(params_, body_particles.density, body_particles.pressure);
+        if (shared) compute_pressure(params_, fluid_.density, fluid_.pressure);
     }
     t.pressure += clock.lap();
     stats_.last_density = d;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sph/boundary_terms.hpp"
+#include "sph/equation_of_state.hpp"
 #include "sph/reduce.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/simd_mode.hpp"
@@ -216,30 +217,32 @@ void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
 
 void compute_pressure(const FluidParams& params, const std::vector<float>& density,
                       std::vector<float>& pressure) {
-    const long n = long(density.size());
-    const float rho0 = params.rest_density;
-    const float inv_rho0 = 1.0f / rho0;
-    float* p = pressure.data();
-    const float* rho = density.data();
-    if (params.eos == EquationOfState::Tait) {
-        const float b = params.tait_b, gamma = params.tait_gamma;
-        if (gamma == 7.0f) {
-            // The usual exponent (Becker & Teschner 2007) by multiplication: a tenth of powf.
+    // In blocks, so that each thread's loop vectorizes over a contiguous range.
+    constexpr long kBlock = 1024;
+    const long n = long(density.size()), blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i) {
-                const float x = rho[i] * inv_rho0, x2 = x * x, x4 = x2 * x2;
-                p[i] = std::max(0.0f, b * (x4 * x2 * x - 1.0f));
-            }
-        } else {
-#pragma omp parallel for schedule(static)
-            for (long i = 0; i < n; ++i)
-                p[i] = std::max(0.0f, b * (std::pow(rho[i] * inv_rho0, gamma) - 1.0f));
-        }
-    } else {
-        const float kk = params.stiffness;
-#pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i) p[i] = std::max(0.0f, kk * (rho[i] - rho0));
+    for (long b = 0; b < blocks; ++b)
+        pressures_from_densities(params, density.data(), pressure.data(), size_t(b * kBlock),
+                                 size_t(std::min(n, (b + 1) * kBlock)));
+}
+
+DensityStats compute_density_and_pressure(const NeighbourSets& sets, const FluidParams& params,
+                                          FluidState& fluid, BoundaryParticles& walls,
+                                          const std::vector<float>* wall_share,
+                                          BoundaryParticles* bodies) {
+    if (simd_mode() == SimdMode::Scalar) {
+        const DensityStats stats =
+            compute_fluid_and_wall_density(sets, params, fluid, walls, wall_share, bodies);
+        compute_pressure(params, fluid.density, fluid.pressure);
+        compute_pressure(params, walls.density, walls.pressure);
+        if (bodies) compute_pressure(params, bodies->density, bodies->pressure);
+        return stats;
     }
+    const bool bodies_in_pass = bodies && sets.has_bodies();
+    simd_sum_density(sets, params, fluid, &walls, wall_share ? wall_share->data() : nullptr, bodies,
+                     true);
+    if (bodies && !bodies_in_pass) compute_pressure(params, bodies->density, bodies->pressure);
+    return density_stats(params, fluid);
 }
 
 namespace {

@@ -72,6 +72,15 @@ void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
 void compute_pressure(const FluidParams& params, const std::vector<float>& density,
                       std::vector<float>& pressure);
 
+// compute_fluid_and_wall_density, then compute_pressure for the fluid, the walls and the
+// bodies (where given). The SIMD path applies the equation of state inside the density passes,
+// to each column's walls and bodies and each block of fluid as their densities are finished:
+// the pressures are written by the thread that wrote the densities, with no pass of their own.
+DensityStats compute_density_and_pressure(const NeighbourSets& sets, const FluidParams& params,
+                                          FluidState& fluid, BoundaryParticles& walls,
+                                          const std::vector<float>* wall_share,
+                                          BoundaryParticles* bodies = nullptr);
+
 // a_i = pressure + viscosity + surface tension + gravity (see wcsph_stages.cpp for the
 // formulas and their sources).
 // With `pressure` false (DFSPH's non-pressure forces) the fluid's pressures are set to 0, the

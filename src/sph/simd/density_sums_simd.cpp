@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sph/equation_of_state.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/scratch_arrays.hpp"
@@ -286,8 +287,8 @@ HWY_EXPORT(BoundaryDensityColumn);
 // bodies' particles likewise; then, per particle, what is left (the walls' and bodies' shares
 // not summed yet) and the sum.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                      BoundaryParticles* walls, const float* wall_share,
-                      BoundaryParticles* bodies) {
+                      BoundaryParticles* walls, const float* wall_share, BoundaryParticles* bodies,
+                      bool pressures) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
     const Scratch scratch(sets, n, walls ? 3 : 1);
@@ -325,11 +326,14 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                 if (fluid_near.empty()) {
                     std::fill(set->density.begin() + long(begin), set->density.begin() + long(end),
                               params.rest_density);
-                    return;
+                } else {
+                    HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
+                    (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
+                     fluid_near);
                 }
-                HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
-                (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
-                 fluid_near);
+                if (pressures)
+                    pressures_from_densities(params, set->density.data(), set->pressure.data(),
+                                             begin, end);
             },
             follows);
     };
@@ -355,6 +359,9 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)
         (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);
+        if (pressures)
+            pressures_from_densities(params, fluid.density.data(), fluid.pressure.data(), begin,
+                                     end);
     });
 }
 

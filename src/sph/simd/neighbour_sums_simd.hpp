@@ -14,9 +14,11 @@ namespace buoy {
 // sets' boundary) also walls->density, as sum_boundary_density gives it with wall_share, and
 // with walls and bodies (the bodies' particles) also bodies->density, as sum_boundary_density
 // gives it without.
+// With `pressures`, also the pressures (pressures_from_densities) of the fluid, of the walls
+// and, where they are summed, of the bodies' particles.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls = nullptr, const float* wall_share = nullptr,
-                      BoundaryParticles* bodies = nullptr);
+                      BoundaryParticles* bodies = nullptr, bool pressures = false);
 // fluid.ax, ay, az (as accelerate).
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure = true);
