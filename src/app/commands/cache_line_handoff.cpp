@@ -1,15 +1,14 @@
 #include "app/commands/cache_line_handoff.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <system_error>
 #include <thread>
+#include <vector>
+
+#include "app/commands/cpu_affinity.hpp"
 
 namespace buoy {
 
@@ -39,33 +38,10 @@ struct alignas(64) Line {
     std::atomic<uint32_t> value{0};
 };
 
-// The first two CPUs this process may run on (the same one twice where it may run on one):
-// the two threads of a trial are pinned there, since two new threads otherwise tend to start
-// on one CPU, and the scheduler takes milliseconds to part them.
-std::array<int, 2> two_cpus() {
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
-    std::array<int, 2> cpus = {-1, -1};
-    if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return cpus;
-    int found = 0;
-    for (int c = 0; c < CPU_SETSIZE && found < 2; ++c)
-        if (CPU_ISSET(c, &allowed)) cpus[size_t(found++)] = c;
-    if (found == 1) cpus[1] = cpus[0];
-    return cpus;
-}
-
-void pin(std::thread& t, int cpu) {
-    if (cpu < 0) return;
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    pthread_setaffinity_np(t.native_handle(), sizeof set, &set);  // unpinned if refused
-}
-
 // Seconds per round trip over one trial between two new threads, or -1 if they would not
 // start. The first round trips are not timed; the trial stops after `round_trips` or 20 ms,
 // whichever comes first.
-double round_trip_seconds(uint32_t round_trips, const std::array<int, 2>& cpus) {
+double round_trip_seconds(uint32_t round_trips, const std::vector<int>& cpus) {
     constexpr uint32_t kUntimed = 64;
     constexpr double kLongest = 0.02;
     Line line;
@@ -98,10 +74,11 @@ double round_trip_seconds(uint32_t round_trips, const std::array<int, 2>& cpus) 
     };
     std::thread answering, asking;
     try {
+        // On the first two CPUs allowed (the same one twice where only one is).
         answering = std::thread(answer);
-        pin(answering, cpus[1]);
+        pin_to(answering, cpus, 1);
         asking = std::thread(ask);
-        pin(asking, cpus[0]);
+        pin_to(asking, cpus, 0);
     } catch (const std::system_error&) {
         stop.store(true, std::memory_order_relaxed);
         if (answering.joinable()) answering.join();
@@ -115,7 +92,7 @@ double round_trip_seconds(uint32_t round_trips, const std::array<int, 2>& cpus) 
 }  // namespace
 
 double cache_line_handoff_ns() {
-    const std::array<int, 2> cpus = two_cpus();
+    const std::vector<int> cpus = allowed_cpus();
     double best = 1e30;
     for (int trial = 0; trial < 5; ++trial) {
         const double s = round_trip_seconds(5000, cpus);

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/commands/cpu_affinity.hpp"
 #include "app/commands/parallel_compute.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -59,19 +60,21 @@ double seconds_since(Clock::time_point t0) {
 // Wall seconds for `threads` new threads to run `iterations` each, counted from the moment
 // all of them have started (thread creation is not the arithmetic being measured); -1 when
 // the system would not start them all (those started are released and joined first).
-double time_together(int threads, int64_t iterations) {
+double time_together(int threads, int64_t iterations, const std::vector<int>& cpus) {
     std::atomic<int> ready{0};
     std::atomic<bool> go{false}, cancelled{false};
     std::vector<float> sinks(size_t(threads), 0.0f);
     std::vector<std::thread> pool;
     try {
-        for (int t = 0; t < threads; ++t)
+        for (int t = 0; t < threads; ++t) {
             pool.emplace_back([&, t] {
                 ready.fetch_add(1);
                 while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
                 if (!cancelled.load())
                     sinks[size_t(t)] = HWY_DYNAMIC_DISPATCH(MultiplyAddChains)(iterations);
             });
+            pin_to(pool.back(), cpus, size_t(t));  // thread t on the t-th CPU allowed
+        }
     } catch (const std::system_error&) {
         cancelled.store(true);
         go.store(true, std::memory_order_release);
@@ -95,18 +98,19 @@ double parallel_compute_ratio(int threads) {
     // About 10 ms of one thread's work (calibrated on a short run of the same loop), less
     // where there are more threads than CPUs, so that a trial of them all stays that short.
     const int64_t probe = int64_t(1) << 14;
-    const double probe_seconds = time_together(1, probe);
+    const std::vector<int> cpus = allowed_cpus();
+    const double probe_seconds = time_together(1, probe, cpus);
     if (probe_seconds < 0.0) return -1.0;
-    const double cpus = std::max(1.0, double(std::thread::hardware_concurrency()));
-    const double share = std::min(1.0, cpus / double(threads));
+    const double usable = double(std::max<size_t>(1, cpus.size()));
+    const double share = std::min(1.0, usable / double(threads));
     const int64_t iterations = std::max<int64_t>(
         probe, int64_t(double(probe) * 0.01 * share / std::max(probe_seconds, 1e-6)));
     // The fastest of five trials of each, taking turns: another process that takes a CPU
     // now and then (ctest runs two tests at once) slows some trials, and seldom all five.
     double t1 = 1e30, tn = 1e30;
     for (int trial = 0; trial < 5; ++trial) {
-        const double alone = time_together(1, iterations);
-        const double together = time_together(threads, iterations);
+        const double alone = time_together(1, iterations, cpus);
+        const double together = time_together(threads, iterations, cpus);
         if (alone < 0.0 || together < 0.0) return -1.0;
         t1 = std::min(t1, alone), tn = std::min(tn, together);
     }

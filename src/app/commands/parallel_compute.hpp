@@ -12,9 +12,10 @@ namespace buoy {
 // (the time `threads` threads take when each does that amount at once), the fastest of five
 // trials of each, taking turns: about `threads` where every thread has a core of its own,
 // about 1 where they share one core's floating-point units. The threads are new ones (not
-// OpenMP's pool), so they run where the calling thread may run. Takes about 0.1 s (each
-// thread does less where there are more threads than CPUs); threads below 1 count as 1.
-// -1 where the system would not start that many threads.
+// OpenMP's pool), thread t pinned to the t-th CPU the process may run on (cycling), so that
+// the check sees those CPUs rather than where the scheduler first put its threads. Takes about 0.1
+// s (each thread does less where there are more threads than CPUs); threads below 1 count as 1. -1
+// where the system would not start that many threads.
 double parallel_compute_ratio(int threads);
 
 }  // namespace buoy
