@@ -7,7 +7,6 @@
 #include <fstream>
 #include <string>
 
-#include <omp.h>
 #include <unistd.h>
 #include <glm/geometric.hpp>
 
@@ -90,7 +89,7 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
         for (const auto& o : def.obstacles) boundary += lattice_count(o.box, s);
     }
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
-    // Plus, per cell, the range array and the sort's per-thread cursors.
+    // Plus, per cell, the range array and the sort's cursors.
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
     // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
     // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 5 bytes
@@ -111,8 +110,7 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
     const double bytes =
         fluid *
             (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
-        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) +
-        cells * 4.0 * double(1 + omp_get_max_threads());
+        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) + cells * 4.0 * 2.0;
     const double available = available_memory_bytes();
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);

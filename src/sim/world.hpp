@@ -26,10 +26,10 @@ class SimulationBlowUp : public std::runtime_error {
 };
 
 // Memory a World holds per particle: for a fluid particle its state, the re-sort buffers (6
-// floats and the id), the sort plan (key and order) and, with surface tension, a spare scratch
-// float; for a wall particle its position, psi, density, pressure and own share of density.
-// Used by the memory check and reported by `buoy bench`.
-constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 2 * 4;
+// floats and the id), the sort plan (key, order and a migrant slot) and, with surface tension,
+// a spare scratch float; for a wall particle its position, psi, density, pressure and own share of
+// density. Used by the memory check and reported by `buoy bench`.
+constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 3 * 4;
 constexpr size_t bytes_per_fluid_particle(bool surface_tension) {
     return kBytesPerFluidParticle + (surface_tension ? 4 : 0);
 }

@@ -141,14 +141,19 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
     ranges.start.resize(cells + 1);
     // Sets of a few thousand on one thread: the team costs more than it saves.
     const int threads = n >= 8192 ? omp_get_max_threads() : 1;
-    plan.cursor.resize(size_t(threads) * cells);
-    // Per thread, a cache line apart: its smallest and largest key, how many of its particles
-    // are inside, and the sum of the cell counts in its share of the cells.
+    plan.cursor.resize(cells);
+    plan.migrants.resize(n);
+    // Per thread, a cache line apart: its particles' smallest and largest key, how many of
+    // them are inside, the key its cells begin at, how many particles its cells receive, and
+    // how many of its particles go to other threads' cells.
     constexpr size_t kSpanStride = 64 / sizeof(uint32_t);
-    enum : size_t { kLo, kHi, kKept, kCellSum };
+    enum : size_t { kLo, kHi, kKept, kFirstKey, kReceived, kMigrants };
     plan.key_spans.resize(size_t(threads) * kSpanStride);
     uint32_t* spans = plan.key_spans.data();
     uint32_t* start = ranges.start.data();
+    uint32_t* count = plan.cursor.data();
+    const uint32_t* keys = plan.keys.data();
+    uint32_t* migrants = plan.migrants.data();
     uint32_t k_lo = 0, k_hi = 0;  // the occupied window of cells [k_lo, k_hi)
     uint32_t kept = 0;
     // One parallel region: the barriers order the phases, the thread count is fixed inside.
@@ -157,55 +162,75 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         const size_t team = size_t(omp_get_num_threads());
         const size_t t = size_t(omp_get_thread_num());
         uint32_t* mine = spans + t * kSpanStride;
-        // This thread's share of the particles.
+        // This thread's share of the particles: cell-sorted by the last sort, so their new
+        // keys mostly lie in one run of cells, which this thread takes.
         const size_t begin = n * t / team, end = n * (t + 1) / team;
         const KeySpan span = assign_keys(grid, x, y, z, begin, end, plan.keys);
         mine[kLo] = span.lo, mine[kHi] = span.hi, mine[kKept] = span.kept;
+        mine[kFirstKey] = begin < end ? keys[begin] : kOutside;
 #pragma omp barrier
-#pragma omp single
-        {
-            uint32_t a = kOutside, b = 0, total = 0;
-            for (size_t u = 0; u < team; ++u) {
-                const uint32_t* theirs = spans + u * kSpanStride;
-                a = std::min(a, theirs[kLo]), b = std::max(b, theirs[kHi]);
-                total += theirs[kKept];
+        // Every thread works out the same window and the same split of it: thread u's cells
+        // are [split(u), split(u + 1)), from the key of its first particle (kept in order
+        // and inside the window, so any keys give a valid split).
+        uint32_t a = kOutside, b = 0, total = 0;
+        for (size_t u = 0; u < team; ++u) {
+            const uint32_t* theirs = spans + u * kSpanStride;
+            a = std::min(a, theirs[kLo]), b = std::max(b, theirs[kHi]);
+            total += theirs[kKept];
+        }
+        const uint32_t lo = total ? a : 0, hi = total ? b + 1 : 0;
+        auto split = [&](size_t u) {
+            uint32_t at = lo;
+            for (size_t v = 1; v <= u && v < team; ++v) {
+                const uint32_t first = spans[v * kSpanStride + kFirstKey];
+                if (first != kOutside) at = std::max(at, std::min(first, hi));
             }
-            k_lo = total ? a : 0, k_hi = total ? b + 1 : 0;
-            kept = total;
+            return u >= team ? hi : at;
+        };
+        const uint32_t my_lo = split(t), my_hi = split(t + 1);
+        if (t == 0) {
+            k_lo = lo, k_hi = hi, kept = total;
             plan.new_to_old.resize(total);
         }
-        // Only the occupied cells are counted and summed: a tank is mostly empty at first
-        // (seed20k: a third of its 63,000 cells hold the dam).
-        const size_t window = k_hi - k_lo;
-        const size_t cell_begin = k_lo + window * t / team,
-                     cell_end = k_lo + window * (t + 1) / team;
-        uint32_t* count = plan.cursor.data() + t * cells;
-        std::fill(count + k_lo, count + k_hi, 0u);
-        for (size_t i = begin; i < end; ++i)
-            if (plan.keys[i] != kOutside) ++count[plan.keys[i]];
-#pragma omp barrier
-        // This thread's cells: their totals over the threads, summed from its first cell on.
-        uint32_t run = 0;
-        for (size_t c = cell_begin; c < cell_end; ++c) {
-            for (size_t u = 0; u < team; ++u) run += plan.cursor[u * cells + c];
-            start[c + 1] = run;
+        // Counts of this thread's particles in its own cells; the others are noted for the
+        // threads whose cells they went to (their old indices, in order).
+        std::fill(count + my_lo, count + my_hi, 0u);
+        uint32_t* my_migrants = migrants + begin;
+        uint32_t moved = 0;
+        for (size_t i = begin; i < end; ++i) {
+            const uint32_t k = keys[i];
+            if (k >= my_lo && k < my_hi)
+                ++count[k];
+            else if (k != kOutside)
+                my_migrants[moved++] = uint32_t(i);
         }
-        mine[kCellSum] = run;
+        mine[kMigrants] = moved;
 #pragma omp barrier
-        // The cells before this thread's share hold what the earlier threads summed. Then
-        // each thread's insertion point in each of these cells: after the cell's start and
-        // the earlier threads' shares of it.
-        uint32_t offset = 0;
-        for (size_t u = 0; u < t; ++u) offset += spans[u * kSpanStride + kCellSum];
-        uint32_t at = offset;  // start[c], this thread's first cell's from the sums
-        for (size_t c = cell_begin; c < cell_end; ++c) {
-            const uint32_t next = start[c + 1] + offset;
-            for (size_t u = 0; u < team; ++u) {
-                const uint32_t share = plan.cursor[u * cells + c];
-                plan.cursor[u * cells + c] = at;
-                at += share;
+        // And the other threads' particles that came into this thread's cells.
+        auto for_each_arrival = [&](size_t u, auto&& f) {
+            const uint32_t* theirs = migrants + n * u / team;
+            const uint32_t m = spans[u * kSpanStride + kMigrants];
+            for (uint32_t q = 0; q < m; ++q) {
+                const uint32_t i = theirs[q];
+                const uint32_t k = keys[i];
+                if (k >= my_lo && k < my_hi) f(i, k);
             }
-            start[c + 1] = next;
+        };
+        for (size_t u = 0; u < team; ++u)
+            if (u != t) for_each_arrival(u, [&](uint32_t, uint32_t k) { ++count[k]; });
+        uint32_t received = 0;
+        for (uint32_t c = my_lo; c < my_hi; ++c) received += count[c];
+        mine[kReceived] = received;
+#pragma omp barrier
+        // This thread's cells begin after the earlier threads' cells' particles. Their starts,
+        // and each cell's insertion point.
+        uint32_t at = 0;
+        for (size_t u = 0; u < t; ++u) at += spans[u * kSpanStride + kReceived];
+        for (uint32_t c = my_lo; c < my_hi; ++c) {
+            const uint32_t share = count[c];
+            count[c] = at;
+            at += share;
+            start[c + 1] = at;
         }
         // Before the window every start is 0, after it every start is the total: of these,
         // only the cells the last window left otherwise, shared out among the threads.
@@ -214,14 +239,18 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
             const size_t len = to - from;
             std::fill(start + from + len * t / team, start + from + len * (t + 1) / team, value);
         };
-        const bool keep_outside = had_window && last_total == kept;
-        fill_share(keep_outside ? size_t(last_lo) + 1 : 0, size_t(k_lo) + 1, 0u);
-        fill_share(size_t(k_hi) + 1, keep_outside ? size_t(last_hi) : cells + 1, kept);
-#pragma omp barrier
+        const bool keep_outside = had_window && last_total == total;
+        fill_share(keep_outside ? size_t(last_lo) + 1 : 0, size_t(lo) + 1, 0u);
+        fill_share(size_t(hi) + 1, keep_outside ? size_t(last_hi) : cells + 1, total);
+        // The scatter in old index order, so each cell's particles keep theirs (a stable
+        // sort): arrivals from threads before this one, its own, arrivals from those after.
+        auto place = [&](uint32_t i, uint32_t k) { plan.new_to_old[count[k]++] = i; };
+        for (size_t u = 0; u < t; ++u) for_each_arrival(u, place);
         for (size_t i = begin; i < end; ++i) {
-            const uint32_t k = plan.keys[i];
-            if (k != kOutside) plan.new_to_old[count[k]++] = uint32_t(i);
+            const uint32_t k = keys[i];
+            if (k >= my_lo && k < my_hi) place(uint32_t(i), k);
         }
+        for (size_t u = t + 1; u < team; ++u) for_each_arrival(u, place);
     }
     ranges.window = true, ranges.lo = k_lo, ranges.hi = k_hi, ranges.total = kept;
     plan.removed = n - kept;

@@ -67,20 +67,26 @@ struct CellRanges {
 struct SortPlan {
     std::vector<uint32_t> keys;        // per old particle; UINT32_MAX when outside
     std::vector<uint32_t> new_to_old;  // size = particles kept
-    // Per thread and cell: the thread's count, then its insertion point while scattering.
+    // Per cell: its count, then its insertion point while scattering.
     std::vector<uint32_t> cursor;
-    // Per thread, a cache line apart: the smallest and largest key of its particles.
+    // Per thread, over its share of the particles: those whose cells another thread takes.
+    std::vector<uint32_t> migrants;
+    // Per thread, a cache line apart: the smallest and largest key of its particles and the
+    // other figures that the threads of one sort exchange.
     std::vector<uint32_t> key_spans;
     size_t removed = 0;
 };
 
 // Counting sort of particles by cell (stable, O(n + cells), no allocation once warm), on all
-// threads: each thread counts and scatters one contiguous share of the particles, and the
-// shares of a cell are laid out in thread order, so the order is the serial stable one for
-// any thread count. Particles outside the domain are dropped from new_to_old and counted in
-// removed. Only the cells between the smallest and largest key are counted and summed (a
-// large set's prefix in parallel, each thread its share of them), and of the ranges outside
-// them only what the last sort into the same ranges left otherwise is rewritten. A small set
+// threads: each thread takes one contiguous share of the particles and one run of cells,
+// the cells from its first particle's on. The particles were sorted by cell a step before and
+// move less than a cell a step, so nearly all of a thread's particles land in its own cells:
+// each thread counts, sums and scatters into its own cells, and hands the few others over.
+// It scatters in old index order, so the order is the serial stable one for any thread
+// count. Particles outside the domain are dropped from new_to_old and counted in removed.
+// Only the cells between the smallest and largest key are counted and summed, and of the
+// ranges outside them only what the last sort into the same ranges left otherwise is
+// rewritten. A small set
 // (a body's particles: a few hundred among tens of thousands of cells) is sorted on one
 // thread: the same order and ranges, in O(n + extent).
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,

@@ -179,8 +179,8 @@ int bench_command(const BenchOptions& o) {
             (after.sum_mean_density_error - before.sum_mean_density_error) / evals;
         const size_t fluid = world->fluid().size(), wall = world->boundary().size();
         // A fluid particle's own bytes plus its share of the walls' and of the grid's (the
-        // cell ranges and the sort's per-thread cursors).
-        const double grid_bytes = 4.0 * double(world->grid().cell_count()) * double(1 + threads);
+        // cell ranges and the sort's cursors).
+        const double grid_bytes = 8.0 * double(world->grid().cell_count());
         // DFSPH adds its solver arrays (sorted with the particles: 3 carried) and the step's
         // pairs, as held.
         double dfsph_bytes = 0.0;
