@@ -215,6 +215,41 @@ TEST(Grid, RangesSortedIntoAgainKeepOnlyWhatStillHolds) {
     omp_set_num_threads(threads_before);
 }
 
+// A fluid's set as the solver sorts it: in the order of the last sort, each particle moved by
+// up to a third of a cell, so that nearly all of each thread's share lands in the run of cells
+// it takes and a few hundred particles go to another thread's (also some leave the domain and
+// one thread's first particle lands far from its share). On 1 to 4 threads the order and the
+// ranges must be the serial stable sort's.
+TEST(Grid, NearlySortedSetsHandTheirFewMovedParticlesToTheRightThread) {
+    const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f), jitter(-0.017f, 0.017f);
+    Cloud first;
+    for (int i = 0; i < 20000; ++i) first.add(0.6f * u(rng), 0.8f * u(rng), 0.5f * u(rng));
+    SortPlan plan;
+    CellRanges cells;
+    plan_cell_sort(g, first.x, first.y, first.z, plan, cells);
+    Cloud sorted;
+    gather(plan.new_to_old, gather_pair(first.x, sorted.x), gather_pair(first.y, sorted.y),
+           gather_pair(first.z, sorted.z));
+    Cloud moved = sorted;
+    for (size_t i = 0; i < moved.x.size(); ++i)
+        moved.x[i] += jitter(rng), moved.y[i] += jitter(rng), moved.z[i] += jitter(rng);
+    moved.y[0] = 2.0f;                     // out of the top
+    moved.x[moved.x.size() / 2] = 0.99f;   // a share's first particle, far away
+    moved.x[moved.x.size() / 3] = 0.001f;  // another, at the very start
+    const int threads_before = omp_get_max_threads();
+    for (int threads : {1, 2, 3, 4}) {
+        omp_set_num_threads(threads);
+        SortPlan again;
+        CellRanges ranges;
+        plan_cell_sort(g, moved.x, moved.y, moved.z, again, ranges);
+        SCOPED_TRACE(testing::Message() << threads << " threads");
+        expect_stable_key_order(g, moved, again, ranges);
+    }
+    omp_set_num_threads(threads_before);
+}
+
 // A small set (a body's particles) answers queries from anywhere in the grid: from points far
 // from it (its sort's key window rules their runs out at once), near it and inside it, the
 // neighbours within h are those of brute force.
