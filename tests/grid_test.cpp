@@ -15,8 +15,10 @@
 #include <omp.h>
 #include <glm/vec3.hpp>
 
+#include "sph/cell_keys.hpp"
 #include "sph/grid.hpp"
 #include "sph/simd/particle_blocks.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 namespace {
@@ -213,6 +215,59 @@ TEST(Grid, RangesSortedIntoAgainKeepOnlyWhatStillHolds) {
         }
     }
     omp_set_num_threads(threads_before);
+}
+
+// The sort's keys come from vectors of the widest kind the CPU has: on every target, the
+// key of each point is key_of's, and outside the domain (beyond any face, exactly on the upper
+// faces, NaN, infinite) kOutsideKey; the span is that of the keys inside, and so for the
+// lanes that do not fill a vector (each range's start and length vary).
+TEST(Grid, CellKeysAreKeyOfsOnEverySimdTarget) {
+    const auto g = GridGeometry::covering({-0.1f, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(-0.3f, 1.3f);
+    Cloud c;
+    for (int i = 0; i < 997; ++i) c.add(u(rng), u(rng), 0.5f * u(rng));
+    const float nan = std::numeric_limits<float>::quiet_NaN(),
+                inf = std::numeric_limits<float>::infinity();
+    const glm::vec3 top = g.upper();
+    for (const glm::vec3 p :
+         {glm::vec3(-0.1f, 0, 0), glm::vec3(top.x, 0.5f, 0.2f), glm::vec3(0.5f, top.y, 0.2f),
+          glm::vec3(0.5f, 0.5f, top.z), glm::vec3(nan, 0.5f, 0.2f), glm::vec3(0.5f, nan, 0.2f),
+          glm::vec3(inf, 0.5f, 0.2f), glm::vec3(0.5f, -inf, 0.2f),
+          glm::vec3(std::nextafter(top.x, 0.0f), 0.999f, 0.499f)})
+        for (int copies = 0; copies < 3; ++copies) c.add(p.x, p.y, p.z);
+    const std::vector<int64_t> targets = simd_targets();
+    ASSERT_FALSE(targets.empty());
+    for (int64_t target : targets) {
+        SCOPED_TRACE(simd_target_name(target));
+        ASSERT_TRUE(select_simd(simd_target_name(target)));
+        for (const auto& [begin, end] : {std::pair<size_t, size_t>{0, c.x.size()},
+                                         {3, 40},
+                                         {7, 8},
+                                         {980, c.x.size()},
+                                         {5, 5}}) {
+            std::vector<uint32_t> keys(c.x.size(), 12345u);
+            const KeySpan span =
+                assign_cell_keys(g, c.x.data(), c.y.data(), c.z.data(), begin, end, keys.data());
+            uint32_t lo = kOutsideKey, hi = 0, kept = 0;
+            for (size_t i = begin; i < end; ++i) {
+                uint32_t k = kOutsideKey;
+                if (g.key_of(c.x[i], c.y[i], c.z[i], k))
+                    lo = std::min(lo, k), hi = std::max(hi, k), ++kept;
+                ASSERT_EQ(keys[i], k)
+                    << "point " << i << " (" << c.x[i] << ", " << c.y[i] << ", " << c.z[i] << ")";
+            }
+            for (size_t i = 0; i < c.x.size(); ++i) {
+                if (i < begin || i >= end) {
+                    ASSERT_EQ(keys[i], 12345u) << "written outside";
+                }
+            }
+            EXPECT_EQ(span.kept, kept);
+            EXPECT_EQ(span.lo, lo);
+            EXPECT_EQ(span.hi, kept ? hi : 0u);
+        }
+    }
+    ASSERT_TRUE(select_simd("auto"));
 }
 
 // A fluid's set as the solver sorts it: in the order of the last sort, each particle moved by

@@ -5,6 +5,8 @@
 
 #include <omp.h>
 
+#include "sph/cell_keys.hpp"
+
 namespace buoy {
 
 GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, int z_split) {
@@ -28,55 +30,14 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
 
 namespace {
 
-constexpr uint32_t kOutside = std::numeric_limits<uint32_t>::max();
+constexpr uint32_t kOutside = kOutsideKey;
 // Sets up to this size take the small-set sort.
 constexpr size_t kSmallSet = 2048;
 
-// The smallest and largest key among some particles and how many lie inside the domain.
-struct KeySpan {
-    uint32_t lo = kOutside, hi = 0;
-    uint32_t kept = 0;
-};
-
-// keys[i] for the particles [begin, end) (kOutside for those outside the domain), and their span.
-// GridGeometry::key_of without branches or selects, so that the loop vectorizes: the
-// coordinates are clamped into the grid before the conversion (NaN to 0), and a mask of the
-// points inside (NaN fails every comparison) turns the others' keys into kOutside, all ones.
-// Keys fit an int: the grid has fewer than 2^31 cells (check_size in sim/world.cpp).
 KeySpan assign_keys(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, size_t begin,
                     size_t end, std::vector<uint32_t>& keys) {
-    const float ox = grid.origin.x, oy = grid.origin.y, oz = grid.origin.z;
-    const float inv = grid.inv_cell, inv_z = grid.inv_cell_z;
-    const float fnx = float(grid.nx), fny = float(grid.ny), fnz = float(grid.nz);
-    const float last_x = float(grid.nx - 1), last_y = float(grid.ny - 1),
-                last_z = float(grid.nz - 1);
-    const int ny = grid.ny, nz = grid.nz;
-    const float* __restrict px = x.data();
-    const float* __restrict py = y.data();
-    const float* __restrict pz = z.data();
-    uint32_t* __restrict out = keys.data();
-    int lo = std::numeric_limits<int>::max(), hi = -1;
-    uint32_t kept = 0;
-    for (size_t i = begin; i < end; ++i) {
-        const float fx = (px[i] - ox) * inv, fy = (py[i] - oy) * inv, fz = (pz[i] - oz) * inv_z;
-        const int inside =
-            (fx >= 0.0f) & (fy >= 0.0f) & (fz >= 0.0f) & (fx < fnx) & (fy < fny) & (fz < fnz);
-        // Clamped, the coordinates convert exactly (truncation is the floor).
-        const float cx = fx > 0.0f ? (fx < last_x ? fx : last_x) : 0.0f;
-        const float cy = fy > 0.0f ? (fy < last_y ? fy : last_y) : 0.0f;
-        const float cz = fz > 0.0f ? (fz < last_z ? fz : last_z) : 0.0f;
-        const int k = (int(cx) * ny + int(cy)) * nz + int(cz);
-        const int mask = -inside;  // all ones inside
-        out[i] = uint32_t(k | ~mask);
-        lo = std::min(lo, (k & mask) | (std::numeric_limits<int>::max() & ~mask));
-        hi = std::max(hi, k | ~mask);  // -1 outside
-        kept += uint32_t(inside);
-    }
-    KeySpan span;
-    if (kept > 0) span.lo = uint32_t(lo), span.hi = uint32_t(hi);
-    span.kept = kept;
-    return span;
+    return assign_cell_keys(grid, x.data(), y.data(), z.data(), begin, end, keys.data());
 }
 
 // plan_cell_sort for a small set, on one thread: the counts over the occupied cells
