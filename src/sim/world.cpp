@@ -495,11 +495,10 @@ void World::step_wcsph(double dt_limit) {
     refresh();
     start_load_balance();
     StageClock clock;
-    compute_accelerations(neighbour_sets(), params_, fluid_);
+    MotionStats motion = compute_accelerations(neighbour_sets(), params_, fluid_);
     stats_.stage_seconds.forces += clock.lap();
     bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_);
     stats_.stage_seconds.coupling += clock.lap();
-    MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     const float dt =

@@ -8,7 +8,6 @@
 
 #include "sph/boundary_terms.hpp"
 #include "sph/equation_of_state.hpp"
-#include "sph/reduce.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/simd_mode.hpp"
 
@@ -88,44 +87,47 @@ DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const Flu
     return density_stats(params, fluid);
 }
 
-// One pass over the particles: per chunk of kReduceChunk the neighbour count, the sum of the
-// compression and its largest value, added in chunk order (as deterministic_sum does).
+// One pass over the particles in blocks of kStatsBlock: each block's neighbour count, the sum
+// of its compression and its largest value; the blocks folded in block order.
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid) {
     const size_t n = fluid.size();
-    const float* rho = fluid.density.data();
-    const uint16_t* count_out = fluid.neighbours.data();
-    DensityStats stats;
-    if (n == 0) return stats;
-    const float rho0 = params.rest_density;
-    struct Partial {
-        uint64_t neighbours;
-        double error;
-        float worst;
-    };
-    const size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
-    thread_local std::vector<Partial> partial;  // the caller's, grown once
-    partial.resize(chunks);
-    Partial* out = partial.data();
+    const size_t blocks = (n + kStatsBlock - 1) / kStatsBlock;
+    thread_local std::vector<DensityTally> tallies;  // the caller's, grown once
+    tallies.resize(blocks);
+    DensityTally* out = tallies.data();  // (inside the loop `tallies` names each thread's own)
 #pragma omp parallel for schedule(static)
-    for (long c = 0; c < long(chunks); ++c) {
-        const size_t begin = size_t(c) * kReduceChunk, end = std::min(n, begin + kReduceChunk);
-        uint64_t neighbours = 0;
-        double error = 0.0;
-        float worst = -std::numeric_limits<float>::infinity();
-        for (size_t i = begin; i < end; ++i) {
-            neighbours += count_out[i];
-            error += double(std::max(0.0f, rho[i] - rho0) / rho0);
-            worst = std::max(worst, (rho[i] - rho0) / rho0);
-        }
-        out[c] = {neighbours, error, worst};
+    for (long b = 0; b < long(blocks); ++b) {
+        const size_t begin = size_t(b) * kStatsBlock;
+        out[b] = tally_density(params, fluid, begin, std::min(n, begin + kStatsBlock));
     }
+    return density_stats_of(out, blocks, n);
+}
+
+DensityTally tally_density(const FluidParams& params, const FluidState& fluid, size_t begin,
+                           size_t end) {
+    const float* rho = fluid.density.data();
+    const uint16_t* count = fluid.neighbours.data();
+    const float rho0 = params.rest_density;
+    DensityTally t;
+    for (size_t i = begin; i < end; ++i) {
+        t.neighbours += count[i];
+        t.error += double(std::max(0.0f, rho[i] - rho0) / rho0);
+        t.worst = std::max(t.worst, (rho[i] - rho0) / rho0);
+    }
+    return t;
+}
+
+DensityStats density_stats_of(const DensityTally* tallies, size_t blocks, size_t particles) {
+    DensityStats stats;
+    if (particles == 0) return stats;
     uint64_t neighbours = 0;
     double error = 0.0;
     float worst = 0.0f;
-    for (const Partial& p : partial)
-        neighbours += p.neighbours, error += p.error, worst = std::max(worst, p.worst);
-    stats.mean_neighbours = double(neighbours) / double(n);
-    stats.mean_density_error = error / double(n);
+    for (size_t b = 0; b < blocks; ++b)
+        neighbours += tallies[b].neighbours, error += tallies[b].error,
+            worst = std::max(worst, tallies[b].worst);
+    stats.mean_neighbours = double(neighbours) / double(particles);
+    stats.mean_density_error = error / double(particles);
     stats.max_density_error = worst;
     return stats;
 }
@@ -239,10 +241,11 @@ DensityStats compute_density_and_pressure(const NeighbourSets& sets, const Fluid
         return stats;
     }
     const bool bodies_in_pass = bodies && sets.has_bodies();
+    DensityStats stats;
     simd_sum_density(sets, params, fluid, &walls, wall_share ? wall_share->data() : nullptr, bodies,
-                     true);
+                     true, &stats);
     if (bodies && !bodies_in_pass) compute_pressure(params, bodies->density, bodies->pressure);
-    return density_stats(params, fluid);
+    return stats;
 }
 
 namespace {
@@ -386,15 +389,18 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
 
 }  // namespace
 
-void compute_accelerations(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                           bool pressure) {
+MotionStats compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                                  FluidState& fluid, bool pressure) {
     if (!pressure) std::fill(fluid.pressure.begin(), fluid.pressure.end(), 0.0f);
-    if (simd_mode() == SimdMode::Scalar)
+    if (simd_mode() == SimdMode::Scalar) {
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             accelerate<decltype(kernels)>(sets, params, fluid, pressure);
         });
-    else
-        simd_accelerate(sets, params, fluid, pressure);
+        return measure_motion(fluid);
+    }
+    MotionStats motion;
+    simd_accelerate(sets, params, fluid, pressure, &motion);
+    return motion;
 }
 
 namespace {
@@ -490,6 +496,16 @@ MotionStats measure_motion(const FluidState& f) {
             measure_block(f.x.data(), f.y.data(), f.z.data(), f.vx.data(), f.vy.data(), f.vz.data(),
                           f.ax.data(), f.ay.data(), f.az.data(), b, e, v2, a2, bad);
         });
+}
+
+void tally_motion(const FluidState& f, size_t begin, size_t end, MotionTally& tally) {
+    measure_block(f.x.data(), f.y.data(), f.z.data(), f.vx.data(), f.vy.data(), f.vz.data(),
+                  f.ax.data(), f.ay.data(), f.az.data(), long(begin), long(end), tally.v2max,
+                  tally.a2max, tally.bad);
+}
+
+MotionStats motion_stats(const MotionTally& tally) {
+    return {std::sqrt(tally.v2max), std::sqrt(tally.a2max), tally.bad == 0};
 }
 
 void add_accelerations(float dt, FluidState& fluid) {

@@ -52,6 +52,19 @@ DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const Flu
 // The statistics of densities and neighbour counts already computed.
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
 
+// density_stats is made of one tally per block of kStatsBlock particles, folded in block
+// order, so that a pass over the particles in such blocks (the SIMD density pass) gives the
+// same figures, bit for bit, for any number of threads.
+constexpr size_t kStatsBlock = 64;
+struct DensityTally {
+    uint64_t neighbours = 0;
+    double error = 0.0;  // sum of max(0, rho - rho0) / rho0
+    float worst = 0.0f;  // largest (rho - rho0) / rho0, at least 0
+};
+DensityTally tally_density(const FluidParams& params, const FluidState& fluid, size_t begin,
+                           size_t end);
+DensityStats density_stats_of(const DensityTally* tallies, size_t blocks, size_t particles);
+
 // rho_b = sum_j m W(x_bj) + sum_k psi_k W(x_bk) for every boundary particle with fluid in
 // reach, k over the walls and the bodies (the others keep rho0 and zero pressure: they exert
 // no force). `target` is sets.boundary or sets.bodies->particles.
@@ -87,15 +100,29 @@ DensityStats compute_density_and_pressure(const NeighbourSets& sets, const Fluid
 // boundary's pressures are not applied, and the loops over walls and bodies are skipped where
 // they would then add nothing (free slip): the result is that of the full call with every
 // pressure, the fluid's and the boundary's, 0.
-void compute_accelerations(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                           bool pressure = true);
-
 struct MotionStats {
     float max_speed = 0.0f;
     float max_acceleration = 0.0f;
     bool finite = true;
 };
+
+// Returns the motion's extremes, as measure_motion gives them after it (the SIMD path measures
+// each block of particles as it finishes their accelerations).
+MotionStats compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                                  FluidState& fluid, bool pressure = true);
+
+// The largest speed and acceleration of the fluid, and whether every position, velocity and
+// acceleration is finite.
 MotionStats measure_motion(const FluidState& fluid);
+
+// measure_motion over a block of particles [begin, end), folded into `tally` (largest squares
+// and a flag: the result is the same in any order of blocks).
+struct MotionTally {
+    float v2max = 0.0f, a2max = 0.0f;
+    int bad = 0;
+};
+void tally_motion(const FluidState& fluid, size_t begin, size_t end, MotionTally& tally);
+MotionStats motion_stats(const MotionTally& tally);
 
 // Symplectic Euler: v += dt a, then x += dt v. Returns the new velocities' maximum and
 // whether every new position and velocity is finite (max_acceleration is left 0).

@@ -288,7 +288,7 @@ HWY_EXPORT(BoundaryDensityColumn);
 // not summed yet) and the sum.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls, const float* wall_share, BoundaryParticles* bodies,
-                      bool pressures) {
+                      bool pressures, DensityStats* stats) {
     simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
     const Scratch scratch(sets, n, walls ? 3 : 1);
@@ -356,13 +356,20 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         log->particles = n;
         log->positions = fluid.x.data();
     }
+    // density_stats's blocks are these.
+    static_assert(kStatsBlock == kSimdBlock);
+    thread_local std::vector<DensityTally> tallies;  // the caller's, grown once
+    tallies.resize(stats ? (n + kSimdBlock - 1) / kSimdBlock : 0);
+    DensityTally* tally = stats ? tallies.data() : nullptr;
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(DensityBlock)
         (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);
         if (pressures)
             pressures_from_densities(params, fluid.density.data(), fluid.pressure.data(), begin,
                                      end);
+        if (tally) tally[begin / kSimdBlock] = tally_density(params, fluid, begin, end);
     });
+    if (stats) *stats = density_stats_of(tally, tallies.size(), n);
 }
 
 }  // namespace buoy

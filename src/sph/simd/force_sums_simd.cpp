@@ -574,7 +574,7 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
 // shares from their side (add_boundary_forces); then, per particle, surface tension and
 // gravity.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                     bool pressure) {
+                     bool pressure, MotionStats* motion) {
     simd_dispatched_target();
     const size_t n = fluid.size();
     const bool tension = params.surface_tension > 0.0f;
@@ -603,9 +603,22 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
              replay ? &log->columns[size_t(c)] : nullptr);
         }));
     if (replay) ++log->replays;
+    // Per block, its motion's extremes (folded below in block order: max and or, any order).
+    thread_local std::vector<MotionTally> tallies;  // the caller's, grown once
+    tallies.assign(motion ? (n + kSimdBlock - 1) / kSimdBlock : 0, MotionTally{});
+    MotionTally* tally = motion ? tallies.data() : nullptr;
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
+        if (tally) tally_motion(fluid, begin, end, tally[begin / kSimdBlock]);
     });
+    if (motion) {
+        MotionTally all;
+        for (const MotionTally& t : tallies) {
+            all.v2max = std::max(all.v2max, t.v2max), all.a2max = std::max(all.a2max, t.a2max);
+            all.bad |= t.bad;
+        }
+        *motion = motion_stats(all);
+    }
 }
 
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,

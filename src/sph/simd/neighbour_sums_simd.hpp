@@ -15,13 +15,16 @@ namespace buoy {
 // with walls and bodies (the bodies' particles) also bodies->density, as sum_boundary_density
 // gives it without.
 // With `pressures`, also the pressures (pressures_from_densities) of the fluid, of the walls
-// and, where they are summed, of the bodies' particles.
+// and, where they are summed, of the bodies' particles; with `stats`, density_stats's result,
+// each block tallied as its densities are finished.
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls = nullptr, const float* wall_share = nullptr,
-                      BoundaryParticles* bodies = nullptr, bool pressures = false);
-// fluid.ax, ay, az (as accelerate).
+                      BoundaryParticles* bodies = nullptr, bool pressures = false,
+                      DensityStats* stats = nullptr);
+// fluid.ax, ay, az (as accelerate); with `motion`, also measure_motion's result, each block
+// measured as its accelerations are finished.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                     bool pressure = true);
+                     bool pressure = true, MotionStats* motion = nullptr);
 // simd_accelerate's second half, without surface tension: fluid.ax, ay, az hold the fluid
 // pairs' share (summed elsewhere) and get the walls', the bodies' and gravity added.
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
