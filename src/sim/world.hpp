@@ -42,8 +42,9 @@ constexpr int kGridZSplit = 2;
 // Wall-clock seconds spent in each stage of the step, summed over the run.
 struct StageSeconds {
     double grid = 0.0;       // re-sort by cell
-    double density = 0.0;    // fluid and wall density sums
-    double pressure = 0.0;   // equation of state (WCSPH), the two solvers (DFSPH)
+    double density = 0.0;    // fluid and wall density sums (WCSPH: and the equation of state)
+    double pressure = 0.0;   // the two solvers (DFSPH); WCSPH: the fluid's equation of state
+                             // again after impulse coupling's density share
     double forces = 0.0;     // accelerations
     double coupling = 0.0;   // rigid bodies: placing their particles, fluid forces, Bullet
     double integrate = 0.0;  // time step, integration, containment, emitters
