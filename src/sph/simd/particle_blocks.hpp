@@ -48,6 +48,11 @@ ColumnPass<Column> column_pass(const CellRanges& cells, int phases, Column&& col
     return {&cells, phases, follows, std::forward<Column>(column)};
 }
 
+// The most entries (a pass's x-column each) a schedule may have: PhaseClaims packs each end of
+// a phase's range into 28 bits. 4 passes of 2^26 x-columns: a grid that long holds more wall
+// particles than check_size in sim/world.cpp lets a scene have (2e9; 24 or more per x-slice).
+constexpr size_t kMaxScheduleEntries = size_t(1) << 28;
+
 // The columns of a schedule's passes in order (pass 0's phase 0, its phase 1, ..., then pass
 // 1's) and whether each is done, per calling thread (kept between calls: no allocation once
 // warm). A call marks its columns with its own generation, so nothing is cleared between calls.
@@ -97,6 +102,8 @@ inline ColumnSchedule& column_schedule(long columns, const int* phases, int pass
             }
         s.segment_start.push_back(uint32_t(s.order.size()));
         const size_t entries = size_t(passes) * size_t(columns);
+        if (entries >= kMaxScheduleEntries)  // (an end may be the count itself)
+            throw std::length_error("column_schedule: more than 2^28 columns in all passes");
         if (s.capacity < entries) {
             s.done.reset(new std::atomic<uint64_t>[entries]);
             for (size_t e = 0; e < entries; ++e) s.done[e].store(0);
@@ -151,7 +158,7 @@ class PhaseClaims {
     }
 
   private:
-    static constexpr uint64_t kMask = (uint64_t(1) << 28) - 1;
+    static constexpr uint64_t kMask = uint64_t(kMaxScheduleEntries) - 1;
     static uint64_t pack(uint64_t segment, uint64_t lo, uint64_t hi) {
         return segment << 56 | lo << 28 | hi;
     }
