@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bodies/pressure_coupling.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/world.hpp"
 #include "sph/simd/simd_mode.hpp"
@@ -375,6 +376,56 @@ TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
     EXPECT_FALSE(world.visit_log().valid);  // the step moved the particles
     world.refresh();
     EXPECT_TRUE(world.visit_log().valid);
+}
+
+// Pressure coupling's force on each body particle: the SIMD force pass takes it from the same
+// pair terms that the particle adds to its fluid neighbours (their opposite, times m); the
+// scalar reference sums it in a pass of its own (body_particle_forces). They agree within
+// 1e-5 of the largest force, on every target, with no-slip bodies, with and without surface
+// tension (a world in motion: the ball and the crate in the water); the scalar path leaves
+// the arrays unfilled.
+TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
+    SimdGuard guard;
+    for (const float tension : {0.0f, 0.0728f}) {
+        SCOPED_TRACE(tension);
+        const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
+        const NeighbourSets sets = world.neighbour_sets();
+        std::vector<float> fx, fy, fz;
+        body_particle_forces(sets, world.params(), world.fluid(), fx, fy, fz);
+        const size_t n = fx.size();
+        ASSERT_GT(n, 40u);
+        double scale = 0.0;
+        size_t pushed = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const double f =
+                std::sqrt(double(fx[i]) * fx[i] + double(fy[i]) * fy[i] + double(fz[i]) * fz[i]);
+            scale = std::max(scale, f);
+            pushed += f > 0.0;
+        }
+        ASSERT_GT(pushed, n / 10) << "the bodies are in the water";
+        std::vector<float> gx(n, 7.0f), gy(n, 7.0f), gz(n, 7.0f);
+        BodyParticleForces onto{gx.data(), gy.data(), gz.data(), true};
+        FluidState fluid = world.fluid();
+        set_simd_mode(SimdMode::Scalar);
+        compute_accelerations(sets, world.params(), fluid, true, &onto);
+        EXPECT_FALSE(onto.filled);
+        for (int64_t target : simd_targets()) {
+            SCOPED_TRACE(simd_target_name(target));
+            ASSERT_TRUE(select_simd(simd_target_name(target)));
+            std::fill(gx.begin(), gx.end(), 7.0f);
+            onto.filled = false;
+            fluid = world.fluid();
+            compute_accelerations(sets, world.params(), fluid, true, &onto);
+            ASSERT_TRUE(onto.filled);
+            double worst = 0.0;
+            for (size_t i = 0; i < n; ++i) {
+                const double dx = double(gx[i]) - fx[i], dy = double(gy[i]) - fy[i],
+                             dz = double(gz[i]) - fz[i];
+                worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
+            }
+            EXPECT_LT(worst / scale, kTolerance) << "largest force " << scale << " N";
+        }
+    }
 }
 
 TEST(Simd, ChoicesAndNames) {

@@ -50,10 +50,20 @@ void RigidBodies::place_particles(const GridGeometry& grid) {
     }
 }
 
+BodyParticleForces* RigidBodies::particle_forces_to_fill() {
+    if (coupling_.method != CouplingMethod::Pressure) return nullptr;
+    const size_t n = sorted_.size();
+    fx_.resize(n), fy_.resize(n), fz_.resize(n);
+    particle_forces_ = {fx_.data(), fy_.data(), fz_.data(), false};
+    return &particle_forces_;
+}
+
 void RigidBodies::sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
                                    const FluidState& fluid) {
     if (coupling_.method != CouplingMethod::Pressure) return;
-    body_particle_forces(sets, params, fluid, fx_, fy_, fz_);
+    if (!particle_forces_.filled || fx_.size() != sorted_.size())
+        body_particle_forces(sets, params, fluid, fx_, fy_, fz_);
+    particle_forces_.filled = false;  // used once
     // Per body, in the particles' sorted order (fixed by their positions, not by threads).
     std::fill(force_.begin(), force_.end(), glm::dvec3(0.0));
     std::fill(torque_.begin(), torque_.end(), glm::dvec3(0.0));

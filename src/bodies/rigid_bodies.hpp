@@ -42,7 +42,12 @@ class RigidBodies {
     // Moves the particles to the bodies' current poses and sorts them into the grid.
     void place_particles(const GridGeometry& grid);
 
-    // Pressure coupling: the fluid's force and torque on each body for the current state.
+    // Pressure coupling: arrays for the force stage to fill in with the fluid's force on each
+    // body particle (compute_accelerations), or null under other couplings.
+    BodyParticleForces* particle_forces_to_fill();
+    // Pressure coupling: the fluid's force and torque on each body for the current state,
+    // from the particle forces the force stage filled in since particle_forces_to_fill, or
+    // else summed here (body_particle_forces).
     void sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid);
     // Impulse coupling: whether the bodies add their share to the fluid's density, and adding
@@ -77,7 +82,8 @@ class RigidBodies {
     BodyBoundary sorted_;
     CellRanges cells_;
     SortPlan plan_;
-    std::vector<float> fx_, fy_, fz_;  // fluid force on each sorted particle
+    std::vector<float> fx_, fy_, fz_;     // fluid force on each sorted particle
+    BodyParticleForces particle_forces_;  // fx_, fy_, fz_ lent to the force stage
     std::vector<glm::dvec3> force_, torque_;
     ImpulseScratch impulse_scratch_;
     std::vector<BodyDensityShare> density_shares_;  // impulse coupling, one per body

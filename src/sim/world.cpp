@@ -495,7 +495,8 @@ void World::step_wcsph(double dt_limit) {
     refresh();
     start_load_balance();
     StageClock clock;
-    MotionStats motion = compute_accelerations(neighbour_sets(), params_, fluid_);
+    MotionStats motion = compute_accelerations(neighbour_sets(), params_, fluid_, true,
+                                               bodies_->particle_forces_to_fill());
     stats_.stage_seconds.forces += clock.lap();
     bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_);
     stats_.stage_seconds.coupling += clock.lap();

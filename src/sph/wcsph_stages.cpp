@@ -390,16 +390,18 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
 }  // namespace
 
 MotionStats compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                                  FluidState& fluid, bool pressure) {
+                                  FluidState& fluid, bool pressure,
+                                  BodyParticleForces* onto_bodies) {
     if (!pressure) std::fill(fluid.pressure.begin(), fluid.pressure.end(), 0.0f);
     if (simd_mode() == SimdMode::Scalar) {
+        if (onto_bodies) onto_bodies->filled = false;
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             accelerate<decltype(kernels)>(sets, params, fluid, pressure);
         });
         return measure_motion(fluid);
     }
     MotionStats motion;
-    simd_accelerate(sets, params, fluid, pressure, &motion);
+    simd_accelerate(sets, params, fluid, pressure, &motion, onto_bodies);
     return motion;
 }
 

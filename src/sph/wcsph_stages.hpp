@@ -106,10 +106,21 @@ struct MotionStats {
     bool finite = true;
 };
 
+// The fluid's force on each of the bodies' particles (sets.bodies), for pressure coupling:
+// arrays of their count, and whether they were filled.
+struct BodyParticleForces {
+    float *fx = nullptr, *fy = nullptr, *fz = nullptr;
+    bool filled = false;
+};
+
 // Returns the motion's extremes, as measure_motion gives them after it (the SIMD path measures
-// each block of particles as it finishes their accelerations).
+// each block of particles as it finishes their accelerations). With `onto_bodies` the SIMD
+// path also fills in the fluid's force on each body particle, from the same pair terms that
+// the particle adds to its fluid neighbours (their opposite, times m: Newton's third law pair
+// by pair); the scalar path leaves it unfilled (body_particle_forces sums it).
 MotionStats compute_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                                  FluidState& fluid, bool pressure = true);
+                                  FluidState& fluid, bool pressure = true,
+                                  BodyParticleForces* onto_bodies = nullptr);
 
 // The largest speed and acceleration of the fluid, and whether every position, velocity and
 // acceleration is finite.

@@ -37,6 +37,8 @@ struct PairForceSums {
     float *ax, *ay, *az;
     float *nx = nullptr, *ny = nullptr, *nz = nullptr, *lap = nullptr;
     float *boundary_ax = nullptr, *boundary_ay = nullptr, *boundary_az = nullptr;
+    // The bodies' pass: each body particle's share of the fluid's force on its body.
+    float *body_fx = nullptr, *body_fy = nullptr, *body_fz = nullptr;
     OwnedRange owned = {};
 };
 
@@ -339,7 +341,10 @@ void PairForcesColumn(const NeighbourSets& sets, const FluidParams& params, cons
 // From the boundary's side the pairs fill the candidate vectors better: a fluid group next to
 // a wall walks the runs of both wall layers and of the walls beside it, a wall group the
 // fluid's runs next to it, and walls far from the fluid walk nothing.
-template <class Kernels>
+// With Reactions (the bodies' particles under pressure coupling) each boundary particle also
+// gets the opposite of what it adds to its fluid neighbours, m times (out.body_fx, ...):
+// the fluid's force on it, pair by pair the same terms (Newton's third law to the rounding).
+template <class Kernels, bool Reactions = false>
 void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params, bool pressure,
                             bool no_slip, const BoundaryParticles& set, const float* ux,
                             const float* uy, const float* uz, const FluidState& fluid,
@@ -366,6 +371,10 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                 ubz[q] = hn::Set(d, uz ? uz[w] : 0.0f);
             }
             const V visc = hn::Set(d, c.mu / c.rho0 * kc.visc_lap);  // times psi (h - r) / rho_j
+            // Reactions: per boundary particle, the sum of what it adds to its neighbours.
+            V rx[G], ry[G], rz[G];
+            if constexpr (Reactions)
+                for (int q = 0; q < G; ++q) rx[q] = ry[q] = rz[q] = k.zero;
             for_each_pair_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b, c.r2_min,
@@ -391,6 +400,11 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                             ax = hn::MulAdd(f, dx[q], ax);
                             ay = hn::MulAdd(f, dy[q], ay);
                             az = hn::MulAdd(f, dz[q], az);
+                            if constexpr (Reactions) {
+                                rx[q] = hn::MulAdd(f, dx[q], rx[q]);
+                                ry[q] = hn::MulAdd(f, dy[q], ry[q]);
+                                rz[q] = hn::MulAdd(f, dz[q], rz[q]);
+                            }
                         }
                         if (no_slip) {
                             const V w =
@@ -400,6 +414,16 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                                 vux = hn::MulAdd(w, ubx[q], vux);
                                 vuy = hn::MulAdd(w, uby[q], vuy);
                                 vuz = hn::MulAdd(w, ubz[q], vuz);
+                            }
+                            if constexpr (Reactions) {
+                                // -mu lap / (rho_j rho0) psi_b (h - r) (u_j - u_b), this pair's
+                                const V fw = hn::Mul(hn::Mul(visc, inv_rhoj), w);
+                                rx[q] =
+                                    hn::NegMulAdd(fw, hn::Sub(hn::LoadU(d, vx + j), ubx[q]), rx[q]);
+                                ry[q] =
+                                    hn::NegMulAdd(fw, hn::Sub(hn::LoadU(d, vy + j), uby[q]), ry[q]);
+                                rz[q] =
+                                    hn::NegMulAdd(fw, hn::Sub(hn::LoadU(d, vz + j), ubz[q]), rz[q]);
                             }
                         }
                     }
@@ -414,6 +438,15 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
                     add_to_lanes(d, any, ay, out.ay, j, out.owned);
                     add_to_lanes(d, any, az, out.az, j, out.owned);
                 });
+            if constexpr (Reactions) {
+                const float minus_m = -fluid.mass;
+                for (int q = 0; q < G; ++q) {
+                    const size_t w = b + size_t(q);
+                    out.body_fx[w] = minus_m * hn::GetLane(hn::SumOfLanes(d, rx[q]));
+                    out.body_fy[w] = minus_m * hn::GetLane(hn::SumOfLanes(d, ry[q]));
+                    out.body_fz[w] = minus_m * hn::GetLane(hn::SumOfLanes(d, rz[q]));
+                }
+            }
         });
     });
 }
@@ -427,9 +460,14 @@ void BoundaryForcesColumn(const NeighbourSets& sets, const FluidParams& params, 
         using Kernels = decltype(kernels);
         if (bodies) {
             const BodyBoundary& body = *sets.bodies;
-            boundary_forces_column<Kernels>(sets, params, pressure, c.body_no_slip, body.particles,
-                                            body.vx.data(), body.vy.data(), body.vz.data(), fluid,
-                                            out, begin, end);
+            if (out.body_fx)
+                boundary_forces_column<Kernels, true>(
+                    sets, params, pressure, c.body_no_slip, body.particles, body.vx.data(),
+                    body.vy.data(), body.vz.data(), fluid, out, begin, end);
+            else
+                boundary_forces_column<Kernels>(sets, params, pressure, c.body_no_slip,
+                                                body.particles, body.vx.data(), body.vy.data(),
+                                                body.vz.data(), fluid, out, begin, end);
         } else {
             boundary_forces_column<Kernels>(sets, params, pressure, c.wall_no_slip, sets.boundary,
                                             nullptr, nullptr, nullptr, fluid, out, begin, end);
@@ -549,7 +587,12 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
                 PairForceSums column_out = out;
                 // The fluid columns beside it: where its shares go, and no other column's.
                 column_out.owned = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
-                if (column_out.owned.empty()) return;
+                if (column_out.owned.empty()) {
+                    if (bodies && out.body_fx)  // no fluid near: no force on these
+                        for (float* f : {out.body_fx, out.body_fy, out.body_fz})
+                            std::fill(f + begin, f + end, 0.0f);
+                    return;
+                }
                 HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
                 (sets, params, pressure, bodies, fluid, column_out, begin, end);
             },
@@ -574,7 +617,7 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
 // shares from their side (add_boundary_forces); then, per particle, surface tension and
 // gravity.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                     bool pressure, MotionStats* motion) {
+                     bool pressure, MotionStats* motion, BodyParticleForces* onto_bodies) {
     simd_dispatched_target();
     const size_t n = fluid.size();
     const bool tension = params.surface_tension > 0.0f;
@@ -584,6 +627,15 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         sums.nx = scratch[3], sums.ny = scratch[4], sums.nz = scratch[5], sums.lap = scratch[6];
     // The walls and bodies sum apart, so that their passes run beside the fluid pairs'.
     sums.boundary_ax = scratch[0], sums.boundary_ay = scratch[1], sums.boundary_az = scratch[2];
+    // The bodies' pass also gives the fluid's force on each body particle (with pressure:
+    // then it runs wherever there are bodies).
+    if (onto_bodies) onto_bodies->filled = false;
+    if (onto_bodies && pressure) {
+        if (sets.has_bodies())
+            sums.body_fx = onto_bodies->fx, sums.body_fy = onto_bodies->fy,
+            sums.body_fz = onto_bodies->fz;
+        onto_bodies->filled = true;
+    }
     fill_zero({sums.ax, sums.ay, sums.az, sums.nx, sums.ny, sums.nz, sums.lap, sums.boundary_ax,
                sums.boundary_ay, sums.boundary_az},
               n);

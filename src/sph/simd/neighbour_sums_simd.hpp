@@ -22,9 +22,11 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                       BoundaryParticles* bodies = nullptr, bool pressures = false,
                       DensityStats* stats = nullptr);
 // fluid.ax, ay, az (as accelerate); with `motion`, also measure_motion's result, each block
-// measured as its accelerations are finished.
+// measured as its accelerations are finished; with `onto_bodies` and pressure, also the
+// fluid's force on each body particle (compute_accelerations).
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
-                     bool pressure = true, MotionStats* motion = nullptr);
+                     bool pressure = true, MotionStats* motion = nullptr,
+                     BodyParticleForces* onto_bodies = nullptr);
 // simd_accelerate's second half, without surface tension: fluid.ax, ay, az hold the fluid
 // pairs' share (summed elsewhere) and get the walls', the bodies' and gravity added.
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
