@@ -30,7 +30,6 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
 
 namespace {
 
-constexpr uint32_t kOutside = kOutsideKey;
 // Sets up to this size take the small-set sort.
 constexpr size_t kSmallSet = 2048;
 
@@ -67,7 +66,7 @@ void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
     uint32_t* count = plan.cursor.data();
     std::fill(count, count + extent, 0u);
     for (size_t i = 0; i < n; ++i)
-        if (plan.keys[i] != kOutside) ++count[plan.keys[i] - k_min];
+        if (plan.keys[i] != kOutsideKey) ++count[plan.keys[i] - k_min];
     uint32_t at = 0;
     for (size_t c = 0; c < extent; ++c) {
         const uint32_t share = count[c];
@@ -81,7 +80,7 @@ void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
     plan.new_to_old.resize(kept);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t k = plan.keys[i];
-        if (k != kOutside) plan.new_to_old[count[k - k_min]++] = uint32_t(i);
+        if (k != kOutsideKey) plan.new_to_old[count[k - k_min]++] = uint32_t(i);
     }
     plan.removed = n - kept;
 }
@@ -128,12 +127,12 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         const size_t begin = n * t / team, end = n * (t + 1) / team;
         const KeySpan span = assign_keys(grid, x, y, z, begin, end, plan.keys);
         mine[kLo] = span.lo, mine[kHi] = span.hi, mine[kKept] = span.kept;
-        mine[kFirstKey] = begin < end ? keys[begin] : kOutside;
+        mine[kFirstKey] = begin < end ? keys[begin] : kOutsideKey;
 #pragma omp barrier
         // Every thread works out the same window and the same split of it: thread u's cells
         // are [split(u), split(u + 1)), from the key of its first particle (kept in order
         // and inside the window, so any keys give a valid split).
-        uint32_t a = kOutside, b = 0, total = 0;
+        uint32_t a = kOutsideKey, b = 0, total = 0;
         for (size_t u = 0; u < team; ++u) {
             const uint32_t* theirs = spans + u * kSpanStride;
             a = std::min(a, theirs[kLo]), b = std::max(b, theirs[kHi]);
@@ -144,7 +143,7 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
             uint32_t at = lo;
             for (size_t v = 1; v <= u && v < team; ++v) {
                 const uint32_t first = spans[v * kSpanStride + kFirstKey];
-                if (first != kOutside) at = std::max(at, std::min(first, hi));
+                if (first != kOutsideKey) at = std::max(at, std::min(first, hi));
             }
             return u >= team ? hi : at;
         };
@@ -162,7 +161,7 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
             const uint32_t k = keys[i];
             if (k >= my_lo && k < my_hi)
                 ++count[k];
-            else if (k != kOutside)
+            else if (k != kOutsideKey)
                 my_migrants[moved++] = uint32_t(i);
         }
         mine[kMigrants] = moved;

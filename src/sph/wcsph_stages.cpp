@@ -506,8 +506,14 @@ void tally_motion(const FluidState& f, size_t begin, size_t end, MotionTally& ta
                   tally.a2max, tally.bad);
 }
 
-MotionStats motion_stats(const MotionTally& tally) {
-    return {std::sqrt(tally.v2max), std::sqrt(tally.a2max), tally.bad == 0};
+MotionStats motion_stats_of(const MotionTally* tallies, size_t blocks) {
+    MotionTally all;
+    for (size_t b = 0; b < blocks; ++b) {
+        all.v2max = std::max(all.v2max, tallies[b].v2max);
+        all.a2max = std::max(all.a2max, tallies[b].a2max);
+        all.bad |= tallies[b].bad;
+    }
+    return {std::sqrt(all.v2max), std::sqrt(all.a2max), all.bad == 0};
 }
 
 void add_accelerations(float dt, FluidState& fluid) {

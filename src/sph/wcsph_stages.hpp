@@ -94,12 +94,6 @@ DensityStats compute_density_and_pressure(const NeighbourSets& sets, const Fluid
                                           const std::vector<float>* wall_share,
                                           BoundaryParticles* bodies = nullptr);
 
-// a_i = pressure + viscosity + surface tension + gravity (see wcsph_stages.cpp for the
-// formulas and their sources).
-// With `pressure` false (DFSPH's non-pressure forces) the fluid's pressures are set to 0, the
-// boundary's pressures are not applied, and the loops over walls and bodies are skipped where
-// they would then add nothing (free slip): the result is that of the full call with every
-// pressure, the fluid's and the boundary's, 0.
 struct MotionStats {
     float max_speed = 0.0f;
     float max_acceleration = 0.0f;
@@ -113,6 +107,12 @@ struct BodyParticleForces {
     bool filled = false;
 };
 
+// a_i = pressure + viscosity + surface tension + gravity (see wcsph_stages.cpp for the
+// formulas and their sources).
+// With `pressure` false (DFSPH's non-pressure forces) the fluid's pressures are set to 0, the
+// boundary's pressures are not applied, and the loops over walls and bodies are skipped where
+// they would then add nothing (free slip): the result is that of the full call with every
+// pressure, the fluid's and the boundary's, 0.
 // Returns the motion's extremes, as measure_motion gives them after it (the SIMD path measures
 // each block of particles as it finishes their accelerations). With `onto_bodies` the SIMD
 // path also fills in the fluid's force on each body particle, from the same pair terms that
@@ -133,7 +133,8 @@ struct MotionTally {
     int bad = 0;
 };
 void tally_motion(const FluidState& fluid, size_t begin, size_t end, MotionTally& tally);
-MotionStats motion_stats(const MotionTally& tally);
+// The extremes of `blocks` blocks' tallies.
+MotionStats motion_stats_of(const MotionTally* tallies, size_t blocks);
 
 // Symplectic Euler: v += dt a, then x += dt v. Returns the new velocities' maximum and
 // whether every new position and velocity is finite (max_acceleration is left 0).

@@ -655,7 +655,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
              replay ? &log->columns[size_t(c)] : nullptr);
         }));
     if (replay) ++log->replays;
-    // Per block, its motion's extremes (folded below in block order: max and or, any order).
+    // Per block, its motion's extremes (folded below: max and or, in any order).
     thread_local std::vector<MotionTally> tallies;  // the caller's, grown once
     tallies.assign(motion ? (n + kSimdBlock - 1) / kSimdBlock : 0, MotionTally{});
     MotionTally* tally = motion ? tallies.data() : nullptr;
@@ -663,14 +663,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
         if (tally) tally_motion(fluid, begin, end, tally[begin / kSimdBlock]);
     });
-    if (motion) {
-        MotionTally all;
-        for (const MotionTally& t : tallies) {
-            all.v2max = std::max(all.v2max, t.v2max), all.a2max = std::max(all.a2max, t.a2max);
-            all.bad |= t.bad;
-        }
-        *motion = motion_stats(all);
-    }
+    if (motion) *motion = motion_stats_of(tally, tallies.size());
 }
 
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,

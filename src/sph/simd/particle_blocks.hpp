@@ -92,6 +92,9 @@ inline ColumnSchedule& column_schedule(long columns, const int* phases, int pass
         throw std::logic_error("column_schedule: more than 4 passes");
     if (s.columns != columns || s.passes != passes ||
         !std::equal(phases, phases + passes, s.phases)) {
+        const size_t entries = size_t(passes) * size_t(columns);
+        if (entries >= kMaxScheduleEntries)  // (an end may be the count itself)
+            throw std::length_error("column_schedule: more than 2^28 columns in all passes");
         s.order.clear();
         s.segment_start.clear();
         for (int pass = 0; pass < passes; ++pass)
@@ -101,9 +104,6 @@ inline ColumnSchedule& column_schedule(long columns, const int* phases, int pass
                     s.order.push_back(pass * columns + c);
             }
         s.segment_start.push_back(uint32_t(s.order.size()));
-        const size_t entries = size_t(passes) * size_t(columns);
-        if (entries >= kMaxScheduleEntries)  // (an end may be the count itself)
-            throw std::length_error("column_schedule: more than 2^28 columns in all passes");
         if (s.capacity < entries) {
             s.done.reset(new std::atomic<uint64_t>[entries]);
             for (size_t e = 0; e < entries; ++e) s.done[e].store(0);
