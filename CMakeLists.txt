@@ -12,23 +12,50 @@ endif()
 option(BUOY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUOY_FUZZ "Build the scene fuzzer (clang's libFuzzer) and everything under ASan/UBSan" OFF)
 
+# The layers (src/CMakeLists.txt), each an option but the core and io: the render layer
+# (EGL/OpenGL), the viewer (GLFW, Dear ImGui) and the `buoy` command (CLI11) above them.
+option(BUOY_BUILD_RENDER "Build the offscreen renderer (Buoy::render: EGL, OpenGL)" ON)
+option(BUOY_BUILD_VIEWER "Build the real-time viewer (Buoy::viewer: GLFW, Dear ImGui)" ON)
+option(BUOY_BUILD_APP "Build the buoy command (CLI11)" ON)
+option(BUOY_BUILD_TESTS "Build the test suite" ON)
+option(BUOY_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+if(BUOY_BUILD_VIEWER AND NOT BUOY_BUILD_RENDER)
+  message(FATAL_ERROR "BUOY_BUILD_VIEWER=ON needs BUOY_BUILD_RENDER=ON (the viewer draws with the renderer)")
+endif()
+if(BUOY_BUILD_APP AND NOT (BUOY_BUILD_RENDER AND BUOY_BUILD_VIEWER))
+  message(FATAL_ERROR "BUOY_BUILD_APP=ON needs BUOY_BUILD_RENDER=ON and BUOY_BUILD_VIEWER=ON "
+                      "(buoy run --render and buoy view)")
+endif()
+
+# The core and io.
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+find_package(glm REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(tinyobjloader REQUIRED)
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
-# Rendering: OpenGL through libepoxy, offscreen through EGL, windows through GLFW, the panel
-# through Dear ImGui (Debian's static library with its GLFW and OpenGL 3 backends), PNGs
-# through stb.
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Rendering: OpenGL through libepoxy, offscreen through EGL, PNGs through stb; windows through
+# GLFW and the panel through Dear ImGui (Debian's static library with its GLFW and OpenGL 3
+# backends).
+if(BUOY_BUILD_RENDER)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+endif()
+if(BUOY_BUILD_VIEWER)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+endif()
+if(BUOY_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+endif()
+if(BUOY_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(BUOY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # Same bits for any thread count and run: no fused multiply-add contraction differences
@@ -54,38 +81,20 @@ if(BUOY_FUZZ)
   add_compile_definitions(BUOY_LAMBDA_INLINE=)
 endif()
 
-file(GLOB_RECURSE BUOY_LIB_SOURCES CONFIGURE_DEPENDS src/sph/*.cpp src/boundary/*.cpp src/bodies/*.cpp
-     src/scene/*.cpp src/io/*.cpp src/sim/*.cpp src/render/*.cpp src/viewer/*.cpp
-     src/app/commands/*.cpp)
-# The Highway files (each compiled once per SIMD target) take minutes each under the
-# sanitizers, far longer than the rest: listed first, longest first, they start first and the
-# other files compile beside them.
-set(BUOY_SIMD_SOURCES ${PROJECT_SOURCE_DIR}/src/sph/simd/force_sums_simd.cpp
-                      ${PROJECT_SOURCE_DIR}/src/sph/simd/density_sums_simd.cpp
-                      ${PROJECT_SOURCE_DIR}/src/sph/simd/dfsph_sums_simd.cpp)
-list(REMOVE_ITEM BUOY_LIB_SOURCES ${BUOY_SIMD_SOURCES})
-add_library(buoy STATIC ${BUOY_SIMD_SOURCES} ${BUOY_LIB_SOURCES})
-target_include_directories(buoy PUBLIC src)
-target_link_libraries(buoy PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11
-                      PRIVATE PkgConfig::BULLET tinyobjloader::tinyobjloader PkgConfig::HWY
-                      PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW PkgConfig::IMGUI PkgConfig::STB)
-# SIMD targets compiled (and chosen among at run time): AVX-512, AVX2, SSE4 and the portable
-# fallback. SSSE3 and AVX3_DL add compile time and nothing for these float loops.
-target_compile_definitions(buoy PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL)")
-
-add_executable(buoy_cli src/app/main.cpp)
-set_target_properties(buoy_cli PROPERTIES OUTPUT_NAME buoy)
-target_link_libraries(buoy_cli PRIVATE buoy)
-target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}")
+add_subdirectory(src)
 
 if(BUOY_FUZZ)
   foreach(fuzzer scene world mesh)
     add_executable(buoy_${fuzzer}_fuzzer tests/fuzz/${fuzzer}_fuzzer.cpp)
-    target_link_libraries(buoy_${fuzzer}_fuzzer PRIVATE buoy)
+    target_link_libraries(buoy_${fuzzer}_fuzzer PRIVATE Buoy::io nlohmann_json::nlohmann_json)
     target_link_options(buoy_${fuzzer}_fuzzer PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
 
-enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+if(BUOY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BUOY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -4,12 +4,22 @@ include(GoogleTest)
 # then starve the other test's threads (the suite took 4 to 6 times longer).
 set(BUOY_TEST_ENV "OMP_WAIT_POLICY=passive")
 
+# The layering (src/CMakeLists.txt): no include goes up a layer, no folders include each other
+# in a circle, the core includes nothing of GL, windows or the command line; and the check
+# itself refuses trees that break those rules.
+find_program(SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME layers.check COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
+                                   ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.self_test COMMAND ${SYSTEM_PYTHON}
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+set_tests_properties(layers.check layers.self_test PROPERTIES LABELS "layers;sanitize")
+
 # Fast unit tests: run in Release and again under AddressSanitizer + UBSan (label sanitize).
 add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
                tank_motion_test.cpp loads_test.cpp)
-target_link_libraries(buoy_unit_tests PRIVATE buoy GTest::gtest_main)
+target_link_libraries(buoy_unit_tests PRIVATE Buoy::io GTest::gtest_main)
 target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(buoy_unit_tests PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} DISCOVERY_TIMEOUT 60)
@@ -19,7 +29,7 @@ if(NOT BUOY_SANITIZE)
   add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp
                  surface_tension_test.cpp archimedes_test.cpp dfsph_test.cpp
                  sloshing_test.cpp loads_bodies_test.cpp drop_oscillation_test.cpp)
-  target_link_libraries(buoy_validation_tests PRIVATE buoy GTest::gtest_main)
+  target_link_libraries(buoy_validation_tests PRIVATE Buoy::io GTest::gtest_main)
   target_compile_definitions(buoy_validation_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # One thread each (so no wait policy is needed): ctest runs two of these long tests side by
   # side on the two cores, and two teams of two threads on two cores spend their time in
@@ -28,30 +38,31 @@ if(NOT BUOY_SANITIZE)
                        ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endif()
 
-# The command itself: exit codes and messages, Ctrl-C, output read back by VTK's own reader.
-find_program(SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-add_test(NAME cli.bad_scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenes.sh $<TARGET_FILE:buoy_cli>)
-add_test(NAME cli.interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.vtk_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_reader.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.blow_up COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/blow_up.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/progress.sh $<TARGET_FILE:buoy_cli>)
-add_test(NAME cli.bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.bodies_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bodies_output.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.threads_bitwise COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/threads_bitwise.sh $<TARGET_FILE:buoy_cli>)
-add_test(NAME cli.resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
-                     cli.render cli.resume
-                     PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-# Mesa's software rasteriser keeps a few small allocations to the end and unloads its driver
-# at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression
-# can name: leak checks are off for the rendering test alone; ASan's memory checks stay on.
-set_tests_properties(cli.render PROPERTIES ENVIRONMENT "${BUOY_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
+if(BUOY_BUILD_APP)
+  # The command itself: exit codes and messages, Ctrl-C, output read back by VTK's own reader.
+  add_test(NAME cli.bad_scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenes.sh $<TARGET_FILE:buoy_cli>)
+  add_test(NAME cli.interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.vtk_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/vtk_reader.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.blow_up COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/blow_up.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/progress.sh $<TARGET_FILE:buoy_cli>)
+  add_test(NAME cli.bench COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.bodies_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bodies_output.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.threads_bitwise COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/threads_bitwise.sh $<TARGET_FILE:buoy_cli>)
+  add_test(NAME cli.resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
+                       cli.render cli.resume
+                       PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Mesa's software rasteriser keeps a few small allocations to the end and unloads its driver
+  # at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression
+  # can name: leak checks are off for the rendering test alone; ASan's memory checks stay on.
+  set_tests_properties(cli.render PROPERTIES ENVIRONMENT "${BUOY_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
 
-# The viewer under Xvfb: Release only (the solver and Mesa are too slow under the sanitizers
-# for the keys' effects to show in reasonable time).
-if(NOT BUOY_SANITIZE)
-  add_test(NAME cli.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
-  set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
-                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  # The viewer under Xvfb: Release only (the solver and Mesa are too slow under the sanitizers
+  # for the keys' effects to show in reasonable time).
+  if(NOT BUOY_SANITIZE)
+    add_test(NAME cli.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+    set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  endif()
 endif()

@@ -55,8 +55,8 @@ TEST(TankMotion, StartsAndEndsAtRestAndItsRatesAreItsDerivatives) {
         EXPECT_NEAR(glm::length(a - tank_acceleration(m, t)), 0.0, 1e-4) << t;
     }
     const double w = 2 * std::numbers::pi * 1.5;
-    EXPECT_DOUBLE_EQ(tank_peak_speed(m), 0.02 * w);
-    EXPECT_DOUBLE_EQ(tank_peak_acceleration(m), 0.02 * w * w);
+    EXPECT_DOUBLE_EQ(m.peak_speed(), 0.02 * w);
+    EXPECT_DOUBLE_EQ(m.peak_acceleration(), 0.02 * w * w);
 }
 
 TEST(TankMotion, EffectiveGravityIsGravityLessTheTanksAcceleration) {
@@ -100,7 +100,7 @@ TEST(TankMotion, AFreeBodyStaysStillInTheWorldWhileTheTankShakes) {
         // Symplectic Euler's fall is g dt t / 2 long (tests/bodies_test.cpp).
         const double fallen = 0.5 * 9.81 * t * t + 0.5 * 9.81 * dt * t;
         const double shaken = std::clamp(t, m.start, m.start + *m.cycles / m.frequency) - m.start;
-        const glm::dvec3 drift = -0.5 * dt * tank_peak_acceleration(m) * shaken * m.axis;
+        const glm::dvec3 drift = -0.5 * dt * m.peak_acceleration() * shaken * m.axis;
         for (size_t k = 0; k < 2; ++k) {
             const glm::dvec3 start(w.def().bodies[k].position);
             const glm::dvec3 at =

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include <omp.h>
@@ -197,7 +198,17 @@ int main(int argc, char** argv) {
         view.view = *mode;
         if (screenshot_after >= 0.0) view.screenshot_after = screenshot_after;
         if (view_threads > 0) omp_set_num_threads(view_threads);
-        return buoy::run_viewer(view);
+        const std::optional<buoy::WorldDef> def = buoy::load_scene_or_report(view.scene);
+        if (!def) return buoy::kExitBadInput;
+        switch (buoy::run_viewer(*def, view)) {
+            case buoy::ViewerExit::Closed:
+                return buoy::kExitOk;
+            case buoy::ViewerExit::BadScene:
+                return buoy::kExitBadInput;
+            case buoy::ViewerExit::Failed:
+                break;
+        }
+        return buoy::kExitFailure;
     }
     return buoy::kExitBadInput;
 }

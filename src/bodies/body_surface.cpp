@@ -4,23 +4,9 @@
 #include <iterator>
 
 namespace buoy {
-namespace {
-
-// Corner c of the box [-1, 1]^3: bit 0 is +x, bit 1 +y, bit 2 +z.
-glm::vec3 box_corner(int c) {
-    return {c & 1 ? 1.0f : -1.0f, c & 2 ? 1.0f : -1.0f, c & 4 ? 1.0f : -1.0f};
-}
-
-// Two triangles per face, counter-clockwise seen from outside; the top face (+y) is
-// triangles 6 and 7.
-constexpr uint32_t kBoxTriangles[] = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                                      2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
-constexpr size_t kBoxTopFirst = 18, kBoxTopEnd = 24;
-
-}  // namespace
-
-void TriangleMesh::append(const BodyDef& shape, const BodyState& state, int32_t body) {
-    const uint32_t base = uint32_t(vertices.size());
+void append_body_surface(TriangleMesh& mesh, const BodyDef& shape, const BodyState& state,
+                         int32_t body) {
+    const uint32_t base = uint32_t(mesh.vertices.size());
     std::vector<glm::vec3> local;
     std::vector<uint32_t> tris;
     if (shape.shape == BodyShape::Sphere) {
@@ -51,30 +37,16 @@ void TriangleMesh::append(const BodyDef& shape, const BodyState& state, int32_t 
         local = shape.mesh->vertices;
         tris = shape.mesh->triangles;
     } else {
-        for (int c = 0; c < 8; ++c) local.push_back(0.5f * shape.size * box_corner(c));
-        tris.assign(std::begin(kBoxTriangles), std::end(kBoxTriangles));
+        for (int c = 0; c < 8; ++c) local.push_back(0.5f * shape.size * unit_box_corner(c));
+        tris.assign(box_triangles().begin(), box_triangles().end());
     }
     for (const glm::vec3& p : local) {
         const glm::vec3 w = state.position + state.orientation * p;
-        vertices.push_back(w);
-        velocity.push_back(state.velocity_at(w));
+        mesh.vertices.push_back(w);
+        mesh.velocity.push_back(state.velocity_at(w));
     }
-    for (uint32_t t : tris) triangles.push_back(base + t);
-    triangle_body.insert(triangle_body.end(), tris.size() / 3, body);
-}
-
-void TriangleMesh::append_box(const Aabb& box, int32_t part, bool open_top) {
-    const uint32_t base = uint32_t(vertices.size());
-    const glm::vec3 centre = 0.5f * (box.min + box.max), half = 0.5f * (box.max - box.min);
-    for (int c = 0; c < 8; ++c) {
-        vertices.push_back(centre + half * box_corner(c));
-        velocity.push_back(glm::vec3(0.0f));
-    }
-    for (size_t k = 0; k < std::size(kBoxTriangles); ++k) {
-        if (open_top && k >= kBoxTopFirst && k < kBoxTopEnd) continue;
-        triangles.push_back(base + kBoxTriangles[k]);
-    }
-    triangle_body.resize(triangles.size() / 3, part);
+    for (uint32_t t : tris) mesh.triangles.push_back(base + t);
+    mesh.triangle_body.insert(mesh.triangle_body.end(), tris.size() / 3, body);
 }
 
 }  // namespace buoy

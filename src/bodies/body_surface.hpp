@@ -1,26 +1,15 @@
 #pragma once
-// Triangle surfaces of the bodies at their current poses, for output (ParaView) and, later,
-// drawing.
+// The bodies' triangle surfaces at their current poses, for output (ParaView) and drawing.
 #include <cstdint>
-#include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "bodies/rigid_world.hpp"
+#include "boundary/triangle_mesh.hpp"
 #include "scene/world_def.hpp"
 
 namespace buoy {
 
-struct TriangleMesh {
-    std::vector<glm::vec3> vertices;
-    std::vector<glm::vec3> velocity;     // per vertex [m/s]
-    std::vector<uint32_t> triangles;     // three vertex indices each
-    std::vector<int32_t> triangle_body;  // index of the body each triangle belongs to
-
-    void append(const BodyDef& shape, const BodyState& state, int32_t body);
-    // An axis-aligned box at rest, its triangles labelled `part`; without its top face when
-    // open_top (an open tank).
-    void append_box(const Aabb& box, int32_t part, bool open_top = false);
-};
+// Appends the surface of body `shape` at pose `state`, its triangles labelled `body`.
+void append_body_surface(TriangleMesh& mesh, const BodyDef& shape, const BodyState& state,
+                         int32_t body);
 
 }  // namespace buoy

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sph/boundary_terms.hpp"
+#include "sph/kernel_pairs.hpp"
 
 namespace buoy {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-#include "io/state_stream.hpp"
+#include "base/state_stream.hpp"
 // Rigid-body dynamics through Bullet: integration, rotation and contacts between bodies and
 // with the container and the obstacles. The fluid enters only as a force and torque per
 // body per step (pressure coupling) or as impulses (impulse coupling). Bullet's headers stay

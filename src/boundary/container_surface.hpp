@@ -1,7 +1,7 @@
 #pragma once
 // The container's walls and the obstacles as triangles, for output (ParaView shows the tank
 // beside the particles).
-#include "bodies/body_surface.hpp"
+#include "boundary/triangle_mesh.hpp"
 #include "scene/world_def.hpp"
 
 namespace buoy {

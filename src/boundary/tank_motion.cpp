@@ -7,16 +7,12 @@
 namespace buoy {
 namespace {
 
-double angular_frequency(const TankMotionDef& m) {
-    return 2.0 * std::numbers::pi * m.frequency;
-}
-
 // The phase omega (t - start), held at the ends of the shaking: 0 before it, the last phase
 // after it (a multiple of pi, where the tank is at rest).
 double phase(const TankMotionDef& m, double t) {
     const double tau = std::max(0.0, t - m.start);
     const double end = m.cycles ? *m.cycles / m.frequency : tau;
-    return angular_frequency(m) * std::min(tau, end);
+    return m.angular_frequency() * std::min(tau, end);
 }
 
 }  // namespace
@@ -37,27 +33,18 @@ glm::dvec3 tank_displacement(const TankMotionDef& m, double t) {
 
 glm::dvec3 tank_velocity(const TankMotionDef& m, double t) {
     if (!tank_shaking(m, t)) return glm::dvec3(0.0);
-    return m.amplitude * angular_frequency(m) * std::sin(phase(m, t)) * m.axis;
+    return m.amplitude * m.angular_frequency() * std::sin(phase(m, t)) * m.axis;
 }
 
 glm::dvec3 tank_acceleration(const TankMotionDef& m, double t) {
     if (!tank_shaking(m, t)) return glm::dvec3(0.0);
-    const double w = angular_frequency(m);
+    const double w = m.angular_frequency();
     return m.amplitude * w * w * std::cos(phase(m, t)) * m.axis;
 }
 
 glm::vec3 effective_gravity(const ContainerDef& container, glm::vec3 gravity, double t) {
     if (!container.motion) return gravity;
     return glm::vec3(glm::dvec3(gravity) - tank_acceleration(*container.motion, t));
-}
-
-double tank_peak_speed(const TankMotionDef& m) {
-    return m.amplitude * angular_frequency(m);
-}
-
-double tank_peak_acceleration(const TankMotionDef& m) {
-    const double w = angular_frequency(m);
-    return m.amplitude * w * w;
 }
 
 }  // namespace buoy

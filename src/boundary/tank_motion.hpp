@@ -26,8 +26,4 @@ bool tank_shaking(const TankMotionDef& motion, double t);
 // 1932, "Hydrodynamics", ch. IX; Faltinsen & Timokha 2009, "Sloshing", ch. 4).
 double first_sloshing_frequency(double length, double depth, double gravity);
 
-// The largest speed and acceleration the motion reaches (for the defaults that scale with them).
-double tank_peak_speed(const TankMotionDef& motion);
-double tank_peak_acceleration(const TankMotionDef& motion);
-
 }  // namespace buoy

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "io/state_stream.hpp"
+#include "base/state_stream.hpp"
 
 namespace buoy {
 namespace {

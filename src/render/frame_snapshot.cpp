@@ -23,7 +23,8 @@ void capture_snapshot(const World& world, FrameSnapshot& out) {
     }
     TriangleMesh mesh;
     const RigidBodies& bodies = world.bodies();
-    for (size_t k = 0; k < bodies.size(); ++k) mesh.append(bodies.def(k), bodies.state(k), int(k));
+    for (size_t k = 0; k < bodies.size(); ++k)
+        append_body_surface(mesh, bodies.def(k), bodies.state(k), int(k));
     out.body_vertices = std::move(mesh.vertices);
     out.body_triangles = std::move(mesh.triangles);
     out.container = world.def().container.box;

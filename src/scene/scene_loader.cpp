@@ -9,8 +9,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "boundary/tank_motion.hpp"
-#include "io/read_file.hpp"
+#include "base/read_file.hpp"
 #include "scene/json_reader.hpp"
 
 namespace buoy {
@@ -167,7 +166,7 @@ TankMotionDef read_tank_motion(const JsonReader& r) {
     if (!(m.amplitude <= 1000.0)) r.fail("amplitude", "must be at most 1000 m");
     m.frequency = r.required_number("frequency");
     positive(r, "frequency", m.frequency);
-    const double peak = tank_peak_acceleration(m);
+    const double peak = m.peak_acceleration();
     if (!(peak <= kMaxTankAcceleration))
         r.fail("frequency", "with amplitude " + shown_number(m.amplitude) +
                                 " m gives a peak acceleration of " + shown_number(peak) +

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,7 +13,6 @@
 #include <glm/vec3.hpp>
 
 #include "scene/mesh_shape.hpp"
-#include "sph/kernel_pairs.hpp"
 
 namespace buoy {
 
@@ -26,6 +26,9 @@ struct Aabb {
     }
 };
 
+// The kernel that sums density and the kernel whose gradient drives pressure
+// (sph/kernel_pairs.hpp says why these three).
+enum class KernelPair { Cubic, Spiky, Poly6Spiky };
 enum class EquationOfState { Tait, Linear };
 enum class TimeStepMode { Fixed, Cfl };
 enum class Slip { Free, NoSlip };
@@ -77,6 +80,14 @@ struct TankMotionDef {
     double frequency = 1.0;          // [Hz]
     double start = 0.0;              // [s]
     std::optional<double> cycles;    // a multiple of 0.5: the tank ends at rest
+
+    double angular_frequency() const { return 2.0 * std::numbers::pi * frequency; }
+    // The largest speed and acceleration the motion reaches (for the defaults that scale with
+    // them, and the loader's checks).
+    double peak_speed() const { return amplitude * angular_frequency(); }
+    double peak_acceleration() const {
+        return amplitude * angular_frequency() * angular_frequency();
+    }
 };
 
 struct ContainerDef {

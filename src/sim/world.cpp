@@ -10,11 +10,12 @@
 #include <unistd.h>
 #include <glm/geometric.hpp>
 
+#include "base/state_stream.hpp"
 #include "boundary/box_sampling.hpp"
 #include "boundary/containment.hpp"
 #include "boundary/tank_motion.hpp"
-#include "io/state_stream.hpp"
 #include "scene/scene_error.hpp"
+#include "sph/kernel_pairs.hpp"
 #include "sph/probes.hpp"
 #include "sph/reduce.hpp"
 #include "sph/time_step.hpp"
@@ -164,7 +165,7 @@ float default_speed_of_sound(const WorldDef& def) {
     for (const auto& e : def.emitters)
         v = std::max(v, std::sqrt(e.speed * e.speed + 2.0f * g * (e.position.y - floor_y)));
     // Water that a shaken tank's walls leave behind moves at the tank's speed in its frame.
-    if (def.container.motion) v = std::max(v, float(tank_peak_speed(*def.container.motion)));
+    if (def.container.motion) v = std::max(v, float(def.container.motion->peak_speed()));
     return 10.0f * v;
 }
 

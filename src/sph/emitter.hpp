@@ -1,5 +1,5 @@
 #pragma once
-#include "io/state_stream.hpp"
+#include "base/state_stream.hpp"
 // A nozzle that pours fluid: a disc of lattice points (radius r, spacing s) perpendicular
 // to the direction, released as one layer each time the stream has advanced one spacing, so
 // the full flow rate is speed * pi r^2 (about speed * pi r^2 / s^3 particles per second). A

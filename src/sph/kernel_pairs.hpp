@@ -12,11 +12,10 @@
 //   "poly6-spiky" Müller et al. 2003 as published, for comparison.
 #include <cmath>
 
+#include "scene/world_def.hpp"
 #include "sph/kernels.hpp"
 
 namespace buoy {
-
-enum class KernelPair { Cubic, Spiky, Poly6Spiky };
 
 // W(r) for the density sum, given r^2.
 // GradOverR(r) = W'(r) / r of the pressure kernel (negative), so grad W = GradOverR * r_vec.

@@ -8,6 +8,7 @@
 
 #include "sph/boundary_terms.hpp"
 #include "sph/equation_of_state.hpp"
+#include "sph/kernel_pairs.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/simd_mode.hpp"
 

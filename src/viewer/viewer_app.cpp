@@ -19,14 +19,12 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands/run_command.hpp"
 #include "io/atomic_file.hpp"
 #include "render/png_image.hpp"
 #include "render/read_pixels.hpp"
 #include "render/render_error.hpp"
 #include "render/video_writer.hpp"
 #include "scene/scene_error.hpp"
-#include "scene/scene_loader.hpp"
 #include "viewer/simulation_runner.hpp"
 
 namespace buoy {
@@ -81,7 +79,7 @@ class Viewer {
         renderer_.set_surface_scale(software_gl ? 0.5f : 1.0f);
     }
 
-    int loop();
+    ViewerExit loop();
 
     void on_key(int key, int action, int mods);
     void on_cursor(double x, double y);
@@ -417,7 +415,7 @@ void Viewer::draw_help() {
     ImGui::End();
 }
 
-int Viewer::loop() {
+ViewerExit Viewer::loop() {
     Clock::time_point last_frame = Clock::now(),
                       last_status = Clock::now() - std::chrono::seconds(1);
     while (!glfwWindowShouldClose(window_)) {
@@ -484,15 +482,12 @@ int Viewer::loop() {
     }
     if (video_) toggle_recording();  // finish the file
     write_status(runner_.status());
-    return kExitOk;
+    return ViewerExit::Closed;
 }
 
 }  // namespace
 
-int run_viewer(const ViewerOptions& options) {
-    const std::optional<WorldDef> loaded = load_scene_or_report(options.scene);
-    if (!loaded) return kExitBadInput;
-    const WorldDef& def = *loaded;
+ViewerExit run_viewer(const WorldDef& def, const ViewerOptions& options) {
     const char* display = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     if ((!display || !*display) && (!wayland || !*wayland)) {
@@ -500,7 +495,7 @@ int run_viewer(const ViewerOptions& options) {
                      "buoy view: no display (DISPLAY is not set); render offscreen instead: "
                      "buoy run %s --render out.mp4\n",
                      options.scene.c_str());
-        return kExitFailure;
+        return ViewerExit::Failed;
     }
     glfwSetErrorCallback(on_glfw_error);
     if (!glfwInit()) {
@@ -508,7 +503,7 @@ int run_viewer(const ViewerOptions& options) {
                      "buoy view: cannot open the display %s: %s; render offscreen instead: "
                      "buoy run %s --render out.mp4\n",
                      display ? display : "", g_glfw_error.c_str(), options.scene.c_str());
-        return kExitFailure;
+        return ViewerExit::Failed;
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -523,12 +518,12 @@ int run_viewer(const ViewerOptions& options) {
         std::fprintf(stderr, "buoy view: cannot open an OpenGL 3.3 window: %s\n",
                      g_glfw_error.c_str());
         glfwTerminate();
-        return kExitFailure;
+        return ViewerExit::Failed;
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(1);
 
-    int code = kExitOk;
+    ViewerExit code = ViewerExit::Closed;
     try {
         SimulationRunner runner(def);
         runner.set_paused(options.paused);
@@ -562,10 +557,10 @@ int run_viewer(const ViewerOptions& options) {
         glfwSetWindowUserPointer(window, nullptr);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
-        code = kExitBadInput;
+        code = ViewerExit::BadScene;
     } catch (const RenderError& e) {
         std::fprintf(stderr, "buoy view: %s\n", e.what());
-        code = kExitFailure;
+        code = ViewerExit::Failed;
     }
     glfwDestroyWindow(window);
     glfwTerminate();

@@ -5,11 +5,12 @@
 #include <string>
 
 #include "render/fluid_renderer.hpp"
+#include "scene/world_def.hpp"
 
 namespace buoy {
 
 struct ViewerOptions {
-    std::string scene;
+    std::string scene;  // the scene's file, for messages
     int width = 1280, height = 720;
     RenderView view = RenderView::Full;
     std::string capture_dir = "out/view";    // screenshots (S) and recordings (V)
@@ -18,7 +19,14 @@ struct ViewerOptions {
     bool paused = false;
 };
 
-// Returns the process exit status; says in one line when there is no display.
-int run_viewer(const ViewerOptions& options);
+// How the viewer ended.
+enum class ViewerExit {
+    Closed,    // the window was closed (or the screenshot taken)
+    BadScene,  // the scene could not be built (the message is printed)
+    Failed     // no display, no OpenGL 3.3 window, a rendering error (the message is printed)
+};
+
+// Opens the window on the scene `def` and runs it until closed; says in one line what failed.
+ViewerExit run_viewer(const WorldDef& def, const ViewerOptions& options);
 
 }  // namespace buoy

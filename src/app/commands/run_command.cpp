@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands/progress.hpp"
+#include "base/read_file.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
 #include "boundary/tank_motion.hpp"
@@ -19,7 +20,6 @@
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
-#include "io/read_file.hpp"
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"
 #include "scene/scene_error.hpp"
@@ -123,7 +123,7 @@ void write_summary(const std::string& path, World& world, const std::string& sta
             double lowest = double(b.position.y - def.radius);
             if (def.shape != BodyShape::Sphere) {
                 TriangleMesh surface;
-                surface.append(def, b, 0);
+                append_body_surface(surface, def, b, 0);
                 lowest = std::numeric_limits<double>::infinity();
                 for (const glm::vec3& v : surface.vertices) lowest = std::min(lowest, double(v.y));
             }
@@ -339,7 +339,7 @@ int run_command(const RunOptions& options) {
                         {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
                          b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z,
                          b.angular_velocity.x, b.angular_velocity.y, b.angular_velocity.z});
-                    mesh.append(bodies.def(k), b, int32_t(k));
+                    append_body_surface(mesh, bodies.def(k), b, int32_t(k));
                 }
                 body_series->add_frame(world->time(), mesh_to_vtu(mesh));
             }

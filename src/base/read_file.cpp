@@ -1,4 +1,4 @@
-#include "io/read_file.hpp"
+#include "base/read_file.hpp"
 
 #include <fstream>
 #include <sstream>

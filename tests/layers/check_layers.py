@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""Checks Buoy's layering (src/CMakeLists.txt): every folder of src/ belongs to a layer, and a
+file includes project headers of its own folder or of folders below it, never above; the
+folders' include graph has no cycle; the core includes nothing of GL, windows or the command
+line.
+
+Usage: check_layers.py ROOT        checks ROOT/src (and ROOT/include, the public API)
+       check_layers.py --self-test checks that trees with an upward include, a cycle and a GL
+                                   header in the core are refused
+Exit status 0 when the tree is layered, 1 with one line per violation otherwise.
+"""
+import pathlib
+import re
+import sys
+import tempfile
+
+# Bottom to top. A folder's position is its rank; its library is the layer named beside it.
+FOLDERS = [
+    ("base", "core"),
+    ("scene", "core"),
+    ("sph", "core"),  # with its sub-folder sph/simd
+    ("boundary", "core"),
+    ("bodies", "core"),
+    ("sim", "core"),
+    ("buoy", "core"),  # include/buoy: the public API, over the core
+    ("io", "io"),
+    ("render", "render"),
+    ("viewer", "viewer"),
+    ("app", "app"),
+]
+RANK = {name: rank for rank, (name, _) in enumerate(FOLDERS)}
+LAYER = dict(FOLDERS)
+# System headers the core must not include: GL, EGL, windows, the panel, the command line.
+FORBIDDEN_IN_CORE = re.compile(r"#\s*include\s*<(epoxy/|GL/|GLES|EGL/|GLFW/|imgui|backends/imgui|CLI/|X11/)")
+PROJECT_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([A-Za-z_]+)/([^">]+)[">]', re.M)
+SOURCE_SUFFIXES = {".cpp", ".hpp", ".h", ".cc"}
+
+
+def folder_of(path: pathlib.Path, root: pathlib.Path) -> str:
+    rel = path.relative_to(root)
+    return rel.parts[0]
+
+
+def sources(root: pathlib.Path):
+    for base in (root / "src", root / "include"):
+        if not base.is_dir():
+            continue
+        for path in sorted(base.rglob("*")):
+            if path.suffix in SOURCE_SUFFIXES and path.is_file():
+                yield base, path
+
+
+def find_cycles(graph: dict) -> list:
+    """The strongly connected components of more than one folder (Tarjan)."""
+    index, low, on_stack, stack, result = {}, {}, set(), [], []
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                result.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return result
+
+
+def check(root: pathlib.Path) -> list:
+    problems = []
+    graph = {}
+    for base, path in sources(root):
+        folder = folder_of(path, base)
+        where = path.relative_to(root)
+        if folder not in RANK:
+            problems.append(f"{where}: folder '{folder}' is in no layer (add it to {__file__})")
+            continue
+        text = path.read_text(errors="replace")
+        for number, line in enumerate(text.splitlines(), 1):
+            if LAYER[folder] == "core" and FORBIDDEN_IN_CORE.search(line):
+                problems.append(f"{where}:{number}: the core includes {line.strip()}")
+            m = PROJECT_INCLUDE.match(line)
+            if not m or m.group(1) not in RANK:
+                continue
+            target = m.group(1)
+            if target != folder:
+                graph.setdefault(folder, set()).add(target)
+            if RANK[target] > RANK[folder]:
+                problems.append(
+                    f"{where}:{number}: {folder} ({LAYER[folder]}) includes {target}/{m.group(2)}"
+                    f" of the higher {target} ({LAYER[target]})")
+    for cycle in find_cycles(graph):
+        problems.append("folders include each other in a circle: " + " <-> ".join(cycle))
+    return problems
+
+
+def self_test() -> int:
+    cases = {
+        "an upward include": {"src/sph/a.hpp": '#include "sim/world.hpp"\n',
+                              "src/sim/world.hpp": "\n"},
+        "a cycle": {"src/sph/a.hpp": '#include "scene/b.hpp"\n',
+                    "src/scene/b.hpp": '#include "sph/a.hpp"\n'},
+        "GL in the core": {"src/sim/w.cpp": "#include <epoxy/gl.h>\n"},
+        "a folder in no layer": {"src/extra/x.cpp": "\n"},
+    }
+    failed = 0
+    for name, files in cases.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            root = pathlib.Path(tmp)
+            for rel, text in files.items():
+                (root / rel).parent.mkdir(parents=True, exist_ok=True)
+                (root / rel).write_text(text)
+            problems = check(root)
+            if not problems:
+                print(f"self-test: a tree with {name} was not refused")
+                failed += 1
+    with tempfile.TemporaryDirectory() as tmp:
+        root = pathlib.Path(tmp)
+        (root / "src/sim").mkdir(parents=True)
+        (root / "src/sim/w.cpp").write_text('#include "sph/a.hpp"\n#include <vector>\n')
+        if check(root):
+            print("self-test: a layered tree was refused")
+            failed += 1
+    print(f"{len(cases) + 1 - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+def main() -> int:
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    problems = check(pathlib.Path(sys.argv[1]))
+    for p in problems:
+        print(p)
+    if not problems:
+        print("layers: every include goes down a layer or stays in its folder; no cycles")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
