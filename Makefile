@@ -6,10 +6,11 @@ DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev 
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+CORE_BUILD ?= build-core
 SCENE ?= scenes/ball_drop.json
 OUT ?= out/$(basename $(notdir $(SCENE)))
 
-.PHONY: all deps build asan run test test-fast format clean
+.PHONY: all deps build asan core run test test-fast format clean
 
 all: build
 
@@ -24,6 +25,13 @@ asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DBUOY_SANITIZE=ON > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 
+# The core and io alone (no render layer, viewer, app or bench), as a library user builds them:
+# their unit tests, the layer checks and the check that nothing of GL or windows is linked.
+core: deps
+	@cmake -S . -B $(CORE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBUOY_BUILD_RENDER=OFF \
+		-DBUOY_BUILD_VIEWER=OFF -DBUOY_BUILD_APP=OFF -DBUOY_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(CORE_BUILD) -j $(JOBS) --target buoy_unit_tests
+
 # With a display: the real-time viewer. Without one: the headless run, with a video of it.
 run: build
 	@if [ -n "$${DISPLAY:-}$${WAYLAND_DISPLAY:-}" ]; then \
@@ -36,13 +44,15 @@ run: build
 	fi
 
 # The whole suite: Release (everything, validation included), then the unit tests and the
-# command tests again under AddressSanitizer + UBSan so memory errors fail CI.
-test: build asan
+# command tests again under AddressSanitizer + UBSan so memory errors fail CI, then the core
+# and io built without the render layer, the viewer and the app, and their tests.
+test: build asan core
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitize
+	ctest --test-dir $(CORE_BUILD) --output-on-failure -j $(JOBS) -L sanitize
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(CORE_BUILD)

@@ -24,6 +24,24 @@ target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(buoy_unit_tests PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
+# What the core and io link, and what a program on them links: no GL, EGL, X11, GLFW, epoxy or
+# ImGui, read from CMake's link interface of the libraries, the unit tests' link line
+# (Makefile generator) and ldd; and the check refuses such links when it sees them.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/core_io_link_interface.txt CONTENT
+"buoy_core: $<TARGET_PROPERTY:buoy_core,LINK_LIBRARIES>
+buoy_core interface: $<TARGET_PROPERTY:buoy_core,INTERFACE_LINK_LIBRARIES>
+buoy_io: $<TARGET_PROPERTY:buoy_io,LINK_LIBRARIES>
+buoy_io interface: $<TARGET_PROPERTY:buoy_io,INTERFACE_LINK_LIBRARIES>
+")
+add_test(NAME layers.links
+         COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_links.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/core_io_link_interface.txt
+                 ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/buoy_unit_tests.dir/link.txt
+                 $<TARGET_FILE:buoy_unit_tests>)
+add_test(NAME layers.links_self_test
+         COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_links.py --self-test)
+set_tests_properties(layers.links layers.links_self_test PROPERTIES LABELS "layers;sanitize")
+
 # Physics validation against experiment and textbook values: Release only (minutes under ASan).
 if(NOT BUOY_SANITIZE)
   add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp
