@@ -8,7 +8,7 @@
 
 #include "scene/builtin_scenes.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/dfsph_stages.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "sph/wcsph_stages.hpp"
@@ -16,8 +16,8 @@
 namespace buoy {
 namespace {
 
-World& dam_break() {
-    static World world(parse_scene(*builtin_scene_json("seed20k"), "seed20k"));
+Simulation& dam_break() {
+    static Simulation world(parse_scene(*builtin_scene_json("seed20k"), "seed20k"));
     static bool settled = [] {
         for (int i = 0; i < 200; ++i) world.step();  // a moving, partly disordered state
         world.refresh();
@@ -28,7 +28,7 @@ World& dam_break() {
 }
 
 void BM_GridSort(benchmark::State& state) {
-    const World& w = dam_break();
+    const Simulation& w = dam_break();
     const FluidState& f = w.fluid();
     SortPlan plan;
     CellRanges cells;
@@ -46,7 +46,7 @@ void select(const benchmark::State& state) {
 }
 
 void BM_DensityPass(benchmark::State& state) {
-    World& w = dam_break();
+    Simulation& w = dam_break();
     FluidState fluid = w.fluid();  // a copy to write into
     const NeighbourSets sets = w.neighbour_sets();
     select(state);
@@ -59,7 +59,7 @@ void BM_DensityPass(benchmark::State& state) {
 BENCHMARK(BM_DensityPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ForcesPass(benchmark::State& state) {
-    World& w = dam_break();
+    Simulation& w = dam_break();
     FluidState fluid = w.fluid();
     const NeighbourSets sets = w.neighbour_sets();
     select(state);
@@ -73,14 +73,14 @@ void BM_ForcesPass(benchmark::State& state) {
 BENCHMARK(BM_ForcesPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // seed20k under DFSPH, rescaled to about `particles` fluid particles, after 20 steps.
-World& dfsph_dam_break(long particles) {
-    static std::map<long, std::unique_ptr<World>> worlds;
-    std::unique_ptr<World>& w = worlds[particles];
+Simulation& dfsph_dam_break(long particles) {
+    static std::map<long, std::unique_ptr<Simulation>> worlds;
+    std::unique_ptr<Simulation>& w = worlds[particles];
     if (!w) {
         WorldDef def = parse_scene(*builtin_scene_json("seed20k"), "seed20k");
         rescale_to_particles(def, particles);
         switch_solver_method(def, "dfsph");  // as `buoy bench --method dfsph`
-        w = std::make_unique<World>(def);
+        w = std::make_unique<Simulation>(def);
         for (int i = 0; i < 20; ++i) w->step();
         w->refresh();
     }
@@ -94,7 +94,7 @@ World& dfsph_dam_break(long particles) {
 // core's L2 cache, at 20,000 (8 MB) in L3, at 200,000 (88 MB) they stream from memory. Where
 // the time per pair grows with the size, the passes wait for their pairs.
 void BM_DfsphPairPasses(benchmark::State& state) {
-    World& w = dfsph_dam_break(long(state.range(0)));
+    Simulation& w = dfsph_dam_break(long(state.range(0)));
     const NeighbourSets sets = w.neighbour_sets();
     const FluidParams& params = w.params();
     FluidState fluid = w.fluid();

@@ -51,7 +51,7 @@ struct Settled {
 // length the draft is divided by.
 Settled settle(const std::string& json, double bottom_offset, double length,
                double duration = 2.0) {
-    World w = testing::world_from(json);
+    Simulation w = testing::world_from(json);
     Settled out;
     int samples = 0;
     for (double t = 0.025; t <= duration + 1e-9; t += 0.025) {
@@ -189,9 +189,9 @@ TEST(AddedMass, ASinkingBallStartsAtTheAddedMassAcceleration) {
     // Released in still water, a ball first accelerates at g (rho_s - rho_f) / (rho_s +
     // rho_f / 2): the fluid it must push aside adds half the displaced mass (potential flow).
     // Pressure coupling; the water settles around the held ball for 0.5 s first.
-    World w = testing::world_from(tank_with(R"({"name": "ball", "shape": "sphere",
+    Simulation w = testing::world_from(tank_with(R"({"name": "ball", "shape": "sphere",
         "radius": 0.05, "density": 2000, "position": [0.15, 0.1, 0.15], "hold_until": 0.5})",
-                                            "pressure"));
+                                                 "pressure"));
     testing::run_until(w, 0.5);
     const double v0 = w.bodies().state(0).velocity.y;
     // Mean acceleration over 10 to 40 ms after release: past the sound crossing time (R / c

@@ -11,23 +11,23 @@
 #include "scene/mesh_shape.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 namespace {
 
-World world_from(const std::string& json) {
-    return World(parse_scene(json, "bodies-test"));
+Simulation world_from(const std::string& json) {
+    return Simulation(parse_scene(json, "bodies-test"));
 }
 
-void run_until(World& world, double t) {
+void run_until(Simulation& world, double t) {
     while (world.time() < t - 1e-12) world.step(t - world.time());
 }
 
 TEST(Bodies, FreeFallMatchesHalfGTSquared) {
     // No fluid; fixed dt 0.5 ms. Symplectic Euler falls g dt^2 n(n + 1) / 2 after n steps:
     // 1/2 g t^2 (1 + dt / t), 0.06 % long at t = 0.8 s.
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.05, "time_step": {"mode": "fixed", "fixed": 0.0005}},
       "container": {"min": [0, 0, 0], "max": [1, 5, 1]},
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.05, "density": 800,
@@ -53,7 +53,7 @@ TEST(Bodies, FreeFallMatchesHalfGTSquared) {
 }
 
 TEST(Bodies, ABodyRestingOnTheFloorStaysPut) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.05},
       "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.1, "density": 800,
@@ -71,7 +71,7 @@ TEST(Bodies, ABodyRestingOnTheFloorStaysPut) {
 }
 
 TEST(Bodies, AHeldBodyWaitsAndThenFalls) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.05, "time_step": {"mode": "fixed", "fixed": 0.0005}},
       "container": {"min": [0, 0, 0], "max": [1, 2, 1]},
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.05, "density": 800,
@@ -84,7 +84,7 @@ TEST(Bodies, AHeldBodyWaitsAndThenFalls) {
 }
 
 // Total linear momentum of fluid and bodies.
-glm::dvec3 momentum(const World& w) {
+glm::dvec3 momentum(const Simulation& w) {
     const FluidState& f = w.fluid();
     glm::dvec3 p(0.0);
     for (size_t i = 0; i < f.size(); ++i)
@@ -97,7 +97,7 @@ glm::dvec3 momentum(const World& w) {
 // A blob of fluid shot at a ball, gravity off, far from the walls: the ball takes momentum
 // and the total is conserved.
 void check_momentum_exchange(const std::string& method, double tolerance) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0], "speed_of_sound": 20},
       "container": {"min": [0, 0, 0], "max": [2, 2, 2]},
       "fluid": [{"box": {"min": [0.56, 0.9, 0.9], "max": [0.76, 1.1, 1.1]},
@@ -105,7 +105,7 @@ void check_momentum_exchange(const std::string& method, double tolerance) {
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.08, "density": 500,
                   "position": [1.0, 1.02, 1.01]}],
       "coupling": {"method": ")" +
-                         method + R"("}
+                              method + R"("}
     })");
     ASSERT_EQ(w.fluid().size(), 1000u);
     const glm::dvec3 p0 = momentum(w);
@@ -136,14 +136,14 @@ TEST(Bodies, PressureCouplingConservesMomentum) {
 // layer of boundary particles (half a spacing under the surface; a particle squeezed against
 // the floor may touch the surface), and the ball does not pass through the floor.
 void check_no_tunnelling(const std::string& method) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 40, "artificial_viscosity": 0.05},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.12, 0.4]}}],
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.06, "density": 900,
                   "position": [0.2, 0.2, 0.2], "velocity": [0, -4, 0]}],
       "coupling": {"method": ")" +
-                         method + R"("}
+                              method + R"("}
     })");
     const float r = w.def().bodies[0].radius;
     const float layer = r - 0.5f * w.params().spacing;
@@ -180,7 +180,7 @@ TEST(Bodies, AFastBallDoesNotTunnelImpulseCoupling) {
 TEST(Bodies, AFixedBodyStaysAndTheFluidFlowsAroundIt) {
     // The blob of the momentum tests hits a fixed ball: the ball does not move, and the
     // fluid loses forward momentum to it without entering it.
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0], "speed_of_sound": 20},
       "container": {"min": [0, 0, 0], "max": [2, 2, 2]},
       "fluid": [{"box": {"min": [0.56, 0.9, 0.9], "max": [0.76, 1.1, 1.1]},
@@ -207,7 +207,7 @@ TEST(Bodies, AFixedBodyStaysAndTheFluidFlowsAroundIt) {
 // cell faces, as fluid does against a wall: the layer against a face, away from the box's
 // edges and the walls, must sum to rest density.
 TEST(Bodies, FluidAgainstABodyHasItsRestDensityImpulseCoupling) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}}],
@@ -243,7 +243,7 @@ TEST(Bodies, FluidAgainstABodyHasItsRestDensityImpulseCoupling) {
 }
 
 TEST(Bodies, FluidIsNotCreatedInsideABody) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "container": {"min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.4, 0.2, 0.4]}}],
       "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.1, "density": 500,
@@ -344,15 +344,15 @@ void check_mesh_box_like_box(const std::string& method) {
         size_t sampled;
     };
     auto run = [&](const std::string& shape) {
-        World w = world_from(R"({
+        Simulation w = world_from(R"({
           "solver": {"particle_spacing": 0.025, "speed_of_sound": 20, "viscosity": 0.05},
           "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]},
           "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.15, 0.3]}}],
           "bodies": [{"name": "box", )" +
-                             shape + R"(, "density": 600,
+                                  shape + R"(, "density": 600,
                       "position": [0.153, 0.165, 0.153], "hold_until": 0.05}],
           "coupling": {"method": ")" +
-                             method + R"("}
+                                  method + R"("}
         })");
         run_until(w, 0.2);
         const double y0 = w.bodies().state(0).position.y;
@@ -385,7 +385,7 @@ TEST(MeshBodies, AMeshBoxFloatsLikeTheSameBoxImpulseCoupling) {
 TEST(MeshBodies, ATiltedMeshBoxFallsFlatOnTheFloor) {
     // The OBJ box is tilted 30 degrees in its own file, so its principal axes are not the
     // file's axes; dropped on the floor it tips over and lies on its largest face.
-    World w =
+    Simulation w =
         world_from(R"({
       "solver": {"particle_spacing": 0.05},
       "container": {"min": [0, 0, 0], "max": [1, 1, 1]},

@@ -59,7 +59,7 @@ WorldDef scene(const std::string& method) {
 
 // The front: the tip of the surge, the farthest particle plus half a spacing (the fluid's
 // edge); at T = 0 this is exactly a.
-double front_z(const World& world) {
+double front_z(const Simulation& world) {
     float x_max = 0.0f;
     for (float x : world.fluid().x) x_max = std::max(x_max, x);
     return (x_max + 0.5f * world.params().spacing) / kA;
@@ -85,10 +85,10 @@ const Run& run(const std::string& method) {
         for (const auto& p : data.at("height"))
             if (p.time <= 2.5) times.push_back(p.time / std::sqrt(kG / kA));
         std::sort(times.begin(), times.end());
-        World world(scene(method));
+        Simulation world(scene(method));
         std::vector<Sample> out;
         for (double t : times) {
-            testing::run_until(world, t, [&](const World& w) {
+            testing::run_until(world, t, [&](const Simulation& w) {
                 trace.t.push_back(w.time()), trace.z.push_back(front_z(w));
             });
             world.refresh();

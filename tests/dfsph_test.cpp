@@ -62,7 +62,7 @@ struct Settled {
 };
 
 // Settles for 1.5 s, then averages the probes over 0.5 s (every 0.025 s).
-Settled settle(World& world) {
+Settled settle(Simulation& world) {
     testing::run_until(world, 1.5);
     Settled s;
     int samples = 0;
@@ -81,7 +81,7 @@ Settled settle(World& world) {
 }
 
 TEST(Dfsph, StillTankHoldsRestDensityWithLargeSteps) {
-    World world = testing::world_from(tank_json());
+    Simulation world = testing::world_from(tank_json());
     const size_t particles = world.fluid().size();
     ASSERT_EQ(particles, 16u * 16u * 8u);
     const Settled s = settle(world);
@@ -132,7 +132,7 @@ TEST(Dfsph, StillTankAtTightToleranceHoldsBottomPressureAndPeakDensity) {
     json.replace(at, step.size(),
                  R"("time_step": {"max": 0.005},
              "dfsph": {"density_error": 0.0001, "max_iterations": 300}})");
-    World world = testing::world_from(json);
+    Simulation world = testing::world_from(json);
     ASSERT_TRUE(world.def().solver.dfsph.pressure_walls);
     const Settled s = settle(world);
     const double rho0 = 1000.0, g = 9.81;
@@ -166,7 +166,7 @@ TEST(Dfsph, StillWaterDoesNotRing) {
     WorldDef def = load_scene(std::string(BUOY_SOURCE_DIR) + "/tests/scenes/small_bodies.json");
     def.solver.method = "dfsph";
     def.bodies.clear();
-    World w(def);
+    Simulation w(def);
     testing::run_until(w, 2.0);
     double sum_v2 = 0.0;
     const int steps = 300;

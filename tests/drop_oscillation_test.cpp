@@ -55,7 +55,7 @@ struct DropResult {
 // The period from the elongation's crossings of zero, from its first (the box's corners must
 // round off before the drop swings as a whole) over four of Rayleigh's periods.
 DropResult oscillate(double sigma) {
-    World w = testing::world_from(drop_scene(sigma));
+    Simulation w = testing::world_from(drop_scene(sigma));
     // The radius of the particles' volume (the lattice fills a little less than the box).
     const double volume = double(w.fluid().size()) * std::pow(double(w.params().spacing), 3);
     const double radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));

@@ -24,7 +24,7 @@ const char* kTank = R"({
 })";
 
 TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
-    World world = testing::world_from(kTank);
+    Simulation world = testing::world_from(kTank);
     const size_t particles = world.fluid().size();
     ASSERT_EQ(particles, 16u * 16u * 8u);
     const double g = 9.81, rho0 = 1000.0, y_bottom = 0.00625, y_mid = 0.1;

@@ -2,7 +2,7 @@
 // weight to what the floor carries, through the water, with either coupling and either
 // method. The bodies' share is taken out of the fluid's momentum balance in two different ways
 // (pressure coupling: the reaction of the force on them; impulse coupling: their contacts act
-// outside the balance), so this checks both (World::add_container_impulse).
+// outside the balance), so this checks both (Simulation::add_container_impulse).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -26,7 +26,7 @@ void expect_floor_carries_water_and_bodies(const std::string& method, const std:
     def.solver.method = method;
     def.coupling.method =
         coupling == "impulse" ? CouplingMethod::Impulse : CouplingMethod::Pressure;
-    World w(def);
+    Simulation w(def);
     testing::run_until(w, 1.0);
     const glm::dvec3 before = w.stats().container_impulse;
     testing::run_until(w, 1.5);

@@ -6,12 +6,12 @@
 #include <cstdio>
 
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 namespace {
 
-void run_until(World& world, double t) {
+void run_until(Simulation& world, double t) {
     while (world.time() < t - 1e-12) world.step(t - world.time());
 }
 
@@ -21,14 +21,14 @@ void run_until(World& world, double t) {
 // bobbing against g's 9.81 m/s; 0.5 % is asserted.
 TEST(Loads, AStillTanksFloorCarriesTheWatersWeight) {
     for (const char* method : {"wcsph", "dfsph"}) {
-        World w(parse_scene(std::string(R"({
-          "solver": {"method": ")") +
-                                method + R"(", "particle_spacing": 0.025,
+        Simulation w(parse_scene(std::string(R"({
+          "solver": {"method": ")") + method +
+                                     R"(", "particle_spacing": 0.025,
                      "viscosity": 0.5, "speed_of_sound": 20},
           "container": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.1]},
           "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}]
         })",
-                            "loads-test"));
+                                 "loads-test"));
         ASSERT_EQ(w.fluid().size(), 256u);
         run_until(w, 1.0);
         const glm::dvec3 before = w.stats().container_impulse;
@@ -47,13 +47,13 @@ TEST(Loads, AStillTanksFloorCarriesTheWatersWeight) {
 
 // With output.loads false nothing is summed (buoy bench's setting).
 TEST(Loads, OffWhenTheSceneSaysSo) {
-    World w(parse_scene(R"({
+    Simulation w(parse_scene(R"({
       "solver": {"particle_spacing": 0.025},
       "container": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.1]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}],
       "output": {"loads": false}
     })",
-                        "loads-test"));
+                             "loads-test"));
     run_until(w, 0.01);
     EXPECT_EQ(w.stats().container_impulse, glm::dvec3(0.0));
 }

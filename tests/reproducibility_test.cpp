@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 namespace {
@@ -29,7 +29,7 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
         def.solver.method = "dfsph";
         def.solver.time_step_max = 0.003f;
     }
-    World world(def);
+    Simulation world(def);
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
     const FluidState& f = world.fluid();

@@ -6,7 +6,7 @@
 
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 namespace {
@@ -178,7 +178,7 @@ TEST(Scene, EveryShippedSceneLoadsAndBuilds) {
         if (entry.path().extension() != ".json") continue;
         SCOPED_TRACE(entry.path().string());
         const WorldDef def = load_scene(entry.path().string());
-        const World world(def);
+        const Simulation world(def);
         EXPECT_GT(world.fluid().size() + world.bodies().size(), 0u);
         ++scenes;
     }
@@ -198,7 +198,7 @@ TEST(Scene, MissingFileIsAnError) {
 // The message of the SceneError that building the world throws, or "" when it builds.
 std::string world_error_of(const std::string& text) {
     try {
-        World world(parse_scene(text, "bad.json"));
+        Simulation world(parse_scene(text, "bad.json"));
     } catch (const SceneError& e) {
         return e.what();
     }
@@ -243,7 +243,7 @@ TEST(Scene, TooManyParticlesForMemoryIsRefusedBeforeAllocating) {
         minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 0.0001}, \"container\""),
         "huge.json");
     try {
-        World world(w);
+        Simulation world(w);
         FAIL() << "built a world of " << world.fluid().size() << " particles";
     } catch (const SceneError& e) {
         const std::string msg = e.what();

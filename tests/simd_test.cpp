@@ -10,7 +10,7 @@
 
 #include "bodies/pressure_coupling.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -25,15 +25,15 @@ struct SimdGuard {
 
 // A world in motion with every term on: surface tension (unless told otherwise), artificial
 // viscosity, no-slip walls and bodies, a ball and a box; stepped with the scalar reference.
-World moving_world(KernelPair pair, const std::string& scene = "small_bodies.json", int steps = 60,
-                   float surface_tension = 0.0728f) {
+Simulation moving_world(KernelPair pair, const std::string& scene = "small_bodies.json",
+                        int steps = 60, float surface_tension = 0.0728f) {
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
     def.solver.kernel = pair;
     def.solver.surface_tension = surface_tension;
     def.solver.viscosity = 0.01f;
     def.container.slip = Slip::NoSlip;
     def.coupling.slip = Slip::NoSlip;
-    World world(def);
+    Simulation world(def);
     set_simd_mode(SimdMode::Scalar);
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
@@ -72,7 +72,7 @@ struct Outputs {
 // Density, boundary densities and accelerations of the world's current state; the
 // accelerations are computed from the reference's densities and pressures (given) so that
 // each stage is compared on the same input.
-Outputs evaluate(const World& world, const FluidParams& params, const Outputs* reference) {
+Outputs evaluate(const Simulation& world, const FluidParams& params, const Outputs* reference) {
     Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles};
     const NeighbourSets sets = world.neighbour_sets();
     // As the world's step computes them (the SIMD path: the fluid-wall and fluid-body pairs
@@ -93,7 +93,7 @@ Outputs evaluate(const World& world, const FluidParams& params, const Outputs* r
     return out;
 }
 
-void expect_every_target_agrees(const World& world) {
+void expect_every_target_agrees(const Simulation& world) {
     SimdGuard guard;
     const FluidParams& params = world.params();
     set_simd_mode(SimdMode::Scalar);
@@ -120,7 +120,7 @@ void expect_every_target_agrees(const World& world) {
 }
 
 TEST(Simd, EveryTargetAgreesWithScalarCubic) {
-    const World world = moving_world(KernelPair::Cubic);
+    const Simulation world = moving_world(KernelPair::Cubic);
     ASSERT_GT(world.fluid().size(), 1000u);
     ASSERT_GT(world.bodies().particles().size(), 40u);
     expect_every_target_agrees(world);
@@ -136,7 +136,7 @@ TEST(Simd, EveryTargetAgreesWithScalarSpikyAndPoly6Spiky) {
 // Without surface tension the force sums take groups of up to 4 particles of a cell (2 with
 // it, for the 7 sums each): both group sizes agree with the scalar loops.
 TEST(Simd, EveryTargetAgreesWithScalarWithoutSurfaceTension) {
-    const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
+    const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
     ASSERT_EQ(world.params().surface_tension, 0.0f);
     expect_every_target_agrees(world);
 }
@@ -147,7 +147,7 @@ TEST(Simd, SetsSmallerThanAVectorAgree) {
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
     def.fluid[0].box.max = def.fluid[0].box.min + glm::vec3(0.04f, 0.04f, 0.04f);  // 2 x 2 x 2
     def.emitters.clear();
-    World world(def);
+    Simulation world(def);
     set_simd_mode(SimdMode::Scalar);
     for (int i = 0; i < 20; ++i) world.step();
     world.refresh();
@@ -160,7 +160,7 @@ TEST(Simd, SetsSmallerThanAVectorAgree) {
 // reference.
 TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     SimdGuard guard;
-    const World world = moving_world(KernelPair::Cubic);
+    const Simulation world = moving_world(KernelPair::Cubic);
     const NeighbourSets sets = world.neighbour_sets();
     const FluidParams& params = world.params();
     DfsphDef one_iteration;
@@ -251,7 +251,7 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
 // Gravity is left out so that the field compared is the viscous one alone.
 TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
     SimdGuard guard;
-    const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
+    const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
     const NeighbourSets sets = world.neighbour_sets();
     FluidParams params = world.params();
     params.gravity = {0.0f, 0.0f, 0.0f};
@@ -298,7 +298,7 @@ TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
 // in another order: float rounding of about 30 terms, within 1e-6 of rho.
 TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
     SimdGuard guard;
-    const World world = moving_world(KernelPair::Cubic);
+    const Simulation world = moving_world(KernelPair::Cubic);
     const NeighbourSets sets = world.neighbour_sets();
     std::vector<std::string> paths = {"scalar"};
     for (int64_t target : simd_targets()) paths.push_back(simd_target_name(target));
@@ -332,7 +332,7 @@ TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
     SimdGuard guard;
     for (const float tension : {0.0f, 0.0728f}) {
         SCOPED_TRACE(tension);
-        const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
+        const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
         const FluidParams& params = world.params();
         for (int64_t target : simd_targets()) {
             const std::string name = simd_target_name(target);
@@ -369,7 +369,7 @@ TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
     }
     set_simd_mode(SimdMode::Auto);
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
-    World world(def);
+    Simulation world(def);
     world.refresh();
     EXPECT_TRUE(world.visit_log().valid);
     world.step();
@@ -388,7 +388,7 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
     SimdGuard guard;
     for (const float tension : {0.0f, 0.0728f}) {
         SCOPED_TRACE(tension);
-        const World world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
+        const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
         const NeighbourSets sets = world.neighbour_sets();
         std::vector<float> fx, fy, fz;
         body_particle_forces(sets, world.params(), world.fluid(), fx, fy, fz);

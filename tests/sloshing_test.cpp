@@ -52,7 +52,7 @@ double mean_x(const FluidState& f) {
 
 // The free sloshing after the shaking, from t = 1 s (the shaking ends at 0.83 s) to 4 s.
 testing::Oscillation free_sloshing(const std::string& method) {
-    World world = testing::world_from(tank_scene(method));
+    Simulation world = testing::world_from(tank_scene(method));
     testing::run_until(world, 1.0);
     std::vector<double> t, x;
     for (int i = 0; i <= 300; ++i) {

@@ -17,10 +17,10 @@ namespace {
 // sphere: its corners, at sqrt(3) L / 2 from the centre, retract. Without tension it stays a
 // cube.
 double corner_distance_after(double sigma, double t) {
-    World w = testing::world_from(R"({
+    Simulation w = testing::world_from(R"({
       "solver": {"particle_spacing": 0.004, "speed_of_sound": 10, "viscosity": 0.05,
                  "gravity": [0, 0, 0], "surface_tension": )" +
-                                  std::to_string(sigma) + R"(},
+                                       std::to_string(sigma) + R"(},
       "container": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1]},
       "fluid": [{"box": {"min": [0.03, 0.03, 0.03], "max": [0.07, 0.07, 0.07]}}]})");
     // The particles of the cube's 8 corner regions (initially beyond 0.8 of the corner

@@ -9,7 +9,7 @@
 
 #include "boundary/tank_motion.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 namespace {
@@ -81,7 +81,7 @@ TEST(TankMotion, EffectiveGravityIsGravityLessTheTanksAcceleration) {
 // bounded by dt times the tank's speed over 2 (0.16 mm) and asserted within 0.3 mm.
 TEST(TankMotion, AFreeBodyStaysStillInTheWorldWhileTheTankShakes) {
     const double dt = 0.0005;
-    World w(parse_scene(R"({
+    Simulation w(parse_scene(R"({
       "solver": {"particle_spacing": 0.05, "time_step": {"mode": "fixed", "fixed": 0.0005}},
       "container": {"min": [0, 0, 0], "max": [1, 8, 1],
                     "motion": {"axis": [0.6, 0.8, 0], "amplitude": 0.05, "frequency": 2,
@@ -91,7 +91,7 @@ TEST(TankMotion, AFreeBodyStaysStillInTheWorldWhileTheTankShakes) {
                  {"name": "crate", "shape": "box", "size": [0.1, 0.2, 0.1], "density": 300,
                   "position": [0.25, 7.0, 0.25]}]
     })",
-                        "tank-test"));
+                             "tank-test"));
     const TankMotionDef& m = *w.def().container.motion;
     double worst = 0.0;
     // Up to 1.15 s: the crate reaches the floor at about 1.19 s.

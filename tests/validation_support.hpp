@@ -7,25 +7,25 @@
 #include <vector>
 
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy::testing {
 
-inline World world_from(const std::string& json) {
-    return World(parse_scene(json, "test-scene"));
+inline Simulation world_from(const std::string& json) {
+    return Simulation(parse_scene(json, "test-scene"));
 }
 
 // Advances to time t in steps no longer than the solver chooses, calling after_step(world)
 // after each.
 template <class AfterStep>
-void run_until(World& world, double t, AfterStep&& after_step) {
+void run_until(Simulation& world, double t, AfterStep&& after_step) {
     while (world.time() < t - 1e-12) {
         world.step(t - world.time());
         after_step(world);
     }
 }
-inline void run_until(World& world, double t) {
-    run_until(world, t, [](const World&) {});
+inline void run_until(Simulation& world, double t) {
+    run_until(world, t, [](const Simulation&) {});
 }
 
 // The mean position of the fluid's particles.

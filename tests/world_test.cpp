@@ -1,4 +1,4 @@
-// World behaviour: emitters, particles leaving the domain, obstacles, wall slip.
+// Simulation behaviour: emitters, particles leaving the domain, obstacles, wall slip.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,24 +7,24 @@
 
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/time_step.hpp"
 
 namespace buoy {
 namespace {
 
-World world_from(const std::string& json) {
-    return World(parse_scene(json, "world-test"));
+Simulation world_from(const std::string& json) {
+    return Simulation(parse_scene(json, "world-test"));
 }
 
-void run_until(World& world, double t) {
+void run_until(Simulation& world, double t) {
     while (world.time() < t - 1e-12) world.step(t - world.time());
 }
 
 // A nozzle of radius 0.03 at spacing 0.02 is a disc of 9 lattice points; at 1 m/s it releases
 // a layer every 0.02 s, and stops exactly at its budget.
 TEST(Emitter, PoursAtItsRateAndStopsAtTheBudget) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 20, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
       "emitters": [{"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "radius": 0.03,
@@ -45,7 +45,7 @@ TEST(Emitter, PoursAtItsRateAndStopsAtTheBudget) {
 
 TEST(Emitter, AGivenRateSpacesTheLayers) {
     // Full rate: 9 particles per 0.02 s = 450/s. Asked for 150/s: a layer every 0.06 s.
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 20, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
       "emitters": [{"position": [0.2, 0.5, 0.2], "radius": 0.03, "speed": 1.0, "rate": 150,
@@ -54,7 +54,7 @@ TEST(Emitter, AGivenRateSpacesTheLayers) {
     EXPECT_GE(w.fluid().size(), 45u);  // 5 layers in 0.3 s
     EXPECT_LE(w.fluid().size(), 54u);
     try {
-        World too_fast = world_from(R"({
+        Simulation too_fast = world_from(R"({
           "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
           "emitters": [{"position": [0.2, 0.5, 0.2], "radius": 0.03, "speed": 1.0, "rate": 5000}]})");
         FAIL() << "accepted a rate above the nozzle's";
@@ -69,7 +69,7 @@ TEST(Emitter, AGivenRateSpacesTheLayers) {
 // The viewer's "pour": the scene's emitter starts now (not at its own later start) and pours
 // the extra particles too; two pours are one stream, so no particle lands on top of another.
 TEST(Emitter, PouringExtendsTheFirstEmitterAndNeverStacksParticles) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 20, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
       "emitters": [{"position": [0.2, 0.5, 0.2], "radius": 0.03, "speed": 1.0, "start": 5.0,
@@ -88,7 +88,7 @@ TEST(Emitter, PouringExtendsTheFirstEmitterAndNeverStacksParticles) {
             ASSERT_GT(dx * dx + dy * dy + dz * dz, 0.25f * 0.02f * 0.02f) << i << " and " << j;
         }
     // With no emitter in the scene, the nozzle given is used.
-    World empty = world_from(R"({"solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0]},
+    Simulation empty = world_from(R"({"solver": {"particle_spacing": 0.02, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.04, 0.04, 0.04]}}]})");
     const size_t block = empty.fluid().size();
@@ -103,7 +103,7 @@ TEST(Emitter, PouringExtendsTheFirstEmitterAndNeverStacksParticles) {
 // Fluid thrown out of an open tank, far above its walls, leaves the domain: it is removed and
 // counted, never indexed out of bounds.
 TEST(Domain, ParticlesLeavingAnOpenTopAreRemovedAndCounted) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 20, "gravity": [0, 0, 0]},
       "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3], "open_top": true},
       "fluid": [{"box": {"min": [0.1, 0.2, 0.1], "max": [0.2, 0.26, 0.2]}, "velocity": [0, 6, 0]}]})");
@@ -116,7 +116,7 @@ TEST(Domain, ParticlesLeavingAnOpenTopAreRemovedAndCounted) {
 }
 
 TEST(Obstacle, NoFluidIsCreatedInsideOrEntersIt) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.02, "speed_of_sound": 30, "artificial_viscosity": 0.05},
       "container": {"min": [0, 0, 0], "max": [0.6, 0.5, 0.2]},
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.2]}}],
@@ -138,10 +138,10 @@ TEST(Obstacle, NoFluidIsCreatedInsideOrEntersIt) {
 
 // A thin sheet sliding along the floor: the no-slip floor brakes it, the free-slip one does not.
 double mean_speed_after_sliding(const std::string& slip) {
-    World w = world_from(R"({
+    Simulation w = world_from(R"({
       "solver": {"particle_spacing": 0.01, "speed_of_sound": 20, "viscosity": 0.2},
       "container": {"min": [0, 0, 0], "max": [0.6, 0.2, 0.1], "slip": ")" +
-                         slip + R"("},
+                              slip + R"("},
       "fluid": [{"box": {"min": [0.1, 0, 0], "max": [0.3, 0.03, 0.1]}, "velocity": [1, 0, 0]}]})");
     run_until(w, 0.05);
     double sum = 0;
@@ -185,7 +185,7 @@ TEST(TimeStep, ConstantsThatForceTinyStepsAreNamedInAWarning) {
         std::string scene = text;
         scene.replace(scene.find("SOUND"), 5, sound);
         const WorldDef def = parse_scene(scene, "tiny.json");
-        const World world(def);
+        const Simulation world(def);
         return tiny_time_step_warning(def.solver, world.params());
     };
     EXPECT_EQ(warning_for("30"), "");

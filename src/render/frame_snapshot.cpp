@@ -4,11 +4,11 @@
 
 #include "bodies/body_surface.hpp"
 #include "boundary/tank_motion.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 
-void capture_snapshot(const World& world, FrameSnapshot& out) {
+void capture_snapshot(const Simulation& world, FrameSnapshot& out) {
     const FluidState& f = world.fluid();
     const size_t n = f.size();
     out.particles.resize(n * FrameSnapshot::kFloatsPerParticle);

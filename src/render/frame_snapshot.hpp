@@ -10,7 +10,7 @@
 
 namespace buoy {
 
-class World;
+class Simulation;
 
 struct FrameSnapshot {
     // Per particle, interleaved for the vertex buffer: x, y, z, speed, density, pressure.
@@ -36,6 +36,6 @@ struct FrameSnapshot {
 };
 
 // Copies the world's current state into `out`, reusing its memory.
-void capture_snapshot(const World& world, FrameSnapshot& out);
+void capture_snapshot(const Simulation& world, FrameSnapshot& out);
 
 }  // namespace buoy

@@ -36,7 +36,7 @@ OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb
     remove_frame_files(options.target, "frame_", ".png");
 }
 
-void OffscreenRecorder::record(const World& world) {
+void OffscreenRecorder::record(const Simulation& world) {
     const auto start = std::chrono::steady_clock::now();
     capture_snapshot(world, snapshot_);
     renderer_.upload(snapshot_);

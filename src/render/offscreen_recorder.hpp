@@ -16,7 +16,7 @@
 
 namespace buoy {
 
-class World;
+class Simulation;
 
 struct RecordingOptions {
     std::string target;  // a folder for PNG frames, or a file ending in .mp4
@@ -34,7 +34,7 @@ class OffscreenRecorder {
     // std::runtime_error (no ffmpeg, a folder that cannot be made).
     OffscreenRecorder(const RecordingOptions& options, const Aabb& container, double fps);
     // Renders the world's current state as the next frame.
-    void record(const World& world);
+    void record(const Simulation& world);
     // Finishes the video (PNG frames are complete as they are written).
     void finish();
     int frames() const { return frames_; }

@@ -11,7 +11,7 @@
 
 namespace buoy {
 
-RenderTiming time_rendering(const World& world, int width, int height, int frames) {
+RenderTiming time_rendering(const Simulation& world, int width, int height, int frames) {
     HeadlessContext context;
     FluidRenderer renderer;
     OffscreenTarget target(width, height);

@@ -7,7 +7,7 @@
 
 namespace buoy {
 
-class World;
+class Simulation;
 
 struct RenderTiming {
     std::string renderer;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
@@ -15,6 +15,6 @@ struct RenderTiming {
 };
 
 // Throws RenderError when no offscreen context can be made.
-RenderTiming time_rendering(const World& world, int width, int height, int frames);
+RenderTiming time_rendering(const Simulation& world, int width, int height, int frames);
 
 }  // namespace buoy

@@ -1,6 +1,6 @@
 #pragma once
 // Plain description of a simulation, as read from a scene file (docs/scene-format.md).
-// Units are SI, y is up. Nothing here allocates particles; sim/world.cpp builds from it.
+// Units are SI, y is up. Nothing here allocates particles; sim/simulation.cpp builds from it.
 #include <cmath>
 #include <limits>
 #include <memory>

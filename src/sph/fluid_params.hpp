@@ -1,5 +1,5 @@
 #pragma once
-// Constants of one fluid, derived once from the scene's SolverDef (sim/world.cpp).
+// Constants of one fluid, derived once from the scene's SolverDef (sim/simulation.cpp).
 #include <glm/vec3.hpp>
 
 #include "scene/world_def.hpp"

@@ -18,7 +18,7 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
     g.inv_cell_z = float(g.z_split) / support;
     const glm::vec3 extent = hi - lo;
     // Counts beyond an int (a container of 1e38 m) are clamped, not converted (undefined):
-    // check_size in sim/world.cpp then refuses the grid by its number of cells. NaN too.
+    // check_size in sim/simulation.cpp then refuses the grid by its number of cells. NaN too.
     auto cells_along = [](float n) {
         return n < 2.0e9f ? std::max(1, int(std::ceil(n))) : std::numeric_limits<int>::max();
     };

@@ -21,7 +21,7 @@ void for_each_bound(const SolverDef& solver, const FluidParams& params, const Mo
     // (Bender & Koschier 2017, sec. 5).
     const float signal =
         solver.is_dfsph() ? motion.max_speed : params.speed_of_sound + motion.max_speed;
-    // A scene without the key gets 10 x its expected top speed (sim/world.cpp), which gravity,
+    // A scene without the key gets 10 x its expected top speed (sim/simulation.cpp), which gravity,
     // the blocks' heights and the nozzles' speeds set: the message must not blame a key the
     // scene does not have.
     const char* sound_key =

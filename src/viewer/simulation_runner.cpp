@@ -11,7 +11,7 @@
 #include "boundary/tank_motion.hpp"
 #include "render/frame_snapshot.hpp"
 #include "scene/scene_error.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/time_step.hpp"
 
 namespace buoy {
@@ -30,7 +30,7 @@ constexpr long kPourBudget = 1000;
 
 SimulationRunner::SimulationRunner(const WorldDef& def)
     : def_(def),
-      world_(std::make_unique<World>(def)),
+      world_(std::make_unique<Simulation>(def)),
       back_(std::make_unique<FrameSnapshot>()),
       middle_(std::make_unique<FrameSnapshot>()) {
     settings_ = {world_->params().viscosity, world_->params().surface_tension,
@@ -175,7 +175,7 @@ void SimulationRunner::publish() {
 }
 
 void SimulationRunner::rebuild() {
-    world_ = std::make_unique<World>(def_);
+    world_ = std::make_unique<Simulation>(def_);
     world_->set_viscosity(settings_.viscosity);
     world_->set_surface_tension(settings_.surface_tension);
     world_->set_max_time_step(settings_.max_time_step);

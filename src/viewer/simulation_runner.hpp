@@ -1,5 +1,5 @@
 #pragma once
-// The viewer's solver thread: owns the World, steps it in real time when it can (as fast as
+// The viewer's solver thread: owns the Simulation, steps it in real time when it can (as fast as
 // it can otherwise), applies the controls between steps and publishes snapshots through a
 // triple buffer, so that drawing never waits for a step and a step never waits for drawing.
 #include <atomic>
@@ -16,7 +16,7 @@
 
 namespace buoy {
 
-class World;
+class Simulation;
 
 // The parameters the panel's sliders change, live.
 struct LiveSettings {
@@ -82,7 +82,7 @@ class SimulationRunner {
 
     WorldDef def_;
     std::string start_warning_;
-    std::unique_ptr<World> world_;
+    std::unique_ptr<Simulation> world_;
     std::thread thread_;
     std::atomic<bool> stop_{false}, paused_{false};
 

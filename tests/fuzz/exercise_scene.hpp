@@ -13,7 +13,7 @@
 #include "io/vtk_writer.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy::fuzz {
 
@@ -41,14 +41,14 @@ inline int exercise_scene(const std::string& text, const std::string& file, doub
         if (!(r * r <= max_sites)) return 1;  // its surface samples
     }
     try {
-        World world(def);
+        Simulation world(def);
         for (int k = 0; k < steps; ++k) world.step(1e-3);
         (void)world.probe_values();
         (void)fluid_to_vtu(world.fluid());
         if (check_resume) {
             // What --resume does: a world built anew from the saved state must take the same
             // next step, bit for bit (without bodies: Bullet's contact caches are not saved).
-            World resumed(def);
+            Simulation resumed(def);
             resumed.restore_state(world.save_state());
             world.step(1e-3);
             resumed.step(1e-3);

@@ -21,7 +21,7 @@
 #include "scene/builtin_scenes.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -45,7 +45,7 @@ double median(std::vector<double> v) {
 struct TimedRun {
     SimdMode mode;
     int threads;
-    std::optional<World> world;
+    std::optional<Simulation> world;
     RunStatistics before;
     double time_before = 0.0;
     std::vector<double> rates;
@@ -141,7 +141,7 @@ int bench_command(const BenchOptions& o) {
     }
     Progress progress(style, total_steps, Progress::Unit::Steps);
     long steps_done = 0;
-    auto counted = [&](const World& w) {
+    auto counted = [&](const Simulation& w) {
         ++steps_done;
         progress.update(double(steps_done), steps_done, w.fluid().size());
     };
@@ -163,7 +163,7 @@ int bench_command(const BenchOptions& o) {
         const double compute_after = check_cores ? parallel_compute_ratio(threads) : 1.0;
         const double handoff_after = check_cores ? cache_line_handoff_ns() : 0.0;
         run.use();
-        std::optional<World>& world = run.world;
+        std::optional<Simulation>& world = run.world;
         const std::vector<double>& rates = run.rates;
         const RunStatistics& before = run.before;
         const double time_before = run.time_before;

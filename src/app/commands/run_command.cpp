@@ -24,7 +24,7 @@
 #include "render/render_error.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "sph/time_step.hpp"
 
@@ -53,7 +53,7 @@ std::string default_out_dir(const std::string& scene) {
     return "out/" + std::filesystem::path(scene).stem().string();
 }
 
-void write_summary(const std::string& path, World& world, const std::string& status,
+void write_summary(const std::string& path, Simulation& world, const std::string& status,
                    const std::string& message, double wall_seconds, size_t frames, int threads,
                    std::optional<double> resumed_at) {
     const RunStatistics& s = world.stats();
@@ -143,7 +143,7 @@ void write_summary(const std::string& path, World& world, const std::string& sta
 // be (exit 2): none there, not a checkpoint, written for another scene, or already at the end.
 std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
                                                     const std::string& scene, uint64_t fingerprint,
-                                                    const WorldDef& def, World& world) {
+                                                    const WorldDef& def, Simulation& world) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         std::fprintf(stderr,
@@ -203,7 +203,7 @@ int run_command(const RunOptions& options) {
     if (options.threads > 0) omp_set_num_threads(options.threads);
     const int threads = omp_get_max_threads();
 
-    std::optional<World> world;
+    std::optional<Simulation> world;
     try {
         world.emplace(def);
     } catch (const SceneError& e) {

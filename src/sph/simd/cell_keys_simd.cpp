@@ -21,7 +21,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // GridGeometry::key_of without branches: the coordinates are clamped into the grid before
 // the conversion (NaN to 0), and a mask of the points inside (NaN fails every comparison)
 // turns the others' keys into kOutsideKey, all ones. Keys fit an int: the grid has fewer than
-// 2^31 cells (check_size in sim/world.cpp). The lanes that do not fill a vector take the same
+// 2^31 cells (check_size in sim/simulation.cpp). The lanes that do not fill a vector take the same
 // steps one at a time.
 KeySpan AssignCellKeys(const GridGeometry& grid, const float* HWY_RESTRICT x,
                        const float* HWY_RESTRICT y, const float* HWY_RESTRICT z, size_t begin,

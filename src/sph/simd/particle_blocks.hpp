@@ -50,7 +50,7 @@ ColumnPass<Column> column_pass(const CellRanges& cells, int phases, Column&& col
 
 // The most entries (a pass's x-column each) a schedule may have: PhaseClaims packs each end of
 // a phase's range into 28 bits. 4 passes of 2^26 x-columns: a grid that long holds more wall
-// particles than check_size in sim/world.cpp lets a scene have (2e9; 24 or more per x-slice).
+// particles than check_size in sim/simulation.cpp lets a scene have (2e9; 24 or more per x-slice).
 constexpr size_t kMaxScheduleEntries = size_t(1) << 28;
 
 // The columns of a schedule's passes in order (pass 0's phase 0, its phase 1, ..., then pass

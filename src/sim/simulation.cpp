@@ -1,4 +1,4 @@
-#include "sim/world.hpp"
+#include "sim/simulation.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -196,7 +196,7 @@ float lattice_particle_mass(float spacing, float rest_density, const KernelConst
     return float(double(rest_density) / sum);
 }
 
-World::World(const WorldDef& def) : def_(def) {
+Simulation::Simulation(const WorldDef& def) : def_(def) {
     const SolverDef& sd = def.solver;
     const float s = sd.particle_spacing;
     const float h = sd.support_factor * s;
@@ -302,7 +302,7 @@ World::World(const WorldDef& def) : def_(def) {
     }
 }
 
-void World::pour(const EmitterDef& nozzle, long particles) {
+void Simulation::pour(const EmitterDef& nozzle, long particles) {
     if (emitters_.empty()) {
         EmitterDef e = nozzle;
         e.max_particles = 0;
@@ -311,16 +311,16 @@ void World::pour(const EmitterDef& nozzle, long particles) {
     emitters_.front().extend(particles, time_);
 }
 
-void World::drop_body(size_t body, glm::vec3 position) {
+void Simulation::drop_body(size_t body, glm::vec3 position) {
     bodies_->teleport(body, position, time_);
     mark_stale();
 }
 
-void World::shake_tank(const TankMotionDef& motion) {
+void Simulation::shake_tank(const TankMotionDef& motion) {
     def_.container.motion = motion;
 }
 
-void World::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change) {
+void Simulation::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change) {
     const size_t n = fluid_.size();
     const float inv_radius = 1.0f / radius;
 #pragma omp parallel for schedule(static)
@@ -335,13 +335,13 @@ void World::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change
     }
 }
 
-long World::emitted_particles() const {
+long Simulation::emitted_particles() const {
     long n = 0;
     for (const auto& e : emitters_) n += e.emitted();
     return n;
 }
 
-NeighbourSets World::neighbour_sets() const {
+NeighbourSets Simulation::neighbour_sets() const {
     NeighbourSets sets{grid_,
                        fluid_cells_,
                        boundary_,
@@ -360,7 +360,7 @@ NeighbourSets World::neighbour_sets() const {
     return sets;
 }
 
-void World::sort_fluid() {
+void Simulation::sort_fluid() {
     plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_);
     const auto& order = plan_.new_to_old;
     gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
@@ -391,12 +391,12 @@ void World::sort_fluid() {
 
 // The particles moved (or came, went, were replaced): density and pressure are to be redone,
 // and the density pass's record of the pair walk (PairVisitLog) no longer holds.
-void World::mark_stale() {
+void Simulation::mark_stale() {
     fresh_ = false;
     visit_log_.valid = false;
 }
 
-void World::update_density_and_pressure() {
+void Simulation::update_density_and_pressure() {
     StageSeconds& t = stats_.stage_seconds;
     StageClock clock;
     sort_fluid();
@@ -431,17 +431,17 @@ void World::update_density_and_pressure() {
 }
 
 // Impulse coupling: the bodies' share of the density next to them (body_density_share.hpp).
-DensityStats World::add_body_density_share(const DensityStats& fluid_and_walls) {
+DensityStats Simulation::add_body_density_share(const DensityStats& fluid_and_walls) {
     if (!bodies_->shares_density()) return fluid_and_walls;
     bodies_->add_density_share(params_, fluid_);
     return density_stats(params_, fluid_);
 }
 
-void World::refresh() {
+void Simulation::refresh() {
     if (!fresh_) update_density_and_pressure();
 }
 
-void World::throw_if_diverged(const MotionStats& motion) const {
+void Simulation::throw_if_diverged(const MotionStats& motion) const {
     if (motion.finite && motion.max_speed <= kBlowUpSpeedFactor * params_.speed_of_sound) return;
     const SolverDef& sd = def_.solver;
     char what[128];
@@ -477,7 +477,7 @@ void World::throw_if_diverged(const MotionStats& motion) const {
     throw SimulationBlowUp(msg);
 }
 
-void World::step(double dt_limit) {
+void Simulation::step(double dt_limit) {
     // A shaken tank: the step's accelerations in the tank's frame (boundary/tank_motion.hpp),
     // taken at the step's start like every force of the explicit step.
     if (def_.container.motion) {
@@ -492,7 +492,7 @@ void World::step(double dt_limit) {
 
 // Müller et al. 2003 / Becker & Teschner 2007: forces from the equation of state, symplectic
 // Euler.
-void World::step_wcsph(double dt_limit) {
+void Simulation::step_wcsph(double dt_limit) {
     refresh();
     start_load_balance();
     StageClock clock;
@@ -515,7 +515,7 @@ void World::step_wcsph(double dt_limit) {
 // Bender & Koschier 2017, Algorithm 2: the divergence-free solve of the velocities (at the
 // start of the step here, after the neighbour search), the non-pressure forces, the time
 // step, the constant-density solve of the predicted velocities, then the positions.
-void World::step_dfsph(double dt_limit) {
+void Simulation::step_dfsph(double dt_limit) {
     // A limit of almost nothing is the rounding of earlier steps' float dt against the target
     // time: arrive there without a step (a density solve within it would have to remove the
     // present density error in no time).
@@ -562,7 +562,7 @@ void World::step_dfsph(double dt_limit) {
 // p = kappa rho^2 from the kappa the solvers applied this step; the boundary particles get
 // rho0 and zero pressure, so that the pressure coupling's term, p_i / rho_i^2 + p_b / rho_b^2,
 // is kappa_i: the bodies feel the opposite of the boundary impulses.
-void World::set_dfsph_pressures() {
+void Simulation::set_dfsph_pressures() {
     for (size_t i = 0; i < fluid_.size(); ++i)
         fluid_.pressure[i] = dfsph_.applied[i] * fluid_.density[i] * fluid_.density[i];
     for (BoundaryParticles* b : {&boundary_, &bodies_->particles_to_update()}) {
@@ -573,7 +573,7 @@ void World::set_dfsph_pressures() {
 
 // What both methods do after the fluid has moved: the safety net, the emitters, the bodies,
 // the clock.
-void World::finish_step(float dt) {
+void Simulation::finish_step(float dt) {
     StageClock clock;
     stats_.wall_corrections +=
         keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
@@ -591,7 +591,7 @@ void World::finish_step(float dt) {
     mark_stale();
 }
 
-glm::dvec3 World::fluid_momentum() const {
+glm::dvec3 Simulation::fluid_momentum() const {
     const FluidState& f = fluid_;
     const size_t n = f.size();
     const double m = f.mass;
@@ -600,7 +600,7 @@ glm::dvec3 World::fluid_momentum() const {
             m * deterministic_sum(n, [&](size_t i) { return double(f.vz[i]); })};
 }
 
-void World::start_load_balance() {
+void Simulation::start_load_balance() {
     if (def_.output.loads) momentum_at_step_start_ = fluid_momentum();
 }
 
@@ -610,7 +610,7 @@ void World::start_load_balance() {
 // opposite to them. The bodies' share is the reaction of the force pressure coupling puts on
 // them; impulse coupling's contacts act after this balance (RigidBodies::advance), so they
 // are not in it. g is the step's (in a shaken tank, the tank frame's g - a).
-void World::add_container_impulse(float dt) {
+void Simulation::add_container_impulse(float dt) {
     if (!def_.output.loads) return;
     const double mass = double(fluid_.mass) * double(fluid_.size());
     glm::dvec3 on_fluid_by_bodies(0.0);
@@ -622,7 +622,7 @@ void World::add_container_impulse(float dt) {
     stats_.container_impulse -= on_fluid_by_walls;
 }
 
-std::string World::save_state() const {
+std::string Simulation::save_state() const {
     StateWriter out;
     out.value(time_), out.value(last_dt_), out.value(stats_),
         out.value(uint64_t(initial_particles_));
@@ -637,7 +637,7 @@ std::string World::save_state() const {
     return out.bytes();
 }
 
-void World::restore_state(const std::string& bytes) {
+void Simulation::restore_state(const std::string& bytes) {
     StateReader in(bytes);
     in.value(time_), in.value(last_dt_), in.value(stats_);
     initial_particles_ = size_t(in.value<uint64_t>());
@@ -673,7 +673,7 @@ void World::restore_state(const std::string& bytes) {
     stats_ = saved;
 }
 
-std::vector<double> World::probe_values() {
+std::vector<double> Simulation::probe_values() {
     refresh();
     std::vector<double> values;
     for (const ProbeDef& p : def_.probes) {
@@ -686,7 +686,7 @@ std::vector<double> World::probe_values() {
     return values;
 }
 
-double World::surface_height_at(float x, float z) {
+double Simulation::surface_height_at(float x, float z) {
     refresh();
     const Aabb& tank = def_.container.box;
     const float top = def_.container.open_top ? grid_.upper().y : tank.max.y;

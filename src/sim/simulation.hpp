@@ -25,7 +25,7 @@ class SimulationBlowUp : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Memory a World holds per particle: for a fluid particle its state, the re-sort buffers (6
+// Memory a Simulation holds per particle: for a fluid particle its state, the re-sort buffers (6
 // floats and the id), the sort plan (key, order and a migrant slot) and, with surface tension,
 // a spare scratch float; for a wall particle its position, psi, density, pressure and own share of
 // density. Used by the memory check and reported by `buoy bench`.
@@ -69,14 +69,14 @@ struct RunStatistics {
     SolveStats last_divergence_solve;
     double max_solver_density_error = 0.0;  // largest mean error a density solve ended with
     // The fluid's impulse on the container (walls and obstacles) since the start [N s], from
-    // the fluid's momentum balance over each step (output.loads; World::step).
+    // the fluid's momentum balance over each step (output.loads; Simulation::step).
     glm::dvec3 container_impulse{0.0};
 };
 
-class World {
+class Simulation {
   public:
     // Throws SceneError when the scene cannot be built (too many particles for memory).
-    explicit World(const WorldDef& def);
+    explicit Simulation(const WorldDef& def);
 
     // One time step, no longer than dt_limit. Throws SimulationBlowUp.
     void step(double dt_limit = std::numeric_limits<double>::infinity());
