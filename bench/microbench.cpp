@@ -33,7 +33,7 @@ void BM_GridSort(benchmark::State& state) {
     SortPlan plan;
     CellRanges cells;
     for (auto _ : state) {
-        plan_cell_sort(w.grid(), f.x, f.y, f.z, plan, cells);
+        plan_cell_sort(w.grid(), f.x, f.y, f.z, plan, cells, w.params().simd);
         benchmark::DoNotOptimize(plan.new_to_old.data());
     }
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(f.size()));
@@ -41,20 +41,22 @@ void BM_GridSort(benchmark::State& state) {
 BENCHMARK(BM_GridSort)->Unit(benchmark::kMicrosecond);
 
 // Argument 0: the scalar reference, 1: the SIMD path on the best target (--simd auto).
-void select(const benchmark::State& state) {
-    set_simd_mode(state.range(0) == 0 ? SimdMode::Scalar : SimdMode::Auto);
+FluidParams selected(const benchmark::State& state, const FluidParams& params) {
+    FluidParams p = params;
+    p.simd = state.range(0) == 0 ? SimdChoice::scalar_loops() : SimdChoice::best();
+    return p;
 }
 
 void BM_DensityPass(benchmark::State& state) {
     Simulation& w = dam_break();
     FluidState fluid = w.fluid();  // a copy to write into
     const NeighbourSets sets = w.neighbour_sets();
-    select(state);
+    const FluidParams params = selected(state, w.params());
     for (auto _ : state) {
-        benchmark::DoNotOptimize(compute_density(sets, w.params(), fluid));
+        benchmark::DoNotOptimize(compute_density(sets, params, fluid));
     }
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(fluid.size()));
-    state.SetLabel(active_simd_name());
+    state.SetLabel(params.simd.name());
 }
 BENCHMARK(BM_DensityPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
@@ -62,13 +64,13 @@ void BM_ForcesPass(benchmark::State& state) {
     Simulation& w = dam_break();
     FluidState fluid = w.fluid();
     const NeighbourSets sets = w.neighbour_sets();
-    select(state);
+    const FluidParams params = selected(state, w.params());
     for (auto _ : state) {
-        compute_accelerations(sets, w.params(), fluid);
+        compute_accelerations(sets, params, fluid);
         benchmark::DoNotOptimize(fluid.ax.data());
     }
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(fluid.size()));
-    state.SetLabel(active_simd_name());
+    state.SetLabel(params.simd.name());
 }
 BENCHMARK(BM_ForcesPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
@@ -101,7 +103,6 @@ void BM_DfsphPairPasses(benchmark::State& state) {
     DfsphState solver;
     solver.pressure_walls = true;
     solver.alpha_cap = solver.walls.alpha_cap = kAlphaCapFactor * lattice_alpha(params);
-    set_simd_mode(SimdMode::Auto);
     compute_density_and_factor(sets, params, fluid, solver, &w.wall_share());
     DfsphDef one_iteration;
     one_iteration.min_iterations = one_iteration.max_iterations = 1;

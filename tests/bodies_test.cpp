@@ -12,12 +12,13 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
 
 Simulation world_from(const std::string& json) {
-    return Simulation(parse_scene(json, "bodies-test"));
+    return Simulation(parse_scene(json, "bodies-test"), testing::test_options());
 }
 
 void run_until(Simulation& world, double t) {

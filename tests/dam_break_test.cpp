@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "test_options.hpp"
 #include "validation_support.hpp"
 
 namespace buoy {
@@ -85,7 +86,7 @@ const Run& run(const std::string& method) {
         for (const auto& p : data.at("height"))
             if (p.time <= 2.5) times.push_back(p.time / std::sqrt(kG / kA));
         std::sort(times.begin(), times.end());
-        Simulation world(scene(method));
+        Simulation world(scene(method), testing::test_options());
         std::vector<Sample> out;
         for (double t : times) {
             testing::run_until(world, t, [&](const Simulation& w) {

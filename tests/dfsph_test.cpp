@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "test_options.hpp"
 #include "validation_support.hpp"
 
 namespace buoy {
@@ -166,7 +167,7 @@ TEST(Dfsph, StillWaterDoesNotRing) {
     WorldDef def = load_scene(std::string(BUOY_SOURCE_DIR) + "/tests/scenes/small_bodies.json");
     def.solver.method = "dfsph";
     def.bodies.clear();
-    Simulation w(def);
+    Simulation w(def, testing::test_options());
     testing::run_until(w, 2.0);
     double sum_v2 = 0.0;
     const int steps = 300;

@@ -7,6 +7,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
@@ -19,7 +20,7 @@ WorldDef dfsph_bodies() {
 }
 
 TEST(Dfsph, EveryStepEndsWithinTheDensityTolerance) {
-    Simulation world(dfsph_bodies());
+    Simulation world(dfsph_bodies(), testing::test_options());
     const DfsphDef& settings = world.def().solver.dfsph;
     for (int i = 0; i < 40; ++i) {
         world.step();
@@ -44,7 +45,7 @@ TEST(Dfsph, InteriorFactorIsTheLatticeFactorAndNoneExceedsTheCap) {
         "container": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]},
         "fluid": [{"box": {"min": [0, 0, 0], "max": [0.3, 0.3, 0.3]}}]})",
                                "interior.json");
-    Simulation world(def);
+    Simulation world(def, testing::test_options());
     world.refresh();
     const float expected = lattice_alpha(world.params());
     ASSERT_GT(expected, 0.0f);

@@ -39,7 +39,7 @@ void expect_same_as_brute_force(const Cloud& c, const GridGeometry& g, float h,
                                 size_t expected_removed) {
     SortPlan plan;
     CellRanges cells;
-    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     EXPECT_EQ(plan.removed, expected_removed);
     std::vector<float> sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
@@ -133,26 +133,26 @@ TEST(Grid, SmallSetsMovingThroughTheGridSortExactly) {
         const glm::vec3 centre(0.2f + 1.0f * std::sin(3.1f * t), 0.3f + 0.4f * t, 0.25f);
         Cloud c;
         for (const glm::vec3& o : offsets) c.add(centre.x + o.x, centre.y + o.y, centre.z + o.z);
-        plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+        plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
         SCOPED_TRACE(step);
         expect_stable_key_order(g, c, plan, cells);
     }
     // All outside, then none.
     Cloud away, empty;
     for (int i = 0; i < 10; ++i) away.add(5.0f, 5.0f, 5.0f);
-    plan_cell_sort(g, away.x, away.y, away.z, plan, cells);
+    plan_cell_sort(g, away.x, away.y, away.z, plan, cells, SimdChoice::best());
     expect_stable_key_order(g, away, plan, cells);
-    plan_cell_sort(g, empty.x, empty.y, empty.z, plan, cells);
+    plan_cell_sort(g, empty.x, empty.y, empty.z, plan, cells, SimdChoice::best());
     expect_stable_key_order(g, empty, plan, cells);
     // A large set after the small ones, and a small one after it.
     Cloud big;
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int i = 0; i < 5000; ++i) big.add(u(rng), u(rng), 0.5f * u(rng));
-    plan_cell_sort(g, big.x, big.y, big.z, plan, cells);
+    plan_cell_sort(g, big.x, big.y, big.z, plan, cells, SimdChoice::best());
     expect_stable_key_order(g, big, plan, cells);
     Cloud small;
     for (int i = 0; i < 100; ++i) small.add(big.x[size_t(i)], big.y[size_t(i)], big.z[size_t(i)]);
-    plan_cell_sort(g, small.x, small.y, small.z, plan, cells);
+    plan_cell_sort(g, small.x, small.y, small.z, plan, cells, SimdChoice::best());
     expect_stable_key_order(g, small, plan, cells);
 }
 
@@ -178,7 +178,7 @@ TEST(Grid, LargeSetsSortExactlyWhateverPartOfTheGridTheyFill) {
         for (int i = 0; i < 10000; ++i)
             c.add(b[0] + (b[3] - b[0]) * u(rng), b[1] + (b[4] - b[1]) * u(rng),
                   b[2] + (b[5] - b[2]) * u(rng));
-        plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+        plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
         SCOPED_TRACE(b[0]);
         expect_stable_key_order(g, c, plan, cells);
     }
@@ -209,7 +209,7 @@ TEST(Grid, RangesSortedIntoAgainKeepOnlyWhatStillHolds) {
                 const float lift = i < outside ? 2.0f : 0.0f;  // above the grid's top
                 c.add(s[0] + s[1] * u(rng), 0.5f + 0.4f * u(rng) + lift, 0.25f + 0.2f * u(rng));
             }
-            plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+            plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
             SCOPED_TRACE(testing::Message() << threads << " threads, set at x = " << s[0]);
             expect_stable_key_order(g, c, plan, cells);
         }
@@ -240,15 +240,15 @@ TEST(Grid, CellKeysAreKeyOfsOnEverySimdTarget) {
     ASSERT_FALSE(targets.empty());
     for (int64_t target : targets) {
         SCOPED_TRACE(simd_target_name(target));
-        ASSERT_TRUE(select_simd(simd_target_name(target)));
+        const SimdChoice simd = SimdChoice::on_target(target);
         for (const auto& [begin, end] : {std::pair<size_t, size_t>{0, c.x.size()},
                                          {3, 40},
                                          {7, 8},
                                          {980, c.x.size()},
                                          {5, 5}}) {
             std::vector<uint32_t> keys(c.x.size(), 12345u);
-            const KeySpan span =
-                assign_cell_keys(g, c.x.data(), c.y.data(), c.z.data(), begin, end, keys.data());
+            const KeySpan span = assign_cell_keys(g, c.x.data(), c.y.data(), c.z.data(), begin, end,
+                                                  keys.data(), simd);
             uint32_t lo = kOutsideKey, hi = 0, kept = 0;
             for (size_t i = begin; i < end; ++i) {
                 uint32_t k = kOutsideKey;
@@ -267,7 +267,6 @@ TEST(Grid, CellKeysAreKeyOfsOnEverySimdTarget) {
             EXPECT_EQ(span.hi, kept ? hi : 0u);
         }
     }
-    ASSERT_TRUE(select_simd("auto"));
 }
 
 // A fluid's set as the solver sorts it: in the order of the last sort, each particle moved by
@@ -283,7 +282,7 @@ TEST(Grid, NearlySortedSetsHandTheirFewMovedParticlesToTheRightThread) {
     for (int i = 0; i < 20000; ++i) first.add(0.6f * u(rng), 0.8f * u(rng), 0.5f * u(rng));
     SortPlan plan;
     CellRanges cells;
-    plan_cell_sort(g, first.x, first.y, first.z, plan, cells);
+    plan_cell_sort(g, first.x, first.y, first.z, plan, cells, SimdChoice::best());
     Cloud sorted;
     gather(plan.new_to_old, gather_pair(first.x, sorted.x), gather_pair(first.y, sorted.y),
            gather_pair(first.z, sorted.z));
@@ -298,7 +297,7 @@ TEST(Grid, NearlySortedSetsHandTheirFewMovedParticlesToTheRightThread) {
         omp_set_num_threads(threads);
         SortPlan again;
         CellRanges ranges;
-        plan_cell_sort(g, moved.x, moved.y, moved.z, again, ranges);
+        plan_cell_sort(g, moved.x, moved.y, moved.z, again, ranges, SimdChoice::best());
         SCOPED_TRACE(testing::Message() << threads << " threads");
         expect_stable_key_order(g, moved, again, ranges);
     }
@@ -317,7 +316,7 @@ TEST(Grid, QueriesAroundASmallSetMatchBruteForce) {
     for (int i = 0; i < 400; ++i) c.add(0.55f + n(rng), 0.4f + n(rng), 0.25f + n(rng));
     SortPlan plan;
     CellRanges cells;
-    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     ASSERT_TRUE(cells.window);  // the small-set sort
     std::vector<float> sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
@@ -384,7 +383,7 @@ TEST(Grid, QueriesOutsideTheGridAreClampedSafely) {
     const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 1}, 0.1f);
     SortPlan plan;
     CellRanges cells;
-    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     int visited = 0;
     for_each_neighbour_run(g, cells, -5.0f, -5.0f, -5.0f,
                            [&](uint32_t b, uint32_t e) { visited += int(e - b); });
@@ -403,7 +402,7 @@ TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
     const auto g = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.08f, 2);
     SortPlan plan;
     CellRanges cells;
-    plan_cell_sort(g, c.x, c.y, c.z, plan, cells);
+    plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     std::vector<float> sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     auto runs_equal = [](const NeighbourRuns& a, const NeighbourRuns& b) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "scene/scene_loader.hpp"
+#include "test_options.hpp"
 #include "validation_support.hpp"
 
 namespace buoy {
@@ -26,7 +27,7 @@ void expect_floor_carries_water_and_bodies(const std::string& method, const std:
     def.solver.method = method;
     def.coupling.method =
         coupling == "impulse" ? CouplingMethod::Impulse : CouplingMethod::Pressure;
-    Simulation w(def);
+    Simulation w(def, testing::test_options());
     testing::run_until(w, 1.0);
     const glm::dvec3 before = w.stats().container_impulse;
     testing::run_until(w, 1.5);

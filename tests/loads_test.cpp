@@ -7,6 +7,7 @@
 
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
@@ -28,7 +29,8 @@ TEST(Loads, AStillTanksFloorCarriesTheWatersWeight) {
           "container": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.1]},
           "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}]
         })",
-                                 "loads-test"));
+                                 "loads-test"),
+                     testing::test_options());
         ASSERT_EQ(w.fluid().size(), 256u);
         run_until(w, 1.0);
         const glm::dvec3 before = w.stats().container_impulse;
@@ -53,7 +55,8 @@ TEST(Loads, OffWhenTheSceneSaysSo) {
       "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}],
       "output": {"loads": false}
     })",
-                             "loads-test"));
+                             "loads-test"),
+                 testing::test_options());
     run_until(w, 0.01);
     EXPECT_EQ(w.stats().container_impulse, glm::dvec3(0.0));
 }

@@ -9,6 +9,7 @@
 
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
@@ -29,7 +30,7 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
         def.solver.method = "dfsph";
         def.solver.time_step_max = 0.003f;
     }
-    Simulation world(def);
+    Simulation world(def, testing::test_options());
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
     const FluidState& f = world.fluid();

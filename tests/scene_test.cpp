@@ -7,6 +7,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
@@ -178,7 +179,7 @@ TEST(Scene, EveryShippedSceneLoadsAndBuilds) {
         if (entry.path().extension() != ".json") continue;
         SCOPED_TRACE(entry.path().string());
         const WorldDef def = load_scene(entry.path().string());
-        const Simulation world(def);
+        const Simulation world(def, testing::test_options());
         EXPECT_GT(world.fluid().size() + world.bodies().size(), 0u);
         ++scenes;
     }
@@ -198,7 +199,7 @@ TEST(Scene, MissingFileIsAnError) {
 // The message of the SceneError that building the world throws, or "" when it builds.
 std::string world_error_of(const std::string& text) {
     try {
-        Simulation world(parse_scene(text, "bad.json"));
+        Simulation world(parse_scene(text, "bad.json"), testing::test_options());
     } catch (const SceneError& e) {
         return e.what();
     }
@@ -243,7 +244,7 @@ TEST(Scene, TooManyParticlesForMemoryIsRefusedBeforeAllocating) {
         minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 0.0001}, \"container\""),
         "huge.json");
     try {
-        Simulation world(w);
+        Simulation world(w, testing::test_options());
         FAIL() << "built a world of " << world.fluid().size() << " particles";
     } catch (const SceneError& e) {
         const std::string msg = e.what();

@@ -11,6 +11,7 @@
 #include "bodies/pressure_coupling.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -18,10 +19,12 @@ namespace {
 
 constexpr double kTolerance = 1e-5;
 
-// Restores the automatic choice whatever a test did.
-struct SimdGuard {
-    ~SimdGuard() { select_simd("auto"); }
-};
+// Options with the scalar reference loops.
+ExecutionOptions scalar_options() {
+    ExecutionOptions options;
+    options.simd = SimdChoice::scalar_loops();
+    return options;
+}
 
 // A world in motion with every term on: surface tension (unless told otherwise), artificial
 // viscosity, no-slip walls and bodies, a ball and a box; stepped with the scalar reference.
@@ -33,8 +36,7 @@ Simulation moving_world(KernelPair pair, const std::string& scene = "small_bodie
     def.solver.viscosity = 0.01f;
     def.container.slip = Slip::NoSlip;
     def.coupling.slip = Slip::NoSlip;
-    Simulation world(def);
-    set_simd_mode(SimdMode::Scalar);
+    Simulation world(def, scalar_options());
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
     return world;
@@ -94,17 +96,18 @@ Outputs evaluate(const Simulation& world, const FluidParams& params, const Outpu
 }
 
 void expect_every_target_agrees(const Simulation& world) {
-    SimdGuard guard;
-    const FluidParams& params = world.params();
-    set_simd_mode(SimdMode::Scalar);
+    FluidParams params = world.params();
+    params.simd = SimdChoice::scalar_loops();
     const Outputs scalar = evaluate(world, params, nullptr);
     const std::vector<int64_t> targets = simd_targets();
     ASSERT_FALSE(targets.empty());
     for (int64_t target : targets) {
         const std::string name = simd_target_name(target);
         SCOPED_TRACE(name);
-        ASSERT_TRUE(select_simd(name));
-        ASSERT_EQ(active_simd_name(), name);
+        params.simd = SimdChoice::on_target(target);
+        ASSERT_EQ(params.simd.name(), name);
+        // The choice is the code that runs: the dispatch lands on that target's code.
+        ASSERT_EQ(simd_dispatched_target(params.simd), target);
         const Outputs simd = evaluate(world, params, &scalar);
         EXPECT_LT(max_relative(simd.fluid.density, scalar.fluid.density), kTolerance);
         EXPECT_EQ(simd.fluid.neighbours, scalar.fluid.neighbours);
@@ -143,12 +146,10 @@ TEST(Simd, EveryTargetAgreesWithScalarWithoutSurfaceTension) {
 
 // Fewer fluid particles than one vector holds: the one-lane path.
 TEST(Simd, SetsSmallerThanAVectorAgree) {
-    SimdGuard guard;
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
     def.fluid[0].box.max = def.fluid[0].box.min + glm::vec3(0.04f, 0.04f, 0.04f);  // 2 x 2 x 2
     def.emitters.clear();
-    Simulation world(def);
-    set_simd_mode(SimdMode::Scalar);
+    Simulation world(def, scalar_options());
     for (int i = 0; i < 20; ++i) world.step();
     world.refresh();
     ASSERT_EQ(world.fluid().size(), 8u);
@@ -159,10 +160,9 @@ TEST(Simd, SetsSmallerThanAVectorAgree) {
 // pressure impulses, the pressure walls' included), on the same state, against the scalar
 // reference.
 TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
-    SimdGuard guard;
     const Simulation world = moving_world(KernelPair::Cubic);
     const NeighbourSets sets = world.neighbour_sets();
-    const FluidParams& params = world.params();
+    FluidParams params = world.params();
     DfsphDef one_iteration;
     one_iteration.min_iterations = one_iteration.max_iterations = 1;
     one_iteration.warm_start = false;
@@ -201,7 +201,7 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
         }
         return r;
     };
-    set_simd_mode(SimdMode::Scalar);
+    params.simd = SimdChoice::scalar_loops();
     const Result scalar = evaluate();
     wall_density = scalar.wall_density;
     double largest = 0.0;  // the correction field's scale
@@ -214,7 +214,7 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     for (int64_t target : simd_targets()) {
         const std::string name = simd_target_name(target);
         SCOPED_TRACE(name);
-        ASSERT_TRUE(select_simd(name));
+        params.simd = SimdChoice::on_target(target);
         const Result simd = evaluate();
         // The same pairs in the same order as the scalar gathering (the SIMD path packs each
         // candidate vector's pair lanes in lane order).
@@ -250,7 +250,6 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
 // scalar grid loop's with every pressure zero, within 1e-5 of the field.
 // Gravity is left out so that the field compared is the viscous one alone.
 TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
-    SimdGuard guard;
     const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
     const NeighbourSets sets = world.neighbour_sets();
     FluidParams params = world.params();
@@ -265,7 +264,7 @@ TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
         EXPECT_EQ(compute_non_pressure_accelerations(sets, params, fluid, state), expect_pairs);
         return fluid;
     };
-    set_simd_mode(SimdMode::Scalar);
+    params.simd = SimdChoice::scalar_loops();
     const FluidState scalar = evaluate(false);
     double largest = 0.0;
     for (size_t i = 0; i < scalar.size(); ++i)
@@ -276,14 +275,14 @@ TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
     for (int64_t target : simd_targets()) {
         const std::string name = simd_target_name(target);
         SCOPED_TRACE(name);
-        ASSERT_TRUE(select_simd(name));
+        params.simd = SimdChoice::on_target(target);
         const FluidState simd = evaluate(true);
         std::printf("  %s: non-pressure accelerations from the pairs within %.2e of %.3g m/s^2\n",
                     name.c_str(), max_relative_vector(simd, scalar), largest);
         EXPECT_LT(max_relative_vector(simd, scalar), kTolerance);
     }
     // Surface tension needs the colour field, which the pairs do not give: the grid pass.
-    ASSERT_TRUE(select_simd("auto"));
+    params.simd = SimdChoice::best();
     params.surface_tension = 0.0728f;
     FluidState fluid = world.fluid();
     DfsphState state;
@@ -297,18 +296,18 @@ TEST(Simd, DfsphNonPressureForcesFromThePairsAgreeWithTheGridPass) {
 // summation visits each fluid pair once and adds its share to both particles, so its sums run
 // in another order: float rounding of about 30 terms, within 1e-6 of rho.
 TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
-    SimdGuard guard;
     const Simulation world = moving_world(KernelPair::Cubic);
     const NeighbourSets sets = world.neighbour_sets();
     std::vector<std::string> paths = {"scalar"};
     for (int64_t target : simd_targets()) paths.push_back(simd_target_name(target));
     for (const std::string& path : paths) {
         SCOPED_TRACE(path);
-        ASSERT_TRUE(select_simd(path));
+        FluidParams params = world.params();
+        params.simd = parse_simd_choice(path).value();
         FluidState summed = world.fluid(), gathered = world.fluid();
-        compute_density(sets, world.params(), summed);
+        compute_density(sets, params, summed);
         DfsphState state;
-        compute_density_and_factor(sets, world.params(), gathered, state);
+        compute_density_and_factor(sets, params, gathered, state);
         ASSERT_EQ(gathered.size(), summed.size());
         const float tolerance = path == "scalar" ? 0.0f : 1e-6f;
         size_t differing = 0;
@@ -329,15 +328,14 @@ TEST(Simd, DfsphDensityIsTheDensitySummationOnEveryPath) {
 // of the particles, nor with surface tension's other groups; and the world's log lapses when
 // its particles move, until its next density pass.
 TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
-    SimdGuard guard;
     for (const float tension : {0.0f, 0.0728f}) {
         SCOPED_TRACE(tension);
         const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
-        const FluidParams& params = world.params();
+        FluidParams params = world.params();
         for (int64_t target : simd_targets()) {
             const std::string name = simd_target_name(target);
             SCOPED_TRACE(name);
-            ASSERT_TRUE(select_simd(name));
+            params.simd = SimdChoice::on_target(target);
             FluidState fluid = world.fluid();
             BoundaryParticles walls = world.boundary();
             BoundaryParticles bodies = world.bodies().particles().particles;
@@ -367,7 +365,6 @@ TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
             EXPECT_EQ(copy.ax, walked.ax);
         }
     }
-    set_simd_mode(SimdMode::Auto);
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_dam.json");
     Simulation world(def);
     world.refresh();
@@ -385,7 +382,6 @@ TEST(Simd, ForcePassReplaysTheDensityPassWalk) {
 // tension (a world in motion: the ball and the crate in the water); the scalar path leaves
 // the arrays unfilled.
 TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
-    SimdGuard guard;
     for (const float tension : {0.0f, 0.0728f}) {
         SCOPED_TRACE(tension);
         const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
@@ -406,16 +402,17 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
         std::vector<float> gx(n, 7.0f), gy(n, 7.0f), gz(n, 7.0f);
         BodyParticleForces onto{gx.data(), gy.data(), gz.data(), true};
         FluidState fluid = world.fluid();
-        set_simd_mode(SimdMode::Scalar);
-        compute_accelerations(sets, world.params(), fluid, true, &onto);
+        FluidParams params = world.params();
+        params.simd = SimdChoice::scalar_loops();
+        compute_accelerations(sets, params, fluid, true, &onto);
         EXPECT_FALSE(onto.filled);
         for (int64_t target : simd_targets()) {
             SCOPED_TRACE(simd_target_name(target));
-            ASSERT_TRUE(select_simd(simd_target_name(target)));
+            params.simd = SimdChoice::on_target(target);
             std::fill(gx.begin(), gx.end(), 7.0f);
             onto.filled = false;
             fluid = world.fluid();
-            compute_accelerations(sets, world.params(), fluid, true, &onto);
+            compute_accelerations(sets, params, fluid, true, &onto);
             ASSERT_TRUE(onto.filled);
             double worst = 0.0;
             for (size_t i = 0; i < n; ++i) {
@@ -429,14 +426,24 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
 }
 
 TEST(Simd, ChoicesAndNames) {
-    SimdGuard guard;
-    EXPECT_TRUE(select_simd("scalar"));
-    EXPECT_EQ(active_simd_name(), "scalar");
-    EXPECT_TRUE(select_simd("auto"));
-    EXPECT_EQ(active_simd_name(), simd_target_name(simd_targets().front()));  // the best
-    EXPECT_FALSE(select_simd("avx9000"));
-    EXPECT_EQ(active_simd_name(), simd_target_name(simd_targets().front()));  // unchanged
+    ASSERT_TRUE(parse_simd_choice("scalar"));
+    EXPECT_EQ(parse_simd_choice("scalar")->name(), "scalar");
+    EXPECT_TRUE(parse_simd_choice("scalar")->scalar);
+    ASSERT_TRUE(parse_simd_choice("auto"));
+    EXPECT_EQ(parse_simd_choice("auto")->name(), simd_target_name(simd_targets().front()));
+    EXPECT_EQ(*parse_simd_choice("auto"), SimdChoice::best());
+    EXPECT_FALSE(parse_simd_choice("avx9000"));
     EXPECT_NE(simd_choices().find("scalar, auto"), std::string::npos);
+    // Every target has its own entry in the dispatch tables, and it runs that target's code.
+    std::vector<size_t> entries;
+    for (int64_t target : simd_targets()) {
+        const SimdChoice choice = *parse_simd_choice(simd_target_name(target));
+        EXPECT_EQ(choice.target, target);
+        EXPECT_EQ(simd_dispatched_target(choice), target) << simd_target_name(target);
+        entries.push_back(choice.dispatch_index);
+    }
+    std::sort(entries.begin(), entries.end());
+    EXPECT_EQ(std::unique(entries.begin(), entries.end()), entries.end());
 }
 
 }  // namespace

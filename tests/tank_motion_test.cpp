@@ -10,6 +10,7 @@
 #include "boundary/tank_motion.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
@@ -91,7 +92,8 @@ TEST(TankMotion, AFreeBodyStaysStillInTheWorldWhileTheTankShakes) {
                  {"name": "crate", "shape": "box", "size": [0.1, 0.2, 0.1], "density": 300,
                   "position": [0.25, 7.0, 0.25]}]
     })",
-                             "tank-test"));
+                             "tank-test"),
+                 testing::test_options());
     const TankMotionDef& m = *w.def().container.motion;
     double worst = 0.0;
     // Up to 1.15 s: the crate reaches the floor at about 1.19 s.

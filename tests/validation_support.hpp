@@ -8,11 +8,12 @@
 
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
+#include "test_options.hpp"
 
 namespace buoy::testing {
 
 inline Simulation world_from(const std::string& json) {
-    return Simulation(parse_scene(json, "test-scene"));
+    return Simulation(parse_scene(json, "test-scene"), testing::test_options());
 }
 
 // Advances to time t in steps no longer than the solver chooses, calling after_step(world)

@@ -9,12 +9,13 @@
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "sph/time_step.hpp"
+#include "test_options.hpp"
 
 namespace buoy {
 namespace {
 
 Simulation world_from(const std::string& json) {
-    return Simulation(parse_scene(json, "world-test"));
+    return Simulation(parse_scene(json, "world-test"), testing::test_options());
 }
 
 void run_until(Simulation& world, double t) {
@@ -185,7 +186,7 @@ TEST(TimeStep, ConstantsThatForceTinyStepsAreNamedInAWarning) {
         std::string scene = text;
         scene.replace(scene.find("SOUND"), 5, sound);
         const WorldDef def = parse_scene(scene, "tiny.json");
-        const Simulation world(def);
+        const Simulation world(def, testing::test_options());
         return tiny_time_step_warning(def.solver, world.params());
     };
     EXPECT_EQ(warning_for("30"), "");

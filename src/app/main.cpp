@@ -166,12 +166,14 @@ int main(int argc, char** argv) {
             return buoy::kExitBadInput;
         }
     }
-    if (!buoy::select_simd(simd)) {
+    const std::optional<buoy::SimdChoice> simd_choice = buoy::parse_simd_choice(simd);
+    if (!simd_choice) {
         const bool from_env = simd_env && simd == simd_env;
         std::fprintf(stderr, "buoy: %s: '%s' is not one of: %s\n",
                      from_env ? "BUOY_SIMD" : "--simd", simd.c_str(), buoy::simd_choices().c_str());
         return buoy::kExitBadInput;
     }
+    run.simd = bench.simd = *simd_choice;
     if (*run_cmd) return buoy::run_command(run);
     if (*bench_cmd) {
         if (!bench_render.empty()) {
@@ -197,7 +199,8 @@ int main(int argc, char** argv) {
         }
         view.view = *mode;
         if (screenshot_after >= 0.0) view.screenshot_after = screenshot_after;
-        if (view_threads > 0) omp_set_num_threads(view_threads);
+        view.execution = buoy::command_execution_options(
+            view_threads > 0 ? view_threads : omp_get_max_threads(), *simd_choice);
         const std::optional<buoy::WorldDef> def = buoy::load_scene_or_report(view.scene);
         if (!def) return buoy::kExitBadInput;
         switch (buoy::run_viewer(*def, view)) {

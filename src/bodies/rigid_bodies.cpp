@@ -26,7 +26,7 @@ RigidBodies::RigidBodies(const WorldDef& def, const FluidParams& params, int lay
         a->reserve(n);
 }
 
-void RigidBodies::place_particles(const GridGeometry& grid) {
+void RigidBodies::place_particles(const GridGeometry& grid, const SimdChoice& simd) {
     const size_t n = local_.size();
     wx_.resize(n), wy_.resize(n), wz_.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -35,7 +35,7 @@ void RigidBodies::place_particles(const GridGeometry& grid) {
         wx_[i] = p.x, wy_[i] = p.y, wz_[i] = p.z;
     }
     // Particles outside the domain (a body above an open top's headroom) are left out.
-    plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_);
+    plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_, simd);
     const auto& order = plan_.new_to_old;
     BoundaryParticles& q = sorted_.particles;
     gather(order, gather_pair(wx_, q.x), gather_pair(wy_, q.y), gather_pair(wz_, q.z),

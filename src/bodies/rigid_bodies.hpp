@@ -40,7 +40,7 @@ class RigidBodies {
     BoundaryParticles& particles_to_update() { return sorted_.particles; }
     size_t sampled_particles() const { return local_.size(); }
     // Moves the particles to the bodies' current poses and sorts them into the grid.
-    void place_particles(const GridGeometry& grid);
+    void place_particles(const GridGeometry& grid, const SimdChoice& simd);
 
     // Pressure coupling: arrays for the force stage to fill in with the fluid's force on each
     // body particle (compute_accelerations), or null under other couplings.

@@ -15,6 +15,7 @@
 #include "boundary/containment.hpp"
 #include "boundary/tank_motion.hpp"
 #include "scene/scene_error.hpp"
+#include "sim/thread_count_scope.hpp"
 #include "sph/kernel_pairs.hpp"
 #include "sph/probes.hpp"
 #include "sph/reduce.hpp"
@@ -51,14 +52,8 @@ double lattice_count(const Aabb& box, float s) {
     return n;
 }
 
-// Bytes of memory the machine can give us now (MemAvailable, else physical memory).
-double available_memory_bytes() {
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key;
-    double kb = 0.0;
-    std::string unit;
-    while (meminfo >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024.0;
+// The machine's physical memory: the budget of a world given none.
+double physical_memory_bytes() {
     return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
 }
 
@@ -73,7 +68,7 @@ std::string human_bytes(double b) {
 
 // Refuses scenes that could not fit in memory or in 32-bit particle indices, before any
 // particle is allocated.
-void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
+void check_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
     const float s = def.solver.particle_spacing;
     double fluid = 0.0;
     for (const auto& b : def.fluid) fluid += lattice_count(b.box, s);
@@ -112,7 +107,6 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
         fluid *
             (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
         boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) + cells * 4.0 * 2.0;
-    const double available = available_memory_bytes();
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
     char spacing[32];
@@ -128,9 +122,9 @@ void check_size(const WorldDef& def, const GridGeometry& grid, int layers) {
         throw SceneError(where + " gives a grid of " + grid_cells +
                          " cells, beyond the 2e9 this build supports");
     }
-    if (bytes > 0.9 * available)
+    if (bytes > budget)
         throw SceneError(where + " needs " + count + " particles (about " + human_bytes(bytes) +
-                         "), more than the " + human_bytes(available) + " of memory available");
+                         "), more than the memory budget of " + human_bytes(budget));
 }
 
 // The kernels' constants (1/h^9 at worst) and the particle mass in float: a spacing of 1e-9 m
@@ -169,9 +163,10 @@ float default_speed_of_sound(const WorldDef& def) {
     return 10.0f * v;
 }
 
-void sort_boundary(const GridGeometry& grid, BoundaryParticles& b, CellRanges& cells) {
+void sort_boundary(const GridGeometry& grid, BoundaryParticles& b, CellRanges& cells,
+                   const SimdChoice& simd) {
     SortPlan plan;
-    plan_cell_sort(grid, b.x, b.y, b.z, plan, cells);
+    plan_cell_sort(grid, b.x, b.y, b.z, plan, cells, simd);
     BoundaryParticles sorted;
     gather(plan.new_to_old, gather_pair(b.x, sorted.x), gather_pair(b.y, sorted.y),
            gather_pair(b.z, sorted.z), gather_pair(b.psi, sorted.psi));
@@ -181,6 +176,16 @@ void sort_boundary(const GridGeometry& grid, BoundaryParticles& b, CellRanges& c
 }
 
 }  // namespace
+
+double available_memory_bytes() {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    double kb = 0.0;
+    std::string unit;
+    while (meminfo >> key >> kb >> unit)
+        if (key == "MemAvailable:") return kb * 1024.0;
+    return physical_memory_bytes();
+}
 
 float lattice_particle_mass(float spacing, float rest_density, const KernelConstants& kernel,
                             KernelPair pair) {
@@ -196,7 +201,10 @@ float lattice_particle_mass(float spacing, float rest_density, const KernelConst
     return float(double(rest_density) / sum);
 }
 
-Simulation::Simulation(const WorldDef& def) : def_(def) {
+Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
+    : def_(def), options_(options) {
+    const ThreadCountScope threads(options_.threads);
+    params_.simd = options_.simd;
     const SolverDef& sd = def.solver;
     const float s = sd.particle_spacing;
     const float h = sd.support_factor * s;
@@ -233,16 +241,16 @@ Simulation::Simulation(const WorldDef& def) : def_(def) {
     glm::vec3 lo = def.container.box.min - pad, hi = def.container.box.max + pad;
     if (def.container.open_top) hi.y += def.container.box.extent().y;
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
-    check_size(def, grid_, layers);
+    check_size(def, grid_, layers, options_.memory_budget_bytes.value_or(physical_memory_bytes()));
     check_float_range(def, params_);
 
     // Boundary particles, sorted once.
     sample_container_walls(def.container, s, layers, params_.mass, boundary_);
     for (const auto& o : def.obstacles)
         sample_box_obstacle(o.box, s, layers, params_.mass, boundary_);
-    sort_boundary(grid_, boundary_, boundary_cells_);
+    sort_boundary(grid_, boundary_, boundary_cells_, params_.simd);
     bodies_ = std::make_unique<RigidBodies>(def, params_, layers);
-    bodies_->place_particles(grid_);
+    bodies_->place_particles(grid_, params_.simd);
     {
         const CellRanges none;
         const NeighbourSets walls_only{grid_, none, boundary_, boundary_cells_};
@@ -321,6 +329,7 @@ void Simulation::shake_tank(const TankMotionDef& motion) {
 }
 
 void Simulation::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change) {
+    const ThreadCountScope threads(options_.threads);
     const size_t n = fluid_.size();
     const float inv_radius = 1.0f / radius;
 #pragma omp parallel for schedule(static)
@@ -361,7 +370,7 @@ NeighbourSets Simulation::neighbour_sets() const {
 }
 
 void Simulation::sort_fluid() {
-    plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_);
+    plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
     const auto& order = plan_.new_to_old;
     gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
            gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
@@ -401,7 +410,7 @@ void Simulation::update_density_and_pressure() {
     StageClock clock;
     sort_fluid();
     t.grid += clock.lap();
-    bodies_->place_particles(grid_);
+    bodies_->place_particles(grid_, params_.simd);
     t.coupling += clock.lap();
     const NeighbourSets sets = neighbour_sets();
     BoundaryParticles& body_particles = bodies_->particles_to_update();
@@ -438,6 +447,7 @@ DensityStats Simulation::add_body_density_share(const DensityStats& fluid_and_wa
 }
 
 void Simulation::refresh() {
+    const ThreadCountScope threads(options_.threads);
     if (!fresh_) update_density_and_pressure();
 }
 
@@ -478,6 +488,7 @@ void Simulation::throw_if_diverged(const MotionStats& motion) const {
 }
 
 void Simulation::step(double dt_limit) {
+    const ThreadCountScope threads(options_.threads);
     // A shaken tank: the step's accelerations in the tank's frame (boundary/tank_motion.hpp),
     // taken at the step's start like every force of the explicit step.
     if (def_.container.motion) {

@@ -3,6 +3,7 @@
 // built from a WorldDef, advanced by step().
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
 #include "sph/pair_visit_log.hpp"
+#include "sph/simd/simd_mode.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
@@ -73,10 +75,21 @@ struct RunStatistics {
     glm::dvec3 container_impulse{0.0};
 };
 
+// How one world runs, whatever else the process runs: each world keeps its own.
+struct ExecutionOptions {
+    int threads = 0;  // OpenMP threads of its parallel regions; 0: the caller's
+    SimdChoice simd = SimdChoice::best();  // how its neighbour sums run
+    // Bytes the world may hold; a scene that needs more is refused (SceneError). Unset: the
+    // machine's physical memory. The command passes the memory available when it starts
+    // (available_memory_bytes).
+    std::optional<double> memory_budget_bytes;
+};
+
 class Simulation {
   public:
-    // Throws SceneError when the scene cannot be built (too many particles for memory).
-    explicit Simulation(const WorldDef& def);
+    // Throws SceneError when the scene cannot be built (too many particles for the memory
+    // budget).
+    explicit Simulation(const WorldDef& def, const ExecutionOptions& options = {});
 
     // One time step, no longer than dt_limit. Throws SimulationBlowUp.
     void step(double dt_limit = std::numeric_limits<double>::infinity());
@@ -95,6 +108,7 @@ class Simulation {
     const RigidBodies& bodies() const { return *bodies_; }
     const FluidParams& params() const { return params_; }
     const WorldDef& def() const { return def_; }
+    const ExecutionOptions& options() const { return options_; }
     const GridGeometry& grid() const { return grid_; }
     const CellRanges& fluid_cells() const { return fluid_cells_; }
     const PairVisitLog& visit_log() const { return visit_log_; }
@@ -150,6 +164,7 @@ class Simulation {
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
 
     WorldDef def_;
+    ExecutionOptions options_;
     FluidParams params_;
     GridGeometry grid_;
     FluidState fluid_;
@@ -179,6 +194,10 @@ class Simulation {
     mutable PairVisitLog visit_log_;
     glm::dvec3 momentum_at_step_start_{0.0};
 };
+
+// Bytes of memory the machine can give now (MemAvailable of /proc/meminfo, else its physical
+// memory): the command's memory budget.
+double available_memory_bytes();
 
 // Mass that makes a particle on a cubic lattice of the given spacing have the rest density
 // under the density kernel of `pair` (the lattice sum of Poly6 is about 1 % above 1 / s^3 at

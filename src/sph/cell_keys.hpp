@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "sph/grid.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 
@@ -19,9 +20,9 @@ struct KeySpan {
 };
 
 // keys[i] for the particles [begin, end): GridGeometry::key_of, or kOutsideKey for those
-// outside the domain (NaN included); and their span. In the widest vectors the CPU has
-// (Highway, dynamic dispatch); the keys are whole numbers, the same on every target.
+// outside the domain (NaN included); and their span. In the vectors of the target `simd`
+// names (Highway); the keys are whole numbers, the same on every target.
 KeySpan assign_cell_keys(const GridGeometry& grid, const float* x, const float* y, const float* z,
-                         size_t begin, size_t end, uint32_t* keys);
+                         size_t begin, size_t end, uint32_t* keys, const SimdChoice& simd);
 
 }  // namespace buoy

@@ -209,13 +209,12 @@ void pack_records(size_t n, const float* a, const float* b, const float* c, cons
 // velocity4, the SIMD path's blocks also pack their new velocities there (as pack_velocities)
 // for the rate pass that follows, in the same pass: one loop over the particles fewer per
 // iteration. Returns whether velocity4 now holds the velocities.
-bool impulses(const PairGradients& pairs, float dt, const float* kappa, const float* kappa_wall,
-              FluidState& fluid, std::vector<float>* velocity4 = nullptr) {
-    if (simd_mode() == SimdMode::Scalar) {
+bool impulses(const SimdChoice& simd, const PairGradients& pairs, float dt, const float* kappa,
+              const float* kappa_wall, FluidState& fluid, std::vector<float>* velocity4 = nullptr) {
+    if (simd.scalar) {
         apply_impulses(pairs, dt, kappa, kappa_wall, fluid);
         return false;
     }
-    simd_dispatched_target();  // chooses the target once, before threads dispatch
     float* packed = nullptr;
     if (velocity4) {
         velocity4->resize(4 * fluid.size());  // no allocation: DfsphState::resize sized it
@@ -223,7 +222,7 @@ bool impulses(const PairGradients& pairs, float dt, const float* kappa, const fl
     }
     const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        simd_pressure_impulses_block(pairs, dt, kappa, kappa_wall, fluid, begin, end);
+        simd_pressure_impulses_block(simd, pairs, dt, kappa, kappa_wall, fluid, begin, end);
         if (packed) pack_record_range(vx, vy, vz, nullptr, packed, begin, end);
     });
     return packed != nullptr;
@@ -248,14 +247,12 @@ void pack_positions(const FluidState& fluid, std::vector<float>& position4) {
 // already (the impulse pass just packed them). One parallel region: the fluid's and the
 // walls' passes write different arrays.
 template <class Finish, class FinishWall>
-void density_rates(const FluidState& fluid, DfsphState& state, float* rate, float* rate_wall,
-                   bool packed, Finish&& finish, FinishWall&& finish_wall) {
+void density_rates(const SimdChoice& choice, const FluidState& fluid, DfsphState& state,
+                   float* rate, float* rate_wall, bool packed, Finish&& finish,
+                   FinishWall&& finish_wall) {
     const DfsphState::Walls& w = state.walls;
-    const bool simd = simd_mode() != SimdMode::Scalar;
-    if (simd) {
-        simd_dispatched_target();
-        if (!packed) pack_velocities(fluid, state.velocity4);
-    }
+    const bool simd = !choice.scalar;
+    if (simd && !packed) pack_velocities(fluid, state.velocity4);
     const float* velocity4 = state.velocity4.data();
     const size_t n = fluid.size(), nw = rate_wall ? w.active.size() : 0;
     const long blocks = long((n + kSimdBlock - 1) / kSimdBlock);
@@ -266,7 +263,7 @@ void density_rates(const FluidState& fluid, DfsphState& state, float* rate, floa
         for (long b = 0; b < blocks; ++b) {
             const size_t begin = size_t(b) * kSimdBlock, end = std::min(n, begin + kSimdBlock);
             if (simd)
-                simd_density_rate_block(state.pairs, velocity4, rate, begin, end);
+                simd_density_rate_block(choice, state.pairs, velocity4, rate, begin, end);
             else
                 for (size_t i = begin; i < end; ++i) rate[i] = density_rate(state.pairs, fluid, i);
             finish(begin, end);
@@ -275,8 +272,8 @@ void density_rates(const FluidState& fluid, DfsphState& state, float* rate, floa
         for (long b = 0; b < wall_blocks; ++b) {
             const size_t begin = size_t(b) * kSimdBlock, end = std::min(nw, begin + kSimdBlock);
             if (simd)
-                simd_wall_density_rate_block(w.pairs, w.active.data(), velocity4, rate_wall, begin,
-                                             end);
+                simd_wall_density_rate_block(choice, w.pairs, w.active.data(), velocity4, rate_wall,
+                                             begin, end);
             else
                 for (size_t a = begin; a < end; ++a)
                     rate_wall[w.active[a]] = wall_density_rate(w.pairs, fluid, a);
@@ -349,8 +346,8 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
             }
         }
         // The SIMD path's impulses pack the velocities that the next measure's rates read.
-        const bool packed = impulses(state.pairs, dt, state.source.data(), w.source.data(), fluid,
-                                     &state.velocity4);
+        const bool packed = impulses(params.simd, state.pairs, dt, state.source.data(),
+                                     w.source.data(), fluid, &state.velocity4);
         stats.mean_error = error(packed);
         ++stats.iterations;
     }
@@ -392,7 +389,7 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
     state.resize(fluid.size());
     state.pairs.resize(fluid.size());
     const bool walls = state.pressure_walls && wall_share != nullptr;
-    if (simd_mode() != SimdMode::Scalar)
+    if (!params.simd.scalar)
         simd_gather_pairs(sets, params, walls, fluid, state.pairs, state.alpha.data());
     else
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
@@ -407,7 +404,7 @@ DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidPa
         w.resize(sets.boundary.size());
         find_active_walls(state.pairs, w);
         w.pairs.resize(w.active.size());
-        if (simd_mode() != SimdMode::Scalar)
+        if (!params.simd.scalar)
             simd_gather_wall_pairs(sets, params, wall_share->data(), fluid, w);
         else
             with_kernel_pair(params.kernel_pair, [&](auto kernels) {
@@ -430,8 +427,8 @@ bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidPa
                                         FluidState& fluid, DfsphState& state) {
     // Surface tension needs the colour field's sums, which the grid pass adds up with the
     // rest; the walls' and bodies' no-slip terms come from their own passes either way.
-    const bool pairs_serve = simd_mode() != SimdMode::Scalar && params.surface_tension <= 0.0f &&
-                             state.pairs.size() == fluid.size();
+    const bool pairs_serve =
+        !params.simd.scalar && params.surface_tension <= 0.0f && state.pairs.size() == fluid.size();
     if (!pairs_serve) {
         compute_accelerations(sets, params, fluid, /*pressure=*/false);
         return false;
@@ -464,7 +461,7 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
             const size_t b = w.active[size_t(a)];
             w.source[b] = 0.5f * total_wall[b];
         }
-        impulses(state.pairs, dt, state.applied.data(), w.source.data(), fluid);
+        impulses(params.simd, state.pairs, dt, state.applied.data(), w.source.data(), fluid);
     } else {
         std::fill(state.applied.begin(), state.applied.end(), 0.0f);
     }
@@ -474,7 +471,7 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     float* source = state.source.data();
     auto measure = [&](bool packed) {
         density_rates(
-            fluid, state, source, nullptr, packed,
+            params.simd, fluid, state, source, nullptr, packed,
             [&](size_t begin, size_t end) {
                 for (size_t i = begin; i < end; ++i) {
                     const bool inside = fluid.neighbours[i] >= kSurfaceNeighbours;
@@ -501,7 +498,7 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     std::vector<float>& total = state.kappa_density;
     std::vector<float>& total_wall = w.kappa_density;
     if (settings.warm_start) {
-        impulses(state.pairs, dt, total.data(), total_wall.data(), fluid);
+        impulses(params.simd, state.pairs, dt, total.data(), total_wall.data(), fluid);
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) state.applied[i] += total[i];
     }
@@ -511,7 +508,7 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     float* source = state.source.data();
     auto measure = [&](bool packed) {
         density_rates(
-            fluid, state, source, nw > 0 ? w.source.data() : nullptr, packed,
+            params.simd, fluid, state, source, nw > 0 ? w.source.data() : nullptr, packed,
             [&](size_t begin, size_t end) {
                 for (size_t i = begin; i < end; ++i) {
                     const float predicted = fluid.density[i] + dt * source[i];

@@ -4,6 +4,7 @@
 
 #include "scene/world_def.hpp"
 #include "sph/kernels.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 
@@ -24,6 +25,9 @@ struct FluidParams {
     float tait_gamma = 7.0f;
     float stiffness = 0.0f;  // linear EOS k
     bool no_slip = false;
+    // How this world's neighbour sums run: the scalar loops or the SIMD path on one target
+    // (the world's option, sph/simd/simd_mode.hpp).
+    SimdChoice simd = SimdChoice::best();
 };
 
 }  // namespace buoy

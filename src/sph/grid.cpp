@@ -37,12 +37,12 @@ constexpr size_t kSmallSet = 2048;
 // [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
 void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
                      const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                     CellRanges& ranges) {
+                     CellRanges& ranges, const SimdChoice& simd) {
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     plan.keys.resize(n);
     const KeySpan span =
-        assign_cell_keys(grid, x.data(), y.data(), z.data(), 0, n, plan.keys.data());
+        assign_cell_keys(grid, x.data(), y.data(), z.data(), 0, n, plan.keys.data(), simd);
     const uint32_t k_min = span.lo, k_max = span.hi, kept = span.kept;
     // The window of cells whose start is neither 0 nor the total: (k_min, k_max]. Empty set:
     // all 0.
@@ -84,8 +84,8 @@ void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
 
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                    CellRanges& ranges) {
-    if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges);
+                    CellRanges& ranges, const SimdChoice& simd) {
+    if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges, simd);
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     // Outside the last window the starts still hold 0 before it and its total after it
@@ -120,8 +120,8 @@ void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
         // This thread's share of the particles: cell-sorted by the last sort, so their new
         // keys mostly lie in one run of cells, which this thread takes.
         const size_t begin = n * t / team, end = n * (t + 1) / team;
-        const KeySpan span =
-            assign_cell_keys(grid, x.data(), y.data(), z.data(), begin, end, plan.keys.data());
+        const KeySpan span = assign_cell_keys(grid, x.data(), y.data(), z.data(), begin, end,
+                                              plan.keys.data(), simd);
         mine[kLo] = span.lo, mine[kHi] = span.hi, mine[kKept] = span.kept;
         mine[kFirstKey] = begin < end ? keys[begin] : kOutsideKey;
 #pragma omp barrier

@@ -12,6 +12,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "sph/simd/simd_mode.hpp"
+
 namespace buoy {
 
 struct GridGeometry {
@@ -89,9 +91,10 @@ struct SortPlan {
 // rewritten. A small set
 // (a body's particles: a few hundred among tens of thousands of cells) is sorted on one
 // thread: the same order and ranges, in O(n + extent).
+// The cell keys run on the target `simd` names (cell_keys.hpp).
 void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                    CellRanges& ranges);
+                    CellRanges& ranges, const SimdChoice& simd);
 
 // One array to gather: out[i] = in[new_to_old[i]].
 template <class T>

@@ -64,7 +64,7 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
 
 DensityStats compute_density(const NeighbourSets& sets, const FluidParams& params,
                              FluidState& fluid) {
-    if (simd_mode() == SimdMode::Scalar)
+    if (params.simd.scalar)
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             sum_density<decltype(kernels)>(sets, params.kernel, fluid);
         });
@@ -77,7 +77,7 @@ DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const Flu
                                             FluidState& fluid, BoundaryParticles& walls,
                                             const std::vector<float>* wall_share,
                                             BoundaryParticles* bodies) {
-    if (simd_mode() == SimdMode::Scalar) {
+    if (params.simd.scalar) {
         const DensityStats stats = compute_density(sets, params, fluid);
         compute_boundary_density(sets, params, fluid, walls, wall_share);
         if (bodies) compute_boundary_density(sets, params, fluid, *bodies);
@@ -233,7 +233,7 @@ DensityStats compute_density_and_pressure(const NeighbourSets& sets, const Fluid
                                           FluidState& fluid, BoundaryParticles& walls,
                                           const std::vector<float>* wall_share,
                                           BoundaryParticles* bodies) {
-    if (simd_mode() == SimdMode::Scalar) {
+    if (params.simd.scalar) {
         const DensityStats stats =
             compute_fluid_and_wall_density(sets, params, fluid, walls, wall_share, bodies);
         compute_pressure(params, fluid.density, fluid.pressure);
@@ -394,7 +394,7 @@ MotionStats compute_accelerations(const NeighbourSets& sets, const FluidParams& 
                                   FluidState& fluid, bool pressure,
                                   BodyParticleForces* onto_bodies) {
     if (!pressure) std::fill(fluid.pressure.begin(), fluid.pressure.end(), 0.0f);
-    if (simd_mode() == SimdMode::Scalar) {
+    if (params.simd.scalar) {
         if (onto_bodies) onto_bodies->filled = false;
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             accelerate<decltype(kernels)>(sets, params, fluid, pressure);

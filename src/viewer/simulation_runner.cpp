@@ -28,9 +28,9 @@ constexpr long kPourBudget = 1000;
 
 }  // namespace
 
-SimulationRunner::SimulationRunner(const WorldDef& def)
+SimulationRunner::SimulationRunner(const WorldDef& def, const ExecutionOptions& execution)
     : def_(def),
-      world_(std::make_unique<Simulation>(def)),
+      world_(std::make_unique<Simulation>(def, execution)),
       back_(std::make_unique<FrameSnapshot>()),
       middle_(std::make_unique<FrameSnapshot>()) {
     settings_ = {world_->params().viscosity, world_->params().surface_tension,
@@ -175,7 +175,7 @@ void SimulationRunner::publish() {
 }
 
 void SimulationRunner::rebuild() {
-    world_ = std::make_unique<Simulation>(def_);
+    world_ = std::make_unique<Simulation>(def_, world_->options());
     world_->set_viscosity(settings_.viscosity);
     world_->set_surface_tension(settings_.surface_tension);
     world_->set_max_time_step(settings_.max_time_step);

@@ -13,6 +13,7 @@
 
 #include "render/frame_snapshot.hpp"
 #include "scene/world_def.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 
@@ -44,7 +45,7 @@ struct RunnerStatus {
 class SimulationRunner {
   public:
     // Builds the world (throws SceneError) and starts the solver thread.
-    explicit SimulationRunner(const WorldDef& def);
+    SimulationRunner(const WorldDef& def, const ExecutionOptions& execution);
     ~SimulationRunner();
     SimulationRunner(const SimulationRunner&) = delete;
     SimulationRunner& operator=(const SimulationRunner&) = delete;

@@ -525,7 +525,7 @@ ViewerExit run_viewer(const WorldDef& def, const ViewerOptions& options) {
 
     ViewerExit code = ViewerExit::Closed;
     try {
-        SimulationRunner runner(def);
+        SimulationRunner runner(def, options.execution);
         runner.set_paused(options.paused);
         // The panel shows it too (SimulationRunner); as `buoy run` does, on stderr.
         if (!runner.start_warning().empty())

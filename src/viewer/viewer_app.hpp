@@ -6,6 +6,7 @@
 
 #include "render/fluid_renderer.hpp"
 #include "scene/world_def.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 
@@ -17,6 +18,7 @@ struct ViewerOptions {
     std::string status_file;                 // JSON status, rewritten four times a second
     std::optional<double> screenshot_after;  // simulated seconds: screenshot, then quit
     bool paused = false;
+    ExecutionOptions execution;  // the solver's threads, SIMD path and memory budget
 };
 
 // How the viewer ended.

@@ -41,32 +41,26 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// One configuration's world (SIMD mode and thread count) and its timed repeats.
+// One configuration's world (SIMD path and thread count, the world's own) and its timed
+// repeats.
 struct TimedRun {
-    SimdMode mode;
+    SimdChoice simd;
     int threads;
     std::optional<Simulation> world;
     RunStatistics before;
     double time_before = 0.0;
     std::vector<double> rates;
 
-    // Both are process-wide: set them before each of this run's stretches.
-    void use() const {
-        set_simd_mode(mode);
-        omp_set_num_threads(threads);
-    }
     // `counted()` after each step: the bench's progress.
     template <class Counted>
     void warm_up(const WorldDef& def, int steps, Counted&& counted) {
-        use();
-        world.emplace(def);
+        world.emplace(def, command_execution_options(threads, simd));
         for (int i = 0; i < steps; ++i) world->step(), counted(*world);
         before = world->stats();
         time_before = world->time();
     }
     template <class Counted>
     void repeat(int steps, Counted&& counted) {
-        use();
         const auto t0 = std::chrono::steady_clock::now();
         for (int i = 0; i < steps; ++i) world->step(), counted(*world);
         const double wall =
@@ -108,14 +102,13 @@ int bench_command(const BenchOptions& o) {
         std::fprintf(stderr, "buoy: %s%s\n", e.what(), hint.c_str());
         return kExitBadInput;
     }
-    if (o.threads > 0) omp_set_num_threads(o.threads);
-    const int threads = omp_get_max_threads();
-    const std::string simd_name = active_simd_name();
+    const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+    const std::string simd_name = o.simd.name();
 
     // With --baseline the scalar loops, with --scaling the same SIMD path, on one thread, each
     // in a world of its own, their repeats taking turns with the measured ones: all see the VM
     // in the same moods.
-    TimedRun run{simd_mode(), threads, {}, {}, 0.0, {}};
+    TimedRun run{o.simd, threads, {}, {}, 0.0, {}};
     struct Reference {
         const char* key;    // in the JSON
         const char* label;  // in the printout
@@ -124,10 +117,10 @@ int bench_command(const BenchOptions& o) {
     std::vector<Reference> references;
     if (o.baseline)
         references.push_back({"baseline", "baseline, 1 thread, scalar loops",
-                              TimedRun{SimdMode::Scalar, 1, {}, {}, 0.0, {}}});
+                              TimedRun{SimdChoice::scalar_loops(), 1, {}, {}, 0.0, {}}});
     if (o.scaling)
         references.push_back(
-            {"one_thread", "the same on 1 thread", TimedRun{simd_mode(), 1, {}, {}, 0.0, {}}});
+            {"one_thread", "the same on 1 thread", TimedRun{o.simd, 1, {}, {}, 0.0, {}}});
     // Progress over every run's steps, warm-ups included (a large --particles spends minutes
     // there); its drawing costs well under a microsecond per step.
     const Progress::Style style = Progress::detect(o.quiet);
@@ -162,7 +155,6 @@ int bench_command(const BenchOptions& o) {
         progress.finish(double(steps_done), steps_done, run.world->fluid().size());
         const double compute_after = check_cores ? parallel_compute_ratio(threads) : 1.0;
         const double handoff_after = check_cores ? cache_line_handoff_ns() : 0.0;
-        run.use();
         std::optional<Simulation>& world = run.world;
         const std::vector<double>& rates = run.rates;
         const RunStatistics& before = run.before;
@@ -240,7 +232,7 @@ int bench_command(const BenchOptions& o) {
             for (size_t r = 0; r < rates.size(); ++r) ratios.push_back(rates[r] / ref.run.rates[r]);
             speedups.push_back(median(ratios));
             const std::vector<double>& b = ref.run.rates;
-            j[ref.key] = {{"simd", ref.run.mode == SimdMode::Scalar ? "scalar" : simd_name},
+            j[ref.key] = {{"simd", ref.run.simd.name()},
                           {"threads", ref.run.threads},
                           {"steps_per_s", median(b)},
                           {"steps_per_s_min", *std::min_element(b.begin(), b.end())},

@@ -1,6 +1,8 @@
 #pragma once
 #include <string>
 
+#include "sph/simd/simd_mode.hpp"
+
 namespace buoy {
 
 struct BenchOptions {
@@ -9,8 +11,9 @@ struct BenchOptions {
     int steps = 200;                // per repeat
     int warmup = 50;
     int repeats = 5;
-    int threads = 0;
-    std::string method;  // empty: the scene's; "wcsph" or "dfsph"
+    int threads = 0;                       // 0: all cores (OpenMP's default)
+    SimdChoice simd = SimdChoice::best();  // --simd
+    std::string method;                    // empty: the scene's; "wcsph" or "dfsph"
     bool json = false;
     bool quiet = false;  // no progress on stderr
     // Also time the single-thread scalar loops (the reference) in the same run, their repeats

@@ -74,7 +74,7 @@ void write_summary(const std::string& path, Simulation& world, const std::string
     j["wall_seconds"] = wall_seconds;
     j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
     j["threads"] = threads;
-    j["simd"] = active_simd_name();
+    j["simd"] = world.options().simd.name();
     j["method"] = world.def().solver.method;
     if (world.def().solver.is_dfsph() && s.steps > 0)
         j["dfsph"] = {
@@ -194,18 +194,25 @@ std::optional<WorldDef> load_scene_or_report(const std::string& path, std::strin
     }
 }
 
+ExecutionOptions command_execution_options(int threads, const SimdChoice& simd) {
+    ExecutionOptions options;
+    options.threads = threads;
+    options.simd = simd;
+    options.memory_budget_bytes = 0.9 * available_memory_bytes();
+    return options;
+}
+
 int run_command(const RunOptions& options) {
     std::string scene_text;
     std::optional<WorldDef> loaded = load_scene_or_report(options.scene, &scene_text);
     if (!loaded) return kExitBadInput;
     WorldDef& def = *loaded;
     if (options.duration) def.duration = *options.duration;
-    if (options.threads > 0) omp_set_num_threads(options.threads);
-    const int threads = omp_get_max_threads();
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
     std::optional<Simulation> world;
     try {
-        world.emplace(def);
+        world.emplace(def, command_execution_options(threads, options.simd));
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;

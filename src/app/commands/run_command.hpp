@@ -4,6 +4,8 @@
 
 #include "render/offscreen_recorder.hpp"
 #include "scene/world_def.hpp"
+#include "sim/simulation.hpp"
+#include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
 
@@ -21,6 +23,7 @@ struct RunOptions {
     std::optional<double> duration;
     std::string out_dir;  // empty: out/<scene name>
     int threads = 0;      // 0: OpenMP's default
+    SimdChoice simd = SimdChoice::best();
     bool quiet = false;
     // --resume: continue the run whose checkpoint.bin is in the output folder.
     bool resume = false;
@@ -29,6 +32,10 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+
+// The command's worlds: `threads` threads, the SIMD path `simd`, and nine tenths of the memory
+// available as they start (the rest for the process's other needs and the system).
+ExecutionOptions command_execution_options(int threads, const SimdChoice& simd);
 
 // The scene file, or nullopt after printing its one-line error ("buoy: FILE: KEY: ...").
 // With `text`, also the file's text, read once with the scene.

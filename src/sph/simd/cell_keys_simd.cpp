@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "sph/cell_keys.hpp"
+#include "sph/simd/simd_dispatch.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace buoy {
@@ -98,8 +99,8 @@ namespace buoy {
 HWY_EXPORT(AssignCellKeys);
 
 KeySpan assign_cell_keys(const GridGeometry& grid, const float* x, const float* y, const float* z,
-                         size_t begin, size_t end, uint32_t* keys) {
-    return HWY_DYNAMIC_DISPATCH(AssignCellKeys)(grid, x, y, z, begin, end, keys);
+                         size_t begin, size_t end, uint32_t* keys, const SimdChoice& simd) {
+    return BUOY_DISPATCH(AssignCellKeys, simd)(grid, x, y, z, begin, end, keys);
 }
 
 }  // namespace buoy

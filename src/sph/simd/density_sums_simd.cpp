@@ -23,6 +23,7 @@
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/scratch_arrays.hpp"
+#include "sph/simd/simd_dispatch.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -289,7 +290,6 @@ HWY_EXPORT(BoundaryDensityColumn);
 void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                       BoundaryParticles* walls, const float* wall_share, BoundaryParticles* bodies,
                       bool pressures, DensityStats* stats) {
-    simd_dispatched_target();  // chooses the target once, before threads dispatch
     const size_t n = fluid.size();
     const Scratch scratch(sets, n, walls ? 3 : 1);
     float* pair_sum = fluid.density.data();
@@ -307,7 +307,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         for (PairVisitLog::Column& column : log->columns) column.used = 0;
     }
     auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
-        HWY_DYNAMIC_DISPATCH(PairDensityColumn)
+        BUOY_DISPATCH(PairDensityColumn, params.simd)
         (sets, params, fluid, pair_sum, pair_count, begin, end,
          owned_columns(sets.grid, sets.fluid_cells, c, c + 2),
          log ? &log->columns[size_t(c)] : nullptr);
@@ -327,7 +327,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                     std::fill(set->density.begin() + long(begin), set->density.begin() + long(end),
                               params.rest_density);
                 } else {
-                    HWY_DYNAMIC_DISPATCH(BoundaryDensityColumn)
+                    BUOY_DISPATCH(BoundaryDensityColumn, params.simd)
                     (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
                      fluid_near);
                 }
@@ -352,7 +352,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         for_each_column_of_passes(sets.grid, fluid_pairs);
     if (log) {
         log->valid = true;
-        log->target = simd_dispatched_target();
+        log->target = params.simd.target;
         log->particles = n;
         log->positions = fluid.x.data();
     }
@@ -362,7 +362,7 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     tallies.resize(stats ? (n + kSimdBlock - 1) / kSimdBlock : 0);
     DensityTally* tally = stats ? tallies.data() : nullptr;
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(DensityBlock)
+        BUOY_DISPATCH(DensityBlock, params.simd)
         (sets, params, fluid, pair_count, wall_sum, wall_count, bodies_done, begin, end);
         if (pressures)
             pressures_from_densities(params, fluid.density.data(), fluid.pressure.data(), begin,

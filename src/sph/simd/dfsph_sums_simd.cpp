@@ -17,6 +17,7 @@
 #include "sph/simd/dfsph_sums_simd.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
+#include "sph/simd/simd_dispatch.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 
 #ifndef BUOY_COMPRESS_TABLE  // once, not per target
@@ -619,43 +620,42 @@ HWY_EXPORT(ViscousBlock);
 
 void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, bool wall_pairs,
                        FluidState& fluid, PairGradients& pairs, float* alpha) {
-    simd_dispatched_target();  // chooses the target once, before threads dispatch
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(GatherBlock)
+        BUOY_DISPATCH(GatherBlock, params.simd)
         (sets, params, wall_pairs, fluid, pairs, alpha, begin, end);
     });
 }
 
 void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
                             const float* share, const FluidState& fluid, DfsphState::Walls& walls) {
-    simd_dispatched_target();
     for_each_particle_block(walls.active.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(GatherWallBlock)(sets, params, share, fluid, walls, begin, end);
+        BUOY_DISPATCH(GatherWallBlock, params.simd)(sets, params, share, fluid, walls, begin, end);
     });
 }
 
-void simd_wall_density_rate_block(const PairGradients& pairs, const uint32_t* active,
-                                  const float* velocity4, float* rate, size_t begin, size_t end) {
-    HWY_DYNAMIC_DISPATCH(WallRateBlock)(pairs, active, velocity4, rate, begin, end);
+void simd_wall_density_rate_block(const SimdChoice& simd, const PairGradients& pairs,
+                                  const uint32_t* active, const float* velocity4, float* rate,
+                                  size_t begin, size_t end) {
+    BUOY_DISPATCH(WallRateBlock, simd)(pairs, active, velocity4, rate, begin, end);
 }
 
-void simd_density_rate_block(const PairGradients& pairs, const float* velocity4, float* rate,
-                             size_t begin, size_t end) {
-    HWY_DYNAMIC_DISPATCH(RateBlock)(pairs, velocity4, rate, begin, end);
+void simd_density_rate_block(const SimdChoice& simd, const PairGradients& pairs,
+                             const float* velocity4, float* rate, size_t begin, size_t end) {
+    BUOY_DISPATCH(RateBlock, simd)(pairs, velocity4, rate, begin, end);
 }
 
-void simd_pressure_impulses_block(const PairGradients& pairs, float dt, const float* kappa,
-                                  const float* kappa_wall, FluidState& fluid, size_t begin,
-                                  size_t end) {
-    HWY_DYNAMIC_DISPATCH(ImpulseBlock)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
+void simd_pressure_impulses_block(const SimdChoice& simd, const PairGradients& pairs, float dt,
+                                  const float* kappa, const float* kappa_wall, FluidState& fluid,
+                                  size_t begin, size_t end) {
+    BUOY_DISPATCH(ImpulseBlock, simd)(pairs, dt, kappa, kappa_wall, fluid, begin, end);
 }
 
 void simd_viscous_accelerations(const PairGradients& pairs, const float* position4,
                                 const float* velocity4, const FluidParams& params,
                                 FluidState& fluid) {
-    simd_dispatched_target();
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(ViscousBlock)(pairs, position4, velocity4, params, fluid, begin, end);
+        BUOY_DISPATCH(ViscousBlock, params.simd)
+        (pairs, position4, velocity4, params, fluid, begin, end);
     });
 }
 

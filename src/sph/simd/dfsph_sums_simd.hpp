@@ -18,20 +18,21 @@ void simd_gather_pairs(const NeighbourSets& sets, const FluidParams& params, boo
 void simd_gather_wall_pairs(const NeighbourSets& sets, const FluidParams& params,
                             const float* share, const FluidState& fluid, DfsphState::Walls& walls);
 // One block of particles [begin, end) each (a caller's own parallel loop, which can then do
-// more with the block in the same pass):
+// more with the block in the same pass), on the target `simd` names:
 // rate[active[a]] = -sum_j m v_j . grad W_bj for the active pressure walls a in [begin, end)
 // (pairs by position in active); velocity4: the fluid's velocities as (x, y, z, 0).
-void simd_wall_density_rate_block(const PairGradients& pairs, const uint32_t* active,
-                                  const float* velocity4, float* rate, size_t begin, size_t end);
+void simd_wall_density_rate_block(const SimdChoice& simd, const PairGradients& pairs,
+                                  const uint32_t* active, const float* velocity4, float* rate,
+                                  size_t begin, size_t end);
 // rate[i] = sum_j m (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib, velocity4
 // as above.
-void simd_density_rate_block(const PairGradients& pairs, const float* velocity4, float* rate,
-                             size_t begin, size_t end);
+void simd_density_rate_block(const SimdChoice& simd, const PairGradients& pairs,
+                             const float* velocity4, float* rate, size_t begin, size_t end);
 // v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b (kappa_i + kappa_b) grad W_ib],
 // kappa_b from kappa_wall for the pairs' walls (PairGradients::split).
-void simd_pressure_impulses_block(const PairGradients& pairs, float dt, const float* kappa,
-                                  const float* kappa_wall, FluidState& fluid, size_t begin,
-                                  size_t end);
+void simd_pressure_impulses_block(const SimdChoice& simd, const PairGradients& pairs, float dt,
+                                  const float* kappa, const float* kappa_wall, FluidState& fluid,
+                                  size_t begin, size_t end);
 
 // a_i = the fluid pairs' viscosity and artificial viscosity (the fluid-fluid share of the
 // WCSPH force pass with every pressure zero, surface tension left out: the pairs do not hold

@@ -23,6 +23,7 @@
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/particle_blocks.hpp"
 #include "sph/simd/scratch_arrays.hpp"
+#include "sph/simd/simd_dispatch.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 
 #ifndef BUOY_PAIR_FORCE_SUMS  // once, not per target
@@ -561,8 +562,8 @@ HWY_EXPORT(BoundaryForcesColumn);
 HWY_EXPORT(AccelerateBlock);
 HWY_EXPORT(DispatchedTarget);
 
-int64_t simd_dispatched_target() {
-    return HWY_DYNAMIC_DISPATCH(DispatchedTarget)();
+int64_t simd_dispatched_target(const SimdChoice& simd) {
+    return BUOY_DISPATCH(DispatchedTarget, simd)();
 }
 
 namespace {
@@ -593,7 +594,7 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
                             std::fill(f + begin, f + end, 0.0f);
                     return;
                 }
-                HWY_DYNAMIC_DISPATCH(BoundaryForcesColumn)
+                BUOY_DISPATCH(BoundaryForcesColumn, params.simd)
                 (sets, params, pressure, bodies, fluid, column_out, begin, end);
             },
             follows);
@@ -618,7 +619,6 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
 // gravity.
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure, MotionStats* motion, BodyParticleForces* onto_bodies) {
-    simd_dispatched_target();
     const size_t n = fluid.size();
     const bool tension = params.surface_tension > 0.0f;
     const Scratch scratch(sets, n, tension ? 7 : 3);
@@ -642,7 +642,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     // The density pass's record of the fluid pairs' walk, where it was taken over these very
     // particles with the same groups.
     const PairVisitLog* log = sets.visit_log;
-    const bool replay = log && log->valid && !tension && log->target == simd_dispatched_target() &&
+    const bool replay = log && log->valid && !tension && log->target == params.simd.target &&
                         log->particles == n && log->positions == fluid.x.data() &&
                         log->columns.size() == size_t(sets.grid.nx);
     run_with_boundary_forces(
@@ -650,7 +650,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
         column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
             PairForceSums column_sums = sums;
             column_sums.owned = owned_columns(sets.grid, sets.fluid_cells, c, c + 2);
-            HWY_DYNAMIC_DISPATCH(PairForcesColumn)
+            BUOY_DISPATCH(PairForcesColumn, params.simd)
             (sets, params, fluid, column_sums, begin, end,
              replay ? &log->columns[size_t(c)] : nullptr);
         }));
@@ -660,7 +660,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
     tallies.assign(motion ? (n + kSimdBlock - 1) / kSimdBlock : 0, MotionTally{});
     MotionTally* tally = motion ? tallies.data() : nullptr;
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
+        BUOY_DISPATCH(AccelerateBlock, params.simd)(sets, params, fluid, sums, begin, end);
         if (tally) tally_motion(fluid, begin, end, tally[begin / kSimdBlock]);
     });
     if (motion) *motion = motion_stats_of(tally, tallies.size());
@@ -668,7 +668,6 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
 
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
                                           FluidState& fluid, bool pressure) {
-    simd_dispatched_target();
     if (params.surface_tension > 0.0f)
         throw std::logic_error(
             "simd_add_boundary_forces_and_gravity: surface tension needs "
@@ -676,7 +675,7 @@ void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const Fluid
     const PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
     run_with_boundary_forces(sets, params, fluid, sums, pressure);
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        HWY_DYNAMIC_DISPATCH(AccelerateBlock)(sets, params, fluid, sums, begin, end);
+        BUOY_DISPATCH(AccelerateBlock, params.simd)(sets, params, fluid, sums, begin, end);
     });
 }
 

@@ -32,7 +32,8 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
                                           FluidState& fluid, bool pressure);
 
-// HWY_TARGET of the target the calls above dispatch to now.
-int64_t simd_dispatched_target();
+// HWY_TARGET of the code the calls above run with the choice `simd` (for the tests: a
+// world's choice is the code that runs).
+int64_t simd_dispatched_target(const SimdChoice& simd);
 
 }  // namespace buoy

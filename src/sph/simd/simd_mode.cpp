@@ -1,67 +1,49 @@
 #include "sph/simd/simd_mode.hpp"
 
 #include <cctype>
-#include <cstdlib>
-#include <optional>
 
 #include <hwy/highway.h>
 #include <hwy/targets.h>
 
-#include "sph/simd/neighbour_sums_simd.hpp"
-
 namespace buoy {
 namespace {
 
-// A --simd / BUOY_SIMD value: restricts the SIMD path as it says and returns the mode, or
-// nothing (and changes nothing) when it names no choice.
-std::optional<SimdMode> apply_simd_value(const std::string& value) {
-    if (value == "scalar") return SimdMode::Scalar;
-    if (value == "auto") {
-        restrict_simd_target(0);
-        return SimdMode::Auto;
-    }
-    for (int64_t t : simd_targets())
-        if (simd_target_name(t) == value) {
-            restrict_simd_target(t);
-            return SimdMode::Auto;
-        }
-    return std::nullopt;
-}
-
-// BUOY_SIMD, for every program that links the library (the tests too). A value that names
-// no choice is left to the command to report (main.cpp).
-SimdMode initial_mode() {
-    const char* env = std::getenv("BUOY_SIMD");
-    return env ? apply_simd_value(env).value_or(SimdMode::Auto) : SimdMode::Auto;
-}
-
-SimdMode& current_mode() {
-    static SimdMode mode = initial_mode();
-    return mode;
+// Highway's own rule for a set of targets' entry in the dispatch tables
+// (hwy::ChosenTarget::GetIndex), on a ChosenTarget of our own: the process-wide one that
+// HWY_DYNAMIC_DISPATCH reads is never touched. This file is compiled with the same
+// HWY_DISABLED_TARGETS as the SIMD files, so the tables' layout is the same.
+size_t dispatch_index_of(int64_t targets) {
+    hwy::ChosenTarget chosen;
+    chosen.Update(targets);
+    return chosen.GetIndex();
 }
 
 }  // namespace
 
-SimdMode simd_mode() {
-    return current_mode();
-}
-void set_simd_mode(SimdMode mode) {
-    current_mode() = mode;
+std::string SimdChoice::name() const {
+    return scalar ? "scalar" : simd_target_name(target);
 }
 
-// The target the SIMD path is restricted to (0: none).
-int64_t& restricted_target() {
-    static int64_t target = 0;
-    return target;
+SimdChoice SimdChoice::best() {
+    return on_target(simd_targets().front());
+}
+
+SimdChoice SimdChoice::scalar_loops() {
+    SimdChoice choice = best();
+    choice.scalar = true;
+    return choice;
+}
+
+SimdChoice SimdChoice::on_target(int64_t target) {
+    SimdChoice choice;
+    choice.target = target;
+    choice.dispatch_index = dispatch_index_of(target);
+    return choice;
 }
 
 std::vector<int64_t> simd_targets() {
-    // Highway lists the lowest bit first, and on x86 lower bits are the better targets. The
-    // list is taken without the restriction, which Highway's list would reflect.
-    hwy::SetSupportedTargetsForTest(0);
-    std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
-    hwy::SetSupportedTargetsForTest(restricted_target());
-    return targets;
+    // Highway lists the lowest bit first, and on x86 lower bits are the better targets.
+    return hwy::SupportedAndGeneratedTargets();
 }
 
 std::string simd_target_name(int64_t target) {
@@ -72,20 +54,12 @@ std::string simd_target_name(int64_t target) {
     return name;
 }
 
-void restrict_simd_target(int64_t target) {
-    restricted_target() = target;
-    hwy::SetSupportedTargetsForTest(target);
-}
-
-std::string active_simd_name() {
-    if (simd_mode() == SimdMode::Scalar) return "scalar";
-    return simd_target_name(simd_dispatched_target());
-}
-
-bool select_simd(const std::string& value) {
-    const std::optional<SimdMode> mode = apply_simd_value(value);
-    if (mode) set_simd_mode(*mode);
-    return mode.has_value();
+std::optional<SimdChoice> parse_simd_choice(const std::string& value) {
+    if (value == "scalar") return SimdChoice::scalar_loops();
+    if (value == "auto") return SimdChoice::best();
+    for (int64_t t : simd_targets())
+        if (simd_target_name(t) == value) return SimdChoice::on_target(t);
+    return std::nullopt;
 }
 
 std::string simd_choices() {
