@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(buoy VERSION 0.1.0 LANGUAGES CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -82,6 +83,7 @@ if(BUOY_FUZZ)
 endif()
 
 add_subdirectory(src)
+include(cmake/install.cmake)
 
 if(BUOY_FUZZ)
   foreach(fuzzer scene world mesh)

@@ -49,7 +49,7 @@ run: build
 test: build asan core
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitize
-	ctest --test-dir $(CORE_BUILD) --output-on-failure -j $(JOBS) -L sanitize
+	ctest --test-dir $(CORE_BUILD) --output-on-failure -j $(JOBS) -L "sanitize|install"
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -1,7 +1,7 @@
 # Buoy's layers, each a library that links only what it needs; a layer includes the headers
 # of the layers below it and never one above (tests/layers/check_layers.py checks it):
-#   Buoy::core    base, scene, sph (with sph/simd), boundary, bodies, sim: the solver and the
-#                 scene definition and loader; Highway, Bullet, glm, OpenMP, nlohmann-json,
+#   Buoy::core    base, scene, sph (with sph/simd), boundary, bodies, sim, api: the solver,
+#                 the scene definition and loader, and the public World (include/buoy/); Highway, Bullet, glm, OpenMP, nlohmann-json,
 #                 tinyobjloader, and nothing of GL, windows or the command line
 #   Buoy::io      io: VTK frames, CSVs, checkpoints
 #   Buoy::render  render: EGL/OpenGL offscreen drawing, PNG and MP4 output
@@ -14,12 +14,20 @@
 set(BUOY_SIMD_SOURCES sph/simd/force_sums_simd.cpp sph/simd/density_sums_simd.cpp
                       sph/simd/dfsph_sums_simd.cpp)
 file(GLOB BUOY_CORE_SOURCES CONFIGURE_DEPENDS base/*.cpp scene/*.cpp sph/*.cpp sph/simd/*.cpp
-     boundary/*.cpp bodies/*.cpp sim/*.cpp)
+     boundary/*.cpp bodies/*.cpp sim/*.cpp api/*.cpp)
 list(TRANSFORM BUOY_SIMD_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM BUOY_CORE_SOURCES ${BUOY_SIMD_SOURCES})
 add_library(buoy_core STATIC ${BUOY_SIMD_SOURCES} ${BUOY_CORE_SOURCES})
 add_library(Buoy::core ALIAS buoy_core)
-target_include_directories(buoy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(buoy_core PROPERTIES EXPORT_NAME core)
+# The public API (include/buoy/, installed) and, in the build tree only, the internal headers
+# the layers above and the tests use.
+configure_file(${PROJECT_SOURCE_DIR}/include/buoy/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/buoy/version.hpp @ONLY)
+target_include_directories(buoy_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                            $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(buoy_core PUBLIC OpenMP::OpenMP_CXX glm::glm
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::BULLET
                       tinyobjloader::tinyobjloader PkgConfig::HWY)
@@ -30,6 +38,7 @@ target_compile_definitions(buoy_core PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HW
 file(GLOB BUOY_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(buoy_io STATIC ${BUOY_IO_SOURCES})
 add_library(Buoy::io ALIAS buoy_io)
+set_target_properties(buoy_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(buoy_io PUBLIC buoy_core)
 
 if(BUOY_BUILD_RENDER)

@@ -14,11 +14,17 @@ add_test(NAME layers.self_test COMMAND ${SYSTEM_PYTHON}
                                        ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 set_tests_properties(layers.check layers.self_test PROPERTIES LABELS "layers;sanitize")
 
+# The installed package and a program built out of tree against it, both ways
+# (find_package(Buoy) and pkg-config): tests/install/consumer.sh.
+add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh
+                                       ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
+
 # Fast unit tests: run in Release and again under AddressSanitizer + UBSan (label sanitize).
 add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
-               tank_motion_test.cpp loads_test.cpp execution_options_test.cpp)
+               tank_motion_test.cpp loads_test.cpp execution_options_test.cpp api_test.cpp)
 target_link_libraries(buoy_unit_tests PRIVATE Buoy::io GTest::gtest_main)
 target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

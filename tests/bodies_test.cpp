@@ -8,8 +8,8 @@
 #include <string>
 
 #include "bodies/impulse_coupling.hpp"
-#include "scene/mesh_shape.hpp"
-#include "scene/scene_error.hpp"
+#include "buoy/mesh_shape.hpp"
+#include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "test_options.hpp"

@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "scene/scene_error.hpp"
+#include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "sim/thread_count_scope.hpp"

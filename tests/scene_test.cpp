@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "scene/scene_error.hpp"
+#include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "test_options.hpp"

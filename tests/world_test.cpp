@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "scene/scene_error.hpp"
+#include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "sph/time_step.hpp"

@@ -19,7 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include "bodies/rigid_world.hpp"
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 

@@ -9,7 +9,7 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -4,7 +4,7 @@
 
 #include "bodies/rigid_world.hpp"
 #include "boundary/triangle_mesh.hpp"
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -3,7 +3,7 @@
 // surface) at which it displaces its own mass. For reports and summaries.
 #include <optional>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -9,7 +9,7 @@
 #include "bodies/body_sampling.hpp"
 #include "bodies/impulse_coupling.hpp"
 #include "bodies/rigid_world.hpp"
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"

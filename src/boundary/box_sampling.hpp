@@ -9,7 +9,7 @@
 // volume; Akinci's formula itself is meant for single-layer surfaces and over-counts by 24 %
 // on a wall two layers thick at h = 2 s (first fluid layer 4.5 % too dense), and under-counts
 // in edges and corners, where the fluid then has zero pressure and is pushed into the wall.
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_state.hpp"
 
 namespace buoy {

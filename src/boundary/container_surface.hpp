@@ -2,7 +2,7 @@
 // The container's walls and the obstacles as triangles, for output (ParaView shows the tank
 // beside the particles).
 #include "boundary/triangle_mesh.hpp"
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -5,7 +5,7 @@
 // triggers, but it guarantees that nothing leaks out of the container.
 #include <vector>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_state.hpp"
 
 namespace buoy {

@@ -6,7 +6,7 @@
 // them, and the fluid and the bodies feel the effective gravity g - a(t).
 #include <glm/vec3.hpp>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

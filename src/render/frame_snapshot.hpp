@@ -6,7 +6,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

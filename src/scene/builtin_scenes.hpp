@@ -3,7 +3,7 @@
 #include <optional>
 #include <string>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -9,7 +9,7 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
-#include "scene/scene_error.hpp"
+#include "buoy/scene.hpp"
 
 namespace buoy {
 

@@ -1,4 +1,4 @@
-#include "scene/mesh_shape.hpp"
+#include "buoy/mesh_shape.hpp"
 
 #include <tiny_obj_loader.h>
 

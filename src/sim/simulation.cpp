@@ -14,7 +14,7 @@
 #include "boundary/box_sampling.hpp"
 #include "boundary/containment.hpp"
 #include "boundary/tank_motion.hpp"
-#include "scene/scene_error.hpp"
+#include "buoy/scene.hpp"
 #include "sim/thread_count_scope.hpp"
 #include "sph/kernel_pairs.hpp"
 #include "sph/probes.hpp"
@@ -484,7 +484,7 @@ void Simulation::throw_if_diverged(const MotionStats& motion) const {
     char msg[640];
     std::snprintf(msg, sizeof msg, "simulation blew up at step %ld, t = %.6f s: %s; %s%s",
                   stats_.steps, time_, what, suspect, advice);
-    throw SimulationBlowUp(msg);
+    throw SimulationError(msg);
 }
 
 void Simulation::step(double dt_limit) {

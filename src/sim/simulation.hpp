@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bodies/rigid_bodies.hpp"
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/dfsph_stages.hpp"
 #include "sph/emitter.hpp"
 #include "sph/fluid_params.hpp"
@@ -20,12 +20,6 @@
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
-
-// The solution diverged (NaN or speeds far beyond the time-step bound).
-class SimulationBlowUp : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
 
 // Memory a Simulation holds per particle: for a fluid particle its state, the re-sort buffers (6
 // floats and the id), the sort plan (key, order and a migrant slot) and, with surface tension,
@@ -91,7 +85,7 @@ class Simulation {
     // budget).
     explicit Simulation(const WorldDef& def, const ExecutionOptions& options = {});
 
-    // One time step, no longer than dt_limit. Throws SimulationBlowUp.
+    // One time step, no longer than dt_limit. Throws SimulationError.
     void step(double dt_limit = std::numeric_limits<double>::infinity());
     // Re-sorts and recomputes density and pressure for the current positions, so that
     // output and probes see a consistent state. The next step reuses the work.

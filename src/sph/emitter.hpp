@@ -8,7 +8,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_state.hpp"
 
 namespace buoy {

@@ -2,7 +2,7 @@
 // Constants of one fluid, derived once from the scene's SolverDef (sim/simulation.cpp).
 #include <glm/vec3.hpp>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/kernels.hpp"
 #include "sph/simd/simd_mode.hpp"
 

@@ -12,7 +12,7 @@
 //   "poly6-spiky" Müller et al. 2003 as published, for comparison.
 #include <cmath>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/kernels.hpp"
 
 namespace buoy {

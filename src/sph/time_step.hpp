@@ -1,7 +1,7 @@
 #pragma once
 #include <string>
 
-#include "scene/world_def.hpp"
+#include "buoy/scene.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/wcsph_stages.hpp"
 

@@ -9,8 +9,8 @@
 #include <glm/geometric.hpp>
 
 #include "boundary/tank_motion.hpp"
+#include "buoy/scene.hpp"
 #include "render/frame_snapshot.hpp"
-#include "scene/scene_error.hpp"
 #include "sim/simulation.hpp"
 #include "sph/time_step.hpp"
 
@@ -276,7 +276,7 @@ void SimulationRunner::run() {
         const Clock::time_point step_start = Clock::now();
         try {
             world_->step();
-        } catch (const SimulationBlowUp& e) {
+        } catch (const SimulationError& e) {
             paused_ = true;
             std::lock_guard lock(status_mutex_);
             status_.message = std::string("blew up: ") + e.what() + " (R resets)";

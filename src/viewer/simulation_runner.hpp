@@ -11,8 +11,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "buoy/scene.hpp"
 #include "render/frame_snapshot.hpp"
-#include "scene/world_def.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {

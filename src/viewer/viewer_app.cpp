@@ -19,12 +19,12 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "buoy/scene.hpp"
 #include "io/atomic_file.hpp"
 #include "render/png_image.hpp"
 #include "render/read_pixels.hpp"
 #include "render/render_error.hpp"
 #include "render/video_writer.hpp"
-#include "scene/scene_error.hpp"
 #include "viewer/simulation_runner.hpp"
 
 namespace buoy {

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "buoy/scene.hpp"
 #include "render/fluid_renderer.hpp"
-#include "scene/world_def.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {

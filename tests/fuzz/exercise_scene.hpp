@@ -4,14 +4,14 @@
 // parse the text as a scene, build the world, take a few steps, read the probes and write a
 // frame (and, when asked, resume a copy from the saved state and compare the next step). Bad
 // input may end in SceneError (the command's exit 2) or, once running, in
-// SimulationBlowUp (its blow-up message); anything else (a crash, a sanitizer report, another
+// SimulationError (its blow-up message); anything else (a crash, a sanitizer report, another
 // exception) is a defect.
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
+#include "buoy/scene.hpp"
 #include "io/vtk_writer.hpp"
-#include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 
@@ -61,7 +61,7 @@ inline int exercise_scene(const std::string& text, const std::string& file, doub
         }
     } catch (const SceneError&) {
         return 2;
-    } catch (const SimulationBlowUp&) {
+    } catch (const SimulationError&) {
     }
     return 3;
 }

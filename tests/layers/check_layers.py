@@ -14,31 +14,41 @@ import re
 import sys
 import tempfile
 
-# Bottom to top. A folder's position is its rank; its library is the layer named beside it.
-FOLDERS = [
-    ("base", "core"),
-    ("scene", "core"),
-    ("sph", "core"),  # with its sub-folder sph/simd
-    ("boundary", "core"),
-    ("bodies", "core"),
-    ("sim", "core"),
-    ("buoy", "core"),  # include/buoy: the public API, over the core
-    ("io", "io"),
-    ("render", "render"),
-    ("viewer", "viewer"),
-    ("app", "app"),
+# Bottom to top: (unit, rank, library). A unit is a folder of src/ (sph with its sub-folder
+# sph/simd) or a public header of include/buoy/; units of one rank may include each other's
+# headers only where that makes no cycle (a public header and the folder that implements it).
+UNITS = [
+    ("buoy/scene.hpp", 0, "core"),  # the scene definition, with the mesh shape
+    ("buoy/mesh_shape.hpp", 0, "core"),
+    ("buoy/errors.hpp", 0, "core"),
+    ("buoy/version.hpp", 0, "core"),  # generated from version.hpp.in
+    ("base", 1, "core"),
+    ("scene", 2, "core"),
+    ("sph", 3, "core"),
+    ("boundary", 4, "core"),
+    ("bodies", 5, "core"),
+    ("sim", 6, "core"),
+    ("buoy/world.hpp", 7, "core"),  # the public World, implemented in src/api
+    ("api", 7, "core"),
+    ("io", 8, "io"),
+    ("buoy/output.hpp", 8, "io"),  # the public writers, implemented in src/io
+    ("buoy/buoy.hpp", 9, "io"),  # everything public
+    ("render", 10, "render"),
+    ("viewer", 11, "viewer"),
+    ("app", 12, "app"),
 ]
-RANK = {name: rank for rank, (name, _) in enumerate(FOLDERS)}
-LAYER = dict(FOLDERS)
+RANK = {name: rank for name, rank, _ in UNITS}
+LAYER = {name: layer for name, _, layer in UNITS}
 # System headers the core must not include: GL, EGL, windows, the panel, the command line.
 FORBIDDEN_IN_CORE = re.compile(r"#\s*include\s*<(epoxy/|GL/|GLES|EGL/|GLFW/|imgui|backends/imgui|CLI/|X11/)")
-PROJECT_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([A-Za-z_]+)/([^">]+)[">]', re.M)
+PROJECT_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([A-Za-z_]+)/([^">]+)[">]')
 SOURCE_SUFFIXES = {".cpp", ".hpp", ".h", ".cc"}
 
 
-def folder_of(path: pathlib.Path, root: pathlib.Path) -> str:
-    rel = path.relative_to(root)
-    return rel.parts[0]
+def unit_of(path: pathlib.Path, base: pathlib.Path) -> str:
+    """src/sph/simd/x.cpp -> sph; include/buoy/world.hpp -> buoy/world.hpp."""
+    parts = path.relative_to(base).parts
+    return "/".join(parts[:2]) if parts[0] == "buoy" else parts[0]
 
 
 def sources(root: pathlib.Path):
@@ -87,24 +97,31 @@ def check(root: pathlib.Path) -> list:
     problems = []
     graph = {}
     for base, path in sources(root):
-        folder = folder_of(path, base)
+        folder = unit_of(path, base)
         where = path.relative_to(root)
         if folder not in RANK:
-            problems.append(f"{where}: folder '{folder}' is in no layer (add it to {__file__})")
+            problems.append(f"{where}: '{folder}' is in no layer (add it to {__file__})")
             continue
         text = path.read_text(errors="replace")
         for number, line in enumerate(text.splitlines(), 1):
             if LAYER[folder] == "core" and FORBIDDEN_IN_CORE.search(line):
                 problems.append(f"{where}:{number}: the core includes {line.strip()}")
             m = PROJECT_INCLUDE.match(line)
-            if not m or m.group(1) not in RANK:
+            if not m:
                 continue
             target = m.group(1)
+            if target == "buoy":
+                target = "buoy/" + m.group(2)
+                if target not in RANK:
+                    problems.append(f"{where}:{number}: includes {target}, a public header in no layer")
+                    continue
+            elif target not in RANK:
+                continue
             if target != folder:
                 graph.setdefault(folder, set()).add(target)
             if RANK[target] > RANK[folder]:
                 problems.append(
-                    f"{where}:{number}: {folder} ({LAYER[folder]}) includes {target}/{m.group(2)}"
+                    f"{where}:{number}: {folder} ({LAYER[folder]}) includes {m.group(1)}/{m.group(2)}"
                     f" of the higher {target} ({LAYER[target]})")
     for cycle in find_cycles(graph):
         problems.append("folders include each other in a circle: " + " <-> ".join(cycle))
@@ -119,6 +136,10 @@ def self_test() -> int:
                     "src/scene/b.hpp": '#include "sph/a.hpp"\n'},
         "GL in the core": {"src/sim/w.cpp": "#include <epoxy/gl.h>\n"},
         "a folder in no layer": {"src/extra/x.cpp": "\n"},
+        "a public header including the core's internals": {
+            "include/buoy/scene.hpp": '#include "sph/kernels.hpp"\n', "src/sph/kernels.hpp": "\n"},
+        "the core including the public writers": {
+            "src/sim/w.cpp": '#include "buoy/output.hpp"\n', "include/buoy/output.hpp": "\n"},
     }
     failed = 0
     for name, files in cases.items():
@@ -135,6 +156,10 @@ def self_test() -> int:
         root = pathlib.Path(tmp)
         (root / "src/sim").mkdir(parents=True)
         (root / "src/sim/w.cpp").write_text('#include "sph/a.hpp"\n#include <vector>\n')
+        (root / "src/sph").mkdir(parents=True)
+        (root / "src/sph/a.hpp").write_text('#include <buoy/scene.hpp>\n')
+        (root / "include/buoy").mkdir(parents=True)
+        (root / "include/buoy/scene.hpp").write_text('#include "buoy/mesh_shape.hpp"\n')
         if check(root):
             print("self-test: a layered tree was refused")
             failed += 1

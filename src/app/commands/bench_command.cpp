@@ -16,10 +16,10 @@
 #include "app/commands/parallel_compute.hpp"
 #include "app/commands/progress.hpp"
 #include "app/commands/run_command.hpp"
+#include "buoy/scene.hpp"
 #include "render/render_benchmark.hpp"
 #include "render/render_error.hpp"
 #include "scene/builtin_scenes.hpp"
-#include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
@@ -308,7 +308,7 @@ int bench_command(const BenchOptions& o) {
     } catch (const SceneError& e) {
         std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
-    } catch (const SimulationBlowUp& e) {
+    } catch (const SimulationError& e) {
         // Ends the bar's line first, so that the error does not land on it.
         progress.finish(double(steps_done), steps_done, run.world ? run.world->fluid().size() : 0);
         std::fprintf(stderr, "buoy: error: %s\n", e.what());

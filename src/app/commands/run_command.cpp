@@ -16,14 +16,16 @@
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
 #include "boundary/tank_motion.hpp"
+#include "buoy/scene.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
+#include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"
-#include "scene/scene_error.hpp"
 #include "scene/scene_loader.hpp"
+#include "sim/body_draft.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "sph/time_step.hpp"
@@ -108,26 +110,9 @@ void write_summary(const std::string& path, Simulation& world, const std::string
             e["speed"] = std::sqrt(glm::dot(b.velocity, b.velocity));
             const glm::dvec3 f = bodies.fluid_force(k);
             e["fluid_force"] = {f.x, f.y, f.z};
-            // Draft: free surface, at the tank corner farthest from the body, minus the
-            // body's lowest point; beside what Archimedes predicts for a floating body.
+            // Draft, beside what Archimedes predicts for a floating body.
             const BodyDef& def = bodies.def(k);
-            const Aabb& tank = world.def().container.box;
-            const float inset = 1.5f * world.params().spacing;
-            const float cx = b.position.x - tank.min.x < tank.max.x - b.position.x
-                                 ? tank.max.x - inset
-                                 : tank.min.x + inset;
-            const float cz = b.position.z - tank.min.z < tank.max.z - b.position.z
-                                 ? tank.max.z - inset
-                                 : tank.min.z + inset;
-            // Lowest point: of the sphere, or of the surface's vertices (box corners, mesh).
-            double lowest = double(b.position.y - def.radius);
-            if (def.shape != BodyShape::Sphere) {
-                TriangleMesh surface;
-                append_body_surface(surface, def, b, 0);
-                lowest = std::numeric_limits<double>::infinity();
-                for (const glm::vec3& v : surface.vertices) lowest = std::min(lowest, double(v.y));
-            }
-            e["draft"] = world.surface_height_at(cx, cz) - lowest;
+            e["draft"] = body_draft(world, k);
             if (def.density >= world.params().rest_density)
                 e["expected_draft"] = "sinks";
             else if (const auto d = floating_draft(def, world.params().rest_density))
@@ -285,16 +270,11 @@ int run_command(const RunOptions& options) {
         write_file_atomically(out + "/container.vtu",
                               mesh_to_vtu(container_surface(def.container, def.obstacles), "part"));
         PvdSeries series(out, "particles");
-        std::vector<std::string> header{"time"};
-        for (const auto& p : def.probes) header.push_back(p.name);
-        // A shaken tank: everything is written in its frame; these columns place it.
-        const std::optional<TankMotionDef>& tank = def.container.motion;
-        if (tank) header.insert(header.end(), {"tank_dx", "tank_dy", "tank_dz"});
         std::optional<CsvWriter> probes;
         if (resumed)
             probes.emplace(out + "/probes.csv", resumed->probes_bytes);
         else
-            probes.emplace(out + "/probes.csv", header);
+            probes.emplace(out + "/probes.csv", probe_columns(def));
         const RigidBodies& bodies = world->bodies();
         std::optional<CsvWriter> body_rows;
         std::optional<PvdSeries> body_series;
@@ -302,10 +282,7 @@ int run_command(const RunOptions& options) {
             if (resumed)
                 body_rows.emplace(out + "/bodies.csv", resumed->bodies_bytes);
             else
-                body_rows.emplace(
-                    out + "/bodies.csv",
-                    std::vector<std::string>{"time", "name", "x", "y", "z", "qw", "qx", "qy", "qz",
-                                             "vx", "vy", "vz", "wx", "wy", "wz"});
+                body_rows.emplace(out + "/bodies.csv", body_columns());
             body_series.emplace(out, "bodies");
         }
         // The fluid's mean force on the container over each frame (docs/scene-format.md,
@@ -330,22 +307,13 @@ int run_command(const RunOptions& options) {
         Progress progress(Progress::detect(options.quiet), def.duration);
 
         auto write_frame = [&] {
-            std::vector<double> values = world->probe_values();  // refreshes density
-            if (tank) {
-                const glm::dvec3 d = tank_displacement(*tank, world->time());
-                values.insert(values.end(), {d.x, d.y, d.z});
-            }
-            probes->row(world->time(), values);
+            probes->row(world->time(), probe_row(*world));  // refreshes density
             if (def.output.particles) series.add_frame(world->time(), fluid_to_vtu(world->fluid()));
             if (!bodies.empty()) {
                 TriangleMesh mesh;
                 for (size_t k = 0; k < bodies.size(); ++k) {
                     const BodyState& b = bodies.state(k);
-                    body_rows->row(
-                        world->time(), bodies.def(k).name,
-                        {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
-                         b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z,
-                         b.angular_velocity.x, b.angular_velocity.y, b.angular_velocity.z});
+                    body_rows->row(world->time(), bodies.def(k).name, body_row(b));
                     append_body_surface(mesh, bodies.def(k), b, int32_t(k));
                 }
                 body_series->add_frame(world->time(), mesh_to_vtu(mesh));
@@ -391,7 +359,7 @@ int run_command(const RunOptions& options) {
                 write_frame();
                 if (g_interrupts.load() >= 1) break;  // a first Ctrl-C: this frame was the last
             }
-        } catch (const SimulationBlowUp& e) {
+        } catch (const SimulationError& e) {
             status = "blew_up";
             message = e.what();
             code = kExitBlewUp;

@@ -2,8 +2,8 @@
 #include <optional>
 #include <string>
 
+#include "buoy/scene.hpp"
 #include "render/offscreen_recorder.hpp"
-#include "scene/world_def.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 

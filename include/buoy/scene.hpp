@@ -12,7 +12,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
-#include "scene/mesh_shape.hpp"
+#include "buoy/errors.hpp"
+#include "buoy/mesh_shape.hpp"
 
 namespace buoy {
 
@@ -197,6 +198,7 @@ struct OutputDef {
     bool loads = true;       // loads.csv: the fluid's force on the container per frame
 };
 
+// A whole scene. Its parts' defaults are the scene format's.
 struct WorldDef {
     std::string source;  // file the scene came from (for messages)
     double duration = 2.0;
@@ -210,5 +212,12 @@ struct WorldDef {
     CouplingDef coupling;
     OutputDef output;
 };
+
+// Parses and validates a scene's JSON text (docs/scene-format.md); `file` names it in
+// messages. Throws SceneError naming the file, the key path and the value.
+WorldDef parse_scene(const std::string& text, const std::string& file);
+// Reads and parses a scene file; a mesh body's OBJ file is read relative to it. Throws
+// SceneError.
+WorldDef load_scene(const std::string& path);
 
 }  // namespace buoy

@@ -1,0 +1,28 @@
+# cmake --install: the public headers, Buoy::core and Buoy::io with a CMake package
+# (find_package(Buoy)) and a pkg-config file (buoy.pc), and the buoy command when it is built.
+include(CMakePackageConfigHelpers)
+
+install(TARGETS buoy_core buoy_io EXPORT BuoyTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/buoy DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/include/buoy/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/buoy)
+
+set(BUOY_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Buoy)
+install(EXPORT BuoyTargets NAMESPACE Buoy:: DESTINATION ${BUOY_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/BuoyConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/BuoyConfig.cmake
+                              INSTALL_DESTINATION ${BUOY_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/BuoyConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/BuoyConfig.cmake ${PROJECT_BINARY_DIR}/BuoyConfigVersion.cmake
+        DESTINATION ${BUOY_CMAKE_DIR})
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/buoy.pc.in ${PROJECT_BINARY_DIR}/buoy.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/buoy.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(BUOY_BUILD_APP)
+  install(TARGETS buoy_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

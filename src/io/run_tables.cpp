@@ -1,0 +1,35 @@
+#include "io/run_tables.hpp"
+
+#include "boundary/tank_motion.hpp"
+
+namespace buoy {
+
+std::vector<std::string> probe_columns(const WorldDef& def) {
+    std::vector<std::string> columns{"time"};
+    for (const auto& p : def.probes) columns.push_back(p.name);
+    if (def.container.motion) columns.insert(columns.end(), {"tank_dx", "tank_dy", "tank_dz"});
+    return columns;
+}
+
+std::vector<double> probe_row(Simulation& world) {
+    std::vector<double> values = world.probe_values();  // refreshes density
+    if (const std::optional<TankMotionDef>& tank = world.def().container.motion) {
+        const glm::dvec3 d = tank_displacement(*tank, world.time());
+        values.insert(values.end(), {d.x, d.y, d.z});
+    }
+    return values;
+}
+
+std::vector<std::string> body_columns() {
+    return {"time", "name", "x",  "y",  "z",  "qw", "qx", "qy",
+            "qz",   "vx",   "vy", "vz", "wx", "wy", "wz"};
+}
+
+std::vector<double> body_row(const BodyState& b) {
+    return {b.position.x,        b.position.y,    b.position.z,         b.orientation.w,
+            b.orientation.x,     b.orientation.y, b.orientation.z,      b.velocity.x,
+            b.velocity.y,        b.velocity.z,    b.angular_velocity.x, b.angular_velocity.y,
+            b.angular_velocity.z};
+}
+
+}  // namespace buoy

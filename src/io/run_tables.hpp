@@ -1,0 +1,23 @@
+#pragma once
+// The columns and rows of a run's CSV tables (README, "Headless runs"): probes.csv and
+// bodies.csv, the same for `buoy run` and the public writers (buoy/output.hpp).
+#include <string>
+#include <vector>
+
+#include "bodies/rigid_world.hpp"
+#include "sim/simulation.hpp"
+
+namespace buoy {
+
+// probes.csv: time, each probe's name, and in a shaken tank the tank's displacement (tank_dx,
+// tank_dy, tank_dz: everything is written in the tank's frame; these columns place it).
+std::vector<std::string> probe_columns(const WorldDef& def);
+// The values after the time, for the world now (refreshes it).
+std::vector<double> probe_row(Simulation& world);
+
+// bodies.csv: time, name, x, y, z, qw, qx, qy, qz, vx, vy, vz, wx, wy, wz.
+std::vector<std::string> body_columns();
+// The values after the time and the name: the pose and velocities.
+std::vector<double> body_row(const BodyState& body);
+
+}  // namespace buoy

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The installed package: `cmake --install` of the build tree into a fresh prefix puts the
+# public headers (and no internal one), Buoy::core and Buoy::io, the CMake package, buoy.pc
+# and, when the tree has it, the buoy command in place; examples/embed, configured and built
+# out of tree against it with find_package(Buoy) and again with pkg-config, runs and gives
+# the same figures both ways, and links nothing of GL, EGL, X11, GLFW, epoxy or ImGui.
+# Usage: consumer.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+prefix="$tmp/prefix"
+fail() { echo "FAIL: $*"; exit 1; }
+
+cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
+for f in include/buoy/buoy.hpp include/buoy/scene.hpp include/buoy/world.hpp \
+         include/buoy/output.hpp include/buoy/version.hpp lib/libbuoy_core.a lib/libbuoy_io.a \
+         lib/cmake/Buoy/BuoyConfig.cmake lib/cmake/Buoy/BuoyTargets.cmake lib/pkgconfig/buoy.pc; do
+    [ -f "$prefix/$f" ] || fail "not installed: $f"
+done
+internal=$(find "$prefix/include" -type f ! -path "$prefix/include/buoy/*" | head -3)
+[ -z "$internal" ] || fail "internal headers installed: $internal"
+if [ -x "$build/buoy" ]; then
+    [ -x "$prefix/bin/buoy" ] || fail "the buoy command is not installed"
+    "$prefix/bin/buoy" --version | grep -q '^buoy ' || fail "the installed buoy does not run"
+fi
+
+# find_package(Buoy)
+cmake -S "$src/examples/embed" -B "$tmp/with-cmake" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release > "$tmp/configure.log" || { cat "$tmp/configure.log"; fail "configure"; }
+cmake --build "$tmp/with-cmake" > "$tmp/build.log" || { cat "$tmp/build.log"; fail "build"; }
+# pkg-config
+flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs buoy)
+g++ -std=c++20 -O2 "$src/examples/embed/main.cpp" $flags -o "$tmp/with-pkg-config"
+
+for program in "$tmp/with-cmake/embed_buoy" "$tmp/with-pkg-config"; do
+    links=$(ldd "$program" | grep -Ei 'lib(GL|GLX|EGL|X11|xcb|glfw|epoxy|imgui)' || true)
+    [ -z "$links" ] || fail "$program links: $links"
+done
+cmake_out=$("$tmp/with-cmake/embed_buoy")
+pc_out=$("$tmp/with-pkg-config")
+echo "$cmake_out"
+echo "$cmake_out" | grep -q '^ball: y = ' || fail "no body in the embedded run's output"
+[ "$cmake_out" = "$pc_out" ] || { echo "$pc_out"; fail "the two builds' runs differ"; }
+# A scene file and a frame written.
+"$tmp/with-cmake/embed_buoy" "$src/tests/scenes/small_dam.json" 0.02 "$tmp/frame.vtu" > /dev/null
+grep -q '<VTKFile type="UnstructuredGrid"' "$tmp/frame.vtu" || fail "no VTK frame written"
+# Bad input: a message naming the key, exit 2.
+echo '{"solver": {"particle_spacing": "x"}}' > "$tmp/bad.json"
+set +e
+err=$("$tmp/with-cmake/embed_buoy" "$tmp/bad.json" 2>&1)
+code=$?
+set -e
+[ "$code" = 2 ] || fail "bad scene: exit $code, not 2"
+echo "$err" | grep -q 'solver.particle_spacing' || fail "bad scene: '$err' names no key"
+echo "consumer: installed, built with find_package and pkg-config, run: 2 passed, 0 failed"
