@@ -225,3 +225,30 @@ TEST(PublicApi, CheckpointContinuesTheRun) {
 }
 
 }  // namespace
+
+// With the arrays kept in place, spans taken before the steps show the state after them, and
+// the run is the same, bit for bit, as with the arrays swapped.
+TEST(PublicApi, ArraysKeptInPlaceShowTheStateAfterTheSteps) {
+    buoy::World swapped(buoy::load_scene(kDam));
+    buoy::World kept(buoy::load_scene(kDam));
+    kept.keep_arrays_in_place(true);
+    EXPECT_GE(kept.particle_capacity(), kept.size() + 300);  // the nozzle's budget
+    const std::span<const float> x = kept.x();
+    const std::span<const uint32_t> ids = kept.ids();
+    const size_t n = kept.size();
+    for (int i = 0; i < 20; ++i) swapped.step(), kept.step();
+    kept.refresh();
+    swapped.refresh();
+    EXPECT_EQ(kept.x().data(), x.data());
+    EXPECT_EQ(kept.ids().data(), ids.data());
+    ASSERT_GE(kept.size(), n);
+    EXPECT_TRUE(std::equal(x.begin(), x.end(), kept.x().begin()));
+    EXPECT_EQ(copy(kept.x()), copy(swapped.x()));
+    EXPECT_EQ(copy(kept.vz()), copy(swapped.vz()));
+    EXPECT_EQ(copy(kept.ids()), copy(swapped.ids()));
+    // Swapped, the arrays move at a re-sort.
+    const float* before = swapped.x().data();
+    swapped.step();
+    swapped.refresh();
+    EXPECT_NE(swapped.x().data(), before);
+}

@@ -126,7 +126,8 @@ class World {
     // A span stays valid until the next call that changes the world (step, advance_to,
     // refresh, restore_state, pour and the other live controls, the probes and bodies, which
     // refresh): each re-sort swaps the arrays with scratch buffers that the next step
-    // overwrites, and new particles may move them. Take them again after such a call.
+    // overwrites, and new particles may move them. Take them again after such a call, or keep
+    // the arrays in place.
     size_t size() const;
     std::span<const float> x() const;
     std::span<const float> y() const;
@@ -138,7 +139,14 @@ class World {
     std::span<const float> pressure() const;  // [Pa]
     std::span<const uint32_t> ids() const;    // each particle's own number, for ever
     float particle_mass() const;              // [kg], the same for every particle
-    size_t wall_particles() const;            // the container's and obstacles' samples
+    // On: each re-sort copies the sorted particles back into the same arrays instead of
+    // swapping them with scratch buffers (a pass over 28 bytes a particle), so a span taken
+    // before a step shows the state after it: its first size() particles, size() as when it
+    // was taken. New particles still move the arrays when more come than they have room for
+    // (particle_capacity(): the scene's blocks and its nozzles' budgets; pour() adds more).
+    void keep_arrays_in_place(bool on);
+    size_t particle_capacity() const;
+    size_t wall_particles() const;  // the container's and obstacles' samples
 
     // The bodies, in the scene's order (these refresh the world to measure the drafts).
     size_t body_count() const;

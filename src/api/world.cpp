@@ -1,6 +1,8 @@
 // The public World (buoy/world.hpp): the core's Simulation with options of its own.
 #include "buoy/world.hpp"
 
+#include <algorithm>
+
 #include "bodies/equilibrium.hpp"
 #include "sim/body_draft.hpp"
 #include "sim/simulation.hpp"
@@ -119,6 +121,16 @@ std::span<const uint32_t> World::ids() const {
 }
 float World::particle_mass() const {
     return simulation_->fluid().mass;
+}
+void World::keep_arrays_in_place(bool on) {
+    simulation_->set_arrays_in_place(on);
+}
+size_t World::particle_capacity() const {
+    const FluidState& f = simulation_->fluid();
+    size_t capacity = f.x.capacity();
+    for (const std::vector<float>* a : {&f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.density, &f.pressure})
+        capacity = std::min(capacity, a->capacity());
+    return std::min(capacity, f.id.capacity());
 }
 size_t World::wall_particles() const {
     return simulation_->boundary().size();

@@ -1,20 +1,18 @@
 #include "sim/simulation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 
-#include <unistd.h>
 #include <glm/geometric.hpp>
 
-#include "base/state_stream.hpp"
 #include "boundary/box_sampling.hpp"
 #include "boundary/containment.hpp"
 #include "boundary/tank_motion.hpp"
 #include "buoy/scene.hpp"
+#include "sim/scene_limits.hpp"
+#include "sim/stage_timer.hpp"
 #include "sim/thread_count_scope.hpp"
 #include "sph/kernel_pairs.hpp"
 #include "sph/probes.hpp"
@@ -24,127 +22,11 @@
 namespace buoy {
 namespace {
 
-// Seconds since the last lap (or construction).
-class StageClock {
-  public:
-    double lap() {
-        const auto now = std::chrono::steady_clock::now();
-        const double s = std::chrono::duration<double>(now - last_).count();
-        last_ = now;
-        return s;
-    }
-
-  private:
-    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
 // A run is stopped as diverged when a particle moves faster than this many speeds of sound.
 constexpr float kBlowUpSpeedFactor = 10.0f;
 // A gravity above this (about 100 g, more than any planet's surface) is named in the
 // blow-up message as the likely cause.
 constexpr double kImplausibleGravity = 1000.0;
-
-// Lattice points in a block at spacing s. In double: a tiny spacing in a scene must give a
-// count that check_size can refuse, not an integer overflow.
-double lattice_count(const Aabb& box, float s) {
-    double n = 1.0;
-    for (int a = 0; a < 3; ++a) n *= std::max(1.0, std::round(double(box.extent()[a]) / s));
-    return n;
-}
-
-// The machine's physical memory: the budget of a world given none.
-double physical_memory_bytes() {
-    return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-}
-
-std::string human_bytes(double b) {
-    char buf[32];
-    const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB"};
-    int u = 0;
-    while (b >= 1024.0 && u < 5) b /= 1024.0, ++u;
-    std::snprintf(buf, sizeof buf, "%.1f %s", b, units[u]);
-    return buf;
-}
-
-// Refuses scenes that could not fit in memory or in 32-bit particle indices, before any
-// particle is allocated.
-void check_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
-    const float s = def.solver.particle_spacing;
-    double fluid = 0.0;
-    for (const auto& b : def.fluid) fluid += lattice_count(b.box, s);
-    for (const auto& e : def.emitters) fluid += double(e.max_particles);
-    double boundary = 0.0;
-    {
-        const glm::vec3 e = def.container.box.extent();
-        double inner = 1.0, outer = 1.0;
-        for (int a = 0; a < 3; ++a) {
-            inner *= std::max(1.0, std::round(double(e[a]) / s));
-            outer *= std::max(1.0, std::round(double(e[a]) / s)) + 2.0 * layers;
-        }
-        boundary += outer - inner;
-        for (const auto& o : def.obstacles) boundary += lattice_count(o.box, s);
-    }
-    const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
-    // Plus, per cell, the range array and the sort's cursors.
-    // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
-    // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
-    // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 5 bytes
-    // a particle held in seed20k), with the same room.
-    const double f = def.solver.support_factor;
-    const double pair_bytes =
-        1.5 * 4.19 * f * f * f * double(PairGradients::Block::kGradientFloats * sizeof(float));
-    constexpr double kVisitLogBytes = 8.0;
-    const double method_bytes =
-        def.solver.is_dfsph()
-            ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes
-            : kVisitLogBytes;
-    // Pressure walls: a wall particle's arrays and its fluid pairs (half a sphere, at most).
-    const double wall_dfsph_bytes =
-        def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
-            ? double(DfsphState::Walls::bytes_per_particle) + 0.5 * pair_bytes
-            : 0.0;
-    const double bytes =
-        fluid *
-            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
-        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) + cells * 4.0 * 2.0;
-    char count[64];
-    std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
-    char spacing[32];
-    std::snprintf(spacing, sizeof spacing, "%g", double(s));
-    const std::string where = def.source + ": solver.particle_spacing: " + spacing;
-    if (fluid + boundary > 2.0e9)
-        throw SceneError(where + " gives " + count +
-                         " particles, beyond the 2e9 this build supports");
-    // The sort's cell keys are ints (assign_keys in sph/grid.cpp).
-    if (cells > 2.0e9) {
-        char grid_cells[64];
-        std::snprintf(grid_cells, sizeof grid_cells, "%.3g", cells);
-        throw SceneError(where + " gives a grid of " + grid_cells +
-                         " cells, beyond the 2e9 this build supports");
-    }
-    if (bytes > budget)
-        throw SceneError(where + " needs " + count + " particles (about " + human_bytes(bytes) +
-                         "), more than the memory budget of " + human_bytes(budget));
-}
-
-// The kernels' constants (1/h^9 at worst) and the particle mass in float: a spacing of 1e-9 m
-// in a container small enough to pass check_size makes them infinite or zero, and the run
-// would be NaN from its first step.
-void check_float_range(const WorldDef& def, const FluidParams& params) {
-    const KernelConstants& k = params.kernel;
-    bool normal = std::isnormal(params.mass);
-    for (float c :
-         {k.h2, k.poly6, k.poly6_grad, k.spiky, k.spiky_grad, k.visc, k.visc_lap, k.cubic})
-        normal = normal && std::isnormal(c);
-    if (normal) return;
-    char what[200];
-    std::snprintf(what, sizeof what,
-                  ": solver.particle_spacing: %g (with solver.rest_density %g) gives a support "
-                  "radius of %g m and a particle mass of %g kg, beyond float's range",
-                  double(def.solver.particle_spacing), double(def.solver.rest_density), double(k.h),
-                  double(params.mass));
-    throw SceneError(def.source + what);
-}
 
 float default_speed_of_sound(const WorldDef& def) {
     // In double, as throw_if_diverged: a float square of 1e38 m/s^2 would be inf.
@@ -176,16 +58,6 @@ void sort_boundary(const GridGeometry& grid, BoundaryParticles& b, CellRanges& c
 }
 
 }  // namespace
-
-double available_memory_bytes() {
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key;
-    double kb = 0.0;
-    std::string unit;
-    while (meminfo >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024.0;
-    return physical_memory_bytes();
-}
 
 float lattice_particle_mass(float spacing, float rest_density, const KernelConstants& kernel,
                             KernelPair pair) {
@@ -241,7 +113,8 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     glm::vec3 lo = def.container.box.min - pad, hi = def.container.box.max + pad;
     if (def.container.open_top) hi.y += def.container.box.extent().y;
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
-    check_size(def, grid_, layers, options_.memory_budget_bytes.value_or(physical_memory_bytes()));
+    check_scene_size(def, grid_, layers,
+                     options_.memory_budget_bytes.value_or(physical_memory_bytes()));
     check_float_range(def, params_);
 
     // Boundary particles, sorted once.
@@ -259,7 +132,7 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
-    long capacity = 0;  // within check_size's 2e9
+    long capacity = 0;  // within check_scene_size's 2e9
     for (const auto& b : def.fluid) capacity += long(lattice_count(b.box, s));
     for (const auto& e : def.emitters) capacity += e.max_particles;
     fluid_.mass = params_.mass;
@@ -376,13 +249,21 @@ void Simulation::sort_fluid() {
            gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
            gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
            gather_pair(fluid_.id, scratch_.id));
-    std::swap(fluid_.x, scratch_.x);
-    std::swap(fluid_.y, scratch_.y);
-    std::swap(fluid_.z, scratch_.z);
-    std::swap(fluid_.vx, scratch_.vx);
-    std::swap(fluid_.vy, scratch_.vy);
-    std::swap(fluid_.vz, scratch_.vz);
-    std::swap(fluid_.id, scratch_.id);
+    if (arrays_in_place_) {
+        // Views held across the step keep seeing the world's arrays: the sorted copy goes back.
+        copy_arrays(order.size(), gather_pair(scratch_.x, fluid_.x),
+                    gather_pair(scratch_.y, fluid_.y), gather_pair(scratch_.z, fluid_.z),
+                    gather_pair(scratch_.vx, fluid_.vx), gather_pair(scratch_.vy, fluid_.vy),
+                    gather_pair(scratch_.vz, fluid_.vz), gather_pair(scratch_.id, fluid_.id));
+    } else {
+        std::swap(fluid_.x, scratch_.x);
+        std::swap(fluid_.y, scratch_.y);
+        std::swap(fluid_.z, scratch_.z);
+        std::swap(fluid_.vx, scratch_.vx);
+        std::swap(fluid_.vy, scratch_.vy);
+        std::swap(fluid_.vz, scratch_.vz);
+        std::swap(fluid_.id, scratch_.id);
+    }
     fluid_.resize(order.size());  // the derived arrays (a, rho, p) are recomputed
     if (def_.solver.is_dfsph()) {
         // The solvers' kappa travel with their particles (warm start); alpha is recomputed.
@@ -407,30 +288,29 @@ void Simulation::mark_stale() {
 
 void Simulation::update_density_and_pressure() {
     StageSeconds& t = stats_.stage_seconds;
-    StageClock clock;
-    sort_fluid();
-    t.grid += clock.lap();
-    bodies_->place_particles(grid_, params_.simd);
-    t.coupling += clock.lap();
+    timed(t.grid, [&] { sort_fluid(); });
+    timed(t.coupling, [&] { bodies_->place_particles(grid_, params_.simd); });
     const NeighbourSets sets = neighbour_sets();
     BoundaryParticles& body_particles = bodies_->particles_to_update();
     DensityStats d;
     if (def_.solver.is_dfsph()) {
-        d = compute_density_and_factor(sets, params_, fluid_, dfsph_, &wall_share_);
-        d = add_body_density_share(d);
-        t.density += clock.lap();
-        set_dfsph_pressures();  // the last step's, for output and probes
+        d = timed(t.density, [&] {
+            return add_body_density_share(
+                compute_density_and_factor(sets, params_, fluid_, dfsph_, &wall_share_));
+        });
+        timed(t.pressure, [&] { set_dfsph_pressures(); });  // the last step's, for output
     } else {
-        d = compute_density_and_pressure(sets, params_, fluid_, boundary_, &wall_share_,
-                                         &body_particles);
         // Impulse coupling adds the bodies' share to the fluid's densities afterwards, and so
         // needs the fluid's pressures again.
         const bool shared = bodies_->shares_density();
-        if (shared) d = add_body_density_share(d);
-        t.density += clock.lap();
-        if (shared) compute_pressure(params_, fluid_.density, fluid_.pressure);
+        d = timed(t.density, [&] {
+            const DensityStats fluid_and_walls = compute_density_and_pressure(
+                sets, params_, fluid_, boundary_, &wall_share_, &body_particles);
+            return shared ? add_body_density_share(fluid_and_walls) : fluid_and_walls;
+        });
+        if (shared)
+            timed(t.pressure, [&] { compute_pressure(params_, fluid_.density, fluid_.pressure); });
     }
-    t.pressure += clock.lap();
     stats_.last_density = d;
     ++stats_.density_evaluations;
     stats_.sum_mean_neighbours += d.mean_neighbours;
@@ -506,20 +386,19 @@ void Simulation::step(double dt_limit) {
 void Simulation::step_wcsph(double dt_limit) {
     refresh();
     start_load_balance();
-    StageClock clock;
-    MotionStats motion = compute_accelerations(neighbour_sets(), params_, fluid_, true,
-                                               bodies_->particle_forces_to_fill());
-    stats_.stage_seconds.forces += clock.lap();
-    bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_);
-    stats_.stage_seconds.coupling += clock.lap();
+    StageSeconds& t = stats_.stage_seconds;
+    MotionStats motion = timed(t.forces, [&] {
+        return compute_accelerations(neighbour_sets(), params_, fluid_, true,
+                                     bodies_->particle_forces_to_fill());
+    });
+    timed(t.coupling, [&] { bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_); });
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     const float dt =
         float(std::min<double>(choose_time_step(def_.solver, params_, motion), dt_limit));
     // Checked before anything can leave the domain: diverging particles must not simply be
     // counted as lost.
-    throw_if_diverged(integrate(dt, fluid_));
-    stats_.stage_seconds.integrate += clock.lap();
+    throw_if_diverged(timed(t.integrate, [&] { return integrate(dt, fluid_); }));
     finish_step(dt);
 }
 
@@ -537,16 +416,14 @@ void Simulation::step_dfsph(double dt_limit) {
     refresh();
     start_load_balance();
     StageSeconds& t = stats_.stage_seconds;
-    StageClock clock;
     const NeighbourSets sets = neighbour_sets();
     const DfsphDef& settings = def_.solver.dfsph;
     const float dt_before = last_dt_ > 0.0f ? last_dt_ : def_.solver.time_step_max;
-    stats_.last_divergence_solve = solve_divergence(params_, dt_before, settings, fluid_, dfsph_);
+    stats_.last_divergence_solve = timed(
+        t.pressure, [&] { return solve_divergence(params_, dt_before, settings, fluid_, dfsph_); });
     stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
-    t.pressure += clock.lap();
     // Non-pressure accelerations: the WCSPH force loop's, every pressure zero.
-    compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_);
-    t.forces += clock.lap();
+    timed(t.forces, [&] { compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_); });
     MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
@@ -555,18 +432,17 @@ void Simulation::step_dfsph(double dt_limit) {
     double step = choose_time_step(def_.solver, params_, motion);
     if (dt_limit < 1e30) step = dt_limit / std::max(1.0, std::ceil(dt_limit / step - 1e-6));
     const float dt = float(step);
-    add_accelerations(dt, fluid_);
-    t.integrate += clock.lap();
-    const SolveStats density = solve_density(params_, dt, settings, fluid_, dfsph_);
+    timed(t.integrate, [&] { add_accelerations(dt, fluid_); });
+    const SolveStats density = timed(t.pressure, [&] {
+        const SolveStats solve = solve_density(params_, dt, settings, fluid_, dfsph_);
+        set_dfsph_pressures();
+        return solve;
+    });
     stats_.last_density_solve = density;
     stats_.density_iterations += density.iterations;
     stats_.max_solver_density_error = std::max(stats_.max_solver_density_error, density.mean_error);
-    set_dfsph_pressures();
-    t.pressure += clock.lap();
-    bodies_->sum_fluid_forces(sets, params_, fluid_);
-    t.coupling += clock.lap();
-    throw_if_diverged(advance_positions(dt, fluid_));
-    t.integrate += clock.lap();
+    timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_); });
+    throw_if_diverged(timed(t.integrate, [&] { return advance_positions(dt, fluid_); }));
     finish_step(dt);
 }
 
@@ -585,15 +461,15 @@ void Simulation::set_dfsph_pressures() {
 // What both methods do after the fluid has moved: the safety net, the emitters, the bodies,
 // the clock.
 void Simulation::finish_step(float dt) {
-    StageClock clock;
-    stats_.wall_corrections +=
-        keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
-    add_container_impulse(dt);
-    for (auto& e : emitters_) e.emit(time_, dt, fluid_);
-    if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0
-    stats_.stage_seconds.integrate += clock.lap();
-    bodies_->advance(time_, dt, fluid_, params_.spacing);
-    stats_.stage_seconds.coupling += clock.lap();
+    StageSeconds& t = stats_.stage_seconds;
+    timed(t.integrate, [&] {
+        stats_.wall_corrections +=
+            keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
+        add_container_impulse(dt);
+        for (auto& e : emitters_) e.emit(time_, dt, fluid_);
+        if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0
+    });
+    timed(t.coupling, [&] { bodies_->advance(time_, dt, fluid_, params_.spacing); });
     time_ += dt;
     last_dt_ = dt;
     ++stats_.steps;
@@ -631,57 +507,6 @@ void Simulation::add_container_impulse(float dt) {
     const glm::dvec3 on_fluid_by_walls =
         change - (mass * glm::dvec3(params_.gravity) + on_fluid_by_bodies) * double(dt);
     stats_.container_impulse -= on_fluid_by_walls;
-}
-
-std::string Simulation::save_state() const {
-    StateWriter out;
-    out.value(time_), out.value(last_dt_), out.value(stats_),
-        out.value(uint64_t(initial_particles_));
-    out.array(fluid_.x), out.array(fluid_.y), out.array(fluid_.z);
-    out.array(fluid_.vx), out.array(fluid_.vy), out.array(fluid_.vz);
-    out.array(fluid_.id), out.value(fluid_.next_id);
-    out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
-    out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
-    out.value(uint64_t(emitters_.size()));
-    for (const Emitter& e : emitters_) e.save(out);
-    bodies_->save(out);
-    return out.bytes();
-}
-
-void Simulation::restore_state(const std::string& bytes) {
-    StateReader in(bytes);
-    in.value(time_), in.value(last_dt_), in.value(stats_);
-    initial_particles_ = size_t(in.value<uint64_t>());
-    in.array(fluid_.x), in.array(fluid_.y), in.array(fluid_.z);
-    in.array(fluid_.vx), in.array(fluid_.vy), in.array(fluid_.vz);
-    in.array(fluid_.id), in.value(fluid_.next_id);
-    const size_t n = fluid_.x.size();
-    for (size_t size : {fluid_.y.size(), fluid_.z.size(), fluid_.vx.size(), fluid_.vy.size(),
-                        fluid_.vz.size(), fluid_.id.size()})
-        if (size != n) throw std::runtime_error("the fluid's arrays differ in length");
-    fluid_.resize(n);  // the derived arrays, recomputed by refresh()
-    in.array(dfsph_.kappa_density), in.array(dfsph_.kappa_divergence), in.array(dfsph_.applied);
-    in.array(dfsph_.walls.kappa_density), in.array(dfsph_.walls.kappa_divergence);
-    if (def_.solver.is_dfsph()) {
-        if (dfsph_.kappa_density.size() != n || dfsph_.kappa_divergence.size() != n ||
-            dfsph_.applied.size() != n)
-            throw std::runtime_error("the solver's arrays differ from the fluid's in length");
-        dfsph_.resize(n);
-        if (dfsph_.walls.kappa_density.size() != dfsph_.walls.kappa_divergence.size())
-            throw std::runtime_error("the walls' arrays differ in length");
-        dfsph_.walls.resize(dfsph_.walls.kappa_density.size());
-    }
-    if (in.value<uint64_t>() != emitters_.size())
-        throw std::runtime_error("another number of nozzles");
-    for (Emitter& e : emitters_) e.restore(in);
-    bodies_->restore(in);
-    if (!in.at_end()) throw std::runtime_error("bytes left over");
-    // The state was saved after a refresh (a written frame): redo it for these arrays (a sort
-    // of sorted particles keeps their order), and keep the statistics as saved, which count it.
-    const RunStatistics saved = stats_;
-    mark_stale();
-    refresh();
-    stats_ = saved;
 }
 
 std::vector<double> Simulation::probe_values() {

@@ -124,6 +124,13 @@ class Simulation {
     std::string save_state() const;
     void restore_state(const std::string& bytes);
 
+    // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
+    // swapping them with scratch buffers, so that views of the arrays taken before a step see
+    // the state after it (the copy costs a pass over 28 bytes a particle). New particles can
+    // still move the arrays, when more come than they have room for (fluid().x.capacity()).
+    void set_arrays_in_place(bool on) { arrays_in_place_ = on; }
+    bool arrays_in_place() const { return arrays_in_place_; }
+
     // Live changes (the viewer's controls), in effect from the next step.
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
@@ -183,6 +190,7 @@ class Simulation {
     double time_ = 0.0;
     float last_dt_ = 0.0f;
     bool fresh_ = false;
+    bool arrays_in_place_ = false;
     // The density pass's record of the fluid pairs' walk, for the force pass (it is scratch
     // that the const neighbour_sets() lends out, as scratch_ is).
     mutable PairVisitLog visit_log_;

@@ -121,6 +121,15 @@ void gather(const std::vector<uint32_t>& new_to_old, GatherPair<T>... arrays) {
     }
 }
 
+// out[i] = in[i] for each (in, out) pair, in one parallel pass: a gathered set copied back into
+// arrays that must stay where they are.
+template <class... T>
+void copy_arrays(size_t n, GatherPair<T>... arrays) {
+    (arrays.out->resize(n), ...);
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (long i = 0; i < long(n); ++i) (((*arrays.out)[size_t(i)] = (*arrays.in)[size_t(i)]), ...);
+}
+
 // The up to 9 contiguous index ranges (columns of 2 z_split + 1 z-cells) that cover the
 // cells within one support radius of the cell containing (px, py, pz), empty ones left out;
 // queries outside the grid are clamped.

@@ -14,9 +14,9 @@
 
 #include "app/commands/cache_line_handoff.hpp"
 #include "app/commands/parallel_compute.hpp"
-#include "app/commands/progress.hpp"
 #include "app/commands/run_command.hpp"
 #include "buoy/scene.hpp"
+#include "io/progress.hpp"
 #include "render/render_benchmark.hpp"
 #include "render/render_error.hpp"
 #include "scene/builtin_scenes.hpp"

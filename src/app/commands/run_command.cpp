@@ -11,7 +11,6 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
-#include "app/commands/progress.hpp"
 #include "base/read_file.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
@@ -21,6 +20,7 @@
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
+#include "io/progress.hpp"
 #include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"

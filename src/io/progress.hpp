@@ -1,7 +1,7 @@
 #pragma once
 // Progress of a long run on stderr: a redrawn bar on a terminal, plain lines at every 10 %
 // otherwise (logs, CI), nothing with --quiet. It counts simulated seconds (buoy run) or steps
-// (buoy bench).
+// (buoy bench), for the command and the Python module alike.
 #include <chrono>
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "app/commands/progress.hpp"
+#include "io/progress.hpp"
 
 #include <algorithm>
 #include <cstdio>

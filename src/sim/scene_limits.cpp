@@ -1,0 +1,128 @@
+#include "sim/scene_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "sim/simulation.hpp"
+
+namespace buoy {
+namespace {
+
+std::string human_bytes(double b) {
+    char buf[32];
+    const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB"};
+    int u = 0;
+    while (b >= 1024.0 && u < 5) b /= 1024.0, ++u;
+    std::snprintf(buf, sizeof buf, "%.1f %s", b, units[u]);
+    return buf;
+}
+
+}  // namespace
+
+double lattice_count(const Aabb& box, float s) {
+    double n = 1.0;
+    for (int a = 0; a < 3; ++a) n *= std::max(1.0, std::round(double(box.extent()[a]) / s));
+    return n;
+}
+
+// The machine's physical memory: the budget of a world given none.
+double physical_memory_bytes() {
+    return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+}
+
+// Refuses scenes that could not fit in memory or in 32-bit particle indices, before any
+// particle is allocated.
+void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
+    const float s = def.solver.particle_spacing;
+    double fluid = 0.0;
+    for (const auto& b : def.fluid) fluid += lattice_count(b.box, s);
+    for (const auto& e : def.emitters) fluid += double(e.max_particles);
+    double boundary = 0.0;
+    {
+        const glm::vec3 e = def.container.box.extent();
+        double inner = 1.0, outer = 1.0;
+        for (int a = 0; a < 3; ++a) {
+            inner *= std::max(1.0, std::round(double(e[a]) / s));
+            outer *= std::max(1.0, std::round(double(e[a]) / s)) + 2.0 * layers;
+        }
+        boundary += outer - inner;
+        for (const auto& o : def.obstacles) boundary += lattice_count(o.box, s);
+    }
+    const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
+    // Plus, per cell, the range array and the sort's cursors.
+    // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
+    // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
+    // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 5 bytes
+    // a particle held in seed20k), with the same room.
+    const double f = def.solver.support_factor;
+    const double pair_bytes =
+        1.5 * 4.19 * f * f * f * double(PairGradients::Block::kGradientFloats * sizeof(float));
+    constexpr double kVisitLogBytes = 8.0;
+    const double method_bytes =
+        def.solver.is_dfsph()
+            ? double(DfsphState::bytes_per_particle + 3 * sizeof(float)) + pair_bytes
+            : kVisitLogBytes;
+    // Pressure walls: a wall particle's arrays and its fluid pairs (half a sphere, at most).
+    const double wall_dfsph_bytes =
+        def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
+            ? double(DfsphState::Walls::bytes_per_particle) + 0.5 * pair_bytes
+            : 0.0;
+    const double bytes =
+        fluid *
+            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
+        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) + cells * 4.0 * 2.0;
+    char count[64];
+    std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
+    char spacing[32];
+    std::snprintf(spacing, sizeof spacing, "%g", double(s));
+    const std::string where = def.source + ": solver.particle_spacing: " + spacing;
+    if (fluid + boundary > 2.0e9)
+        throw SceneError(where + " gives " + count +
+                         " particles, beyond the 2e9 this build supports");
+    // The sort's cell keys are ints (assign_keys in sph/grid.cpp).
+    if (cells > 2.0e9) {
+        char grid_cells[64];
+        std::snprintf(grid_cells, sizeof grid_cells, "%.3g", cells);
+        throw SceneError(where + " gives a grid of " + grid_cells +
+                         " cells, beyond the 2e9 this build supports");
+    }
+    if (bytes > budget)
+        throw SceneError(where + " needs " + count + " particles (about " + human_bytes(bytes) +
+                         "), more than the memory budget of " + human_bytes(budget));
+}
+
+// The kernels' constants (1/h^9 at worst) and the particle mass in float: a spacing of 1e-9 m
+// in a container small enough to pass check_scene_size makes them infinite or zero, and the run
+// would be NaN from its first step.
+void check_float_range(const WorldDef& def, const FluidParams& params) {
+    const KernelConstants& k = params.kernel;
+    bool normal = std::isnormal(params.mass);
+    for (float c :
+         {k.h2, k.poly6, k.poly6_grad, k.spiky, k.spiky_grad, k.visc, k.visc_lap, k.cubic})
+        normal = normal && std::isnormal(c);
+    if (normal) return;
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  ": solver.particle_spacing: %g (with solver.rest_density %g) gives a support "
+                  "radius of %g m and a particle mass of %g kg, beyond float's range",
+                  double(def.solver.particle_spacing), double(def.solver.rest_density), double(k.h),
+                  double(params.mass));
+    throw SceneError(def.source + what);
+}
+
+double available_memory_bytes() {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    double kb = 0.0;
+    std::string unit;
+    while (meminfo >> key >> kb >> unit)
+        if (key == "MemAvailable:") return kb * 1024.0;
+    return physical_memory_bytes();
+}
+
+}  // namespace buoy

@@ -1,0 +1,62 @@
+// The state that carries from one step to the next (Simulation::save_state, restore_state;
+// io/checkpoint.hpp stores it).
+#include <stdexcept>
+#include <string>
+
+#include "base/state_stream.hpp"
+#include "sim/simulation.hpp"
+
+namespace buoy {
+
+std::string Simulation::save_state() const {
+    StateWriter out;
+    out.value(time_), out.value(last_dt_), out.value(stats_),
+        out.value(uint64_t(initial_particles_));
+    out.array(fluid_.x), out.array(fluid_.y), out.array(fluid_.z);
+    out.array(fluid_.vx), out.array(fluid_.vy), out.array(fluid_.vz);
+    out.array(fluid_.id), out.value(fluid_.next_id);
+    out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
+    out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
+    out.value(uint64_t(emitters_.size()));
+    for (const Emitter& e : emitters_) e.save(out);
+    bodies_->save(out);
+    return out.bytes();
+}
+
+void Simulation::restore_state(const std::string& bytes) {
+    StateReader in(bytes);
+    in.value(time_), in.value(last_dt_), in.value(stats_);
+    initial_particles_ = size_t(in.value<uint64_t>());
+    in.array(fluid_.x), in.array(fluid_.y), in.array(fluid_.z);
+    in.array(fluid_.vx), in.array(fluid_.vy), in.array(fluid_.vz);
+    in.array(fluid_.id), in.value(fluid_.next_id);
+    const size_t n = fluid_.x.size();
+    for (size_t size : {fluid_.y.size(), fluid_.z.size(), fluid_.vx.size(), fluid_.vy.size(),
+                        fluid_.vz.size(), fluid_.id.size()})
+        if (size != n) throw std::runtime_error("the fluid's arrays differ in length");
+    fluid_.resize(n);  // the derived arrays, recomputed by refresh()
+    in.array(dfsph_.kappa_density), in.array(dfsph_.kappa_divergence), in.array(dfsph_.applied);
+    in.array(dfsph_.walls.kappa_density), in.array(dfsph_.walls.kappa_divergence);
+    if (def_.solver.is_dfsph()) {
+        if (dfsph_.kappa_density.size() != n || dfsph_.kappa_divergence.size() != n ||
+            dfsph_.applied.size() != n)
+            throw std::runtime_error("the solver's arrays differ from the fluid's in length");
+        dfsph_.resize(n);
+        if (dfsph_.walls.kappa_density.size() != dfsph_.walls.kappa_divergence.size())
+            throw std::runtime_error("the walls' arrays differ in length");
+        dfsph_.walls.resize(dfsph_.walls.kappa_density.size());
+    }
+    if (in.value<uint64_t>() != emitters_.size())
+        throw std::runtime_error("another number of nozzles");
+    for (Emitter& e : emitters_) e.restore(in);
+    bodies_->restore(in);
+    if (!in.at_end()) throw std::runtime_error("bytes left over");
+    // The state was saved after a refresh (a written frame): redo it for these arrays (a sort
+    // of sorted particles keeps their order), and keep the statistics as saved, which count it.
+    const RunStatistics saved = stats_;
+    mark_stale();
+    refresh();
+    stats_ = saved;
+}
+
+}  // namespace buoy
