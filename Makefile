@@ -2,6 +2,7 @@
 # configure and build, then run the default scene or the whole test suite.
 DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
         libglm-dev python3 python3-vtk9 gnuplot-nox \
+        python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib \
         libepoxy-dev libegl-dev libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev ffmpeg xvfb xauth xdotool
 JOBS ?= $(shell nproc)
 BUILD ?= build
@@ -22,14 +23,15 @@ build: deps
 	@cmake --build $(BUILD) -j $(JOBS)
 
 asan: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DBUOY_SANITIZE=ON > /dev/null
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DBUOY_SANITIZE=ON -DBUOY_BUILD_PYTHON=OFF > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 
-# The core and io alone (no render layer, viewer, app or bench), as a library user builds them:
+# The core and io alone (no render layer, viewer, app, Python module or bench), as a library user builds them:
 # their unit tests, the layer checks and the check that nothing of GL or windows is linked.
 core: deps
 	@cmake -S . -B $(CORE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBUOY_BUILD_RENDER=OFF \
-		-DBUOY_BUILD_VIEWER=OFF -DBUOY_BUILD_APP=OFF -DBUOY_BUILD_BENCH=OFF > /dev/null
+		-DBUOY_BUILD_VIEWER=OFF -DBUOY_BUILD_APP=OFF -DBUOY_BUILD_PYTHON=OFF -DBUOY_BUILD_BENCH=OFF \
+		> /dev/null
 	@cmake --build $(CORE_BUILD) -j $(JOBS) --target buoy_unit_tests
 
 # With a display: the real-time viewer. Without one: the headless run, with a video of it.

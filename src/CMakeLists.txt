@@ -68,3 +68,7 @@ if(BUOY_BUILD_APP)
   target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}"
                              "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL)")
 endif()
+
+if(BUOY_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

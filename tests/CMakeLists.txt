@@ -20,6 +20,20 @@ add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consu
                                        ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 
+# The Python module (pytest from Debian, /usr/bin/python3): Release only.
+if(BUOY_BUILD_PYTHON AND NOT BUOY_SANITIZE)
+  set(BUOY_PYTHON_TEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+      "BUOY_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "OMP_WAIT_POLICY=passive")
+  if(BUOY_BUILD_APP)
+    list(APPEND BUOY_PYTHON_TEST_ENV "BUOY_CLI=$<TARGET_FILE:buoy_cli>")
+  endif()
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS python ENVIRONMENT "${BUOY_PYTHON_TEST_ENV}"
+                       TIMEOUT 600)
+endif()
+
 # Fast unit tests: run in Release and again under AddressSanitizer + UBSan (label sanitize).
 add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp

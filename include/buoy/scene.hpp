@@ -213,6 +213,10 @@ struct WorldDef {
     OutputDef output;
 };
 
+// A nozzle above the tank's centre, pointing down, for pouring into a scene that has none
+// (the viewer's Up key, World::pour).
+EmitterDef pour_nozzle(const WorldDef& scene);
+
 // Parses and validates a scene's JSON text (docs/scene-format.md); `file` names it in
 // messages. Throws SceneError naming the file, the key path and the value.
 WorldDef parse_scene(const std::string& text, const std::string& file);

@@ -160,9 +160,10 @@ class World {
     void set_viscosity(float mu);           // [Pa s]
     void set_surface_tension(float sigma);  // [N/m]
     void set_max_time_step(float dt);       // [s]
-    // Pours `particles` more from the scene's first nozzle, or from `nozzle` when it has
-    // none.
-    void pour(long particles, const EmitterDef& nozzle = {});
+    // Pours `particles` more from the scene's first nozzle, or, when it has none, from
+    // `nozzle` (by default pour_nozzle(scene()): above the tank's centre).
+    void pour(long particles);
+    void pour(long particles, const EmitterDef& nozzle);
     // Puts body `index` at `position`, at rest, its orientation kept.
     void drop_body(size_t index, glm::vec3 position);
     // Adds velocity_change, weighted by (1 - r/radius)^2, to the fluid within radius of centre.

@@ -203,6 +203,9 @@ void World::set_surface_tension(float sigma) {
 void World::set_max_time_step(float dt) {
     simulation_->set_max_time_step(dt);
 }
+void World::pour(long particles) {
+    simulation_->pour(pour_nozzle(simulation_->def()), particles);
+}
 void World::pour(long particles, const EmitterDef& nozzle) {
     simulation_->pour(nozzle, particles);
 }

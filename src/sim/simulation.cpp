@@ -136,7 +136,8 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     for (const auto& b : def.fluid) capacity += long(lattice_count(b.box, s));
     for (const auto& e : def.emitters) capacity += e.max_particles;
     fluid_.mass = params_.mass;
-    fluid_.reserve(size_t(capacity));
+    particle_capacity_ = size_t(capacity);
+    fluid_.reserve(particle_capacity_);
     for (size_t bi = 0; bi < def.fluid.size(); ++bi) {
         const FluidBlockDef& block = def.fluid[bi];
         long n[3];
@@ -183,7 +184,14 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     }
 }
 
+void Simulation::set_arrays_in_place(bool on) {
+    if (on && !arrays_in_place_) fluid_.reserve(std::max(particle_capacity_, fluid_.size()));
+    arrays_in_place_ = on;
+}
+
 void Simulation::pour(const EmitterDef& nozzle, long particles) {
+    particle_capacity_ += size_t(std::max(0L, particles));
+    if (arrays_in_place_) fluid_.reserve(particle_capacity_);
     if (emitters_.empty()) {
         EmitterDef e = nozzle;
         e.max_particles = 0;

@@ -128,7 +128,9 @@ class Simulation {
     // swapping them with scratch buffers, so that views of the arrays taken before a step see
     // the state after it (the copy costs a pass over 28 bytes a particle). New particles can
     // still move the arrays, when more come than they have room for (fluid().x.capacity()).
-    void set_arrays_in_place(bool on) { arrays_in_place_ = on; }
+    // Turning it on makes room for every particle the scene can have (its blocks, its nozzles'
+    // budgets and what pour() added), which may move the arrays once, now.
+    void set_arrays_in_place(bool on);
     bool arrays_in_place() const { return arrays_in_place_; }
 
     // Live changes (the viewer's controls), in effect from the next step.
@@ -191,6 +193,7 @@ class Simulation {
     float last_dt_ = 0.0f;
     bool fresh_ = false;
     bool arrays_in_place_ = false;
+    size_t particle_capacity_ = 0;  // the blocks' lattice points and the nozzles' budgets
     // The density pass's record of the fluid pairs' walk, for the force pass (it is scratch
     // that the const neighbour_sets() lends out, as scratch_ is).
     mutable PairVisitLog visit_log_;

@@ -202,13 +202,7 @@ void SimulationRunner::apply_commands() {
     const float s = world_->params().spacing;
     if (c.pours > 0) {
         // From the scene's first emitter, or else a nozzle above the tank's centre.
-        EmitterDef nozzle;
-        nozzle.position = {0.5f * (tank.min.x + tank.max.x), tank.max.y - 3.0f * s,
-                           0.5f * (tank.min.z + tank.max.z)};
-        nozzle.direction = {0.0f, -1.0f, 0.0f};
-        nozzle.radius = std::max(2.5f * s, 0.06f * std::min(tank.extent().x, tank.extent().z));
-        nozzle.speed = 1.5f;
-        world_->pour(nozzle, kPourBudget * c.pours);
+        world_->pour(pour_nozzle(def_), kPourBudget * c.pours);
         message = "pouring " + std::to_string(kPourBudget * c.pours) + " particles";
     }
     if (c.drop) {

@@ -33,6 +33,7 @@ UNITS = [
     ("io", 8, "io"),
     ("buoy/output.hpp", 8, "io"),  # the public writers, implemented in src/io
     ("buoy/buoy.hpp", 9, "io"),  # everything public
+    ("python", 10, "python"),  # the Python module, over the public API and io
     ("render", 10, "render"),
     ("viewer", 11, "viewer"),
     ("app", 12, "app"),
