@@ -213,6 +213,12 @@ struct WorldDef {
     OutputDef output;
 };
 
+// The JSON text of a scene compiled into the library, or nothing when `name` is not one:
+// "seed20k", the design's 20,000-particle dam break with a ball, for benchmarks.
+std::optional<std::string> builtin_scene_json(const std::string& name);
+// The built-in scenes' names, comma-separated.
+std::string builtin_scene_names();
+
 // A nozzle above the tank's centre, pointing down, for pouring into a scene that has none
 // (the viewer's Up key, World::pour).
 EmitterDef pour_nozzle(const WorldDef& scene);

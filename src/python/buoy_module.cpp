@@ -262,6 +262,18 @@ PYBIND11_MODULE(buoy, m) {
         py::arg("path"), "Reads a scene file. Raises SceneError naming the file, key and value.");
     m.def("parse_scene", &buoy::parse_scene, py::arg("text"), py::arg("name") = "scene text",
           "Parses a scene's JSON text; `name` names it in messages. Raises SceneError.");
+    m.def(
+        "builtin_scene",
+        [](const std::string& name) {
+            const std::optional<std::string> json = buoy::builtin_scene_json(name);
+            if (!json)
+                throw buoy::SceneError("builtin_scene: '" + name +
+                                       "' is not one of: " + buoy::builtin_scene_names());
+            return *json;
+        },
+        py::arg("name"),
+        "The JSON text of a scene compiled into the library ('seed20k': the design's "
+        "20,000-particle dam break), for parse_scene or json.loads.");
     m.def("simd_paths", &buoy::simd_paths,
           "The values World's simd accepts here: 'scalar', 'auto', then this CPU's targets.");
 

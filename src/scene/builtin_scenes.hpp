@@ -7,11 +7,7 @@
 
 namespace buoy {
 
-// The JSON text of a built-in scene, or nothing when `name` is not one.
-std::optional<std::string> builtin_scene_json(const std::string& name);
-
-// The built-in scenes' names, comma-separated (for help texts and messages).
-std::string builtin_scene_names();
+// builtin_scene_json and builtin_scene_names are public (buoy/scene.hpp).
 
 // Rescales the particle spacing so that the fluid blocks hold about `particles` particles
 // (the same shape at another resolution); a fixed time step scales with the spacing.
