@@ -26,6 +26,16 @@ if [ -x "$build/buoy" ]; then
     "$prefix/bin/buoy" --version | grep -q '^buoy ' || fail "the installed buoy does not run"
 fi
 
+# The Python module, where the tree builds it: installed, and imported from there.
+if ls "$build"/python/buoy*.so > /dev/null 2>&1; then
+    module=$(find "$prefix/lib" -name 'buoy*.so' -path '*dist-packages*' | head -1)
+    [ -n "$module" ] || fail "the Python module is not installed under dist-packages"
+    [ -f "$(dirname "$module")/buoy.pyi" ] || fail "the Python module's stubs are not installed"
+    imported=$(cd "$tmp" && PYTHONPATH="$(dirname "$module")" /usr/bin/python3 -c \
+        'import buoy; print(buoy.__file__)')
+    [ "$imported" = "$module" ] || fail "python3 imported $imported, not the installed $module"
+fi
+
 # find_package(Buoy)
 cmake -S "$src/examples/embed" -B "$tmp/with-cmake" -DCMAKE_PREFIX_PATH="$prefix" \
       -DCMAKE_BUILD_TYPE=Release > "$tmp/configure.log" || { cat "$tmp/configure.log"; fail "configure"; }
