@@ -46,7 +46,7 @@ def main():
                               str(args.threads), "--steps", str(args.steps), "--warmup",
                               str(args.warmup), "--repeats", "1", "--json", "--quiet"],
                              check=True, capture_output=True, text=True).stdout
-        return json.loads(out)["steps_per_second"]
+        return json.loads(out)["steps_per_s"]
 
     def python_world():
         w = buoy.World(scene, threads=args.threads)
@@ -60,20 +60,20 @@ def main():
         return (w.stats["steps"] - s0) / (time.perf_counter() - t0)
 
     def python_views_round():
+        # Steps with and without the views and sums taking turns, so that both see the same
+        # stretch of the run (a dam break's steps cost more as it spreads).
         w = python_world()
-        steps_alone = time_steps(w, False)
-        steps_viewed = time_steps(w, True)
-        return steps_alone, steps_viewed
-
-    def time_steps(w, views):
-        t0 = time.perf_counter()
+        times = {False: 0.0, True: 0.0}
         total = 0.0
-        for _ in range(args.steps):
+        for i in range(2 * args.steps):
+            views = i % 2 == 1
+            t0 = time.perf_counter()
             w.step()
             if views:
                 for name in ARRAYS:
                     total += float(np.sum(getattr(w, name)))
-        return (time.perf_counter() - t0) / args.steps
+            times[views] += time.perf_counter() - t0
+        return times[False] / args.steps, times[True] / args.steps
 
     cpp, py, alone, viewed = [], [], [], []
     for _ in range(args.rounds):

@@ -60,7 +60,7 @@ py::array read_only_view(py::object self, std::span<const T> (buoy::World::*arra
     const std::span<const T> data = (w.world.*array)();
     py::object keeper = py::cast(new ViewKeeper(self, &w), py::return_value_policy::take_ownership);
     py::array view(py::dtype::of<T>(), {data.size()}, {sizeof(T)}, data.data(), keeper);
-    view.attr("setflags")(py::arg("write") = false);
+    py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return view;
 }
 
