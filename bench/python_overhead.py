@@ -59,21 +59,25 @@ def main():
         w.advance(args.steps * dt)
         return (w.stats["steps"] - s0) / (time.perf_counter() - t0)
 
-    def python_views_round():
-        # Steps with and without the views and sums taking turns, so that both see the same
-        # stretch of the run (a dam break's steps cost more as it spreads).
+    def python_views_round(block=25):
+        # Blocks of steps with and without the views and sums take turns, so that both see the
+        # same stretch of the run (a dam break's steps cost more as it spreads), and what the
+        # views and sums leave behind for the next step (the caches) counts as theirs.
         w = python_world()
         times = {False: 0.0, True: 0.0}
+        steps = {False: 0, True: 0}
         total = 0.0
-        for i in range(2 * args.steps):
-            views = i % 2 == 1
+        for b in range(2 * max(1, args.steps // block)):
+            views = b % 2 == 1
             t0 = time.perf_counter()
-            w.step()
-            if views:
-                for name in ARRAYS:
-                    total += float(np.sum(getattr(w, name)))
+            for _ in range(block):
+                w.step()
+                if views:
+                    for name in ARRAYS:
+                        total += float(np.sum(getattr(w, name)))
             times[views] += time.perf_counter() - t0
-        return times[False] / args.steps, times[True] / args.steps
+            steps[views] += block
+        return times[False] / steps[False], times[True] / steps[True]
 
     cpp, py, alone, viewed = [], [], [], []
     for _ in range(args.rounds):
