@@ -253,5 +253,81 @@ TEST(Scene, TooManyParticlesForMemoryIsRefusedBeforeAllocating) {
     }
 }
 
+// Arrays and objects nested 10,000 and 1,000,000 levels deep, as the whole file and inside
+// bodies, fluid and solver, are refused before they are parsed, naming the file, the line and
+// column and the limit; no recursion runs once per level (dumping such a value for a message
+// used to overflow the stack).
+TEST(Scene, DeepNestingIsRefusedWithItsPlace) {
+    for (const size_t levels : {size_t(10000), size_t(1000000)}) {
+        for (const char* open : {"[", "{\"a\": "}) {
+            const std::string close = open[0] == '[' ? "]" : "}";
+            std::string deep;
+            for (size_t i = 0; i < levels; ++i) deep += open;
+            deep += "1";
+            for (size_t i = 0; i < levels; ++i) deep += close;
+            const std::string ok = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]})";
+            for (const std::string& text :
+                 {deep, "{" + ok + ", \"bodies\": [" + deep + "]}",
+                  "{" + ok + ", \"fluid\": " + deep + "}",
+                  "{" + ok + ", \"solver\": {\"gravity\": " + deep + "}}"}) {
+                SCOPED_TRACE(text.substr(0, 60));
+                try {
+                    parse_scene(text, "deep.json");
+                    FAIL() << "accepted " << levels << " levels";
+                } catch (const SceneError& e) {
+                    const std::string msg = e.what();
+                    EXPECT_EQ(msg.rfind("deep.json:1:", 0), 0u) << msg;
+                    EXPECT_NE(msg.find("nested deeper than 256 levels"), std::string::npos) << msg;
+                }
+            }
+        }
+    }
+    // 256 levels are within the limit (then refused for what they are, not their depth), and
+    // brackets inside strings do not count.
+    std::string at_limit(255, '[');
+    at_limit += std::string(255, ']');
+    try {
+        parse_scene("{\"fluid\": " + at_limit + "}", "limit.json");
+    } catch (const SceneError& e) {
+        EXPECT_EQ(std::string(e.what()).find("nested deeper"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(parse_scene(R"({"name": ")" + std::string(1000, '[') + R"(\"{", )" +
+                                    R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+                                    "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]}}]})",
+                                "strings.json"));
+}
+
+// A nozzle's budget beyond what the build can index is refused by its own key, and a budget
+// too large for the memory is blamed on it too, not on the spacing.
+TEST(Scene, ANozzlesBudgetIsBlamedByItsKey) {
+    const std::string tank = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]})";
+    try {
+        parse_scene("{" + tank + R"(, "emitters": [{"position": [0.5, 0.9, 0.5],
+                    "max_particles": 1000000000000}]})",
+                    "nozzle.json");
+        FAIL() << "a budget of 1e12 particles was accepted";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("nozzle.json: emitters[0].max_particles: is more "
+                                             "than the 2e9 particles this build supports "
+                                             "(got 1000000000000)"),
+                  std::string::npos)
+            << e.what();
+    }
+    const WorldDef big = parse_scene("{" + tank + R"(, "emitters": [{"position": [0.5, 0.9, 0.5],
+                    "max_particles": 10}, {"position": [0.2, 0.9, 0.5],
+                    "max_particles": 1500000000}]})",
+                                     "nozzle.json");
+    ExecutionOptions options = testing::test_options();
+    options.memory_budget_bytes = 1.0e9;
+    try {
+        Simulation world(big, options);
+        FAIL() << "a budget of 1.5e9 particles fit in 1 GB";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("nozzle.json: emitters[1].max_particles: 1500000000"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace buoy

@@ -2,6 +2,7 @@
 // Plain description of a simulation, as read from a scene file (docs/scene-format.md).
 // Units are SI, y is up. Nothing here allocates particles; sim/simulation.cpp builds from it.
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -222,6 +223,14 @@ std::string builtin_scene_names();
 // A nozzle above the tank's centre, pointing down, for pouring into a scene that has none
 // (the viewer's Up key, World::pour).
 EmitterDef pour_nozzle(const WorldDef& scene);
+
+// Particles (fluid and walls together) and grid cells a scene may have: they are counted in
+// 32-bit indices.
+constexpr double kMaxParticles = 2.0e9;
+
+// Arrays and objects nest at most this deep in a scene (a file, a text, a Python dict): deeper
+// input is refused with a SceneError naming the line and column, before it is parsed.
+constexpr size_t kMaxSceneNesting = 256;
 
 // Parses and validates a scene's JSON text (docs/scene-format.md); `file` names it in
 // messages. Throws SceneError naming the file, the key path and the value.

@@ -138,12 +138,9 @@ bool advance(PyWorld& w, double t, bool progress, const py::object& callback) {
     return reached;
 }
 
-// Dict scenes nest no deeper than this (a loop, not a recursion, walks them).
-constexpr size_t kMaxSceneDepth = 256;
-
 // The first value of a dict scene that JSON cannot hold, as "key.path: what", or nothing: a
 // key that is not a string, a number that is not finite, an object of another type, or
-// nesting deeper than kMaxSceneDepth.
+// nesting deeper than buoy::kMaxSceneNesting (a loop, not a recursion, walks it).
 std::optional<std::string> first_non_json_value(const py::handle& scene) {
     struct Item {
         py::handle value;
@@ -155,9 +152,12 @@ std::optional<std::string> first_non_json_value(const py::handle& scene) {
         const Item item = pending.back();
         pending.pop_back();
         const std::string where = item.path.empty() ? "scene" : item.path;
-        if (item.depth > kMaxSceneDepth)
-            return where + ": nested deeper than " + std::to_string(kMaxSceneDepth) + " levels";
         const py::handle v = item.value;
+        const bool container = py::isinstance<py::dict>(v) || py::isinstance<py::list>(v) ||
+                               py::isinstance<py::tuple>(v);
+        if (container && item.depth + 1 > buoy::kMaxSceneNesting)
+            return where + ": dicts and lists nested deeper than " +
+                   std::to_string(buoy::kMaxSceneNesting) + " levels";
         if (py::isinstance<py::dict>(v)) {
             for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(v)) {
                 if (!py::isinstance<py::str>(key))

@@ -14,6 +14,34 @@ std::string shown(const nlohmann::json& v) {
 
 }  // namespace
 
+void check_json_nesting(const std::string& text, const std::string& file, size_t max_depth) {
+    size_t depth = 0, line = 1, column = 0;
+    bool in_string = false, escaped = false;
+    for (const char c : text) {
+        ++column;
+        if (c == '\n') line += 1, column = 0;
+        if (in_string) {
+            if (escaped)
+                escaped = false;
+            else if (c == '\\')
+                escaped = true;
+            else if (c == '"')
+                in_string = false;
+            continue;
+        }
+        if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > max_depth)
+                throw SceneError(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                                 ": arrays and objects nested deeper than " +
+                                 std::to_string(max_depth) + " levels");
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+}
+
 std::string JsonReader::key_path(std::string_view key) const {
     if (path_.empty()) return std::string(key);
     if (!key.empty() && key.front() == '[') return path_ + std::string(key);

@@ -13,6 +13,12 @@
 
 namespace buoy {
 
+// Refuses JSON text whose arrays and objects nest deeper than `max_depth`, with a SceneError
+// naming `file`, the line and column where it goes deeper, and the limit: one pass over the
+// text, no recursion (nlohmann's parser is iterative, but dumping or walking a value
+// recurses once per level).
+void check_json_nesting(const std::string& text, const std::string& file, size_t max_depth);
+
 class JsonReader {
   public:
     JsonReader(const nlohmann::json& value, std::string file, std::string path = "")

@@ -351,6 +351,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         }
         return file + ":" + std::to_string(line) + ":" + std::to_string(col);
     };
+    check_json_nesting(text, file, kMaxSceneNesting);
     nlohmann::json root;
     try {
         root = nlohmann::json::parse(text);
@@ -435,6 +436,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             positive(e, "speed", em.speed);
             em.max_particles = e.integer("max_particles", em.max_particles);
             if (em.max_particles < 0) e.fail("max_particles", "must be >= 0");
+            if (double(em.max_particles) > kMaxParticles)
+                e.fail("max_particles", "is more than the 2e9 particles this build supports");
             em.start = e.number("start", em.start);
             non_negative(e, "start", em.start);
             if (e.has("rate")) {

@@ -39,9 +39,15 @@ double physical_memory_bytes() {
 // particle is allocated.
 void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
     const float s = def.solver.particle_spacing;
-    double fluid = 0.0;
-    for (const auto& b : def.fluid) fluid += lattice_count(b.box, s);
-    for (const auto& e : def.emitters) fluid += double(e.max_particles);
+    double blocks = 0.0, nozzles = 0.0;
+    size_t largest_nozzle = 0;
+    for (const auto& b : def.fluid) blocks += lattice_count(b.box, s);
+    for (size_t k = 0; k < def.emitters.size(); ++k) {
+        nozzles += double(def.emitters[k].max_particles);
+        if (def.emitters[k].max_particles > def.emitters[largest_nozzle].max_particles)
+            largest_nozzle = k;
+    }
+    const double fluid = blocks + nozzles;
     double boundary = 0.0;
     {
         const glm::vec3 e = def.container.box.extent();
@@ -81,19 +87,27 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
     char spacing[32];
     std::snprintf(spacing, sizeof spacing, "%g", double(s));
     const std::string where = def.source + ": solver.particle_spacing: " + spacing;
-    if (fluid + boundary > 2.0e9)
-        throw SceneError(where + " gives " + count +
+    // The nozzles' budgets, when they are most of the particles, are the key to blame.
+    const std::string particles_where =
+        nozzles > blocks + boundary
+            ? def.source + ": emitters[" + std::to_string(largest_nozzle) +
+                  "].max_particles: " + std::to_string(def.emitters[largest_nozzle].max_particles) +
+                  " (the nozzles' budgets)"
+            : where;
+    if (fluid + boundary > kMaxParticles)
+        throw SceneError(particles_where + " gives " + count +
                          " particles, beyond the 2e9 this build supports");
     // The sort's cell keys are ints (assign_keys in sph/grid.cpp).
-    if (cells > 2.0e9) {
+    if (cells > kMaxParticles) {
         char grid_cells[64];
         std::snprintf(grid_cells, sizeof grid_cells, "%.3g", cells);
         throw SceneError(where + " gives a grid of " + grid_cells +
                          " cells, beyond the 2e9 this build supports");
     }
     if (bytes > budget)
-        throw SceneError(where + " needs " + count + " particles (about " + human_bytes(bytes) +
-                         "), more than the memory budget of " + human_bytes(budget));
+        throw SceneError(particles_where + " needs " + count + " particles (about " +
+                         human_bytes(bytes) + "), more than the memory budget of " +
+                         human_bytes(budget));
 }
 
 // The kernels' constants (1/h^9 at worst) and the particle mass in float: a spacing of 1e-9 m

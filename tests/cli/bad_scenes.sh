@@ -47,6 +47,11 @@ expect type "solver.viscosity: must be a number (got \"thick\")" -- run "$dir/ty
 expect unknown "gravity: unknown key" -- run "$dir/unknown.json" --out "$dir/o"
 expect outside "fluid[0].box: block lies (partly) outside the container" -- run "$dir/outside.json" --out "$dir/o"
 expect huge "solver.particle_spacing: " -- run "$dir/huge.json" --out "$dir/o"
+# 100,000 nested arrays: refused before parsing (it used to overflow the stack).
+python3 -c 'print("[" * 100000 + "]" * 100000)' > "$dir/deep.json"
+expect deep_nesting "$dir/deep.json:1:257: arrays and objects nested deeper than 256 levels" -- run "$dir/deep.json" --out "$dir/o"
+printf '{"container": {"min": [0,0,0], "max": [1,1,1]}, "emitters": [{"position": [0.5,0.9,0.5], "max_particles": 1000000000000}]}' > "$dir/nozzle_budget.json"
+expect nozzle_budget "$dir/nozzle_budget.json: emitters[0].max_particles: is more than the 2e9 particles this build supports (got 1000000000000)" -- run "$dir/nozzle_budget.json" --out "$dir/o"
 expect tiny "solver.particle_spacing: 1e-09 gives 4.5e+25 particles, beyond the 2e9" -- run "$dir/tiny.json" --out "$dir/o"
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
