@@ -166,3 +166,24 @@ def test_bodies_probes_and_writers(tmp_path):
     dam = buoy.World(buoy.load_scene(SMALL_DAM))
     assert set(dam.probes()) == {"H_back", "P_wall"}
     assert dam.probes()["H_back"] == pytest.approx(0.3, abs=0.03)
+
+
+UNSTABLE = {
+    "solver": {"particle_spacing": 0.02, "speed_of_sound": 30,
+               "time_step": {"mode": "fixed", "fixed": 0.01, "max": 0.01}},
+    "container": {"min": [0, 0, 0], "max": [0.6, 0.5, 0.2]},
+    "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.3, 0.2]}}],
+}
+
+
+def test_a_diverging_run_raises_simulation_error():
+    # A step ten times too long for the speed of sound: the run blows up within a second, from
+    # advance (the GIL released) and from step alike, and says which key to change.
+    w = buoy.World(UNSTABLE, threads=2)
+    with pytest.raises(buoy.SimulationError, match=r"blew up at step \d+.*solver.time_step.fixed"):
+        w.advance(1.0)
+    assert isinstance(buoy.SimulationError("x"), RuntimeError)
+    again = buoy.World(UNSTABLE)
+    with pytest.raises(buoy.SimulationError):
+        for _ in range(200):
+            again.step()
