@@ -2,9 +2,11 @@
 #include "buoy/world.hpp"
 
 #include <algorithm>
+#include <fstream>
 
 #include "bodies/equilibrium.hpp"
 #include "sim/body_draft.hpp"
+#include "sim/scene_limits.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 
@@ -29,12 +31,28 @@ ExecutionOptions execution_options(const WorldOptions& options) {
     return execution;
 }
 
+void check_body_index(const Simulation& simulation, size_t index) {
+    if (index >= simulation.bodies().size())
+        throw std::out_of_range("body " + std::to_string(index) + " of " +
+                                std::to_string(simulation.bodies().size()));
+}
+
 template <class T>
 std::span<const T> view(const std::vector<T>& v) {
     return {v.data(), v.size()};
 }
 
 }  // namespace
+
+double available_memory_bytes() {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    double kb = 0.0;
+    std::string unit;
+    while (meminfo >> key >> kb >> unit)
+        if (key == "MemAvailable:") return kb * 1024.0;
+    return physical_memory_bytes();
+}
 
 std::vector<std::string> simd_paths() {
     std::vector<std::string> paths = {"scalar", "auto"};
@@ -141,10 +159,8 @@ size_t World::body_count() const {
 }
 
 BodyView World::body(size_t index) {
+    check_body_index(*simulation_, index);
     const RigidBodies& bodies = simulation_->bodies();
-    if (index >= bodies.size())
-        throw std::out_of_range("body " + std::to_string(index) + " of " +
-                                std::to_string(bodies.size()));
     const BodyDef& def = bodies.def(index);
     const BodyState& state = bodies.state(index);
     BodyView b;
@@ -210,9 +226,7 @@ void World::pour(long particles, const EmitterDef& nozzle) {
     simulation_->pour(nozzle, particles);
 }
 void World::drop_body(size_t index, glm::vec3 position) {
-    if (index >= simulation_->bodies().size())
-        throw std::out_of_range("body " + std::to_string(index) + " of " +
-                                std::to_string(simulation_->bodies().size()));
+    check_body_index(*simulation_, index);
     simulation_->drop_body(index, position);
 }
 void World::push_fluid(glm::vec3 centre, float radius, glm::vec3 velocity_change) {

@@ -49,4 +49,11 @@ void append_body_surface(TriangleMesh& mesh, const BodyDef& shape, const BodySta
     mesh.triangle_body.insert(mesh.triangle_body.end(), tris.size() / 3, body);
 }
 
+TriangleMesh body_surfaces(const RigidBodies& bodies) {
+    TriangleMesh mesh;
+    for (size_t k = 0; k < bodies.size(); ++k)
+        append_body_surface(mesh, bodies.def(k), bodies.state(k), int32_t(k));
+    return mesh;
+}
+
 }  // namespace buoy

@@ -14,24 +14,13 @@
 #include "sim/simulation.hpp"
 
 namespace buoy {
-namespace {
-
-TriangleMesh body_surfaces(const Simulation& world) {
-    const RigidBodies& bodies = world.bodies();
-    TriangleMesh mesh;
-    for (size_t k = 0; k < bodies.size(); ++k)
-        append_body_surface(mesh, bodies.def(k), bodies.state(k), int32_t(k));
-    return mesh;
-}
-
-}  // namespace
 
 void write_particles_vtu(const World& world, const std::string& path) {
     write_file_atomically(path, fluid_to_vtu(world.simulation().fluid()));
 }
 
 void write_bodies_vtu(const World& world, const std::string& path) {
-    write_file_atomically(path, mesh_to_vtu(body_surfaces(world.simulation())));
+    write_file_atomically(path, mesh_to_vtu(body_surfaces(world.simulation().bodies())));
 }
 
 void write_container_vtu(const World& world, const std::string& path) {
@@ -54,7 +43,7 @@ void FrameSeries::write(const World& world) {
     const Simulation& s = world.simulation();
     series_->pvd.add_frame(s.time(), content_ == Content::Particles
                                          ? fluid_to_vtu(s.fluid())
-                                         : mesh_to_vtu(body_surfaces(s)));
+                                         : mesh_to_vtu(body_surfaces(s.bodies())));
 }
 
 size_t FrameSeries::frames() const {
@@ -89,10 +78,7 @@ BodyTable::BodyTable(BodyTable&&) noexcept = default;
 BodyTable& BodyTable::operator=(BodyTable&&) noexcept = default;
 
 void BodyTable::write(const World& world) {
-    const Simulation& s = world.simulation();
-    const RigidBodies& bodies = s.bodies();
-    for (size_t k = 0; k < bodies.size(); ++k)
-        table_->csv.row(s.time(), bodies.def(k).name, body_row(bodies.state(k)));
+    add_body_rows(table_->csv, world.time(), world.simulation().bodies());
 }
 
 void write_checkpoint(World& world, const std::string& path) {

@@ -25,11 +25,14 @@ std::vector<std::string> body_columns() {
             "qz",   "vx",   "vy", "vz", "wx", "wy", "wz"};
 }
 
-std::vector<double> body_row(const BodyState& b) {
-    return {b.position.x,        b.position.y,    b.position.z,         b.orientation.w,
-            b.orientation.x,     b.orientation.y, b.orientation.z,      b.velocity.x,
-            b.velocity.y,        b.velocity.z,    b.angular_velocity.x, b.angular_velocity.y,
-            b.angular_velocity.z};
+void add_body_rows(CsvWriter& table, double time, const RigidBodies& bodies) {
+    for (size_t k = 0; k < bodies.size(); ++k) {
+        const BodyState& b = bodies.state(k);
+        table.row(time, bodies.def(k).name,
+                  {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
+                   b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z,
+                   b.angular_velocity.x, b.angular_velocity.y, b.angular_velocity.z});
+    }
 }
 
 }  // namespace buoy

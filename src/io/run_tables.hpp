@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "bodies/rigid_world.hpp"
+#include "bodies/rigid_bodies.hpp"
+#include "io/csv_writer.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {
@@ -17,7 +18,7 @@ std::vector<double> probe_row(Simulation& world);
 
 // bodies.csv: time, name, x, y, z, qw, qx, qy, qz, vx, vy, vz, wx, wy, wz.
 std::vector<std::string> body_columns();
-// The values after the time and the name: the pose and velocities.
-std::vector<double> body_row(const BodyState& body);
+// A row per body at `time`: its name, pose and velocities.
+void add_body_rows(CsvWriter& table, double time, const RigidBodies& bodies);
 
 }  // namespace buoy

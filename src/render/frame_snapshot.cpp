@@ -21,10 +21,7 @@ void capture_snapshot(const Simulation& world, FrameSnapshot& out) {
         p[4] = f.density[i];
         p[5] = f.pressure[i];
     }
-    TriangleMesh mesh;
-    const RigidBodies& bodies = world.bodies();
-    for (size_t k = 0; k < bodies.size(); ++k)
-        append_body_surface(mesh, bodies.def(k), bodies.state(k), int(k));
+    TriangleMesh mesh = body_surfaces(world.bodies());
     out.body_vertices = std::move(mesh.vertices);
     out.body_triangles = std::move(mesh.triangles);
     out.container = world.def().container.box;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include <unistd.h>
@@ -37,17 +36,22 @@ double physical_memory_bytes() {
 
 // Refuses scenes that could not fit in memory or in 32-bit particle indices, before any
 // particle is allocated.
+FluidParticleBound fluid_particle_bound(const WorldDef& def) {
+    FluidParticleBound bound;
+    for (const auto& b : def.fluid)
+        bound.blocks += lattice_count(b.box, def.solver.particle_spacing);
+    for (size_t k = 0; k < def.emitters.size(); ++k) {
+        bound.nozzles += double(def.emitters[k].max_particles);
+        if (def.emitters[k].max_particles > def.emitters[bound.largest_nozzle].max_particles)
+            bound.largest_nozzle = k;
+    }
+    return bound;
+}
+
 void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
     const float s = def.solver.particle_spacing;
-    double blocks = 0.0, nozzles = 0.0;
-    size_t largest_nozzle = 0;
-    for (const auto& b : def.fluid) blocks += lattice_count(b.box, s);
-    for (size_t k = 0; k < def.emitters.size(); ++k) {
-        nozzles += double(def.emitters[k].max_particles);
-        if (def.emitters[k].max_particles > def.emitters[largest_nozzle].max_particles)
-            largest_nozzle = k;
-    }
-    const double fluid = blocks + nozzles;
+    const FluidParticleBound bound = fluid_particle_bound(def);
+    const double fluid = bound.total();
     double boundary = 0.0;
     {
         const glm::vec3 e = def.container.box.extent();
@@ -89,9 +93,10 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
     const std::string where = def.source + ": solver.particle_spacing: " + spacing;
     // The nozzles' budgets, when they are most of the particles, are the key to blame.
     const std::string particles_where =
-        nozzles > blocks + boundary
-            ? def.source + ": emitters[" + std::to_string(largest_nozzle) +
-                  "].max_particles: " + std::to_string(def.emitters[largest_nozzle].max_particles) +
+        bound.nozzles > bound.blocks + boundary
+            ? def.source + ": emitters[" + std::to_string(bound.largest_nozzle) +
+                  "].max_particles: " +
+                  std::to_string(def.emitters[bound.largest_nozzle].max_particles) +
                   " (the nozzles' budgets)"
             : where;
     if (fluid + boundary > kMaxParticles)
@@ -127,16 +132,6 @@ void check_float_range(const WorldDef& def, const FluidParams& params) {
                   double(def.solver.particle_spacing), double(def.solver.rest_density), double(k.h),
                   double(params.mass));
     throw SceneError(def.source + what);
-}
-
-double available_memory_bytes() {
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key;
-    double kb = 0.0;
-    std::string unit;
-    while (meminfo >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024.0;
-    return physical_memory_bytes();
 }
 
 }  // namespace buoy

@@ -12,6 +12,16 @@ namespace buoy {
 // check_scene_size refuses, not an integer overflow).
 double lattice_count(const Aabb& box, float s);
 
+// The fluid particles a scene can come to hold: its blocks' lattice points and its nozzles'
+// budgets (the largest of which is the key to blame when they are most of it).
+struct FluidParticleBound {
+    double blocks = 0.0;
+    double nozzles = 0.0;
+    size_t largest_nozzle = 0;
+    double total() const { return blocks + nozzles; }
+};
+FluidParticleBound fluid_particle_bound(const WorldDef& def);
+
 // Refuses scenes whose particles (fluid blocks, nozzles' budgets, walls with `layers` layers)
 // and grid need more than `budget` bytes, or more than 2e9 particles or cells.
 void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget);

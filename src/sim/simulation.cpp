@@ -132,11 +132,9 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
-    long capacity = 0;  // within check_scene_size's 2e9
-    for (const auto& b : def.fluid) capacity += long(lattice_count(b.box, s));
-    for (const auto& e : def.emitters) capacity += e.max_particles;
+    const size_t capacity = size_t(fluid_particle_bound(def).total());  // within 2e9 (checked)
     fluid_.mass = params_.mass;
-    particle_capacity_ = size_t(capacity);
+    particle_capacity_ = capacity;
     fluid_.reserve(particle_capacity_);
     for (size_t bi = 0; bi < def.fluid.size(); ++bi) {
         const FluidBlockDef& block = def.fluid[bi];
@@ -164,9 +162,9 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     initial_particles_ = fluid_.size();
     for (auto* a :
          {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy, &scratch_.vz})
-        a->reserve(size_t(capacity));
-    scratch_.id.reserve(size_t(capacity));
-    if (params_.surface_tension > 0.0f) scratch_.spare.reserve(size_t(capacity));
+        a->reserve(capacity);
+    scratch_.id.reserve(capacity);
+    if (params_.surface_tension > 0.0f) scratch_.spare.reserve(capacity);
     for (size_t i = 0; i < def.emitters.size(); ++i) {
         emitters_.emplace_back(def.emitters[i], s, def.obstacles);
         const Emitter& e = emitters_.back();

@@ -200,10 +200,6 @@ class Simulation {
     glm::dvec3 momentum_at_step_start_{0.0};
 };
 
-// Bytes of memory the machine can give now (MemAvailable of /proc/meminfo, else its physical
-// memory): the command's memory budget.
-double available_memory_bytes();
-
 // Mass that makes a particle on a cubic lattice of the given spacing have the rest density
 // under the density kernel of `pair` (the lattice sum of Poly6 is about 1 % above 1 / s^3 at
 // h = 2 s).

@@ -16,6 +16,7 @@
 #include "boundary/container_surface.hpp"
 #include "boundary/tank_motion.hpp"
 #include "buoy/scene.hpp"
+#include "buoy/world.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
@@ -310,13 +311,8 @@ int run_command(const RunOptions& options) {
             probes->row(world->time(), probe_row(*world));  // refreshes density
             if (def.output.particles) series.add_frame(world->time(), fluid_to_vtu(world->fluid()));
             if (!bodies.empty()) {
-                TriangleMesh mesh;
-                for (size_t k = 0; k < bodies.size(); ++k) {
-                    const BodyState& b = bodies.state(k);
-                    body_rows->row(world->time(), bodies.def(k).name, body_row(b));
-                    append_body_surface(mesh, bodies.def(k), b, int32_t(k));
-                }
-                body_series->add_frame(world->time(), mesh_to_vtu(mesh));
+                add_body_rows(*body_rows, world->time(), bodies);
+                body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
             }
             if (loads && world->time() > time_before) {
                 const glm::dvec3 impulse = world->stats().container_impulse;
