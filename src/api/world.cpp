@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "bodies/equilibrium.hpp"
+#include "sim/advance.hpp"
 #include "sim/body_draft.hpp"
 #include "sim/scene_limits.hpp"
 #include "sim/simulation.hpp"
@@ -73,14 +74,7 @@ void World::step() {
 }
 
 bool World::advance_to(double t, const StepCallback& after_step) {
-    // As `buoy run` reaches a frame's time: the last step is cut to end on t; a remainder
-    // below a nanosecond is float rounding of the steps' sum, not a step to take.
-    constexpr double kEps = 1e-9;
-    while (simulation_->time() < t - kEps) {
-        simulation_->step(t - simulation_->time());
-        if (after_step && !after_step(*this)) return simulation_->time() >= t - kEps;
-    }
-    return true;
+    return buoy::advance_to(*simulation_, t, [&] { return !after_step || after_step(*this); });
 }
 
 bool World::advance(double seconds, const StepCallback& after_step) {

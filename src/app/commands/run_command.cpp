@@ -26,6 +26,7 @@
 #include "io/vtk_writer.hpp"
 #include "render/render_error.hpp"
 #include "scene/scene_loader.hpp"
+#include "sim/advance.hpp"
 #include "sim/body_draft.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
@@ -341,15 +342,13 @@ int run_command(const RunOptions& options) {
         else
             write_frame();
         const double frame_dt = 1.0 / def.output.fps;
-        const double eps = 1e-9;
         try {
-            while (world->time() < def.duration - eps) {
+            while (world->time() < def.duration - kTimeEpsilon) {
                 const double frame_end = std::min(def.duration, double(frames) * frame_dt);
-                while (world->time() < frame_end - eps) {
-                    world->step(frame_end - world->time());
+                advance_to(*world, frame_end, [&] {
                     progress.update(world->time(), world->stats().steps, world->fluid().size());
-                    if (g_interrupts.load() >= 2) break;  // second Ctrl-C: stop now
-                }
+                    return g_interrupts.load() < 2;  // a second Ctrl-C: stop now
+                });
                 // The frame's end, or, stopped within it, the time it stopped: the files then
                 // end where the run did (the summary's state is the last frame's).
                 write_frame();
