@@ -38,7 +38,8 @@ endif()
 add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
-               tank_motion_test.cpp loads_test.cpp execution_options_test.cpp api_test.cpp)
+               tank_motion_test.cpp loads_test.cpp execution_options_test.cpp api_test.cpp
+               resource_limits_test.cpp)
 target_link_libraries(buoy_unit_tests PRIVATE Buoy::io GTest::gtest_main)
 target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -87,9 +88,10 @@ if(BUOY_BUILD_APP)
   add_test(NAME cli.bodies_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bodies_output.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
   add_test(NAME cli.threads_bitwise COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/threads_bitwise.sh $<TARGET_FILE:buoy_cli>)
   add_test(NAME cli.resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
+  add_test(NAME cli.disk_space COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_space.sh $<TARGET_FILE:buoy_cli>)
   add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
   set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
-                       cli.render cli.resume
+                       cli.render cli.resume cli.disk_space
                        PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # Mesa's software rasteriser keeps a few small allocations to the end and unloads its driver
   # at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression
@@ -102,5 +104,13 @@ if(BUOY_BUILD_APP)
     add_test(NAME cli.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
     set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  endif()
+  # SIGKILL at ten moments, then --resume: Release only (its moments are wall-clock times,
+  # and it needs a run of some seconds).
+  if(NOT BUOY_SANITIZE AND NOT BUOY_FUZZ)
+    add_test(NAME cli.kill_resume COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_resume.py
+                                          $<TARGET_FILE:buoy_cli>)
+    set_tests_properties(cli.kill_resume PROPERTIES LABELS resume ENVIRONMENT ${BUOY_TEST_ENV}
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
   endif()
 endif()

@@ -117,7 +117,7 @@ TEST(ExecutionOptions, MemoryBudgetRefusesASceneThatNeedsMore) {
         FAIL() << "a 100 kB budget was accepted";
     } catch (const SceneError& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("memory budget of 97.7 KB"), std::string::npos) << what;
+        EXPECT_NE(what.find("memory budget of 97.7 KiB"), std::string::npos) << what;
         EXPECT_NE(what.find("solver.particle_spacing"), std::string::npos) << what;
     }
     ExecutionOptions ample;

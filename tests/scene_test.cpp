@@ -329,5 +329,58 @@ TEST(Scene, ANozzlesBudgetIsBlamedByItsKey) {
     }
 }
 
+// A scene too large for the memory budget is refused before it allocates, blamed on the
+// part that needs most (here its bodies' surface samples, then its probes), with what it
+// needs and the budget.
+TEST(Scene, BodiesAndProbesCountInTheMemoryBudget) {
+    std::string bodies;
+    for (int k = 0; k < 8; ++k) {
+        char body[200];
+        std::snprintf(body, sizeof body,
+                      R"(%s{"name": "b%d", "shape": "sphere", "radius": 0.12, "density": 500,
+                         "position": [%g, %g, %g]})",
+                      k ? ", " : "", k, 0.125 + 0.25 * (k & 1), 0.125 + 0.25 * ((k >> 1) & 1),
+                      0.125 + 0.25 * (k >> 2));
+        bodies += body;
+    }
+    const WorldDef crowded = parse_scene(R"({"solver": {"particle_spacing": 0.01},
+        "container": {"min": [0, 0, 0], "max": [0.5, 0.5, 0.5]}, "bodies": [)" +
+                                             bodies + "]}",
+                                         "crowded.json");
+    ExecutionOptions options = testing::test_options();
+    options.memory_budget_bytes = 2.0e6;
+    try {
+        Simulation world(crowded, options);
+        FAIL() << "eight bodies of 5,000 samples each fit in 2 MB";
+    } catch (const SceneError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("crowded.json: bodies[0]: body \"b0\" (8 bodies' surface samples"),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find("more than the memory budget of 1.9 MiB"), std::string::npos) << what;
+    }
+    std::string probes;
+    for (int k = 0; k < 5000; ++k)
+        probes += (k ? ", " : "") + std::string(R"({"name": "p)") + std::to_string(k) +
+                  R"(", "type": "pressure", "position": [0.5, 0.1, 0.5]})";
+    const WorldDef probed = parse_scene(R"({"solver": {"particle_spacing": 0.05},
+        "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+        "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]}}], "probes": [)" +
+                                            probes + "]}",
+                                        "probed.json");
+    options.memory_budget_bytes = 1.0e6;
+    try {
+        Simulation world(probed, options);
+        FAIL() << "5,000 probes fit in 1 MB";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("probed.json: probes: 5000 probes: the scene needs"),
+                  std::string::npos)
+            << e.what();
+    }
+    // With room for them, both are built.
+    options.memory_budget_bytes = 1.0e8;
+    EXPECT_NO_THROW(Simulation(probed, options));
+}
+
 }  // namespace
 }  // namespace buoy

@@ -232,6 +232,11 @@ constexpr double kMaxParticles = 2.0e9;
 // input is refused with a SceneError naming the line and column, before it is parsed.
 constexpr size_t kMaxSceneNesting = 256;
 
+// The largest scene file and OBJ mesh file read (a device such as /dev/zero never ends):
+// larger ones are refused with a SceneError naming the file and the limit.
+constexpr size_t kMaxSceneFileBytes = size_t(256) << 20;
+constexpr size_t kMaxMeshFileBytes = size_t(256) << 20;
+
 // Parses and validates a scene's JSON text (docs/scene-format.md); `file` names it in
 // messages. Throws SceneError naming the file, the key path and the value.
 WorldDef parse_scene(const std::string& text, const std::string& file);

@@ -46,7 +46,9 @@ struct WorldOptions {
 // The values WorldOptions::simd accepts on this machine: "scalar", "auto", then its SIMD
 // targets, best first ("avx3", "avx2", "sse4", "emu128", ...).
 std::vector<std::string> simd_paths();
-// Bytes of memory the machine can give now (MemAvailable, else the physical memory).
+// Bytes of memory the process can count on now: the lower of the kernel's MemAvailable and
+// what its control group (a container's limit, cgroup v1 or v2) leaves; else the physical
+// memory.
 double available_memory_bytes();
 
 // A rigid body of the scene, as of the world's present time.

@@ -2,8 +2,8 @@
 #include "buoy/world.hpp"
 
 #include <algorithm>
-#include <fstream>
 
+#include "base/available_memory.hpp"
 #include "bodies/equilibrium.hpp"
 #include "sim/advance.hpp"
 #include "sim/body_draft.hpp"
@@ -46,13 +46,7 @@ std::span<const T> view(const std::vector<T>& v) {
 }  // namespace
 
 double available_memory_bytes() {
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key;
-    double kb = 0.0;
-    std::string unit;
-    while (meminfo >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024.0;
-    return physical_memory_bytes();
+    return available_memory_under("").value_or(physical_memory_bytes());
 }
 
 std::vector<std::string> simd_paths() {

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "base/human_bytes.hpp"
 #include "base/read_file.hpp"
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
@@ -91,7 +92,16 @@ void write_checkpoint(World& world, const std::string& path) {
 
 void read_checkpoint(World& world, const std::string& path) {
     std::string bytes;
-    if (!read_file(path, bytes)) throw std::runtime_error(path + ": cannot read it");
+    const double room = available_memory_bytes();
+    switch (read_file(path, bytes, size_t(room))) {
+        case ReadFile::ok:
+            break;
+        case ReadFile::cannot_open:
+            throw std::runtime_error(path + ": cannot read it");
+        case ReadFile::too_large:
+            throw std::runtime_error(path + ": larger than the " + human_bytes(room) +
+                                     " of memory available");
+    }
     try {
         world.restore_state(decode_checkpoint(bytes).world);
     } catch (const std::runtime_error& e) {

@@ -12,6 +12,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "base/human_bytes.hpp"
+#include "base/read_file.hpp"
+#include "buoy/scene.hpp"
+
 namespace buoy {
 namespace {
 
@@ -187,11 +191,25 @@ std::shared_ptr<const MeshShape> make_mesh_shape(std::vector<glm::vec3> vertices
 
 std::shared_ptr<const MeshShape> load_obj_mesh(const std::string& path, float scale,
                                                std::string& error) {
+    std::string text;
+    switch (read_file(path, text, kMaxMeshFileBytes)) {
+        case ReadFile::ok:
+            break;
+        case ReadFile::cannot_open:
+            error = "cannot read OBJ file '" + path + "'";
+            return nullptr;
+        case ReadFile::too_large:
+            error = "OBJ file '" + path + "' is larger than " +
+                    human_bytes(double(kMaxMeshFileBytes)) + ", the limit for a mesh file";
+            return nullptr;
+    }
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;
     tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, config)) {
+    // From the text, with no material text: a body needs no materials, and a file's
+    // "mtllib" line must not make it read another file (/dev/zero never ends).
+    if (!reader.ParseFromString(text, "", config)) {
         error = "cannot read OBJ file '" + path + "'";
         if (!reader.Error().empty()) {
             std::string why = reader.Error();

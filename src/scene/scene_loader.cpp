@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "base/human_bytes.hpp"
 #include "base/read_file.hpp"
 #include "scene/json_reader.hpp"
 
@@ -544,8 +545,16 @@ std::string read_scene_file(const std::string& path) {
     if (std::filesystem::is_directory(path, ec))
         throw SceneError(path + ": is a folder, not a scene file");
     std::string text;
-    if (!read_file(path, text)) throw SceneError(path + ": cannot open scene file");
-    return text;
+    switch (read_file(path, text, kMaxSceneFileBytes)) {
+        case ReadFile::ok:
+            return text;
+        case ReadFile::cannot_open:
+            throw SceneError(path + ": cannot open scene file");
+        case ReadFile::too_large:
+            break;
+    }
+    throw SceneError(path + ": larger than " + human_bytes(double(kMaxSceneFileBytes)) +
+                     ", the limit for a scene file");
 }
 
 WorldDef load_scene(const std::string& path) {

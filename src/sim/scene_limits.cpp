@@ -7,21 +7,10 @@
 
 #include <unistd.h>
 
+#include "base/human_bytes.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {
-namespace {
-
-std::string human_bytes(double b) {
-    char buf[32];
-    const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB"};
-    int u = 0;
-    while (b >= 1024.0 && u < 5) b /= 1024.0, ++u;
-    std::snprintf(buf, sizeof buf, "%.1f %s", b, units[u]);
-    return buf;
-}
-
-}  // namespace
 
 double lattice_count(const Aabb& box, float s) {
     double n = 1.0;
@@ -82,23 +71,50 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
         def.solver.is_dfsph() && def.solver.dfsph.pressure_walls
             ? double(DfsphState::Walls::bytes_per_particle) + 0.5 * pair_bytes
             : 0.0;
-    const double bytes =
+    // Bodies: `layers` shells of surface samples (a sample's body-frame position and mass
+    // besides its wall arrays), at most their bounding sphere's surface or its whole lattice.
+    double body_samples = 0.0, largest_body_samples = 0.0;
+    size_t largest_body = 0;
+    for (size_t k = 0; k < def.bodies.size(); ++k) {
+        const double r = double(def.bodies[k].bounding_radius()) / s;
+        const double n = std::min(4.19 * r * r * r, double(layers) * 12.57 * r * r) + 1.0;
+        body_samples += n;
+        if (n > largest_body_samples) largest_body_samples = n, largest_body = k;
+    }
+    constexpr double kBytesPerBodySample = double(kBytesPerWallParticle) + 16.0;
+    // Probes: a definition and a row of values each.
+    constexpr double kBytesPerProbe = 256.0;
+    const double fluid_bytes =
         fluid *
-            (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes) +
-        boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes) + cells * 4.0 * 2.0;
+        (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes);
+    const double wall_bytes = boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes);
+    const double body_bytes = body_samples * (kBytesPerBodySample + wall_dfsph_bytes);
+    const double probe_bytes = double(def.probes.size()) * kBytesPerProbe;
+    const double bytes = fluid_bytes + wall_bytes + body_bytes + probe_bytes + cells * 4.0 * 2.0;
+    boundary += body_samples;
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
     char spacing[32];
     std::snprintf(spacing, sizeof spacing, "%g", double(s));
     const std::string where = def.source + ": solver.particle_spacing: " + spacing;
-    // The nozzles' budgets, when they are most of the particles, are the key to blame.
-    const std::string particles_where =
-        bound.nozzles > bound.blocks + boundary
-            ? def.source + ": emitters[" + std::to_string(bound.largest_nozzle) +
-                  "].max_particles: " +
-                  std::to_string(def.emitters[bound.largest_nozzle].max_particles) +
-                  " (the nozzles' budgets)"
-            : where;
+    // The key to blame is the part of the scene that needs most: the nozzles' budgets, the
+    // bodies or the probes rather than the spacing when they are most of it.
+    std::string particles_where = where;
+    const double nozzle_share = fluid > 0.0 ? fluid_bytes * bound.nozzles / fluid : 0.0;
+    const double largest =
+        std::max({fluid_bytes - nozzle_share, wall_bytes, nozzle_share, body_bytes, probe_bytes});
+    if (largest == nozzle_share && bound.nozzles > 0.0)
+        particles_where =
+            def.source + ": emitters[" + std::to_string(bound.largest_nozzle) +
+            "].max_particles: " + std::to_string(def.emitters[bound.largest_nozzle].max_particles) +
+            " (the nozzles' budgets)";
+    else if (largest == body_bytes && body_samples > 0.0)
+        particles_where = def.source + ": bodies[" + std::to_string(largest_body) + "]: body \"" +
+                          def.bodies[largest_body].name + "\" (" +
+                          std::to_string(def.bodies.size()) +
+                          " bodies' surface samples at solver.particle_spacing " + spacing + ")";
+    else if (largest == probe_bytes && !def.probes.empty())
+        particles_where = def.source + ": probes: " + std::to_string(def.probes.size()) + " probes";
     if (fluid + boundary > kMaxParticles)
         throw SceneError(particles_where + " gives " + count +
                          " particles, beyond the 2e9 this build supports");
@@ -110,8 +126,8 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
                          " cells, beyond the 2e9 this build supports");
     }
     if (bytes > budget)
-        throw SceneError(particles_where + " needs " + count + " particles (about " +
-                         human_bytes(bytes) + "), more than the memory budget of " +
+        throw SceneError(particles_where + ": the scene needs " + count + " particles and about " +
+                         human_bytes(bytes) + ", more than the memory budget of " +
                          human_bytes(budget));
 }
 

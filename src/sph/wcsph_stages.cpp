@@ -449,7 +449,9 @@ void measure_block(const float* __restrict x, const float* __restrict y, const f
     for (long i = begin; i < end; ++i) {
         const float v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
         const float a2 = ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i];
-        const bool ok = finite_square(v2) & finite_square(a2) & finite_value(x[i] + y[i] + z[i]);
+        // & of ints, not &&: no branch in the vector loop.
+        const bool ok = (int(finite_square(v2)) & int(finite_square(a2)) &
+                         int(finite_value(x[i] + y[i] + z[i]))) != 0;
         any_bad |= !ok;
         vmax = ok ? std::max(vmax, v2) : vmax;
         amax = ok ? std::max(amax, a2) : amax;
@@ -475,7 +477,7 @@ void advance_block(float dt, float* __restrict x, float* __restrict y, float* __
         const float px = x[i] + dt * u, py = y[i] + dt * v, pz = z[i] + dt * w;
         x[i] = px, y[i] = py, z[i] = pz;
         const float v2 = u * u + v * v + w * w;
-        const bool ok = finite_square(v2) & finite_value(px + py + pz);
+        const bool ok = (int(finite_square(v2)) & int(finite_value(px + py + pz))) != 0;
         any_bad |= !ok;
         vmax = ok ? std::max(vmax, v2) : vmax;
     }

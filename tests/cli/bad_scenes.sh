@@ -50,9 +50,54 @@ expect huge "solver.particle_spacing: " -- run "$dir/huge.json" --out "$dir/o"
 # 100,000 nested arrays: refused before parsing (it used to overflow the stack).
 python3 -c 'print("[" * 100000 + "]" * 100000)' > "$dir/deep.json"
 expect deep_nesting "$dir/deep.json:1:257: arrays and objects nested deeper than 256 levels" -- run "$dir/deep.json" --out "$dir/o"
+# 10,000 and 1,000,000 levels of arrays and of objects, as the whole file and as the value of
+# "bodies", "fluid" and "solver": refused with the line, the column and the limit.
+for depth in 10000 1000000; do
+    for kind in arrays objects; do
+        for place in file bodies fluid solver; do
+            deep="$dir/deep_${kind}_$place.json"
+            # Writes the file and prints the column where the nesting passes 256 levels.
+            column=$(python3 - "$deep" $depth $kind $place "$ok" <<'PY'
+import sys
+path, depth, kind, place, ok = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
+opens, close = ("[", "]") if kind == "arrays" else ('{"a": ', "}")
+deep = opens * depth + "0" + close * depth
+if place == "fluid":
+    ok = ok.replace('"fluid"', '"was"')
+text = deep if place == "file" else "{" + ok + ', "%s": %s}' % (place, deep)
+open(path, "w").write(text)
+level, quoted = 0, False
+for k, c in enumerate(text):
+    if c == '"':
+        quoted = not quoted
+    elif not quoted and c in "]}":
+        level -= 1
+    elif not quoted and c in "[{":
+        level += 1
+        if level == 257:
+            print(k + 1)
+            break
+PY
+)
+            expect "deep_${depth}_${kind}_$place" "$deep:1:$column: arrays and objects nested deeper than 256 levels" -- run "$deep" --out "$dir/o"
+        done
+    done
+done
 printf '{"container": {"min": [0,0,0], "max": [1,1,1]}, "emitters": [{"position": [0.5,0.9,0.5], "max_particles": 1000000000000}]}' > "$dir/nozzle_budget.json"
 expect nozzle_budget "$dir/nozzle_budget.json: emitters[0].max_particles: is more than the 2e9 particles this build supports (got 1000000000000)" -- run "$dir/nozzle_budget.json" --out "$dir/o"
 expect tiny "solver.particle_spacing: 1e-09 gives 4.5e+25 particles, beyond the 2e9" -- run "$dir/tiny.json" --out "$dir/o"
+# Files that never end are read up to the documented limit, not until memory runs out: a
+# scene, a body's OBJ file, and an OBJ file whose material library is such a file.
+expect endless_scene "/dev/zero: larger than 256 MiB, the limit for a scene file" -- run /dev/zero --out "$dir/o"
+printf '{%s, "bodies": [{"name": "hull", "shape": "mesh", "mesh": "/dev/zero", "density": 500, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/endless_mesh.json"
+expect endless_mesh "OBJ file '/dev/zero' is larger than 256 MiB, the limit for a mesh file" -- run "$dir/endless_mesh.json" --out "$dir/o"
+printf 'mtllib ../../../../../../../../../../dev/zero\nv 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n' > "$dir/tetra.obj"
+printf '{%s, "bodies": [{"name": "tetra", "shape": "mesh", "mesh": "tetra.obj", "density": 500, "position": [0.5, 0.5, 0.25]}]}' "$ok" > "$dir/mtllib.json"
+if timeout 60 "$buoy" run "$dir/mtllib.json" --out "$dir/mtl" --duration 0.01 --quiet; then
+    echo "ok   mtllib: an OBJ's material library is not read"
+else
+    echo "FAIL mtllib: exit $? for an OBJ naming /dev/zero as its material library"; failures=$((failures + 1))
+fi
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0

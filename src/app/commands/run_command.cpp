@@ -11,6 +11,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "base/human_bytes.hpp"
 #include "base/read_file.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
@@ -20,6 +21,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
+#include "io/disk_space.hpp"
 #include "io/frame_files.hpp"
 #include "io/progress.hpp"
 #include "io/run_tables.hpp"
@@ -28,6 +30,7 @@
 #include "scene/scene_loader.hpp"
 #include "sim/advance.hpp"
 #include "sim/body_draft.hpp"
+#include "sim/scene_limits.hpp"
 #include "sim/simulation.hpp"
 #include "sph/simd/simd_mode.hpp"
 #include "sph/time_step.hpp"
@@ -142,7 +145,16 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
     }
     try {
         std::string bytes;
-        if (!read_file(path, bytes)) throw std::runtime_error("cannot read it");
+        const double room = available_memory_bytes();
+        switch (read_file(path, bytes, size_t(room))) {
+            case ReadFile::ok:
+                break;
+            case ReadFile::cannot_open:
+                throw std::runtime_error("cannot read it");
+            case ReadFile::too_large:
+                throw std::runtime_error("larger than the " + human_bytes(room) +
+                                         " of memory available");
+        }
         Checkpoint c = decode_checkpoint(bytes);
         if (c.scene_fingerprint != fingerprint) {
             std::fprintf(stderr,
@@ -166,6 +178,20 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
                      e.what());
         return std::nullopt;
     }
+}
+
+// The frames still to write at the scene's frame rate, each with the fluid at the most
+// particles its blocks and nozzles allow, against the disk's free bytes: a warning, not a
+// refusal (the disk may be freed as it runs).
+void warn_if_the_disk_is_short(const std::string& out, const WorldDef& def, const Simulation& world,
+                               double fluid_frame_bytes, double body_frame_bytes) {
+    const double particles = std::max<double>(1.0, double(world.fluid().size()));
+    const double most = std::max(particles, fluid_particle_bound(def).total());
+    const double per_frame = fluid_frame_bytes / particles * most + body_frame_bytes;
+    const double frames = std::ceil((def.duration - world.time()) * def.output.fps);
+    const std::string warning =
+        disk_space_warning(out, frames, per_frame, def.output.fps, free_disk_bytes(out));
+    if (!warning.empty()) std::fprintf(stderr, "buoy: warning: --out %s\n", warning.c_str());
 }
 
 }  // namespace
@@ -308,12 +334,24 @@ int run_command(const RunOptions& options) {
         const double wall_before = resumed ? resumed->wall_seconds : 0.0;
         Progress progress(Progress::detect(options.quiet), def.duration);
 
+        bool disk_checked = false;
         auto write_frame = [&] {
             probes->row(world->time(), probe_row(*world));  // refreshes density
-            if (def.output.particles) series.add_frame(world->time(), fluid_to_vtu(world->fluid()));
+            double fluid_bytes = 0.0, body_bytes = 0.0;
+            if (def.output.particles) {
+                std::string vtu = fluid_to_vtu(world->fluid());
+                fluid_bytes = double(vtu.size());
+                series.add_frame(world->time(), vtu);
+            }
             if (!bodies.empty()) {
                 add_body_rows(*body_rows, world->time(), bodies);
-                body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
+                std::string vtu = mesh_to_vtu(body_surfaces(bodies));
+                body_bytes = double(vtu.size());
+                body_series->add_frame(world->time(), vtu);
+            }
+            if (!disk_checked) {
+                disk_checked = true;
+                warn_if_the_disk_is_short(out, def, *world, fluid_bytes, body_bytes);
             }
             if (loads && world->time() > time_before) {
                 const glm::dvec3 impulse = world->stats().container_impulse;
@@ -370,7 +408,14 @@ int run_command(const RunOptions& options) {
                       threads,
                       resumed ? std::optional<double>(resumed->frame_times.back()) : std::nullopt);
     } catch (const std::runtime_error& e) {
+        // A write that failed (a full disk): the frames before it and their checkpoint are
+        // whole, and the run can go on from them.
         std::fprintf(stderr, "buoy: %s\n", e.what());
+        if (frames > 0 && std::filesystem::is_regular_file(checkpoint_path, ec))
+            std::fprintf(stderr,
+                         "buoy: the %zu frames written are kept; once there is room, "
+                         "--resume --out %s continues from the last of them\n",
+                         frames, out.c_str());
         return kExitFailure;
     }
 

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""A run killed with SIGKILL at ten moments drawn from a fixed seed, resumed with --resume after
+each, ends with the frames, CSVs and VTK files of a run never interrupted, bit for bit
+(summary.json and the checkpoint, which hold wall-clock times, aside). The scene has two
+nozzles and a floating body clear of the walls (tests/scenes/nozzle_float.json).
+
+Usage: kill_resume.py BUOY"""
+import filecmp
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+SCENE = "tests/scenes/nozzle_float.json"
+KILLS = 10
+
+
+def fail(why):
+    print("FAIL:", why)
+    sys.exit(1)
+
+
+def compared_files(folder):
+    return sorted(f for f in os.listdir(folder) if f.endswith((".vtu", ".pvd", ".csv")))
+
+
+def main():
+    buoy = sys.argv[1]
+    work = tempfile.mkdtemp()
+    whole, killed = os.path.join(work, "whole"), os.path.join(work, "killed")
+    start = time.monotonic()
+    subprocess.run([buoy, "run", SCENE, "--out", whole, "--quiet"], check=True)
+    whole_seconds = time.monotonic() - start
+    # The moments: each attempt is killed within its first 4 to 8 % of the whole run's wall
+    # time, so that all ten land before the run could finish.
+    rng = random.Random(20261224)
+    moments = [whole_seconds * rng.uniform(0.04, 0.08) for _ in range(KILLS)]
+    landed = 0
+    for k, moment in enumerate(moments):
+        resume = os.path.exists(os.path.join(killed, "checkpoint.bin"))
+        run = subprocess.Popen([buoy, "run", SCENE, "--out", killed, "--quiet"] +
+                               (["--resume"] if resume else []))
+        time.sleep(moment)
+        if run.poll() is not None:
+            fail(f"attempt {k} ended (exit {run.returncode}) before its kill at {moment:.3f} s")
+        run.send_signal(signal.SIGKILL)
+        run.wait()
+        landed += 1
+        frames = len([f for f in os.listdir(killed) if f.startswith("particles_")])
+        print(f"killed attempt {k} ({'resumed' if resume else 'fresh'}) after {moment:.3f} s: "
+              f"{frames} frames on disk")
+    resume = os.path.exists(os.path.join(killed, "checkpoint.bin"))
+    subprocess.run([buoy, "run", SCENE, "--out", killed, "--quiet"] +
+                   (["--resume"] if resume else []), check=True)
+    names = compared_files(whole)
+    if compared_files(killed) != names:
+        fail(f"the killed run has files {sorted(set(compared_files(killed)) ^ set(names))} "
+             "that the whole run has not, or lacks them")
+    if len([n for n in names if n.startswith("particles_")]) < 20:
+        fail(f"only {len(names)} files compared")
+    for name in names:
+        if not filecmp.cmp(os.path.join(whole, name), os.path.join(killed, name), shallow=False):
+            fail(f"{name} differs after {landed} kills")
+    leftovers = [f for f in os.listdir(killed) if f not in names and
+                 f not in ("summary.json", "checkpoint.bin", "container.vtu")]
+    print(f"ok: {landed} SIGKILLs at moments from a fixed seed ({whole_seconds:.1f} s whole "
+          f"run): {len(names)} files identical; other files left: {leftovers or 'none'}")
+
+
+main()
