@@ -1,7 +1,7 @@
 # One-command set-up on Debian 12: `make run` and `make test` install what is missing,
 # configure and build, then run the default scene or the whole test suite.
 DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
-        libglm-dev python3 python3-vtk9 gnuplot-nox \
+        libglm-dev python3 python3-vtk9 gnuplot-nox clang libclang-rt-14-dev libomp-14-dev \
         python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib \
         libepoxy-dev libegl-dev libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev ffmpeg xvfb xauth xdotool
 JOBS ?= $(shell nproc)
@@ -10,8 +10,10 @@ ASAN_BUILD ?= build-asan
 CORE_BUILD ?= build-core
 SCENE ?= scenes/ball_drop.json
 OUT ?= out/$(basename $(notdir $(SCENE)))
+FUZZ_SECONDS ?= 600
+FUZZERS := scene world mesh
 
-.PHONY: all deps build asan core run test test-fast format clean
+.PHONY: all deps build asan core run test test-fast fuzz format clean
 
 all: build
 
@@ -22,9 +24,15 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The sanitizer tree, which is also the fuzzers' (clang's libFuzzer): everything under
+# AddressSanitizer and UBSan, built for what runs there: the unit and command tests and the
+# three fuzzers.
 asan: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DBUOY_SANITIZE=ON -DBUOY_BUILD_PYTHON=OFF > /dev/null
-	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@grep -qs '^CMAKE_CXX_COMPILER:.*clang++' $(ASAN_BUILD)/CMakeCache.txt || rm -rf $(ASAN_BUILD)  # an older GCC tree
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DBUOY_FUZZ=ON \
+		-DBUOY_BUILD_PYTHON=OFF -DBUOY_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target buoy_unit_tests buoy_cli \
+		$(foreach f,$(FUZZERS),buoy_$(f)_fuzzer)
 
 # The core and io alone (no render layer, viewer, app, Python module or bench), as a library user builds them:
 # their unit tests, the layer checks and the check that nothing of GL or windows is linked.
@@ -45,13 +53,25 @@ run: build
 		echo "buoy: video in $(OUT)/video.mp4; output in $(OUT)/ (open $(OUT)/particles.pvd in ParaView, with container.vtu for the tank and bodies.pvd when the scene has bodies)"; \
 	fi
 
-# The whole suite: Release (everything, validation included), then the unit tests and the
-# command tests again under AddressSanitizer + UBSan so memory errors fail CI, then the core
-# and io built without the render layer, the viewer and the app, and their tests.
+# The whole suite: Release (everything, validation included); then the unit tests and the
+# command tests again under AddressSanitizer + UBSan so memory errors fail CI, with the short
+# fuzz runs (label fuzz) in the same tree; then the core and io built without the render
+# layer, the viewer and the app, and their tests.
 test: build asan core
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
-	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L sanitize
+	@test "$$(ctest --test-dir $(ASAN_BUILD) -N -L fuzz | grep -c 'Test *#')" -eq 3 || \
+		{ echo "make test: the sanitizer tree has not the three fuzz tests"; exit 1; }
+	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L "sanitize|fuzz"
 	ctest --test-dir $(CORE_BUILD) --output-on-failure -j $(JOBS) -L "sanitize|install"
+
+# The fuzzers for FUZZ_SECONDS each (one after another, over the committed corpus), keeping
+# what they find new in $(ASAN_BUILD)/fuzz-corpus/ for the next run.
+fuzz: asan
+	@for f in $(FUZZERS); do \
+		BUOY_FUZZ_NEW=$(CURDIR)/$(ASAN_BUILD)/fuzz-corpus/$$f OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive \
+			tests/fuzz/run_fuzzer.sh $(ASAN_BUILD)/tests/fuzz/buoy_$${f}_fuzzer -runs=-1 \
+			-max_total_time=$(FUZZ_SECONDS) || exit 1; \
+	done
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -59,7 +59,8 @@ def main() -> int:
     with open(link_txt) as f:
         link_line = f.read()
     ldd = subprocess.run(["ldd", program], capture_output=True, text=True, check=True).stdout
-    if "libgomp" not in ldd or "buoy_core" not in link_line:
+    # GCC's OpenMP runtime, or LLVM's in the clang (sanitizer and fuzz) tree.
+    if not re.search(r"lib(g|)omp\.so", ldd) or "buoy_core" not in link_line:
         print(f"{program}: not the program expected (no OpenMP runtime, or not linked with "
               f"buoy_core): nothing was checked")
         return 1
