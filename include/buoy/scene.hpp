@@ -120,6 +120,11 @@ struct ObstacleDef {
 };
 
 enum class ProbeType { Height, Pressure };
+// How a height probe reads the surface: Column, the top of the water connected to the floor
+// under the point (scanning up from the floor, as a wave gauge standing in the water reads);
+// Highest, the highest point above it where the colour field reaches 0.5 (spray and sheets
+// thrown over the point count).
+enum class HeightMode { Column, Highest };
 // True when p lies in one of the obstacles grown by `pad` on every side.
 inline bool inside_any(const std::vector<ObstacleDef>& obstacles, glm::vec3 p, float pad = 0.0f) {
     for (const auto& o : obstacles)
@@ -131,6 +136,7 @@ struct ProbeDef {
     std::string name;
     ProbeType type = ProbeType::Height;
     glm::vec3 position{0.0f};  // height probes use (x, z) = (position.x, position.z)
+    HeightMode height_mode = HeightMode::Column;
 };
 
 enum class BodyShape { Sphere, Box, Mesh };

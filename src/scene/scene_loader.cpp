@@ -460,7 +460,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         std::set<std::string> names;
         for (size_t i = 0; i < list.array_size(); ++i) {
             const JsonReader p = list.element(i);
-            p.expect_object({"name", "type", "position"});
+            p.expect_object({"name", "type", "position", "mode"});
             ProbeDef probe;
             probe.name = p.required_string("name");
             if (probe.name.empty() || probe.name == "time" ||
@@ -482,7 +482,17 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
                 if (probe.position.x < tank.min.x || probe.position.x > tank.max.x ||
                     probe.position.z < tank.min.z || probe.position.z > tank.max.z)
                     pos.fail_here("must lie inside the container's x-z extent");
+                if (p.has("mode")) {
+                    const std::string mode = p.required_string("mode");
+                    if (mode == "column")
+                        probe.height_mode = HeightMode::Column;
+                    else if (mode == "highest")
+                        probe.height_mode = HeightMode::Highest;
+                    else
+                        p.fail("mode", "must be \"column\" or \"highest\"");
+                }
             } else if (type == "pressure") {
+                if (p.has("mode")) p.fail("mode", "is for height probes only");
                 probe.type = ProbeType::Pressure;
                 if (n != 3) pos.fail_here("a pressure probe takes [x, y, z]");
                 probe.position = {coord(0), coord(1), coord(2)};

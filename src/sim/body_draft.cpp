@@ -24,7 +24,7 @@ double body_draft(Simulation& world, size_t body) {
         lowest = std::numeric_limits<double>::infinity();
         for (const glm::vec3& v : surface.vertices) lowest = std::min(lowest, double(v.y));
     }
-    return world.surface_height_at(cx, cz) - lowest;
+    return world.surface_height_at(cx, cz, HeightMode::Highest) - lowest;
 }
 
 }  // namespace buoy

@@ -523,17 +523,32 @@ std::vector<double> Simulation::probe_values() {
             values.push_back(interpolate_pressure(grid_, fluid_cells_, fluid_, params_.kernel,
                                                   p.position.x, p.position.y, p.position.z));
         else
-            values.push_back(surface_height_at(p.position.x, p.position.z));
+            values.push_back(surface_height_at(p.position.x, p.position.z, p.height_mode));
     }
     return values;
 }
 
-double Simulation::surface_height_at(float x, float z) {
+double Simulation::surface_height_at(float x, float z, HeightMode mode) {
     refresh();
     const Aabb& tank = def_.container.box;
     const float top = def_.container.open_top ? grid_.upper().y : tank.max.y;
-    return surface_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, top,
-                          params_.spacing);
+    if (mode == HeightMode::Highest)
+        return surface_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, top,
+                              params_.spacing);
+    // The ground under the point: the floor, raised by the obstacles stacked on it there.
+    float ground = tank.min.y;
+    for (size_t pass = 0; pass < def_.obstacles.size(); ++pass) {
+        bool raised = false;
+        for (const ObstacleDef& o : def_.obstacles) {
+            const bool under = x >= o.box.min.x && x <= o.box.max.x && z >= o.box.min.z &&
+                               z <= o.box.max.z && o.box.min.y <= ground + params_.spacing &&
+                               o.box.max.y > ground;
+            if (under) ground = o.box.max.y, raised = true;
+        }
+        if (!raised) break;
+    }
+    return column_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, ground, top,
+                         params_.spacing);
 }
 
 }  // namespace buoy

@@ -92,8 +92,9 @@ class Simulation {
     void refresh();
     // Values of the scene's probes at the current time (calls refresh()).
     std::vector<double> probe_values();
-    // Height of the free surface above (x, z) at the current time (calls refresh()).
-    double surface_height_at(float x, float z);
+    // Height of the free surface above (x, z) at the current time, read as `mode` says (calls
+    // refresh()).
+    double surface_height_at(float x, float z, HeightMode mode);
 
     double time() const { return time_; }
     float last_time_step() const { return last_dt_; }

@@ -12,6 +12,17 @@ void for_each_fluid_neighbour(const GridGeometry& grid, const CellRanges& cells,
         [&](uint32_t j, float, float, float, float r2) { f(j, kernel.poly6_w(r2)); });
 }
 
+// The y between `wet` (c >= 0.5) and `dry` (c < 0.5) where the colour field crosses 0.5, by
+// bisection.
+float bisect_surface(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
+                     const KernelConstants& kernel, float x, float z, float wet, float dry) {
+    for (int it = 0; it < 12; ++it) {
+        const float mid = 0.5f * (wet + dry);
+        (colour_field(grid, cells, fluid, kernel, x, mid, z) >= 0.5f ? wet : dry) = mid;
+    }
+    return 0.5f * (wet + dry);
+}
+
 }  // namespace
 
 float colour_field(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
@@ -40,17 +51,34 @@ float surface_height(const GridGeometry& grid, const CellRanges& cells, const Fl
     const float step = 0.5f * spacing;
     float above = top_y;
     for (float y = top_y; y >= floor_y; y -= step) {
-        if (colour_field(grid, cells, fluid, kernel, x, y, z) >= 0.5f) {
-            float lo = y, hi = above;  // c(lo) >= 0.5 > c(hi)
-            for (int it = 0; it < 12; ++it) {
-                const float mid = 0.5f * (lo + hi);
-                (colour_field(grid, cells, fluid, kernel, x, mid, z) >= 0.5f ? lo : hi) = mid;
-            }
-            return 0.5f * (lo + hi) - floor_y;
-        }
+        if (colour_field(grid, cells, fluid, kernel, x, y, z) >= 0.5f)
+            return bisect_surface(grid, cells, fluid, kernel, x, z, y, above) - floor_y;
         above = y;
     }
     return 0.0f;
+}
+
+float column_height(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
+                    const KernelConstants& kernel, float x, float z, float floor_y, float ground_y,
+                    float top_y, float spacing) {
+    const float step = 0.5f * spacing;
+    // The first particle layer stands about half a spacing above the ground, where the
+    // colour field, missing the wall's share, may stay below 0.5 in a thin layer: look up to
+    // two spacings for the water.
+    bool found = false;
+    float wet = ground_y;
+    for (float y = ground_y + 0.5f * step; y <= ground_y + 2.0f * spacing && y <= top_y; y += step)
+        if (colour_field(grid, cells, fluid, kernel, x, y, z) >= 0.5f) {
+            wet = y, found = true;
+            break;
+        }
+    if (!found) return 0.0f;
+    for (float y = wet + step; y <= top_y; y += step) {
+        if (colour_field(grid, cells, fluid, kernel, x, y, z) < 0.5f)
+            return bisect_surface(grid, cells, fluid, kernel, x, z, wet, y) - floor_y;
+        wet = y;
+    }
+    return top_y - floor_y;  // water up to the top of the scan
 }
 
 }  // namespace buoy

@@ -17,11 +17,21 @@ float interpolate_pressure(const GridGeometry& grid, const CellRanges& cells,
                            const FluidState& fluid, const KernelConstants& kernel, float px,
                            float py, float pz);
 
-// Free-surface height above `floor_y` of the fluid column at (x, z): the highest y where the
-// colour field reaches 0.5, found by a downward scan and bisection. 0 where there is no fluid.
-// Isolated droplets (c < 0.5 everywhere) do not count.
+// Free-surface height above `floor_y` at (x, z): the highest y where the colour field
+// reaches 0.5, found by a downward scan from `top_y` and bisection. 0 where there is no fluid.
+// Isolated droplets (c < 0.5 everywhere) do not count; spray and a sheet thrown over the
+// point do.
 float surface_height(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
                      const KernelConstants& kernel, float x, float z, float floor_y, float top_y,
                      float spacing);
+
+// Height above `floor_y` of the water column standing on the solid at `ground_y` (the floor,
+// or an obstacle's top) under (x, z), as a wave gauge in the water reads it: wet when the
+// colour field reaches 0.5 within two spacings above the ground, then scanned up until it
+// falls below 0.5, and bisected. 0 when dry at the ground; what flies above the column's top
+// does not count.
+float column_height(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
+                    const KernelConstants& kernel, float x, float z, float floor_y, float ground_y,
+                    float top_y, float spacing);
 
 }  // namespace buoy

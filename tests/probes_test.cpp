@@ -1,0 +1,94 @@
+// Height probes read as gauges: "column" (the default) reads the water standing on the
+// ground under the point and ignores what flies above it; "highest" reads the highest point
+// where the colour field reaches 0.5. Measured on worlds at rest, built and not stepped.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "buoy/scene.hpp"
+#include "sim/simulation.hpp"
+#include "test_options.hpp"
+
+namespace buoy {
+namespace {
+
+// A 0.6 x 0.8 x 0.3 tank at spacing 0.02 with `fluid` blocks and `extra` keys, and a column
+// and a highest probe at each of two points: (0.1, 0.15) and (0.5, 0.15).
+std::vector<double> probe_heights(const std::string& fluid, const std::string& extra = "") {
+    const std::string scene = R"({"solver": {"particle_spacing": 0.02},
+        "container": {"min": [0, 0, 0], "max": [0.6, 0.8, 0.3]},
+        "fluid": [)" + fluid + R"(],
+        "probes": [{"name": "near_column", "type": "height", "position": [0.1, 0.15]},
+                   {"name": "near_highest", "type": "height", "mode": "highest",
+                    "position": [0.1, 0.15]},
+                   {"name": "far_column", "type": "height", "mode": "column",
+                    "position": [0.5, 0.15]},
+                   {"name": "far_highest", "type": "height", "mode": "highest",
+                    "position": [0.5, 0.15]}])" +
+                              extra + "}";
+    Simulation world(parse_scene(scene, "probes.json"), testing::test_options());
+    return world.probe_values();
+}
+
+const std::string kLayer = R"({"box": {"min": [0, 0, 0], "max": [0.6, 0.1, 0.3]}})";
+// A block of water in the air above the far point.
+const std::string kBlob = R"({"box": {"min": [0.4, 0.4, 0.05], "max": [0.6, 0.5, 0.25]}})";
+
+// Within a spacing of the water's top (the colour field's 0.5 sits about half a spacing
+// inside the last particle layer's reach).
+constexpr double kWithin = 0.02;
+
+TEST(HeightProbes, AColumnGaugeReadsTheWaterUnderASheetAboveIt) {
+    const std::vector<double> h = probe_heights(kLayer + ", " + kBlob);
+    EXPECT_NEAR(h[0], 0.1, kWithin);  // no blob there: both modes read the layer
+    EXPECT_NEAR(h[1], 0.1, kWithin);
+    EXPECT_NEAR(h[2], 0.1, kWithin);  // the column: the layer, not the blob above it
+    EXPECT_NEAR(h[3], 0.5, kWithin);  // the highest point: the blob's top
+    EXPECT_NEAR(h[0], h[2], 1e-3);    // the same layer read the same at both points
+}
+
+TEST(HeightProbes, AColumnGaugeOnADryFloorReadsZeroUnderSpray) {
+    const std::vector<double> h = probe_heights(kBlob);
+    EXPECT_EQ(h[0], 0.0);
+    EXPECT_EQ(h[1], 0.0);
+    EXPECT_EQ(h[2], 0.0);             // dry at the floor
+    EXPECT_NEAR(h[3], 0.5, kWithin);  // what flies above counts for "highest"
+}
+
+TEST(HeightProbes, AColumnStandsOnAnObstacleUnderThePoint) {
+    // A block 0.1 m tall under the far point, the water 0.2 m deep around and over it: the
+    // column starts on the block's top and reads the water's height above the floor.
+    const std::string water = R"({"box": {"min": [0, 0, 0], "max": [0.6, 0.2, 0.3]}})";
+    const std::vector<double> h = probe_heights(
+        water, R"(, "obstacles": [{"box": {"min": [0.4, 0, 0.05], "max": [0.6, 0.1, 0.25]}}])");
+    EXPECT_NEAR(h[0], 0.2, kWithin);
+    EXPECT_NEAR(h[2], 0.2, kWithin);
+    EXPECT_NEAR(h[2], h[3], 1e-3);  // no spray: the two modes agree
+}
+
+TEST(HeightProbes, AModeOtherThanColumnOrHighestIsRefused) {
+    const std::string tank = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}])";
+    try {
+        parse_scene("{" + tank + R"(, "probes": [{"name": "H", "type": "height", "mode": "top",
+                    "position": [0.5, 0.5]}]})",
+                    "mode.json");
+        FAIL() << "mode \"top\" was accepted";
+    } catch (const SceneError& e) {
+        EXPECT_STREQ(e.what(),
+                     "mode.json: probes[0].mode: must be \"column\" or \"highest\" (got \"top\")");
+    }
+    try {
+        parse_scene("{" + tank + R"(, "probes": [{"name": "P", "type": "pressure",
+                    "mode": "column", "position": [0.5, 0.1, 0.5]}]})",
+                    "mode.json");
+        FAIL() << "a pressure probe took a mode";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("probes[0].mode: is for height probes only"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace buoy
