@@ -20,8 +20,27 @@ const char* kTank = R"({
   "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}],
   "probes": [{"name": "H", "type": "height", "position": [0.1, 0.05]},
              {"name": "P_bottom", "type": "pressure", "position": [0.1, 0.00625, 0.05]},
-             {"name": "P_mid", "type": "pressure", "position": [0.1, 0.1, 0.05]}]
+             {"name": "P_mid", "type": "pressure", "position": [0.1, 0.1, 0.05]},
+             {"name": "S_deep", "type": "pressure", "position": [0.0, 0.1, 0.05],
+              "diameter": 0.05, "normal": [1, 0, 0]},
+             {"name": "S_surface", "type": "pressure", "position": [0.0, 0.19, 0.05],
+              "diameter": 0.08, "normal": [1, 0, 0]},
+             {"name": "P_surface", "type": "pressure", "position": [0.0, 0.19, 0.05]}]
 })";
+
+// The hydrostatic pressure rho0 g (H - y) averaged over a vertical round face of radius R
+// centred at height yc (dry above H): a midpoint sum over thin horizontal strips.
+double face_mean_hydrostatic(double rho0, double g, double h, double yc, double radius) {
+    const int strips = 20000;
+    double sum = 0.0, area = 0.0;
+    for (int k = 0; k < strips; ++k) {
+        const double y = -radius + (k + 0.5) * 2.0 * radius / strips;
+        const double width = 2.0 * std::sqrt(radius * radius - y * y);
+        sum += width * rho0 * g * std::max(0.0, h - (yc + y));
+        area += width;
+    }
+    return sum / area;
+}
 
 TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
     Simulation world = testing::world_from(kTank);
@@ -31,12 +50,13 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
 
     // Settle for 1.5 s, then average the probes over 0.5 s (every 0.025 s).
     testing::run_until(world, 1.5);
-    double h_sum = 0, pb_sum = 0, pm_sum = 0;
+    double h_sum = 0, pb_sum = 0, pm_sum = 0, sd_sum = 0, ss_sum = 0, ps_sum = 0;
     int samples = 0;
     for (double t = 1.525; t <= 2.0 + 1e-9; t += 0.025, ++samples) {
         testing::run_until(world, t);
         const auto v = world.probe_values();
-        h_sum += v[0], pb_sum += v[1], pm_sum += v[2];
+        h_sum += v[0], pb_sum += v[1], pm_sum += v[2], sd_sum += v[3], ss_sum += v[4];
+        ps_sum += v[5];
     }
     const double h = h_sum / samples, p_bottom = pb_sum / samples, p_mid = pm_sum / samples;
     const double expect_bottom = rho0 * g * (h - y_bottom), expect_mid = rho0 * g * (h - y_mid);
@@ -52,6 +72,22 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
     // A change that only reorders sums can move this figure by that much.
     EXPECT_NEAR(p_bottom, expect_bottom, 0.02 * expect_bottom);
     EXPECT_NEAR(p_mid, expect_mid, 0.03 * expect_mid);
+
+    // Sensor faces on the wall x = 0: one 5 cm across at mid-depth reads the pressure at its
+    // centre (the field is linear); one 8 cm across, centred 8 mm below the surface, reads the
+    // mean over its wet part (1.6 times the pressure at its centre, which a point probe
+    // reads).
+    const double s_deep = sd_sum / samples, s_surface = ss_sum / samples,
+                 p_surface = ps_sum / samples;
+    const double expect_deep = face_mean_hydrostatic(rho0, g, h, 0.1, 0.025);
+    const double expect_surface = face_mean_hydrostatic(rho0, g, h, 0.19, 0.04);
+    std::printf(
+        "hydrostatic: sensor faces: deep %.1f Pa (%.1f, %+.2f %%), across the surface %.1f Pa "
+        "(%.1f, %+.2f %%; a point probe at its centre %.1f Pa)\n",
+        s_deep, expect_deep, 100 * (s_deep / expect_deep - 1), s_surface, expect_surface,
+        100 * (s_surface / expect_surface - 1), p_surface);
+    EXPECT_NEAR(s_deep, expect_deep, 0.03 * expect_deep);
+    EXPECT_NEAR(s_surface, expect_surface, 0.15 * expect_surface);
 
     // Density: at most 1 % above rest anywhere; below the surface layer (deeper than one
     // support radius) also at most 1 % below rest.

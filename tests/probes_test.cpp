@@ -90,5 +90,36 @@ TEST(HeightProbes, AModeOtherThanColumnOrHighestIsRefused) {
     }
 }
 
+// A sensor's face needs both its diameter and its wall's normal, on a pressure probe only.
+TEST(PressureSensors, AFaceTakesADiameterAndANormal) {
+    const std::string tank = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}], "probes": [)";
+    const auto error_of = [&](const std::string& probe) {
+        try {
+            parse_scene("{" + tank + probe + "]}", "sensor.json");
+        } catch (const SceneError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    const std::string at = R"("name": "S", "type": "pressure", "position": [0, 0.1, 0.5])";
+    EXPECT_EQ(error_of("{" + at + R"(, "diameter": 0.05})"),
+              "sensor.json: probes[0].diameter: a sensor's face takes both \"diameter\" and "
+              "\"normal\" (got 0.05)");
+    EXPECT_EQ(error_of("{" + at + R"(, "diameter": -1, "normal": [1, 0, 0]})"),
+              "sensor.json: probes[0].diameter: must be > 0 and at most the container's size "
+              "[m] (got -1)");
+    EXPECT_EQ(error_of("{" + at + R"(, "diameter": 0.05, "normal": [0, 0, 0]})"),
+              "sensor.json: probes[0].normal: must be a non-zero direction (got [0,0,0])");
+    EXPECT_EQ(error_of(R"({"name": "H", "type": "height", "position": [0.5, 0.5],
+                           "diameter": 0.05})"),
+              "sensor.json: probes[0].diameter: is for pressure probes only (got 0.05)");
+    EXPECT_EQ(error_of("{" + at + R"(, "diameter": 0.05, "normal": [2, 0, 0]})"), "accepted");
+    const WorldDef def = parse_scene(
+        "{" + tank + "{" + at + R"(, "diameter": 0.05, "normal": [0, 0, -3]}]})", "sensor.json");
+    EXPECT_EQ(def.probes[0].normal, glm::vec3(0, 0, -1));  // made a unit vector
+    EXPECT_FLOAT_EQ(def.probes[0].diameter, 0.05f);
+}
+
 }  // namespace
 }  // namespace buoy

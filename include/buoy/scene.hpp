@@ -137,6 +137,10 @@ struct ProbeDef {
     ProbeType type = ProbeType::Height;
     glm::vec3 position{0.0f};  // height probes use (x, z) = (position.x, position.z)
     HeightMode height_mode = HeightMode::Column;
+    // A pressure sensor's round face: its diameter [m] (0: a point probe) and the unit normal
+    // of the wall it sits on; the probe reads the pressure averaged over the face.
+    float diameter = 0.0f;
+    glm::vec3 normal{0.0f};
 };
 
 enum class BodyShape { Sphere, Box, Mesh };

@@ -460,7 +460,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         std::set<std::string> names;
         for (size_t i = 0; i < list.array_size(); ++i) {
             const JsonReader p = list.element(i);
-            p.expect_object({"name", "type", "position", "mode"});
+            p.expect_object({"name", "type", "position", "mode", "diameter", "normal"});
             ProbeDef probe;
             probe.name = p.required_string("name");
             if (probe.name.empty() || probe.name == "time" ||
@@ -477,6 +477,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             };
             if (type == "height") {
                 probe.type = ProbeType::Height;
+                for (const char* key : {"diameter", "normal"})
+                    if (p.has(key)) p.fail(key, "is for pressure probes only");
                 if (n != 2) pos.fail_here("a height probe takes [x, z]");
                 probe.position = {coord(0), tank.min.y, coord(1)};
                 if (probe.position.x < tank.min.x || probe.position.x > tank.max.x ||
@@ -493,6 +495,21 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
                 }
             } else if (type == "pressure") {
                 if (p.has("mode")) p.fail("mode", "is for height probes only");
+                if (p.has("diameter") != p.has("normal"))
+                    p.fail(p.has("diameter") ? "diameter" : "normal",
+                           "a sensor's face takes both \"diameter\" and \"normal\"");
+                if (p.has("diameter")) {
+                    const double d = p.required_number("diameter");
+                    const glm::vec3 extent = tank.extent();
+                    if (!(d > 0.0) || d > double(std::max({extent.x, extent.y, extent.z})))
+                        p.fail("diameter", "must be > 0 and at most the container's size [m]");
+                    const glm::vec3 n = p.required_vec3("normal");
+                    const float length = glm::length(n);
+                    if (!(length > 1e-6f) || !std::isfinite(length))
+                        p.fail("normal", "must be a non-zero direction");
+                    probe.diameter = float(d);
+                    probe.normal = n / length;
+                }
                 probe.type = ProbeType::Pressure;
                 if (n != 3) pos.fail_here("a pressure probe takes [x, y, z]");
                 probe.position = {coord(0), coord(1), coord(2)};

@@ -519,7 +519,10 @@ std::vector<double> Simulation::probe_values() {
     refresh();
     std::vector<double> values;
     for (const ProbeDef& p : def_.probes) {
-        if (p.type == ProbeType::Pressure)
+        if (p.type == ProbeType::Pressure && p.diameter > 0.0f)
+            values.push_back(face_pressure(grid_, fluid_cells_, fluid_, params_.kernel, p.position,
+                                           p.normal, p.diameter, params_.spacing));
+        else if (p.type == ProbeType::Pressure)
             values.push_back(interpolate_pressure(grid_, fluid_cells_, fluid_, params_.kernel,
                                                   p.position.x, p.position.y, p.position.z));
         else

@@ -1,5 +1,10 @@
 #include "sph/probes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
 namespace buoy {
 namespace {
 
@@ -43,6 +48,30 @@ float interpolate_pressure(const GridGeometry& grid, const CellRanges& cells,
         pc += vw * fluid.pressure[j];
     });
     return c < 0.05f ? 0.0f : pc / c;
+}
+
+float face_pressure(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
+                    const KernelConstants& kernel, glm::vec3 centre, glm::vec3 normal,
+                    float diameter, float spacing) {
+    // Two unit vectors in the face's plane.
+    const glm::vec3 other =
+        std::abs(normal.x) < 0.9f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    const glm::vec3 u = glm::normalize(glm::cross(normal, other));
+    const glm::vec3 v = glm::cross(normal, u);
+    const float radius = 0.5f * diameter;
+    const double area_per_point = 0.25 * double(spacing) * double(spacing);
+    const int points = int(std::clamp(
+        std::round(3.14159265 * double(radius) * double(radius) / area_per_point), 7.0, 256.0));
+    // Point k at radius R sqrt((k + 1/2) / N), turned by the golden angle: equal areas.
+    constexpr float kGoldenAngle = 2.39996323f;
+    double sum = 0.0;
+    for (int k = 0; k < points; ++k) {
+        const float r = radius * std::sqrt((float(k) + 0.5f) / float(points));
+        const float angle = kGoldenAngle * float(k);
+        const glm::vec3 p = centre + r * (std::cos(angle) * u + std::sin(angle) * v);
+        sum += interpolate_pressure(grid, cells, fluid, kernel, p.x, p.y, p.z);
+    }
+    return float(sum / points);
 }
 
 float surface_height(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,

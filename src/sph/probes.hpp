@@ -1,5 +1,7 @@
 #pragma once
 // Point measurements on the current fluid state (fluid sorted, density and pressure fresh).
+#include <glm/vec3.hpp>
+
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
@@ -16,6 +18,14 @@ float colour_field(const GridGeometry& grid, const CellRanges& cells, const Flui
 float interpolate_pressure(const GridGeometry& grid, const CellRanges& cells,
                            const FluidState& fluid, const KernelConstants& kernel, float px,
                            float py, float pz);
+
+// The pressure averaged over a round sensor face of `diameter` centred at `centre`, in the
+// plane normal to `normal` (unit): interpolate_pressure at points spread evenly over the
+// face (a sunflower pattern, Vogel 1979), about four per spacing squared, at least 7 and at
+// most 256. Dry points read 0, as the atmosphere does on a gauge.
+float face_pressure(const GridGeometry& grid, const CellRanges& cells, const FluidState& fluid,
+                    const KernelConstants& kernel, glm::vec3 centre, glm::vec3 normal,
+                    float diameter, float spacing);
 
 // Free-surface height above `floor_y` at (x, z): the highest y where the colour field
 // reaches 0.5, found by a downward scan from `top_y` and bisection. 0 where there is no fluid.
