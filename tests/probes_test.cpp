@@ -3,9 +3,15 @@
 // where the colour field reaches 0.5. Measured on worlds at rest, built and not stepped.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include "buoy/scene.hpp"
+#include "io/csv_writer.hpp"
+#include "io/probe_means.hpp"
 #include "sim/simulation.hpp"
 #include "test_options.hpp"
 
@@ -119,6 +125,59 @@ TEST(PressureSensors, AFaceTakesADiameterAndANormal) {
         "{" + tank + "{" + at + R"(, "diameter": 0.05, "normal": [0, 0, -3]}]})", "sensor.json");
     EXPECT_EQ(def.probes[0].normal, glm::vec3(0, 0, -1));  // made a unit vector
     EXPECT_FLOAT_EQ(def.probes[0].diameter, 0.05f);
+}
+
+// probes.csv at output.probe_fps: each row the mean of the values taken within its interval,
+// an interval without a value repeating the latest, the last row at the run's end; and a
+// checkpoint's copy continues the rows as if nothing had stopped.
+TEST(ProbeMeans, RowsAreIntervalMeansOfTheValuesTaken) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path();
+    const std::string whole = (dir / "buoy_probe_means_whole.csv").string();
+    const std::string split = (dir / "buoy_probe_means_split.csv").string();
+    // Values at step starts: 0, 1 ms, ..., in 4 ms intervals (250 rows a second), then a
+    // step of 10 ms that leaves two intervals without a value.
+    const std::vector<double> times = {0.0,   0.001, 0.002, 0.003, 0.004, 0.005,
+                                       0.006, 0.007, 0.008, 0.018, 0.019};
+    const auto value = [](double t) {
+        return std::vector<double>{1000.0 * t, t > 0.0065 ? 9.0 : 1.0};
+    };
+    {
+        CsvWriter out(whole, {"time", "a", "b"});
+        ProbeMeans means(250.0, 2);
+        for (double t : times) means.add(t, value(t), out);
+        means.finish(0.02, value(0.02), out);
+    }
+    // The same, stopped after t = 0.005 and continued from a saved copy.
+    uint64_t bytes = 0;
+    std::string saved;
+    {
+        CsvWriter out(split, {"time", "a", "b"});
+        ProbeMeans means(250.0, 2);
+        for (double t : times)
+            if (t <= 0.005) means.add(t, value(t), out);
+        saved = means.save();
+        bytes = out.bytes();
+        means.add(0.006, value(0.006), out);  // written after the checkpoint: cut off
+    }
+    {
+        CsvWriter out(split, bytes);
+        ProbeMeans means(250.0, 2);
+        means.restore(saved);
+        for (double t : times)
+            if (t > 0.005) means.add(t, value(t), out);
+        means.finish(0.02, value(0.02), out);
+    }
+    std::ifstream a(whole), b(split);
+    const std::string text((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+    const std::string again((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, again);
+    // Rows: t = 0 (the value at 0), 0.004 (mean of 1..4 ms), 0.008 (5..8 ms: b's peak of 9
+    // at 7 and 8 ms is in it, where a row per frame would have missed it), 0.012 and 0.016
+    // (no value taken: the latest, at 8 ms), 0.02 (18, 19 and the end's 20 ms).
+    EXPECT_EQ(text, "time,a,b\n0,0,1\n0.004,2.5,1\n0.008,6.5,5\n0.012,8,9\n0.016,8,9\n0.02,19,9\n");
+    EXPECT_THROW(ProbeMeans(250.0, 3).restore(saved), std::runtime_error);
+    std::filesystem::remove(whole);
+    std::filesystem::remove(split);
 }
 
 }  // namespace

@@ -204,6 +204,10 @@ struct CouplingDef {
 
 struct OutputDef {
     double fps = 30.0;
+    // probes.csv's rows per simulated second, each the mean of the values taken at every
+    // step's start within its interval (io/probe_means.hpp); 0: a row of instantaneous values
+    // with each frame.
+    double probe_fps = 0.0;
     bool particles = true;   // "vtk" or "none"
     bool checkpoint = true;  // checkpoint.bin after each frame, for buoy run --resume
     bool loads = true;       // loads.csv: the fluid's force on the container per frame

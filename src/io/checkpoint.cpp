@@ -10,7 +10,8 @@ namespace {
 
 // The file's first 8 bytes; the last two digits are the format's version.
 // 02: loads.csv's length, and the container's impulse in the run's statistics.
-constexpr char kMagic[9] = "BUOYCK02";
+// 03: the probe means of output.probe_fps.
+constexpr char kMagic[9] = "BUOYCK03";
 
 }  // namespace
 
@@ -27,6 +28,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
     out.array(c.frame_times);
     out.value(c.probes_bytes), out.value(c.bodies_bytes), out.value(c.loads_bytes);
     out.value(c.wall_seconds);
+    out.block(c.probe_means);
     out.block(c.world);
     out.value(fnv1a(out.bytes()));  // checked first by decode_checkpoint
     return out.bytes();
@@ -54,6 +56,7 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
         in.array(c.frame_times);
         in.value(c.probes_bytes), in.value(c.bodies_bytes), in.value(c.loads_bytes);
         in.value(c.wall_seconds);
+        in.block(c.probe_means);
         in.block(c.world);
     } catch (const std::runtime_error&) {
         throw std::runtime_error("truncated");

@@ -16,6 +16,7 @@ struct Checkpoint {
     uint64_t bodies_bytes = 0;        // length of bodies.csv (0: the scene has no bodies)
     uint64_t loads_bytes = 0;         // length of loads.csv (0: output.loads is false)
     double wall_seconds = 0.0;        // of the run so far, earlier resumed parts included
+    std::string probe_means;          // ProbeMeans::save (empty without output.probe_fps)
     std::string world;                // Simulation::save_state
 };
 

@@ -154,6 +154,7 @@ constexpr double kMaxTankAcceleration = 1e4;  // [m/s^2]
 // A frame every 0.1 ms at the most: the run loop ends a frame within 1e-9 s of its time, and
 // frames far shorter than a step would be written with no step between them.
 constexpr double kMaxFramesPerSecond = 1e4;
+constexpr double kMaxProbeRowsPerSecond = 1e5;
 
 TankMotionDef read_tank_motion(const JsonReader& r) {
     r.expect_object({"axis", "amplitude", "frequency", "start", "cycles"});
@@ -545,11 +546,17 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     }
     if (top.has("output")) {
         const JsonReader o = top.child("output");
-        o.expect_object({"fps", "particles", "checkpoint", "loads"});
+        o.expect_object({"fps", "probe_fps", "particles", "checkpoint", "loads"});
         w.output.fps = o.number("fps", w.output.fps);
         positive(o, "fps", w.output.fps);
         if (w.output.fps > kMaxFramesPerSecond)
             o.fail("fps", "must be at most 10000 frames per simulated second");
+        if (o.has("probe_fps")) {
+            w.output.probe_fps = o.required_number("probe_fps");
+            positive(o, "probe_fps", w.output.probe_fps);
+            if (w.output.probe_fps > kMaxProbeRowsPerSecond)
+                o.fail("probe_fps", "must be at most 100000 rows per simulated second");
+        }
         const std::string particles = o.string("particles", "vtk");
         if (particles == "vtk")
             w.output.particles = true;

@@ -391,6 +391,7 @@ void Simulation::step(double dt_limit) {
 // Euler.
 void Simulation::step_wcsph(double dt_limit) {
     refresh();
+    if (step_start_observer_) step_start_observer_();
     start_load_balance();
     StageSeconds& t = stats_.stage_seconds;
     MotionStats motion = timed(t.forces, [&] {
@@ -420,6 +421,7 @@ void Simulation::step_dfsph(double dt_limit) {
         return;
     }
     refresh();
+    if (step_start_observer_) step_start_observer_();
     start_load_balance();
     StageSeconds& t = stats_.stage_seconds;
     const NeighbourSets sets = neighbour_sets();

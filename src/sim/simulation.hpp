@@ -1,6 +1,7 @@
 #pragma once
 // The simulated world: fluid particles, static boundary particles and the neighbour grid,
 // built from a WorldDef, advanced by step().
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -90,6 +91,12 @@ class Simulation {
     // Re-sorts and recomputes density and pressure for the current positions, so that
     // output and probes see a consistent state. The next step reuses the work.
     void refresh();
+    // Called at the start of every step, once density and pressure are fresh for the
+    // positions at time(): what it reads (probe_values, the fluid) costs no refresh. For
+    // probes taken every step (output.probe_fps); none: nothing is called.
+    void set_step_start_observer(std::function<void()> observer) {
+        step_start_observer_ = std::move(observer);
+    }
     // Values of the scene's probes at the current time (calls refresh()).
     std::vector<double> probe_values();
     // Height of the free surface above (x, z) at the current time, read as `mode` says (calls
@@ -193,6 +200,7 @@ class Simulation {
     double time_ = 0.0;
     float last_dt_ = 0.0f;
     bool fresh_ = false;
+    std::function<void()> step_start_observer_;
     bool arrays_in_place_ = false;
     size_t particle_capacity_ = 0;  // the blocks' lattice points and the nozzles' budgets
     // The density pass's record of the fluid pairs' walk, for the force pass (it is scratch

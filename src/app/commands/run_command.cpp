@@ -23,6 +23,7 @@
 #include "io/csv_writer.hpp"
 #include "io/disk_space.hpp"
 #include "io/frame_files.hpp"
+#include "io/probe_means.hpp"
 #include "io/progress.hpp"
 #include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
@@ -334,9 +335,21 @@ int run_command(const RunOptions& options) {
         const double wall_before = resumed ? resumed->wall_seconds : 0.0;
         Progress progress(Progress::detect(options.quiet), def.duration);
 
+        // output.probe_fps: rows of means over the values taken at every step's start,
+        // instead of a row with each frame.
+        std::optional<ProbeMeans> probe_means;
+        if (def.output.probe_fps > 0.0) {
+            probe_means.emplace(def.output.probe_fps, probe_columns(def).size() - 1);
+            if (resumed) probe_means->restore(resumed->probe_means);
+            world->set_step_start_observer(
+                [&] { probe_means->add(world->time(), probe_row(*world), *probes); });
+        }
         bool disk_checked = false;
         auto write_frame = [&] {
-            probes->row(world->time(), probe_row(*world));  // refreshes density
+            if (probe_means)
+                world->refresh();  // the frame's density
+            else
+                probes->row(world->time(), probe_row(*world));  // refreshes density
             double fluid_bytes = 0.0, body_bytes = 0.0;
             if (def.output.particles) {
                 std::string vtu = fluid_to_vtu(world->fluid());
@@ -371,6 +384,7 @@ int run_command(const RunOptions& options) {
             c.bodies_bytes = body_rows ? body_rows->bytes() : 0;
             c.loads_bytes = loads ? loads->bytes() : 0;
             c.wall_seconds = wall_before + wall();
+            if (probe_means) c.probe_means = probe_means->save();
             c.world = world->save_state();
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
@@ -397,6 +411,11 @@ int run_command(const RunOptions& options) {
             message = e.what();
             code = kExitBlewUp;
         }
+        // The last interval's row, at the time the run ended (not after a blow-up: its state
+        // is not finite).
+        if (probe_means && code == kExitOk)
+            probe_means->finish(world->time(), probe_row(*world), *probes);
+        world->set_step_start_observer(nullptr);
         progress.finish(world->time(), world->stats().steps, world->fluid().size());
         if (recorder) recorder->finish();
         if (code == kExitOk && g_interrupts.load() > 0) {
