@@ -12,6 +12,12 @@ endif()
 
 option(BUOY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUOY_FUZZ "Build the scene fuzzer (clang's libFuzzer) and everything under ASan/UBSan" OFF)
+# Either: the tests too slow under the sanitizers (validation, Python, the viewer) are left out.
+if(BUOY_SANITIZE OR BUOY_FUZZ)
+  set(BUOY_INSTRUMENTED ON)
+else()
+  set(BUOY_INSTRUMENTED OFF)
+endif()
 
 # The layers (src/CMakeLists.txt), each an option but the core and io: the render layer
 # (EGL/OpenGL), the viewer (GLFW, Dear ImGui) and the `buoy` command (CLI11) above them.

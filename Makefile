@@ -53,16 +53,27 @@ run: build
 		echo "buoy: video in $(OUT)/video.mp4; output in $(OUT)/ (open $(OUT)/particles.pvd in ParaView, with container.vtu for the tank and bodies.pvd when the scene has bodies)"; \
 	fi
 
-# The whole suite: Release (everything, validation included); then the unit tests and the
-# command tests again under AddressSanitizer + UBSan so memory errors fail CI, with the short
-# fuzz runs (label fuzz) in the same tree; then the core and io built without the render
-# layer, the viewer and the app, and their tests.
-test: build asan core
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+# The whole suite: Release (everything, validation included); then the unit and command tests
+# again under AddressSanitizer + UBSan so memory errors fail CI, with the short fuzz runs in
+# the same tree; then the core and io built without the render layer, the viewer and the app,
+# and their tests. Each tree's build and test time is printed.
+test: deps
+	@scripts/timed.sh "Release tree: build" $(MAKE) --no-print-directory build
+	@scripts/timed.sh "sanitizer and fuzz tree: build" $(MAKE) --no-print-directory asan
+	@scripts/timed.sh "core tree: build" $(MAKE) --no-print-directory core
 	@test "$$(ctest --test-dir $(ASAN_BUILD) -N -L fuzz | grep -c 'Test *#')" -eq 3 || \
 		{ echo "make test: the sanitizer tree has not the three fuzz tests"; exit 1; }
-	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -L "sanitize|fuzz"
-	ctest --test-dir $(CORE_BUILD) --output-on-failure -j $(JOBS) -L "sanitize|install"
+	@scripts/timed.sh "Release tree: tests" ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	@scripts/timed.sh "sanitizer and fuzz tree: tests" ctest --test-dir $(ASAN_BUILD) \
+		--output-on-failure -j $(JOBS) -L "unit|cli|layers|fuzz"
+	@scripts/timed.sh "core tree: tests" ctest --test-dir $(CORE_BUILD) --output-on-failure \
+		-j $(JOBS) -L "unit|layers|install"
+
+# The quick tier, from a built Release tree: the unit, command, layer and Python tests; no
+# validation, no sanitizer tree.
+test-fast: build
+	@scripts/timed.sh "test-fast" ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) \
+		-L "unit|cli|layers|python"
 
 # The fuzzers for FUZZ_SECONDS each (one after another, over the committed corpus), keeping
 # what they find new in $(ASAN_BUILD)/fuzz-corpus/ for the next run.

@@ -12,7 +12,7 @@ add_test(NAME layers.check COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
                                    ${PROJECT_SOURCE_DIR})
 add_test(NAME layers.self_test COMMAND ${SYSTEM_PYTHON}
                                        ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
-set_tests_properties(layers.check layers.self_test PROPERTIES LABELS "layers;sanitize")
+set_tests_properties(layers.check layers.self_test PROPERTIES LABELS layers TIMEOUT 60)
 
 # The installed package and a program built out of tree against it, both ways
 # (find_package(Buoy) and pkg-config): tests/install/consumer.sh.
@@ -21,7 +21,7 @@ add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consu
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 
 # The Python module (pytest from Debian, /usr/bin/python3): Release only.
-if(BUOY_BUILD_PYTHON AND NOT BUOY_SANITIZE)
+if(BUOY_BUILD_PYTHON AND NOT BUOY_INSTRUMENTED)
   set(BUOY_PYTHON_TEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
       "BUOY_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "OMP_WAIT_POLICY=passive")
   if(BUOY_BUILD_APP)
@@ -34,7 +34,7 @@ if(BUOY_BUILD_PYTHON AND NOT BUOY_SANITIZE)
                        TIMEOUT 600)
 endif()
 
-# Fast unit tests: run in Release and again under AddressSanitizer + UBSan (label sanitize).
+# Fast unit tests (label unit): run in Release and again under AddressSanitizer + UBSan.
 add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
@@ -43,7 +43,8 @@ add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
 target_link_libraries(buoy_unit_tests PRIVATE Buoy::io GTest::gtest_main)
 target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(buoy_unit_tests PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(buoy_unit_tests PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT ${BUOY_TEST_ENV}
+                     DISCOVERY_TIMEOUT 60)
 
 # What the core and io link, and what a program on them links: no GL, EGL, X11, GLFW, epoxy or
 # ImGui, read from CMake's link interface of the libraries, the unit tests' link line
@@ -61,10 +62,10 @@ add_test(NAME layers.links
                  $<TARGET_FILE:buoy_unit_tests>)
 add_test(NAME layers.links_self_test
          COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_links.py --self-test)
-set_tests_properties(layers.links layers.links_self_test PROPERTIES LABELS "layers;sanitize")
+set_tests_properties(layers.links layers.links_self_test PROPERTIES LABELS layers TIMEOUT 60)
 
 # Physics validation against experiment and textbook values: Release only (minutes under ASan).
-if(NOT BUOY_SANITIZE)
+if(NOT BUOY_INSTRUMENTED)
   add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp
                  surface_tension_test.cpp archimedes_test.cpp dfsph_test.cpp
                  sloshing_test.cpp loads_bodies_test.cpp drop_oscillation_test.cpp)
@@ -73,7 +74,7 @@ if(NOT BUOY_SANITIZE)
   # One thread each (so no wait policy is needed): ctest runs two of these long tests side by
   # side on the two cores, and two teams of two threads on two cores spend their time in
   # barriers (results are the same for any thread count, tests/reproducibility_test.cpp).
-  gtest_discover_tests(buoy_validation_tests PROPERTIES LABELS validation
+  gtest_discover_tests(buoy_validation_tests PROPERTIES LABELS validation TIMEOUT 1800
                        ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -92,7 +93,8 @@ if(BUOY_BUILD_APP)
   add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
   set_tests_properties(cli.bad_scenes cli.interrupt cli.vtk_reader cli.blow_up cli.progress cli.bench cli.threads_bitwise cli.bodies_output
                        cli.render cli.resume cli.disk_space
-                       PROPERTIES LABELS sanitize ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+                       PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT ${BUOY_TEST_ENV}
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # Mesa's software rasteriser keeps a few small allocations to the end and unloads its driver
   # at eglTerminate, so LeakSanitizer reports them against unknown frames that no suppression
   # can name: leak checks are off for the rendering test alone; ASan's memory checks stay on.
@@ -100,17 +102,17 @@ if(BUOY_BUILD_APP)
 
   # The viewer under Xvfb: Release only (the solver and Mesa are too slow under the sanitizers
   # for the keys' effects to show in reasonable time).
-  if(NOT BUOY_SANITIZE)
+  if(NOT BUOY_INSTRUMENTED)
     add_test(NAME cli.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
     set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
   endif()
   # SIGKILL at ten moments, then --resume: Release only (its moments are wall-clock times,
   # and it needs a run of some seconds).
-  if(NOT BUOY_SANITIZE AND NOT BUOY_FUZZ)
+  if(NOT BUOY_INSTRUMENTED)
     add_test(NAME cli.kill_resume COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_resume.py
                                           $<TARGET_FILE:buoy_cli>)
-    set_tests_properties(cli.kill_resume PROPERTIES LABELS resume ENVIRONMENT ${BUOY_TEST_ENV}
+    set_tests_properties(cli.kill_resume PROPERTIES LABELS cli ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
   endif()
 endif()

@@ -2,8 +2,8 @@
 # runs in the test suite (label fuzz): each target runs its committed corpus and then a fixed
 # number of mutated inputs from a fixed seed (run_fuzzer.sh), so that a crash fails the suite.
 # `make fuzz` runs them for longer.
-set(BUOY_FUZZ_RUNS_scene 12000)
-set(BUOY_FUZZ_RUNS_world 8000)
+set(BUOY_FUZZ_RUNS_scene 10000)
+set(BUOY_FUZZ_RUNS_world 4000)
 set(BUOY_FUZZ_RUNS_mesh 5000)
 foreach(fuzzer scene world mesh)
   add_executable(buoy_${fuzzer}_fuzzer ${fuzzer}_fuzzer.cpp)

@@ -8,9 +8,16 @@
 // exception) is a defect.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include <unistd.h>
 
 #include "buoy/scene.hpp"
+#include "io/csv_writer.hpp"
+#include "io/probe_means.hpp"
 #include "io/vtk_writer.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
@@ -42,7 +49,26 @@ inline int exercise_scene(const std::string& text, const std::string& file, doub
     }
     try {
         Simulation world(def);
+        // output.probe_fps: the rows of means the command writes, into a scratch file.
+        std::optional<ProbeMeans> means;
+        std::optional<CsvWriter> rows;
+        const std::string rows_path = std::filesystem::temp_directory_path() /
+                                      ("buoy_fuzz_probes_" + std::to_string(getpid()) + ".csv");
+        if (def.output.probe_fps > 0.0) {
+            rows.emplace(rows_path, std::vector<std::string>(def.probes.size() + 1, "v"));
+            means.emplace(def.output.probe_fps, def.probes.size());
+            world.set_step_start_observer(
+                [&] { means->add(world.time(), world.probe_values(), *rows); });
+        }
         for (int k = 0; k < steps; ++k) world.step(1e-3);
+        world.set_step_start_observer(nullptr);
+        if (means) {
+            means->finish(world.time(), world.probe_values(), *rows);
+            const std::string saved = means->save();
+            ProbeMeans(def.output.probe_fps, def.probes.size()).restore(saved);
+            rows.reset();
+            std::filesystem::remove(rows_path);
+        }
         (void)world.probe_values();
         (void)fluid_to_vtu(world.fluid());
         if (check_resume) {

@@ -155,6 +155,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (in.ConsumeBool()) motion["cycles"] = 0.5 * in.ConsumeIntegralInRange(1, 6);
         scene["container"]["motion"] = motion;
     }
+    // Gauges and sensor faces, and probe rows between frames: after the rest, for the same
+    // reason.
+    if (scene.contains("probes"))
+        for (json& probe : scene["probes"]) {
+            if (!in.ConsumeBool()) continue;
+            if (probe["type"] == "height")
+                probe["mode"] = in.ConsumeBool() ? "column" : "highest";
+            else
+                probe.update({{"diameter", pick(in, 1e-3, 0.5)}, {"normal", vec(in, -1.0, 1.0)}});
+        }
+    if (in.ConsumeBool()) scene["output"]["probe_fps"] = pick(in, 1.0, 1e4);
     // BUOY_FUZZ_PRINT=1 buoy_world_fuzzer CRASH-FILE prints the scene a crash came from.
     if (std::getenv("BUOY_FUZZ_PRINT")) std::fprintf(stderr, "%s\n", scene.dump().c_str());
     buoy::fuzz::exercise_scene(scene.dump(), "fuzz.json", 2e4, 5, true);
