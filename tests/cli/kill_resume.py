@@ -34,24 +34,31 @@ def main():
     start = time.monotonic()
     subprocess.run([buoy, "run", SCENE, "--out", whole, "--quiet"], check=True)
     whole_seconds = time.monotonic() - start
-    # The moments: each attempt is killed within its first 4 to 8 % of the whole run's wall
-    # time, so that all ten land before the run could finish.
+    frames = len([f for f in os.listdir(whole) if f.startswith("particles_")])
+    frame_seconds = whole_seconds / frames
+    # The moments, from a fixed seed: attempt k is killed once frame f_k is on disk, after a
+    # further fraction of a frame's wall time, so that the kills land all through a frame's
+    # work (the step, the files, the checkpoint) whatever else loads the machine.
     rng = random.Random(20261224)
-    moments = [whole_seconds * rng.uniform(0.04, 0.08) for _ in range(KILLS)]
+    targets = sorted(rng.sample(range(2, frames - 8), KILLS))
+    delays = [rng.uniform(0.0, 0.9) for _ in range(KILLS)]
     landed = 0
-    for k, moment in enumerate(moments):
+    for k, (target, delay) in enumerate(zip(targets, delays)):
         resume = os.path.exists(os.path.join(killed, "checkpoint.bin"))
         run = subprocess.Popen([buoy, "run", SCENE, "--out", killed, "--quiet"] +
                                (["--resume"] if resume else []))
-        time.sleep(moment)
+        frame_file = os.path.join(killed, f"particles_{target:05d}.vtu")
+        while not os.path.exists(frame_file) and run.poll() is None:
+            time.sleep(0.001)
+        time.sleep(delay * frame_seconds)
         if run.poll() is not None:
-            fail(f"attempt {k} ended (exit {run.returncode}) before its kill at {moment:.3f} s")
+            fail(f"attempt {k} ended (exit {run.returncode}) before its kill after frame {target}")
         run.send_signal(signal.SIGKILL)
         run.wait()
         landed += 1
-        frames = len([f for f in os.listdir(killed) if f.startswith("particles_")])
-        print(f"killed attempt {k} ({'resumed' if resume else 'fresh'}) after {moment:.3f} s: "
-              f"{frames} frames on disk")
+        on_disk = len([f for f in os.listdir(killed) if f.startswith("particles_")])
+        print(f"killed attempt {k} ({'resumed' if resume else 'fresh'}) {delay:.2f} frames "
+              f"after frame {target}: {on_disk} frames on disk")
     resume = os.path.exists(os.path.join(killed, "checkpoint.bin"))
     subprocess.run([buoy, "run", SCENE, "--out", killed, "--quiet"] +
                    (["--resume"] if resume else []), check=True)
@@ -67,7 +74,8 @@ def main():
     leftovers = [f for f in os.listdir(killed) if f not in names and
                  f not in ("summary.json", "checkpoint.bin", "container.vtu")]
     print(f"ok: {landed} SIGKILLs at moments from a fixed seed ({whole_seconds:.1f} s whole "
-          f"run): {len(names)} files identical; other files left: {leftovers or 'none'}")
+          f"run, {frames} frames): {len(names)} files identical; other files left: "
+          f"{leftovers or 'none'}")
 
 
 main()
