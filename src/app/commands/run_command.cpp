@@ -427,6 +427,7 @@ int run_command(const RunOptions& options) {
                       threads,
                       resumed ? std::optional<double>(resumed->frame_times.back()) : std::nullopt);
     } catch (const std::runtime_error& e) {
+        world->set_step_start_observer(nullptr);  // it refers to what the try block held
         // A write that failed (a full disk): the frames before it and their checkpoint are
         // whole, and the run can go on from them.
         std::fprintf(stderr, "buoy: %s\n", e.what());
