@@ -69,11 +69,11 @@ test: deps
 	@scripts/timed.sh "core tree: tests" ctest --test-dir $(CORE_BUILD) --output-on-failure \
 		-j $(JOBS) -L "unit|layers|install"
 
-# The quick tier, from a built Release tree: the unit, command, layer and Python tests; no
-# validation, no sanitizer tree.
+# The quick tier, from a built Release tree: the unit, command, layer, docs and Python tests;
+# no validation, no sanitizer tree.
 test-fast: build
 	@scripts/timed.sh "test-fast" ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) \
-		-L "unit|cli|layers|python"
+		-L "unit|cli|layers|docs|python"
 
 # The fuzzers for FUZZ_SECONDS each (one after another, over the committed corpus), keeping
 # what they find new in $(ASAN_BUILD)/fuzz-corpus/ for the next run.

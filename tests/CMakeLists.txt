@@ -4,10 +4,17 @@ include(GoogleTest)
 # then starve the other test's threads (the suite took 4 to 6 times longer).
 set(BUOY_TEST_ENV "OMP_WAIT_POLICY=passive")
 
+find_program(SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# The docs' relative links resolve (files, folders, headings), and the check finds broken ones.
+add_test(NAME docs.links COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+                                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.links_self_test
+         COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --self-test)
+set_tests_properties(docs.links docs.links_self_test PROPERTIES LABELS docs TIMEOUT 60)
+
 # The layering (src/CMakeLists.txt): no include goes up a layer, no folders include each other
 # in a circle, the core includes nothing of GL, windows or the command line; and the check
 # itself refuses trees that break those rules.
-find_program(SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME layers.check COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
                                    ${PROJECT_SOURCE_DIR})
 add_test(NAME layers.self_test COMMAND ${SYSTEM_PYTHON}
