@@ -250,6 +250,11 @@ constexpr size_t kMaxSceneNesting = 256;
 // larger ones are refused with a SceneError naming the file and the limit.
 constexpr size_t kMaxSceneFileBytes = size_t(256) << 20;
 constexpr size_t kMaxMeshFileBytes = size_t(256) << 20;
+// A mesh body's triangles, and the point-triangle tests its sampling makes (every lattice point
+// of its bounding box against every triangle, at solver.particle_spacing): about a minute of
+// one core at this many. More is refused with a SceneError naming bodies[i].mesh.
+constexpr size_t kMaxMeshTriangles = 1000000;
+constexpr double kMaxMeshSampleTests = 2e9;
 
 // Parses and validates a scene's JSON text (docs/scene-format.md); `file` names it in
 // messages. Throws SceneError naming the file, the key path and the value.

@@ -236,6 +236,32 @@ float thinnest_extent(const BodyDef& b) {
     return std::min({e.x, e.y, e.z});
 }
 
+// A mesh body's sampling tests every lattice point of its bounding box against every
+// triangle (body_sampling.cpp): bounded, so that a large OBJ cannot make the world's build
+// run for hours.
+void check_mesh_work(const JsonReader& r, const std::string& where, const MeshShape& mesh,
+                     float spacing) {
+    const size_t triangles = mesh.triangles.size() / 3;
+    if (triangles > kMaxMeshTriangles)
+        r.fail("mesh", where + "the OBJ file has " + std::to_string(triangles) +
+                           " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
+                           " a body may have");
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : mesh.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+    double points = 1.0;
+    for (int a = 0; a < 3; ++a) points *= std::ceil(double(hi[a] - lo[a]) / spacing) + 1.0;
+    const double tests = points * double(triangles);
+    if (tests > kMaxMeshSampleTests) {
+        char what[320];
+        std::snprintf(what, sizeof what,
+                      "%zu triangles over %.3g lattice points at solver.particle_spacing %g make "
+                      "%.3g point-triangle tests, more than the %.0e its sampling may take: use "
+                      "a coarser mesh or a larger spacing",
+                      triangles, points, double(spacing), tests, kMaxMeshSampleTests);
+        r.fail("mesh", where + what);
+    }
+}
+
 std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container,
                                  float spacing, const std::string& file) {
     std::vector<BodyDef> bodies;
@@ -274,6 +300,7 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
             std::string error;
             b.mesh = load_obj_mesh(path.string(), scale, error);
             if (!b.mesh) r.fail("mesh", where + error);
+            check_mesh_work(r, where, *b.mesh, spacing);
         } else {
             r.fail("shape", where + "must be \"sphere\", \"box\" or \"mesh\"");
         }

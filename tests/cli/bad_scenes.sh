@@ -98,6 +98,24 @@ if timeout 60 "$buoy" run "$dir/mtllib.json" --out "$dir/mtl" --duration 0.01 --
 else
     echo "FAIL mtllib: exit $? for an OBJ naming /dev/zero as its material library"; failures=$((failures + 1))
 fi
+# A mesh whose sampling would test 2e10 point-triangle pairs (an hour of work): refused.
+python3 - "$dir/ball.obj" <<'PY'
+import math, sys
+n, m, r = 100, 100, 0.1  # a UV sphere of 19,800 triangles
+v = [(0, r, 0)] + [(r * math.sin(math.pi * i / n) * math.cos(2 * math.pi * j / m), r * math.cos(math.pi * i / n),
+                    r * math.sin(math.pi * i / n) * math.sin(2 * math.pi * j / m)) for i in range(1, n) for j in range(m)] + [(0, -r, 0)]
+f = [(1, 2 + (j + 1) % m, 2 + j) for j in range(m)]
+for i in range(n - 2):
+    for j in range(m):
+        a, b = 2 + i * m + j, 2 + i * m + (j + 1) % m
+        f += [(a, b, b + m), (a, b + m, a + m)]
+f += [(len(v), 2 + (n - 2) * m + j, 2 + (n - 2) * m + (j + 1) % m) for j in range(m)]
+with open(sys.argv[1], "w") as out:
+    out.writelines("v %g %g %g\n" % p for p in v)
+    out.writelines("f %d %d %d\n" % t for t in f)
+PY
+printf '{"solver": {"particle_spacing": 0.002}, "container": {"min": [0,0,0], "max": [0.4,0.4,0.4]}, "bodies": [{"name": "ball", "shape": "mesh", "mesh": "ball.obj", "density": 500, "position": [0.2, 0.2, 0.2]}]}' > "$dir/fine_mesh.json"
+expect mesh_work "$dir/fine_mesh.json: bodies[0].mesh: body \"ball\": 19800 triangles over 1.03e+06 lattice points at solver.particle_spacing 0.002 make 2.04e+10 point-triangle tests, more than the 2e+09 its sampling may take" -- run "$dir/fine_mesh.json" --out "$dir/o"
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
