@@ -3,7 +3,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "base/human_bytes.hpp"
+#include "base/read_file.hpp"
 #include "base/state_stream.hpp"
+#include "buoy/world.hpp"
 
 namespace buoy {
 namespace {
@@ -64,6 +67,21 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
     if (!in.at_end()) throw std::runtime_error("bytes after its end");
     if (c.frame_times.empty()) throw std::runtime_error("no frames");
     return c;
+}
+
+Checkpoint read_checkpoint_file(const std::string& path) {
+    std::string bytes;
+    const double room = available_memory_bytes();
+    switch (read_file(path, bytes, size_t(room))) {
+        case ReadFile::ok:
+            break;
+        case ReadFile::cannot_open:
+            throw std::runtime_error("cannot read it");
+        case ReadFile::too_large:
+            throw std::runtime_error("larger than the " + human_bytes(room) +
+                                     " of memory available");
+    }
+    return decode_checkpoint(bytes);
 }
 
 }  // namespace buoy

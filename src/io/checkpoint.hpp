@@ -31,5 +31,9 @@ std::string encode_checkpoint(const Checkpoint& c);
 // Throws std::runtime_error (what is wrong, without the path) on bytes that are not a
 // checkpoint of this version.
 Checkpoint decode_checkpoint(const std::string& bytes);
+// Reads the file, at most the memory available (available_memory_bytes), and decodes it.
+// Throws std::runtime_error (what is wrong, without the path) when it cannot be read, is
+// larger than that, or is not a checkpoint of this version.
+Checkpoint read_checkpoint_file(const std::string& path);
 
 }  // namespace buoy

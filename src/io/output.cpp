@@ -3,8 +3,6 @@
 
 #include <stdexcept>
 
-#include "base/human_bytes.hpp"
-#include "base/read_file.hpp"
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
@@ -91,19 +89,8 @@ void write_checkpoint(World& world, const std::string& path) {
 }
 
 void read_checkpoint(World& world, const std::string& path) {
-    std::string bytes;
-    const double room = available_memory_bytes();
-    switch (read_file(path, bytes, size_t(room))) {
-        case ReadFile::ok:
-            break;
-        case ReadFile::cannot_open:
-            throw std::runtime_error(path + ": cannot read it");
-        case ReadFile::too_large:
-            throw std::runtime_error(path + ": larger than the " + human_bytes(room) +
-                                     " of memory available");
-    }
     try {
-        world.restore_state(decode_checkpoint(bytes).world);
+        world.restore_state(read_checkpoint_file(path).world);
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(path + ": " + e.what());
     }

@@ -11,8 +11,6 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
-#include "base/human_bytes.hpp"
-#include "base/read_file.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
 #include "boundary/tank_motion.hpp"
@@ -145,18 +143,7 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
         return std::nullopt;
     }
     try {
-        std::string bytes;
-        const double room = available_memory_bytes();
-        switch (read_file(path, bytes, size_t(room))) {
-            case ReadFile::ok:
-                break;
-            case ReadFile::cannot_open:
-                throw std::runtime_error("cannot read it");
-            case ReadFile::too_large:
-                throw std::runtime_error("larger than the " + human_bytes(room) +
-                                         " of memory available");
-        }
-        Checkpoint c = decode_checkpoint(bytes);
+        Checkpoint c = read_checkpoint_file(path);
         if (c.scene_fingerprint != fingerprint) {
             std::fprintf(stderr,
                          "buoy: --resume: %s was written for another version of %s: a run "
