@@ -24,6 +24,12 @@ struct MeshShape {
     float signed_distance(glm::vec3 p, glm::vec3& normal) const;
     // Generalised winding number: 1 inside a closed, consistently oriented mesh, 0 outside.
     float winding_number(glm::vec3 p) const;
+    // The box around the vertices (body frame).
+    void bounds(glm::vec3& lo, glm::vec3& hi) const;
+    // Points per axis of the lattice of `spacing` over that box that body sampling tests one
+    // by one (a whole number of spacings when the extent is one); doubles, since the loader
+    // counts them before any size limit applies.
+    glm::dvec3 sampling_lattice(float spacing) const;
 };
 
 // Builds the shape from triangles in any frame: recentred at the centre of mass; the

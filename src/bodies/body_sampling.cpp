@@ -55,11 +55,10 @@ void sample_box(glm::vec3 size, float spacing, int layers, float lattice_mass, B
 // mesh and less than `layers` spacings deep.
 void sample_mesh(const MeshShape& mesh, float spacing, int layers, float lattice_mass,
                  BodySamples& out) {
-    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-    for (const glm::vec3& v : mesh.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
-    int n[3];
-    for (int a = 0; a < 3; ++a)  // a whole number of spacings when the extent is one
-        n[a] = std::max(1, int(std::ceil((hi[a] - lo[a]) / spacing - 1e-3f)));
+    glm::vec3 lo, hi;
+    mesh.bounds(lo, hi);
+    const glm::dvec3 lattice = mesh.sampling_lattice(spacing);
+    const int n[3] = {int(lattice.x), int(lattice.y), int(lattice.z)};
     const glm::vec3 start =
         0.5f * (lo + hi) - 0.5f * spacing * glm::vec3(n[0] - 1, n[1] - 1, n[2] - 1);
     const float depth = float(layers) * spacing;

@@ -189,6 +189,21 @@ std::shared_ptr<const MeshShape> make_mesh_shape(std::vector<glm::vec3> vertices
     return mesh;
 }
 
+void MeshShape::bounds(glm::vec3& lo, glm::vec3& hi) const {
+    lo = glm::vec3(std::numeric_limits<float>::max());
+    hi = glm::vec3(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+}
+
+glm::dvec3 MeshShape::sampling_lattice(float spacing) const {
+    glm::vec3 lo, hi;
+    bounds(lo, hi);
+    glm::dvec3 n;
+    for (int a = 0; a < 3; ++a)
+        n[a] = std::max(1.0, double(std::ceil((hi[a] - lo[a]) / spacing - 1e-3f)));
+    return n;
+}
+
 std::shared_ptr<const MeshShape> load_obj_mesh(const std::string& path, float scale,
                                                std::string& error) {
     std::string text;

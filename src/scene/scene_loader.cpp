@@ -246,10 +246,8 @@ void check_mesh_work(const JsonReader& r, const std::string& where, const MeshSh
         r.fail("mesh", where + "the OBJ file has " + std::to_string(triangles) +
                            " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
                            " a body may have");
-    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-    for (const glm::vec3& v : mesh.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
-    double points = 1.0;
-    for (int a = 0; a < 3; ++a) points *= std::ceil(double(hi[a] - lo[a]) / spacing) + 1.0;
+    const glm::dvec3 lattice = mesh.sampling_lattice(spacing);
+    const double points = lattice.x * lattice.y * lattice.z;
     const double tests = points * double(triangles);
     if (tests > kMaxMeshSampleTests) {
         char what[320];

@@ -115,7 +115,7 @@ with open(sys.argv[1], "w") as out:
     out.writelines("f %d %d %d\n" % t for t in f)
 PY
 printf '{"solver": {"particle_spacing": 0.002}, "container": {"min": [0,0,0], "max": [0.4,0.4,0.4]}, "bodies": [{"name": "ball", "shape": "mesh", "mesh": "ball.obj", "density": 500, "position": [0.2, 0.2, 0.2]}]}' > "$dir/fine_mesh.json"
-expect mesh_work "$dir/fine_mesh.json: bodies[0].mesh: body \"ball\": 19800 triangles over 1.03e+06 lattice points at solver.particle_spacing 0.002 make 2.04e+10 point-triangle tests, more than the 2e+09 its sampling may take" -- run "$dir/fine_mesh.json" --out "$dir/o"
+expect mesh_work "$dir/fine_mesh.json: bodies[0].mesh: body \"ball\": 19800 triangles over 1e+06 lattice points at solver.particle_spacing 0.002 make 1.98e+10 point-triangle tests, more than the 2e+09 its sampling may take" -- run "$dir/fine_mesh.json" --out "$dir/o"
 expect missing "no/such/scene.json: cannot open scene file" -- run no/such/scene.json --out "$dir/o"
 expect folder "$dir: is a folder, not a scene file" -- run "$dir" --out "$dir/o"
 expect threads "--threads" -- run "$dir/spacing.json" --threads 0
