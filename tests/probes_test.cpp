@@ -72,41 +72,36 @@ TEST(HeightProbes, AColumnStandsOnAnObstacleUnderThePoint) {
     EXPECT_NEAR(h[2], h[3], 1e-3);  // no spray: the two modes agree
 }
 
+// The loader's message for a 1 m tank with these probes (a JSON list's items), or "accepted".
+std::string probes_error_of(const std::string& probes, const std::string& file) {
+    try {
+        parse_scene(R"({"container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+                        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}],
+                        "probes": [)" +
+                        probes + "]}",
+                    file);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "accepted";
+}
+
 TEST(HeightProbes, AModeOtherThanColumnOrHighestIsRefused) {
-    const std::string tank = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]},
-        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}])";
-    try {
-        parse_scene("{" + tank + R"(, "probes": [{"name": "H", "type": "height", "mode": "top",
-                    "position": [0.5, 0.5]}]})",
-                    "mode.json");
-        FAIL() << "mode \"top\" was accepted";
-    } catch (const SceneError& e) {
-        EXPECT_STREQ(e.what(),
-                     "mode.json: probes[0].mode: must be \"column\" or \"highest\" (got \"top\")");
-    }
-    try {
-        parse_scene("{" + tank + R"(, "probes": [{"name": "P", "type": "pressure",
-                    "mode": "column", "position": [0.5, 0.1, 0.5]}]})",
-                    "mode.json");
-        FAIL() << "a pressure probe took a mode";
-    } catch (const SceneError& e) {
-        EXPECT_NE(std::string(e.what()).find("probes[0].mode: is for height probes only"),
-                  std::string::npos)
-            << e.what();
-    }
+    EXPECT_EQ(probes_error_of(R"({"name": "H", "type": "height", "mode": "top",
+                                  "position": [0.5, 0.5]})",
+                              "mode.json"),
+              "mode.json: probes[0].mode: must be \"column\" or \"highest\" (got \"top\")");
+    const std::string pressure_mode = probes_error_of(
+        R"({"name": "P", "type": "pressure", "mode": "column", "position": [0.5, 0.1, 0.5]})",
+        "mode.json");
+    EXPECT_NE(pressure_mode.find("probes[0].mode: is for height probes only"), std::string::npos)
+        << pressure_mode;
 }
 
 // A sensor's face needs both its diameter and its wall's normal, on a pressure probe only.
 TEST(PressureSensors, AFaceTakesADiameterAndANormal) {
-    const std::string tank = R"("container": {"min": [0, 0, 0], "max": [1, 1, 1]},
-        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}], "probes": [)";
-    const auto error_of = [&](const std::string& probe) {
-        try {
-            parse_scene("{" + tank + probe + "]}", "sensor.json");
-        } catch (const SceneError& e) {
-            return std::string(e.what());
-        }
-        return std::string("accepted");
+    const auto error_of = [](const std::string& probe) {
+        return probes_error_of(probe, "sensor.json");
     };
     const std::string at = R"("name": "S", "type": "pressure", "position": [0, 0.1, 0.5])";
     EXPECT_EQ(error_of("{" + at + R"(, "diameter": 0.05})"),
@@ -121,8 +116,11 @@ TEST(PressureSensors, AFaceTakesADiameterAndANormal) {
                            "diameter": 0.05})"),
               "sensor.json: probes[0].diameter: is for pressure probes only (got 0.05)");
     EXPECT_EQ(error_of("{" + at + R"(, "diameter": 0.05, "normal": [2, 0, 0]})"), "accepted");
-    const WorldDef def = parse_scene(
-        "{" + tank + "{" + at + R"(, "diameter": 0.05, "normal": [0, 0, -3]}]})", "sensor.json");
+    const WorldDef def =
+        parse_scene(R"({"container": {"min": [0, 0, 0], "max": [1, 1, 1]}, "probes": [{)" + at +
+                        R"(, "diameter": 0.05, "normal": [0, 0, -3]}],
+            "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 0.2, 1]}}]})",
+                    "sensor.json");
     EXPECT_EQ(def.probes[0].normal, glm::vec3(0, 0, -1));  // made a unit vector
     EXPECT_FLOAT_EQ(def.probes[0].diameter, 0.05f);
 }

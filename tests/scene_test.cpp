@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "buoy/scene.hpp"
@@ -197,13 +198,20 @@ TEST(Scene, MissingFileIsAnError) {
 }
 
 // The message of the SceneError that building the world throws, or "" when it builds.
-std::string world_error_of(const std::string& text) {
+// The world's refusal of a scene (under a memory budget, when given), or "" when it builds.
+std::string world_error_of(const WorldDef& def, std::optional<double> budget = std::nullopt) {
+    ExecutionOptions options = testing::test_options();
+    options.memory_budget_bytes = budget;
     try {
-        Simulation world(parse_scene(text, "bad.json"), testing::test_options());
+        Simulation world(def, options);
     } catch (const SceneError& e) {
         return e.what();
     }
     return "";
+}
+
+std::string world_error_of(const std::string& text) {
+    return world_error_of(parse_scene(text, "bad.json"));
 }
 
 // Scenes that pass the loader's checks key by key but hold numbers beyond float's range
@@ -317,16 +325,9 @@ TEST(Scene, ANozzlesBudgetIsBlamedByItsKey) {
                     "max_particles": 10}, {"position": [0.2, 0.9, 0.5],
                     "max_particles": 1500000000}]})",
                                      "nozzle.json");
-    ExecutionOptions options = testing::test_options();
-    options.memory_budget_bytes = 1.0e9;
-    try {
-        Simulation world(big, options);
-        FAIL() << "a budget of 1.5e9 particles fit in 1 GB";
-    } catch (const SceneError& e) {
-        EXPECT_NE(std::string(e.what()).find("nozzle.json: emitters[1].max_particles: 1500000000"),
-                  std::string::npos)
-            << e.what();
-    }
+    const std::string refused = world_error_of(big, 1.0e9);  // 1.5e9 particles in 1 GB
+    EXPECT_NE(refused.find("nozzle.json: emitters[1].max_particles: 1500000000"), std::string::npos)
+        << refused;
 }
 
 // A scene too large for the memory budget is refused before it allocates, blamed on the
@@ -347,18 +348,14 @@ TEST(Scene, BodiesAndProbesCountInTheMemoryBudget) {
         "container": {"min": [0, 0, 0], "max": [0.5, 0.5, 0.5]}, "bodies": [)" +
                                              bodies + "]}",
                                          "crowded.json");
-    ExecutionOptions options = testing::test_options();
-    options.memory_budget_bytes = 2.0e6;
-    try {
-        Simulation world(crowded, options);
-        FAIL() << "eight bodies of 5,000 samples each fit in 2 MB";
-    } catch (const SceneError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("crowded.json: bodies[0]: body \"b0\" (8 bodies' surface samples"),
-                  std::string::npos)
-            << what;
-        EXPECT_NE(what.find("more than the memory budget of 1.9 MiB"), std::string::npos) << what;
-    }
+    // Eight bodies of 5,000 samples each in 2 MB.
+    const std::string crowded_refused = world_error_of(crowded, 2.0e6);
+    EXPECT_NE(
+        crowded_refused.find("crowded.json: bodies[0]: body \"b0\" (8 bodies' surface samples"),
+        std::string::npos)
+        << crowded_refused;
+    EXPECT_NE(crowded_refused.find("more than the memory budget of 1.9 MiB"), std::string::npos)
+        << crowded_refused;
     std::string probes;
     for (int k = 0; k < 5000; ++k)
         probes += (k ? ", " : "") + std::string(R"({"name": "p)") + std::to_string(k) +
@@ -368,18 +365,12 @@ TEST(Scene, BodiesAndProbesCountInTheMemoryBudget) {
         "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]}}], "probes": [)" +
                                             probes + "]}",
                                         "probed.json");
-    options.memory_budget_bytes = 1.0e6;
-    try {
-        Simulation world(probed, options);
-        FAIL() << "5,000 probes fit in 1 MB";
-    } catch (const SceneError& e) {
-        EXPECT_NE(std::string(e.what()).find("probed.json: probes: 5000 probes: the scene needs"),
-                  std::string::npos)
-            << e.what();
-    }
-    // With room for them, both are built.
-    options.memory_budget_bytes = 1.0e8;
-    EXPECT_NO_THROW(Simulation(probed, options));
+    const std::string probed_refused = world_error_of(probed, 1.0e6);  // 5,000 probes in 1 MB
+    EXPECT_NE(probed_refused.find("probed.json: probes: 5000 probes: the scene needs"),
+              std::string::npos)
+        << probed_refused;
+    // With room for them, it is built.
+    EXPECT_EQ(world_error_of(probed, 1.0e8), "");
 }
 
 }  // namespace
