@@ -42,7 +42,7 @@ if(BUOY_BUILD_PYTHON AND NOT BUOY_INSTRUMENTED)
 endif()
 
 # Fast unit tests (label unit): run in Release and again under AddressSanitizer + UBSan.
-add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp
+add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp continuity_test.cpp
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
                tank_motion_test.cpp loads_test.cpp execution_options_test.cpp api_test.cpp

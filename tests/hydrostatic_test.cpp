@@ -14,8 +14,9 @@ namespace {
 // 16 x 16 x 8 particles, H = 0.2 m. c = 20 m/s gives an expected compression at the bottom
 // of g H / c^2 = 0.5 %. The viscosity is raised to damp the sloshing sound waves, so the
 // column settles within the run.
+// (SOLVER_EXTRA is replaced by further solver keys.)
 const char* kTank = R"({
-  "solver": {"particle_spacing": 0.0125, "viscosity": 0.5, "speed_of_sound": 20},
+  "solver": {"particle_spacing": 0.0125, "viscosity": 0.5, "speed_of_sound": 20SOLVER_EXTRA},
   "container": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.1]},
   "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}],
   "probes": [{"name": "H", "type": "height", "position": [0.1, 0.05]},
@@ -42,8 +43,17 @@ double face_mean_hydrostatic(double rho0, double g, double h, double yc, double 
     return sum / area;
 }
 
-TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
-    Simulation world = testing::world_from(kTank);
+// The tank with `solver_extra` (", key: value" pairs) added to its solver.
+std::string tank_with(const std::string& solver_extra) {
+    std::string scene = kTank;
+    scene.replace(scene.find("SOLVER_EXTRA"), 12, solver_extra);
+    return scene;
+}
+
+// `surface_face_tolerance`: of the sensor face across the surface, whose reading depends on
+// how the top layer's pressure is held (below).
+void expect_settled_hydrostatic(const std::string& scene, double surface_face_tolerance = 0.15) {
+    Simulation world = testing::world_from(scene);
     const size_t particles = world.fluid().size();
     ASSERT_EQ(particles, 16u * 16u * 8u);
     const double g = 9.81, rho0 = 1000.0, y_bottom = 0.00625, y_mid = 0.1;
@@ -87,7 +97,7 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
         s_deep, expect_deep, 100 * (s_deep / expect_deep - 1), s_surface, expect_surface,
         100 * (s_surface / expect_surface - 1), p_surface);
     EXPECT_NEAR(s_deep, expect_deep, 0.03 * expect_deep);
-    EXPECT_NEAR(s_surface, expect_surface, 0.15 * expect_surface);
+    EXPECT_NEAR(s_surface, expect_surface, surface_face_tolerance * expect_surface);
 
     // Density: at most 1 % above rest anywhere; below the surface layer (deeper than one
     // support radius) also at most 1 % below rest.
@@ -115,6 +125,21 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
     EXPECT_EQ(world.stats().particles_lost, 0);
     EXPECT_DOUBLE_EQ(double(f.size()) * f.mass, double(particles) * f.mass);
     EXPECT_EQ(world.stats().wall_corrections, 0);  // the boundary particles alone held it
+}
+
+TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
+    expect_settled_hydrostatic(tank_with(""));
+}
+
+// The continuity density with Fourtakas et al. 2019's diffusion holds the same balance, to the
+// same tolerances but one (Molteni & Colagrossi's term as published does not: its bottom
+// pressure reads 9 % low, docs/scene-format.md). The known gap: the face across the surface
+// reads 17 % high, not within 15 %. The top layers carry pressure here (their density is
+// carried, not summed short of the neighbours they lack), and the symmetric pressure term's
+// p_i sum_j V_j grad W_ij, which does not vanish at the surface, holds them up with a smaller
+// pressure gradient than rho0 g (docs/validation.md). The band below fails if it grows.
+TEST(Hydrostatic, DiffusedContinuityDensityKeepsTheBalance) {
+    expect_settled_hydrostatic(tank_with(R"(, "density_diffusion": 0.1)"), 0.20);
 }
 
 }  // namespace

@@ -30,6 +30,10 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
         def.solver.method = "dfsph";
         def.solver.time_step_max = 0.003f;
     }
+    if (coupling == "diffusion") {  // WCSPH with the diffused continuity density
+        def.solver.density = DensityMethod::Continuity;
+        def.solver.density_diffusion.delta = 0.1f;
+    }
     Simulation world(def, testing::test_options());
     for (int i = 0; i < steps; ++i) world.step();
     world.refresh();
@@ -87,6 +91,21 @@ TEST(Reproducibility, BodiesAnyThreadCountBothCouplings) {
         expect_identical(one, run(3, steps, "small_bodies.json", coupling));
         const Snapshot start = run(1, 0, "small_bodies.json", coupling);
         EXPECT_FALSE(bitwise_equal(start.bodies, one.bodies));
+    }
+}
+
+// The continuity density and its diffusion: its rates are summed like the accelerations (in
+// blocks and columns fixed by the grid), so the threads change nothing; with a nozzle pouring
+// new particles in (small_dam.json), and with bodies.
+TEST(Reproducibility, ContinuityDensityAnyThreadCount) {
+    for (const std::string scene : {"small_dam.json", "small_bodies.json"}) {
+        SCOPED_TRACE(scene);
+        const int steps = 200;
+        const Snapshot one = run(1, steps, scene, "diffusion");
+        expect_identical(one, run(2, steps, scene, "diffusion"));
+        expect_identical(one, run(3, steps, scene, "diffusion"));
+        // It is another density from the summed one.
+        EXPECT_FALSE(bitwise_equal(run(1, steps, scene).density, one.density));
     }
 }
 

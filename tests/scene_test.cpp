@@ -51,6 +51,30 @@ TEST(Scene, DefaultsMatchTheDocumentation) {
     EXPECT_TRUE(w.output.particles);
     EXPECT_TRUE(w.output.checkpoint);
     EXPECT_FALSE(w.solver.speed_of_sound.has_value());
+    EXPECT_EQ(w.solver.density, DensityMethod::Summation);
+    EXPECT_FALSE(w.solver.density_diffusion.on());
+}
+
+// Diffusion alone asks for the continuity density; an object takes the model and delta.
+TEST(Scene, DensityDiffusionKeys) {
+    const WorldDef plain = parse_scene(
+        minimal_with("\"container\"", "\"solver\": {\"density_diffusion\": 0.05}, \"container\""),
+        "ok.json");
+    EXPECT_EQ(plain.solver.density, DensityMethod::Continuity);
+    EXPECT_FLOAT_EQ(plain.solver.density_diffusion.delta, 0.05f);
+    EXPECT_EQ(plain.solver.density_diffusion.model, DensityDiffusionModel::Fourtakas2019);
+    const WorldDef object = parse_scene(
+        minimal_with("\"container\"",
+                     "\"solver\": {\"density_diffusion\": {\"model\": \"molteni2009\"}}, "
+                     "\"container\""),
+        "ok.json");
+    EXPECT_EQ(object.solver.density_diffusion.model, DensityDiffusionModel::Molteni2009);
+    EXPECT_FLOAT_EQ(object.solver.density_diffusion.delta, kDefaultDiffusionDelta);
+    const WorldDef undiffused = parse_scene(
+        minimal_with("\"container\"", "\"solver\": {\"density\": \"continuity\"}, \"container\""),
+        "ok.json");
+    EXPECT_TRUE(undiffused.solver.carries_density());
+    EXPECT_FALSE(undiffused.solver.density_diffusion.on());
 }
 
 TEST(Scene, TheExampleOfTheIssueParses) {
@@ -102,6 +126,22 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "solver.time_step.mode: must be \"cfl\" or \"fixed\" (got \"rk4\")"},
         {minimal_with("\"container\"", "\"solver\": {\"kernel\": \"gauss\"}, \"container\""),
          "solver.kernel: must be"},
+        {minimal_with("\"container\"", "\"solver\": {\"density\": \"sph\"}, \"container\""),
+         "solver.density: must be \"summation\" or \"continuity\" (got \"sph\")"},
+        {minimal_with("\"container\"", "\"solver\": {\"density_diffusion\": 2}, \"container\""),
+         "solver.density_diffusion: must be between 0 and 1 (delta), or an object (got 2)"},
+        {minimal_with("\"container\"",
+                      "\"solver\": {\"density_diffusion\": {\"model\": \"antuono\"}}, "
+                      "\"container\""),
+         "solver.density_diffusion.model: must be \"fourtakas2019\" or \"molteni2009\""},
+        {minimal_with("\"container\"",
+                      "\"solver\": {\"density\": \"summation\", \"density_diffusion\": 0.1}, "
+                      "\"container\""),
+         "solver.density_diffusion: diffuses the continuity density"},
+        {minimal_with("\"container\"",
+                      "\"solver\": {\"method\": \"dfsph\", \"density_diffusion\": 0.1}, "
+                      "\"container\""),
+         "solver.density_diffusion: the continuity density and its diffusion are WCSPH's"},
         {minimal_with("\"fluid\"",
                       "\"probes\": [{\"name\": \"a\", \"type\": \"height\", \"position\": [0.5, "
                       "0.1, 0.2]}], \"fluid\""),

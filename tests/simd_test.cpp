@@ -29,8 +29,13 @@ ExecutionOptions scalar_options() {
 // A world in motion with every term on: surface tension (unless told otherwise), artificial
 // viscosity, no-slip walls and bodies, a ball and a box; stepped with the scalar reference.
 Simulation moving_world(KernelPair pair, const std::string& scene = "small_bodies.json",
-                        int steps = 60, float surface_tension = 0.0728f) {
+                        int steps = 60, float surface_tension = 0.0728f,
+                        float density_diffusion = -1.0f) {
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
+    if (density_diffusion >= 0.0f) {
+        def.solver.density = DensityMethod::Continuity;
+        def.solver.density_diffusion.delta = density_diffusion;
+    }
     def.solver.kernel = pair;
     def.solver.surface_tension = surface_tension;
     def.solver.viscosity = 0.01f;
@@ -66,17 +71,32 @@ double max_relative_vector(const FluidState& a, const FluidState& b) {
     return worst / scale;
 }
 
+// The same for the continuity density's rates, a sum of terms that cancel as much.
+double max_relative_field(const std::vector<float>& a, const std::vector<float>& b) {
+    double worst = 0.0, scale = 0.0;
+    for (size_t i = 0; i < b.size(); ++i) {
+        worst = std::max(worst, std::abs(double(a[i]) - double(b[i])));
+        scale = std::max(scale, std::abs(double(b[i])));
+    }
+    return worst / scale;
+}
+
 struct Outputs {
     FluidState fluid;
     BoundaryParticles walls, bodies;
+    std::vector<float> density_rate;  // with continuity density
 };
 
 // Density, boundary densities and accelerations of the world's current state; the
 // accelerations are computed from the reference's densities and pressures (given) so that
 // each stage is compared on the same input.
 Outputs evaluate(const Simulation& world, const FluidParams& params, const Outputs* reference) {
-    Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles};
-    const NeighbourSets sets = world.neighbour_sets();
+    Outputs out{world.fluid(), world.boundary(), world.bodies().particles().particles, {}};
+    NeighbourSets sets = world.neighbour_sets();
+    if (sets.continuity.on()) {  // the continuity density's rate, into this output's own array
+        out.density_rate.assign(out.fluid.size(), 0.0f);
+        sets.continuity.rate = out.density_rate.data();
+    }
     // As the world's step computes them (the SIMD path: the fluid-wall and fluid-body pairs
     // once for both).
     compute_fluid_and_wall_density(sets, params, out.fluid, out.walls, &world.wall_share(),
@@ -114,11 +134,17 @@ void expect_every_target_agrees(const Simulation& world) {
         EXPECT_LT(max_relative(simd.walls.density, scalar.walls.density), kTolerance);
         EXPECT_LT(max_relative(simd.bodies.density, scalar.bodies.density), kTolerance);
         EXPECT_LT(max_relative_vector(simd.fluid, scalar.fluid), kTolerance);
-        std::printf("  %s: density %.2e, walls %.2e, bodies %.2e, acceleration %.2e\n",
-                    name.c_str(), max_relative(simd.fluid.density, scalar.fluid.density),
-                    max_relative(simd.walls.density, scalar.walls.density),
-                    max_relative(simd.bodies.density, scalar.bodies.density),
-                    max_relative_vector(simd.fluid, scalar.fluid));
+        ASSERT_EQ(simd.density_rate.size(), scalar.density_rate.size());
+        const double rate = scalar.density_rate.empty()
+                                ? 0.0
+                                : max_relative_field(simd.density_rate, scalar.density_rate);
+        EXPECT_LT(rate, kTolerance);
+        std::printf(
+            "  %s: density %.2e, walls %.2e, bodies %.2e, acceleration %.2e, density rate %.2e\n",
+            name.c_str(), max_relative(simd.fluid.density, scalar.fluid.density),
+            max_relative(simd.walls.density, scalar.walls.density),
+            max_relative(simd.bodies.density, scalar.bodies.density),
+            max_relative_vector(simd.fluid, scalar.fluid), rate);
     }
 }
 
@@ -142,6 +168,23 @@ TEST(Simd, EveryTargetAgreesWithScalarWithoutSurfaceTension) {
     const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, 0.0f);
     ASSERT_EQ(world.params().surface_tension, 0.0f);
     expect_every_target_agrees(world);
+}
+
+// The continuity density's rates from the density pass (velocity, walls', bodies' and
+// diffusive terms), with and without surface tension, and without diffusion.
+TEST(Simd, ContinuityDensityRatesAgreeWithScalar) {
+    for (float sigma : {0.0f, 0.0728f}) {
+        SCOPED_TRACE(sigma);
+        const Simulation world =
+            moving_world(KernelPair::Cubic, "small_bodies.json", 60, sigma, 0.1f);
+        ASSERT_TRUE(world.params().continuity);
+        ASSERT_GT(world.params().diffusion, 0.0f);
+        expect_every_target_agrees(world);
+    }
+    const Simulation plain = moving_world(KernelPair::Spiky, "small_bodies.json", 60, 0.0f, 0.0f);
+    ASSERT_EQ(plain.params().diffusion, 0.0f);
+    ASSERT_TRUE(plain.neighbour_sets().continuity.on());
+    expect_every_target_agrees(plain);
 }
 
 // Fewer fluid particles than one vector holds: the one-lane path.

@@ -34,6 +34,21 @@ enum class KernelPair { Cubic, Spiky, Poly6Spiky };
 enum class EquationOfState { Tait, Linear };
 enum class TimeStepMode { Fixed, Cfl };
 enum class Slip { Free, NoSlip };
+// How WCSPH gets each particle's density: summed from its neighbours' positions every step,
+// or carried with the particle and advanced by the continuity equation (sph/wcsph_stages.hpp).
+enum class DensityMethod { Summation, Continuity };
+// The diffusive term of the continuity density (sph/wcsph_stages.cpp gives the formulas):
+// Molteni & Colagrossi 2009 as published, or with Fourtakas et al. 2019's hydrostatic
+// correction, which keeps a still column in balance.
+enum class DensityDiffusionModel { Fourtakas2019, Molteni2009 };
+// Molteni & Colagrossi 2009's and Fourtakas et al. 2019's choice, the default where the key is
+// given as an object without "delta".
+constexpr float kDefaultDiffusionDelta = 0.1f;
+struct DensityDiffusionDef {
+    DensityDiffusionModel model = DensityDiffusionModel::Fourtakas2019;
+    float delta = 0.0f;  // the term's coefficient; 0: no diffusion
+    bool on() const { return delta > 0.0f; }
+};
 
 // The divergence-free solver's settings (sph/dfsph_stages.hpp).
 struct DfsphDef {
@@ -67,10 +82,13 @@ struct SolverDef {
     std::optional<float> stiffness;  // linear EOS k [Pa m^3/kg]; default c^2
     TimeStepMode time_step_mode = TimeStepMode::Cfl;
     float cfl = 0.4f;
-    float time_step_max = 0.001f;     // [s]
-    float time_step_fixed = 0.0005f;  // [s], mode "fixed"
+    float time_step_max = 0.001f;                      // [s]
+    float time_step_fixed = 0.0005f;                   // [s], mode "fixed"
+    DensityMethod density = DensityMethod::Summation;  // WCSPH only
+    DensityDiffusionDef density_diffusion;             // with continuity density only
     DfsphDef dfsph;
     bool is_dfsph() const { return method == "dfsph"; }
+    bool carries_density() const { return density == DensityMethod::Continuity; }
 };
 
 // The tank shaken back and forth along an axis (boundary/tank_motion.hpp): its displacement

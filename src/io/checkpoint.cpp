@@ -14,7 +14,8 @@ namespace {
 // The file's first 8 bytes; the last two digits are the format's version.
 // 02: loads.csv's length, and the container's impulse in the run's statistics.
 // 03: the probe means of output.probe_fps.
-constexpr char kMagic[9] = "BUOYCK03";
+// 04: the continuity density in the world's state.
+constexpr char kMagic[9] = "BUOYCK04";
 
 }  // namespace
 

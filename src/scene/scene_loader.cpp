@@ -46,11 +46,51 @@ bool inside(const Aabb& inner, const Aabb& outer, float tolerance) {
     return true;
 }
 
+// solver.density and solver.density_diffusion: a number (delta) or {"model", "delta"}.
+// Diffusion asks for the continuity density, which is then the default.
+void read_density(const JsonReader& r, SolverDef& s) {
+    DensityDiffusionDef& diffusion = s.density_diffusion;
+    if (r.has("density_diffusion")) {
+        if (r.child("density_diffusion").value().is_object()) {
+            const JsonReader d = r.child("density_diffusion");
+            d.expect_object({"model", "delta"});
+            const std::string model = d.string("model", "fourtakas2019");
+            if (model == "fourtakas2019")
+                diffusion.model = DensityDiffusionModel::Fourtakas2019;
+            else if (model == "molteni2009")
+                diffusion.model = DensityDiffusionModel::Molteni2009;
+            else
+                d.fail("model", "must be \"fourtakas2019\" or \"molteni2009\"");
+            diffusion.delta = float(d.number("delta", kDefaultDiffusionDelta));
+            if (!(diffusion.delta >= 0.0f && diffusion.delta <= 1.0f))
+                d.fail("delta", "must be between 0 and 1");
+        } else {
+            diffusion.delta = float(r.required_number("density_diffusion"));
+            if (!(diffusion.delta >= 0.0f && diffusion.delta <= 1.0f))
+                r.fail("density_diffusion", "must be between 0 and 1 (delta), or an object");
+        }
+    }
+    const std::string density = r.string("density", diffusion.on() ? "continuity" : "summation");
+    if (density == "summation")
+        s.density = DensityMethod::Summation;
+    else if (density == "continuity")
+        s.density = DensityMethod::Continuity;
+    else
+        r.fail("density", "must be \"summation\" or \"continuity\"");
+    if (s.is_dfsph() && (s.carries_density() || diffusion.on()))
+        r.fail(r.has("density") ? "density" : "density_diffusion",
+               "the continuity density and its diffusion are WCSPH's; DFSPH sums density");
+    if (diffusion.on() && !s.carries_density())
+        r.fail("density_diffusion",
+               "diffuses the continuity density: set solver.density to \"continuity\" (or "
+               "leave it out)");
+}
+
 SolverDef read_solver(const JsonReader& r) {
     r.expect_object({"method", "particle_spacing", "support_factor", "rest_density", "gravity",
                      "kernel", "viscosity", "artificial_viscosity", "surface_tension",
                      "surface_threshold", "speed_of_sound", "equation_of_state", "time_step",
-                     "dfsph"});
+                     "density", "density_diffusion", "dfsph"});
     SolverDef s;
     s.method = r.string("method", s.method);
     if (s.method != "wcsph" && s.method != "dfsph")
@@ -128,6 +168,7 @@ SolverDef read_solver(const JsonReader& r) {
             positive(e, "stiffness", *s.stiffness);
         }
     }
+    read_density(r, s);
     if (r.has("time_step")) {
         const JsonReader t = r.child("time_step");
         t.expect_object({"mode", "cfl", "max", "fixed"});
@@ -592,6 +633,12 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         w.output.checkpoint = o.boolean("checkpoint", w.output.checkpoint);
         w.output.loads = o.boolean("loads", w.output.loads);
     }
+    if (w.solver.carries_density() && w.coupling.method == CouplingMethod::Impulse &&
+        !w.bodies.empty())
+        top.child("solver").fail("density",
+                                 "\"continuity\" works with coupling.method \"pressure\": "
+                                 "impulse coupling shares the bodies' density into the summed "
+                                 "density");
     if (w.fluid.empty() && w.emitters.empty() && w.bodies.empty())
         top.fail("fluid",
                  "the scene has neither fluid nor bodies: give a \"fluid\" block, an "

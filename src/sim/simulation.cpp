@@ -99,6 +99,13 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     params_.tait_b = sd.rest_density * c2 / sd.tait_gamma;
     params_.stiffness = sd.stiffness.value_or(c2);
     params_.no_slip = def.container.slip == Slip::NoSlip;
+    params_.continuity = sd.carries_density() && !sd.is_dfsph();
+    if (params_.continuity && sd.density_diffusion.on()) {
+        params_.diffusion = sd.density_diffusion.delta * 0.5f * h * params_.speed_of_sound;
+        const float dp_drho = sd.eos == EquationOfState::Tait ? c2 : params_.stiffness;
+        if (sd.density_diffusion.model == DensityDiffusionModel::Fourtakas2019)
+            params_.diffusion_hydrostatic = sd.rest_density / dp_drho;
+    }
     dfsph_.alpha_cap = kAlphaCapFactor * lattice_alpha(params_);
     dfsph_.pressure_walls = def.solver.dfsph.pressure_walls;
     dfsph_.walls.alpha_cap = dfsph_.alpha_cap;
@@ -165,6 +172,11 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
         a->reserve(capacity);
     scratch_.id.reserve(capacity);
     if (params_.surface_tension > 0.0f) scratch_.spare.reserve(capacity);
+    if (params_.continuity) {
+        carried_density_.reserve(capacity);
+        scratch_.density.reserve(capacity);
+        scratch_.density_rate.reserve(capacity);
+    }
     for (size_t i = 0; i < def.emitters.size(); ++i) {
         emitters_.emplace_back(def.emitters[i], s, def.obstacles);
         const Emitter& e = emitters_.back();
@@ -245,6 +257,11 @@ NeighbourSets Simulation::neighbour_sets() const {
     sets.scratch_size = std::min({scratch_.x.size(), scratch_.y.size(), scratch_.z.size(),
                                   scratch_.vx.size(), scratch_.vy.size(), scratch_.vz.size()});
     sets.visit_log = &visit_log_;
+    // The continuity density's rate, once there is a carried density to diffuse.
+    if (params_.continuity && carried_density_.size() == fluid_.size() && fluid_.size() > 0) {
+        scratch_.density_rate.resize(fluid_.size());
+        sets.continuity = {carried_density_.data(), scratch_.density_rate.data()};
+    }
     return sets;
 }
 
@@ -271,6 +288,10 @@ void Simulation::sort_fluid() {
         std::swap(fluid_.id, scratch_.id);
     }
     fluid_.resize(order.size());  // the derived arrays (a, rho, p) are recomputed
+    if (!carried_density_.empty()) {
+        gather(order, gather_pair(carried_density_, scratch_.density));
+        std::swap(carried_density_, scratch_.density);
+    }
     if (def_.solver.is_dfsph()) {
         // The solvers' kappa travel with their particles (warm start); alpha is recomputed.
         dfsph_.resize(plan_.keys.size());
@@ -316,6 +337,8 @@ void Simulation::update_density_and_pressure() {
         });
         if (shared)
             timed(t.pressure, [&] { compute_pressure(params_, fluid_.density, fluid_.pressure); });
+        if (params_.continuity)
+            d = timed(t.pressure, [&] { return use_carried_density(sets.continuity); });
     }
     stats_.last_density = d;
     ++stats_.density_evaluations;
@@ -323,6 +346,27 @@ void Simulation::update_density_and_pressure() {
     stats_.sum_mean_density_error += d.mean_density_error;
     stats_.max_density_error = std::max(stats_.max_density_error, d.max_density_error);
     fresh_ = true;
+}
+
+// The continuity density in place of the one just summed, advanced over the last step by the
+// rate the pass gave (ContinuityRate: the positions and velocities after that step), and its
+// pressures. The first time (and for a fluid that lost or gained particles without a step,
+// which the nozzles and the re-sort keep from happening) it starts from the summed density,
+// raised to rho0: a particle at the free surface lacks the neighbours it does not have, and
+// carried, that deficit would have to be compressed away before it felt any pressure.
+DensityStats Simulation::use_carried_density(const ContinuityRate& continuity) {
+    const size_t n = fluid_.size();
+    if (carried_density_.size() != n) {
+        carried_density_.resize(n);
+        for (size_t i = 0; i < n; ++i)
+            carried_density_[i] = std::max(params_.rest_density, fluid_.density[i]);
+    } else if (continuity.on() && density_step_ > 0.0f) {
+        advance_density(density_step_, continuity.rate, carried_density_);
+    }
+    density_step_ = 0.0f;
+    std::copy(carried_density_.begin(), carried_density_.end(), fluid_.density.begin());
+    compute_pressure(params_, fluid_.density, fluid_.pressure);
+    return density_stats(params_, fluid_);
 }
 
 // Impulse coupling: the bodies' share of the density next to them (body_density_share.hpp).
@@ -406,6 +450,7 @@ void Simulation::step_wcsph(double dt_limit) {
     // Checked before anything can leave the domain: diverging particles must not simply be
     // counted as lost.
     throw_if_diverged(timed(t.integrate, [&] { return integrate(dt, fluid_); }));
+    if (params_.continuity) density_step_ = dt;  // the next refresh advances the density
     finish_step(dt);
 }
 
@@ -476,6 +521,9 @@ void Simulation::finish_step(float dt) {
         add_container_impulse(dt);
         for (auto& e : emitters_) e.emit(time_, dt, fluid_);
         if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0
+        // New particles come in at rest density: a jet's particle, with no neighbours, is at
+        // zero pressure.
+        if (params_.continuity) carried_density_.resize(fluid_.size(), params_.rest_density);
     });
     timed(t.coupling, [&] { bodies_->advance(time_, dt, fluid_, params_.spacing); });
     time_ += dt;

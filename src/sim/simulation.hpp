@@ -173,6 +173,7 @@ class Simulation {
     void update_density_and_pressure();
     void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
+    DensityStats use_carried_density(const ContinuityRate& continuity);
 
     WorldDef def_;
     ExecutionOptions options_;
@@ -186,9 +187,17 @@ class Simulation {
         std::vector<float> x, y, z, vx, vy, vz;
         std::vector<uint32_t> id;
         std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only
-        std::vector<float> spare;  // with surface tension: the force sums' 7th array
+        std::vector<float> spare;    // with surface tension: the force sums' 7th array
+        std::vector<float> density;  // continuity density only
+        // Continuity density: its rate, from the density pass (lent through neighbour_sets()).
+        std::vector<float> density_rate;
     } scratch_;
-    DfsphState dfsph_;  // DFSPH only
+    // The continuity density (solver.density "continuity"), in the fluid's order: the state
+    // that fluid_.density is set to after each refresh (which sums the walls' and bodies'
+    // densities, and the fluid's in passing). Empty with summation density.
+    std::vector<float> carried_density_;
+    float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
+    DfsphState dfsph_;           // DFSPH only
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;

@@ -17,6 +17,7 @@ std::string Simulation::save_state() const {
     out.array(fluid_.id), out.value(fluid_.next_id);
     out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
     out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
+    out.array(carried_density_);  // empty with summation density
     out.value(uint64_t(emitters_.size()));
     for (const Emitter& e : emitters_) e.save(out);
     bodies_->save(out);
@@ -46,6 +47,10 @@ void Simulation::restore_state(const std::string& bytes) {
             throw std::runtime_error("the walls' arrays differ in length");
         dfsph_.walls.resize(dfsph_.walls.kappa_density.size());
     }
+    in.array(carried_density_);
+    if (carried_density_.size() != (params_.continuity ? n : 0))
+        throw std::runtime_error("the carried density differs from the fluid's in length");
+    density_step_ = 0.0f;  // saved after a refresh: the density is the positions' own
     if (in.value<uint64_t>() != emitters_.size())
         throw std::runtime_error("another number of nozzles");
     for (Emitter& e : emitters_) e.restore(in);

@@ -25,6 +25,13 @@ struct FluidParams {
     float tait_gamma = 7.0f;
     float stiffness = 0.0f;  // linear EOS k
     bool no_slip = false;
+    // Continuity density (sph/wcsph_stages.hpp): the force pass also gives d rho / dt.
+    bool continuity = false;
+    // Its diffusive term: delta h_s c0 (h_s = h / 2, the smoothing length), 0 for none, and
+    // rho0 / K (K = dp/drho at rest: c^2 for Tait, the stiffness for the linear EOS) for
+    // Fourtakas et al. 2019's hydrostatic part, rho0 g . x_ij / K (0 for Molteni 2009's term).
+    float diffusion = 0.0f;
+    float diffusion_hydrostatic = 0.0f;
     // How this world's neighbour sums run: the scalar loops or the SIMD path on one target
     // (the world's option, sph/simd/simd_mode.hpp).
     SimdChoice simd = SimdChoice::best();

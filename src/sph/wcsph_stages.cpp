@@ -16,8 +16,55 @@ namespace buoy {
 
 namespace {
 
+// d rho_i / dt of the continuity density (ContinuityRate in wcsph_stages.hpp gives the terms
+// and their sources).
 template <class Kernels>
-void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState& fluid) {
+float density_rate(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                   size_t i) {
+    const KernelConstants& k = params.kernel;
+    const float m = fluid.mass;
+    const float r2_min = 1e-12f * k.h2;  // coincident particles: no direction
+    const float* rho = sets.continuity.density;
+    const float two_diffusion = 2.0f * params.diffusion;
+    const glm::vec3 hydrostatic = params.diffusion_hydrostatic * params.gravity;
+    const float xi = fluid.x[i], yi = fluid.y[i], zi = fluid.z[i];
+    const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
+    const float rhoi = rho[i];
+    float rate = 0.0f;
+    for_each_neighbour(
+        sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(), xi, yi, zi,
+        k.h2, [&](uint32_t j, float dx, float dy, float dz, float r2) {
+            if (r2 < r2_min) return;
+            const float grad = Kernels::grad_over_r(k, std::sqrt(r2));
+            const float approach =
+                (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy + (vzi - fluid.vz[j]) * dz;
+            const float hydro = hydrostatic.x * dx + hydrostatic.y * dy + hydrostatic.z * dz;
+            rate += (m * approach + two_diffusion * (m / rho[j]) * (rhoi - rho[j] - hydro)) * grad;
+        });
+    auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells, const float* ux,
+                            const float* uy, const float* uz) {
+        for_each_neighbour(sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi, zi,
+                           k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                               if (r2 < r2_min) return;
+                               const float grad = Kernels::grad_over_r(k, std::sqrt(r2));
+                               const float approach = (vxi - (ux ? ux[b] : 0.0f)) * dx +
+                                                      (vyi - (uy ? uy[b] : 0.0f)) * dy +
+                                                      (vzi - (uz ? uz[b] : 0.0f)) * dz;
+                               rate += set.psi[b] * approach * grad;
+                           });
+    };
+    add_boundary(sets.boundary, sets.boundary_cells, nullptr, nullptr, nullptr);
+    if (sets.has_bodies()) {
+        const BodyBoundary& body = *sets.bodies;
+        add_boundary(body.particles, *sets.body_cells, body.vx.data(), body.vy.data(),
+                     body.vz.data());
+    }
+    return rate;
+}
+
+template <class Kernels>
+void sum_density(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid) {
+    const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
@@ -30,6 +77,7 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
     uint16_t* count_out = fluid.neighbours.data();
     const BoundaryParticles* body = sets.has_bodies() ? &sets.bodies->particles : nullptr;
     const float* body_psi = body ? body->psi.data() : nullptr;
+    const ContinuityRate& continuity = sets.continuity;
 
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -57,6 +105,7 @@ void sum_density(const NeighbourSets& sets, const KernelConstants& k, FluidState
         }
         rho[i] = fluid.mass * fluid_sum + boundary_sum;
         count_out[i] = uint16_t(std::min(count - 1, 65535));  // self is not a neighbour
+        if (continuity.on()) continuity.rate[i] = density_rate<Kernels>(sets, params, fluid, i);
     }
 }
 
@@ -66,7 +115,7 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
                              FluidState& fluid) {
     if (params.simd.scalar)
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-            sum_density<decltype(kernels)>(sets, params.kernel, fluid);
+            sum_density<decltype(kernels)>(sets, params, fluid);
         });
     else
         simd_sum_density(sets, params, fluid);
@@ -529,6 +578,14 @@ void add_accelerations(float dt, FluidState& fluid) {
     const long n = long(fluid.size());
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) vx[i] += dt * ax[i], vy[i] += dt * ay[i], vz[i] += dt * az[i];
+}
+
+void advance_density(float dt, const float* rate, std::vector<float>& density) {
+    float* __restrict rho = density.data();
+    const float* __restrict r = rate;
+    const long n = long(density.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) rho[i] += dt * r[i];
 }
 
 MotionStats advance_positions(float dt, FluidState& fluid) {

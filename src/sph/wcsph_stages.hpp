@@ -11,6 +11,28 @@
 
 namespace buoy {
 
+// The continuity density's rate, which the density pass gives along with the sums
+// (Simulation's refresh then advances the carried density by the last step with it):
+//   d rho_i/dt = sum_j m u_ij . grad W_ij + sum_b psi_b (u_i - u_b) . grad W_ib + D_i,
+// the continuity equation with the walls and bodies as particles of mass psi_b moving at u_b
+// (Monaghan 1992; Akinci et al. 2012's boundary masses), exactly the time derivative of the
+// summed density, and where params.diffusion > 0 the diffusive term
+//   D_i = 2 delta h_s c0 sum_j (m / rho_j) (rho_i - rho_j - rho0 g . x_ij / K) W'_ij / r_ij
+// of Molteni & Colagrossi 2009 (their psi_ij . grad W_ij is 2 (rho_i - rho_j) W' / r), with
+// Fourtakas et al. 2019's hydrostatic correction: they subtract the hydrostatic density
+// difference rho0 ((1 + rho0 g z_ij / B)^(1/gamma) - 1), here its first order, rho0 g . x_ij
+// / K with K = dp/drho at rest, which differs from it by about 1e-3 of itself over a kernel's
+// reach (0 for Molteni's term as published). Over fluid pairs only, as in both papers: the
+// walls' summed density has no hydrostatic profile of its own to diffuse towards.
+// The rate is taken at the step's end, from the positions and velocities after it, so that
+// the density and velocity updates form a symplectic Euler pair: from the step's start
+// (forward Euler for both) the acoustic modes grow every step, and a still tank blows up.
+struct ContinuityRate {
+    const float* density = nullptr;  // the carried rho_i, in the fluid's order
+    float* rate = nullptr;           // d rho_i / dt, out
+    bool on() const { return rate != nullptr; }
+};
+
 struct NeighbourSets {
     const GridGeometry& grid;
     const CellRanges& fluid_cells;
@@ -28,6 +50,9 @@ struct NeighbourSets {
     // Where the SIMD density pass records, and the force pass of the same step replays, which
     // fluid pairs' candidate vectors hold pairs (pair_visit_log.hpp); none where null.
     PairVisitLog* visit_log = nullptr;
+    // With the continuity density the density passes also give its rate (ContinuityRate);
+    // they need the walls and, where there are bodies, the bodies' particles in the pass.
+    ContinuityRate continuity{};
 
     bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }
 };
@@ -139,6 +164,9 @@ MotionStats motion_stats_of(const MotionTally* tallies, size_t blocks);
 // Symplectic Euler: v += dt a, then x += dt v. Returns the new velocities' maximum and
 // whether every new position and velocity is finite (max_acceleration is left 0).
 MotionStats integrate(float dt, FluidState& fluid);
+
+// rho += dt rate, for the continuity density (its rate from the density pass).
+void advance_density(float dt, const float* rate, std::vector<float>& density);
 
 // Its two halves, for solvers that correct the velocities in between (DFSPH): v += dt a, and
 // x += dt v with the same report as integrate.

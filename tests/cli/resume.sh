@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # --resume continues a run from its checkpoint: the frames, probes and body rows of a run
 # stopped at 0.1 s and resumed to 0.2 s are bit for bit those of one run to 0.2 s (WCSPH with a
-# nozzle and an obstacle; DFSPH with two bodies; two bodies in a shaken tank); a run stopped by Ctrl-C resumes to its end;
+# nozzle and an obstacle; DFSPH with two bodies; two bodies in a shaken tank; the diffused
+# continuity density with a nozzle and with bodies); a run stopped by Ctrl-C resumes to its end;
 # a checkpoint of another scene, none, a damaged one or a run already at its end are refused
 # with exit 2 and a message naming the file.
 set -u
@@ -34,6 +35,11 @@ sed 's/"max": \[0.4, 0.4, 0.3\]}/"max": [0.4, 0.4, 0.3], "motion": {"amplitude":
     tests/scenes/small_bodies.json > "$dir/shaken_bodies.json"
 grep -q '"motion"' "$dir/shaken_bodies.json" || fail "the shaken scene was not made"
 same_run "$dir/shaken_bodies.json" shaken
+# The diffused continuity density is carried in the checkpoint (with a nozzle, and bodies).
+sed 's/"solver": {/"solver": {"density_diffusion": 0.1, /' tests/scenes/small_dam.json > "$dir/diffused_dam.json"
+same_run "$dir/diffused_dam.json" diffused
+sed 's/"solver": {/"solver": {"density_diffusion": 0.1, /' tests/scenes/small_bodies.json > "$dir/diffused_bodies.json"
+same_run "$dir/diffused_bodies.json" diffused_bodies
 
 # Ctrl-C, then --resume to the end: the run completes and ParaView's files stay consistent.
 "$buoy" run tests/scenes/small_dam.json --duration 60 --out "$dir/int" --quiet &

@@ -92,13 +92,21 @@ HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::
 
 // The fluid pairs of the x-column [begin, end), each once (Newton's third law: W_ij = W_ji):
 // sum[i] += W_ij and count[i] += 1 for both particles of every pair within h.
+// With Continuity (sets.continuity) also the fluid pairs' terms of the continuity density's
+// rate, into sets.continuity.rate: its velocity term is the same for i and j, its diffusive
+// term opposite but for the volumes m / rho_j and m / rho_i.
 // With `log`, the column's candidate vectors are recorded there (PairVisitLog).
-template <class Kernels>
+template <class Kernels, bool Continuity>
 void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, float* sum, float* count, size_t begin,
                          size_t end, OwnedRange owned, PairVisitLog::Column* log) {
     const KernelConstants& kc = params.kernel;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
+    const float* carried = sets.continuity.density;
+    float* rate = sets.continuity.rate;
+    const float m = fluid.mass;
+    const glm::vec3 hydrostatic = params.diffusion_hydrostatic * params.gravity;
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
         constexpr int G = decltype(size)::value;
         with_lanes_for(fluid.size(), [&](auto d) {
@@ -108,17 +116,63 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
             V acc[G];
             size_t found[G];
             for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
+            // The rate's sums and constants (unused without Continuity).
+            V rate_acc[G], vxi[G], vyi[G], vzi[G], rhoi[G], volume_i[G];
+            const V vm = hn::Set(d, m), r2_min = hn::Set(d, 1e-12f * kc.h2);
+            const V two_diffusion = hn::Set(d, 2.0f * params.diffusion);
+            const V hydro_x = hn::Set(d, hydrostatic.x), hydro_y = hn::Set(d, hydrostatic.y);
+            const V hydro_z = hn::Set(d, hydrostatic.z);
+            if constexpr (Continuity)
+                for (int q = 0; q < G; ++q) {
+                    const size_t i = i0 + size_t(q);
+                    rate_acc[q] = hn::Zero(d);
+                    vxi[q] = hn::Set(d, vx[i]), vyi[q] = hn::Set(d, vy[i]);
+                    vzi[q] = hn::Set(d, vz[i]);
+                    rhoi[q] = hn::Set(d, carried[i]), volume_i[q] = hn::Set(d, m / carried[i]);
+                }
             for_each_forward_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found, sum,
                                                           count, j, owned);
+                        if constexpr (Continuity) {
+                            const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
+                            const V vzj = hn::LoadU(d, vz + j), rhoj = hn::LoadU(d, carried + j);
+                            const V volume_j = hn::Mul(vm, reciprocal(d, rhoj));
+                            V rate_j = hn::Zero(d);
+                            M any = hn::FirstN(d, 0);
+                            for (int q = 0; q < G; ++q) {
+                                const M pair = hn::And(near[q], hn::Ge(r2[q], r2_min));
+                                any = hn::Or(any, pair);
+                                const V safe_r2 = hn::Max(r2[q], r2_min);
+                                const V inv_r = reciprocal_sqrt(d, safe_r2);
+                                const V g = hn::IfThenElseZero(
+                                    pair, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r));
+                                const V approach =
+                                    hn::MulAdd(hn::Sub(vxi[q], vxj), dx[q],
+                                               hn::MulAdd(hn::Sub(vyi[q], vyj), dy[q],
+                                                          hn::Mul(hn::Sub(vzi[q], vzj), dz[q])));
+                                const V velocity = hn::Mul(vm, approach);
+                                const V hydro =
+                                    hn::MulAdd(hydro_x, dx[q],
+                                               hn::MulAdd(hydro_y, dy[q], hn::Mul(hydro_z, dz[q])));
+                                const V diffusion =
+                                    hn::Mul(two_diffusion, hn::Sub(hn::Sub(rhoi[q], rhoj), hydro));
+                                rate_acc[q] = hn::MulAdd(
+                                    g, hn::MulAdd(diffusion, volume_j, velocity), rate_acc[q]);
+                                rate_j = hn::MulAdd(
+                                    g, hn::NegMulAdd(diffusion, volume_i[q], velocity), rate_j);
+                            }
+                            add_to_lanes(d, any, rate_j, rate, j, owned);
+                        }
                     },
                 log);
             for (int q = 0; q < G; ++q) {
                 sum[i0 + q] += hn::GetLane(hn::SumOfLanes(d, acc[q]));
                 count[i0 + q] += float(found[q]);
+                if constexpr (Continuity)
+                    rate[i0 + q] += hn::GetLane(hn::SumOfLanes(d, rate_acc[q]));
             }
         });
     });
@@ -128,8 +182,13 @@ void PairDensityColumn(const NeighbourSets& sets, const FluidParams& params,
                        const FluidState& fluid, float* sum, float* count, size_t begin, size_t end,
                        OwnedRange owned, PairVisitLog::Column* log) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        pair_density_column<decltype(kernels)>(sets, params, fluid, sum, count, begin, end, owned,
+        using Kernels = decltype(kernels);
+        if (sets.continuity.on())
+            pair_density_column<Kernels, true>(sets, params, fluid, sum, count, begin, end, owned,
                                                log);
+        else
+            pair_density_column<Kernels, false>(sets, params, fluid, sum, count, begin, end, owned,
+                                                log);
     });
 }
 
@@ -228,14 +287,17 @@ void DensityBlock(const NeighbourSets& sets, const FluidParams& params, FluidSta
 // their fluid neighbours, each fluid-boundary pair once for both: the boundary particle's
 // density (as sum_boundary_density in wcsph_stages.cpp), and the fluid's share of it,
 // wall_sum_j += psi_b W_bj
-// and count_j += 1.
+// and count_j += 1. With `wall_rate`, also the boundary's terms of the continuity density's
+// rate, wall_rate_j += psi_b (u_j - u_b) . grad W_jb, u_b from (ux, uy, uz) (null: at rest).
 template <class Kernels>
 void boundary_density_column(const NeighbourSets& sets, const FluidParams& params,
                              const FluidState& fluid, BoundaryParticles& walls,
                              const float* wall_share, float* wall_sum, float* count, size_t begin,
-                             size_t end, OwnedRange owned) {
+                             size_t end, OwnedRange owned, const float* ux, const float* uy,
+                             const float* uz, float* wall_rate) {
     const KernelConstants& kc = params.kernel;
     const float *tx = walls.x.data(), *ty = walls.y.data(), *tz = walls.z.data();
+    const float *vx = fluid.vx.data(), *vy = fluid.vy.data(), *vz = fluid.vz.data();
     for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
         constexpr int G = decltype(size)::value;
         float fluid_sum[G] = {};
@@ -244,16 +306,42 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
             using V = hn::Vec<decltype(d)>;
             using M = hn::Mask<decltype(d)>;
             const KernelVectors<decltype(d)> k(d, kc);
-            V acc[G], psi[G];
-            for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), psi[q] = hn::Set(d, walls.psi[b + q]);
+            V acc[G], psi[G], ubx[G], uby[G], ubz[G];
+            for (int q = 0; q < G; ++q) {
+                const size_t w = b + size_t(q);
+                acc[q] = hn::Zero(d), psi[q] = hn::Set(d, walls.psi[w]);
+                ubx[q] = hn::Set(d, ux ? ux[w] : 0.0f), uby[q] = hn::Set(d, uy ? uy[w] : 0.0f);
+                ubz[q] = hn::Set(d, uz ? uz[w] : 0.0f);
+            }
+            const V r2_min = hn::Set(d, 1e-12f * kc.h2);
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
-                    BUOY_LAMBDA_INLINE {
-                        add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
-                                                          wall_sum, count, j, owned);
-                    });
+                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz,
+                    const V* r2) BUOY_LAMBDA_INLINE {
+                    add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached, wall_sum,
+                                                      count, j, owned);
+                    if (!wall_rate) return;
+                    // (dx, dy, dz) = x_b - x_j: psi_b W'/r (u_j - u_b) . (x_j - x_b)
+                    const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
+                    const V vzj = hn::LoadU(d, vz + j);
+                    V rate_j = hn::Zero(d);
+                    M any = hn::FirstN(d, 0);
+                    for (int q = 0; q < G; ++q) {
+                        const M pair = hn::And(near[q], hn::Ge(r2[q], r2_min));
+                        any = hn::Or(any, pair);
+                        const V safe_r2 = hn::Max(r2[q], r2_min);
+                        const V inv_r = reciprocal_sqrt(d, safe_r2);
+                        const V w = hn::IfThenElseZero(
+                            pair, hn::Mul(psi[q],
+                                          Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+                        const V u = hn::MulAdd(hn::Sub(vxj, ubx[q]), dx[q],
+                                               hn::MulAdd(hn::Sub(vyj, uby[q]), dy[q],
+                                                          hn::Mul(hn::Sub(vzj, ubz[q]), dz[q])));
+                        rate_j = hn::NegMulAdd(w, u, rate_j);
+                    }
+                    add_to_lanes(d, any, rate_j, wall_rate, j, owned);
+                });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
         finish_boundary_density<Kernels, G>(sets, params, fluid, walls, wall_share, b, fluid_sum,
@@ -264,10 +352,11 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
 void BoundaryDensityColumn(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, BoundaryParticles& walls,
                            const float* wall_share, float* wall_sum, float* count, size_t begin,
-                           size_t end, OwnedRange owned) {
+                           size_t end, OwnedRange owned, const float* ux, const float* uy,
+                           const float* uz, float* wall_rate) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
         boundary_density_column<decltype(kernels)>(sets, params, fluid, walls, wall_share, wall_sum,
-                                                   count, begin, end, owned);
+                                                   count, begin, end, owned, ux, uy, uz, wall_rate);
     });
 }
 
@@ -291,14 +380,23 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                       BoundaryParticles* walls, const float* wall_share, BoundaryParticles* bodies,
                       bool pressures, DensityStats* stats) {
     const size_t n = fluid.size();
-    const Scratch scratch(sets, n, walls ? 3 : 1);
+    // The continuity density's rate: the fluid pairs' terms into it, the walls' and bodies'
+    // into an array of their own (as their densities' shares), added at the end.
+    const ContinuityRate& continuity = sets.continuity;
+    const bool bodies_done = walls && bodies && sets.has_bodies();
+    if (continuity.on() && !(walls && (bodies_done || !sets.has_bodies())))
+        throw std::logic_error(
+            "simd_sum_density: the continuity density's rate needs the walls and bodies in the "
+            "pass");
+    const Scratch scratch(sets, n, continuity.on() ? 4 : walls ? 3 : 1);
     float* pair_sum = fluid.density.data();
     float* pair_count = scratch[0];
     // The walls and bodies sum into arrays of their own, so that their pass runs beside the
     // fluid pairs' (the counts are whole numbers: their sum is exact in any order).
     float* wall_sum = walls ? scratch[1] : nullptr;
     float* wall_count = walls ? scratch[2] : nullptr;
-    fill_zero({pair_sum, pair_count, wall_sum, wall_count}, n);
+    float* wall_rate = continuity.on() ? scratch[3] : nullptr;
+    fill_zero({pair_sum, pair_count, wall_sum, wall_count, continuity.rate, wall_rate}, n);
     // The force pass of the same step replays the fluid pairs' walk from the log.
     PairVisitLog* log = sets.visit_log;
     if (log) {
@@ -317,9 +415,11 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     auto boundary_pass = [&](const CellRanges& cells, BoundaryParticles& particles,
                              const float* own_share, bool follows) {
         BoundaryParticles* set = &particles;
+        // The bodies' particles move with their bodies' surfaces; the walls are at rest.
+        const BodyBoundary* moving = set == walls ? nullptr : sets.bodies;
         return column_pass(
             cells, 3,
-            [&, set, own_share](size_t begin, size_t end, long c) {
+            [&, set, own_share, moving](size_t begin, size_t end, long c) {
                 // The fluid columns beside it: where its shares go, and no other column's.
                 const OwnedRange fluid_near =
                     owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
@@ -329,7 +429,9 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
                 } else {
                     BUOY_DISPATCH(BoundaryDensityColumn, params.simd)
                     (sets, params, fluid, *set, own_share, wall_sum, wall_count, begin, end,
-                     fluid_near);
+                     fluid_near, moving ? moving->vx.data() : nullptr,
+                     moving ? moving->vy.data() : nullptr, moving ? moving->vz.data() : nullptr,
+                     wall_rate);
                 }
                 if (pressures)
                     pressures_from_densities(params, set->density.data(), set->pressure.data(),
@@ -340,7 +442,6 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
     // The bodies' particles (their walls' share is summed: they move) add into the walls'
     // sums after the walls, so that each fluid particle adds its shares in an order fixed by
     // the grid.
-    const bool bodies_done = walls && bodies && sets.has_bodies();
     if (bodies_done)
         for_each_column_of_passes(sets.grid, fluid_pairs,
                                   boundary_pass(sets.boundary_cells, *walls, wall_share, false),
@@ -367,6 +468,8 @@ void simd_sum_density(const NeighbourSets& sets, const FluidParams& params, Flui
         if (pressures)
             pressures_from_densities(params, fluid.density.data(), fluid.pressure.data(), begin,
                                      end);
+        if (wall_rate)
+            for (size_t p = begin; p < end; ++p) continuity.rate[p] += wall_rate[p];
         if (tally) tally[begin / kSimdBlock] = tally_density(params, fluid, begin, end);
     });
     if (stats) *stats = density_stats_of(tally, tallies.size(), n);
