@@ -134,7 +134,7 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
 // The continuity density with Fourtakas et al. 2019's diffusion holds the same balance, to the
 // same tolerances but one (Molteni & Colagrossi's term as published does not: its bottom
 // pressure reads 9 % low, docs/scene-format.md). The known gap: the face across the surface
-// reads 17 % high, not within 15 %. The top layers carry pressure here (their density is
+// reads 18 % high, not within 15 %. The top layers carry pressure here (their density is
 // carried, not summed short of the neighbours they lack), and the symmetric pressure term's
 // p_i sum_j V_j grad W_ij, which does not vanish at the surface, holds them up with a smaller
 // pressure gradient than rho0 g (docs/validation.md). The band below fails if it grows.

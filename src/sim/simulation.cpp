@@ -353,7 +353,11 @@ void Simulation::update_density_and_pressure() {
 // pressures. The first time (and for a fluid that lost or gained particles without a step,
 // which the nozzles and the re-sort keep from happening) it starts from the summed density,
 // raised to rho0: a particle at the free surface lacks the neighbours it does not have, and
-// carried, that deficit would have to be compressed away before it felt any pressure.
+// carried, that deficit would have to be compressed away before it felt any pressure. For the
+// same reason the carried density never falls below rho0 (where the clamped equation of state
+// gives zero pressure anyway): a splash's spreading particles would otherwise carry on
+// thinning, come back as voids that must be squeezed shut before they push, and their volumes
+// m / rho would grow without bound in the diffusive term (a dam break blew up at its impact).
 DensityStats Simulation::use_carried_density(const ContinuityRate& continuity) {
     const size_t n = fluid_.size();
     if (carried_density_.size() != n) {
@@ -361,7 +365,7 @@ DensityStats Simulation::use_carried_density(const ContinuityRate& continuity) {
         for (size_t i = 0; i < n; ++i)
             carried_density_[i] = std::max(params_.rest_density, fluid_.density[i]);
     } else if (continuity.on() && density_step_ > 0.0f) {
-        advance_density(density_step_, continuity.rate, carried_density_);
+        advance_density(density_step_, continuity.rate, params_.rest_density, carried_density_);
     }
     density_step_ = 0.0f;
     std::copy(carried_density_.begin(), carried_density_.end(), fluid_.density.begin());

@@ -580,12 +580,12 @@ void add_accelerations(float dt, FluidState& fluid) {
     for (long i = 0; i < n; ++i) vx[i] += dt * ax[i], vy[i] += dt * ay[i], vz[i] += dt * az[i];
 }
 
-void advance_density(float dt, const float* rate, std::vector<float>& density) {
+void advance_density(float dt, const float* rate, float floor, std::vector<float>& density) {
     float* __restrict rho = density.data();
     const float* __restrict r = rate;
     const long n = long(density.size());
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) rho[i] += dt * r[i];
+    for (long i = 0; i < n; ++i) rho[i] = std::max(floor, rho[i] + dt * r[i]);
 }
 
 MotionStats advance_positions(float dt, FluidState& fluid) {

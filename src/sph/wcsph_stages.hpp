@@ -165,8 +165,9 @@ MotionStats motion_stats_of(const MotionTally* tallies, size_t blocks);
 // whether every new position and velocity is finite (max_acceleration is left 0).
 MotionStats integrate(float dt, FluidState& fluid);
 
-// rho += dt rate, for the continuity density (its rate from the density pass).
-void advance_density(float dt, const float* rate, std::vector<float>& density);
+// rho = max(floor, rho + dt rate), for the continuity density (its rate from the density
+// pass; the floor is rho0, below).
+void advance_density(float dt, const float* rate, float floor, std::vector<float>& density);
 
 // Its two halves, for solvers that correct the velocities in between (DFSPH): v += dt a, and
 // x += dt v with the same report as integrate.
