@@ -73,7 +73,7 @@ set_tests_properties(layers.links layers.links_self_test PROPERTIES LABELS layer
 
 # Physics validation against experiment and textbook values: Release only (minutes under ASan).
 if(NOT BUOY_INSTRUMENTED)
-  add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp
+  add_executable(buoy_validation_tests hydrostatic_test.cpp dam_break_test.cpp buchner_test.cpp
                  surface_tension_test.cpp archimedes_test.cpp dfsph_test.cpp
                  sloshing_test.cpp loads_bodies_test.cpp drop_oscillation_test.cpp)
   target_link_libraries(buoy_validation_tests PRIVATE Buoy::io GTest::gtest_main)

@@ -1,0 +1,137 @@
+// Dam break onto a wall against Buchner 2002's pressure sensors (tests/data/
+// buchner_2002_pressure.csv), at the default settings: scenes/buchner_2002.json, quasi-2D,
+// H/40. Issue 32's criteria for the first impact are not met: the measured figures are held
+// within bands (known gaps: docs/validation.md), so that a change for the worse fails and
+// one for the better shows.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "validation_support.hpp"
+
+namespace buoy {
+namespace {
+
+constexpr double kH = 0.6, kG = 9.81;
+const double kTimeScale = std::sqrt(kG / kH);    // t sqrt(g / H)
+const double kPressureScale = 1000.0 * kG * kH;  // rho g H
+
+using Series = std::vector<std::pair<double, double>>;  // (t sqrt(g/H), p / (rho g H))
+
+std::map<std::string, Series> experiment() {
+    std::ifstream in(BUOY_SOURCE_DIR "/tests/data/buchner_2002_pressure.csv");
+    std::map<std::string, Series> data;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || line.rfind("sensor", 0) == 0) continue;
+        std::istringstream row(line);
+        std::string sensor, t, p;
+        std::getline(row, sensor, ','), std::getline(row, t, ','), std::getline(row, p, ',');
+        data[sensor].push_back({std::stod(t), std::stod(p)});
+    }
+    return data;
+}
+
+// The run's two sensors after every step, in the experiment's units.
+struct Run {
+    Series p1, p2;
+};
+
+const Run& run() {
+    static const Run result = [] {
+        WorldDef def = load_scene(BUOY_SOURCE_DIR "/scenes/buchner_2002.json");
+        def.probes.resize(2);  // P1 and P2, read after every step; the others are not needed
+        Simulation world(def, testing::test_options());
+        Run r;
+        while (world.time() < 7.3 / kTimeScale) {
+            world.step();
+            const std::vector<double> v = world.probe_values();  // P1, P2, ...
+            const double t = world.time() * kTimeScale;
+            r.p1.push_back({t, v[0] / kPressureScale});
+            r.p2.push_back({t, v[1] / kPressureScale});
+        }
+        return r;
+    }();
+    return result;
+}
+
+// The mean of the series over [t - w, t + w].
+double mean_around(const Series& s, double t, double w = 0.05) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& [u, p] : s)
+        if (std::abs(u - t) <= w) sum += p, ++n;
+    return n ? sum / n : 0.0;
+}
+
+double rms_error(const Series& run, const Series& measured) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& [t, p] : measured)
+        if (t >= 2.0 && t <= 7.3) {
+            const double e = mean_around(run, t) - p;
+            sum += e * e, ++n;
+        }
+    return std::sqrt(sum / n);
+}
+
+// The largest value before t = 3.3 (the first impact) and when, of the run's means.
+std::pair<double, double> first_peak(const Series& s, bool of_means) {
+    std::pair<double, double> best{-1e30, 0.0};
+    for (const auto& [t, p] : s)
+        if (t < 3.3) {
+            const double v = of_means ? mean_around(s, t) : p;
+            if (v > best.first) best = {v, t};
+        }
+    return best;
+}
+
+TEST(Buchner, WallPressuresAgainstTheExperiment) {
+    const auto data = experiment();
+    ASSERT_EQ(data.at("P1").size(), 98u);
+    ASSERT_EQ(data.at("P2").size(), 47u);
+    const auto [peak, when] = first_peak(run().p1, true);
+    const auto [measured, measured_when] = first_peak(data.at("P1"), false);
+    const double late_ms = (when - measured_when) / kTimeScale * 1000.0;
+    std::printf(
+        "buchner: P1 first peak %.3f rho g H at t sqrt(g/H) = %.2f; experiment %.3f at "
+        "%.2f (%+.1f %%, %+.0f ms)\n",
+        peak, when, measured, measured_when, 100.0 * (peak / measured - 1.0), late_ms);
+    // Known gaps: the issue asks for the peak within 25 % and 20 ms. At 56f0e16 on AVX-512
+    // this run gives -28.6 % and 118 ms late. The impact is a broad, noisy hump in the summed
+    // density's pressure: on the other SIMD paths, whose sums add in other orders, the peak
+    // is 0.267 (hwy_scalar), 0.443 (sse4) and 0.639 (avx2), 57 to 125 ms late. Its size is
+    // not a figure a test can hold at this resolution; its lateness is.
+    EXPECT_GT(late_ms, -20.0);
+    EXPECT_LT(late_ms, 150.0);
+
+    // The histories (in the same test as the first impact: ctest runs each test in a process
+    // of its own, which would run the scene again).
+    const double p1 = rms_error(run().p1, data.at("P1"));
+    const double p2 = rms_error(run().p2, data.at("P2"));
+    double plateau = 0.0;
+    int n = 0;
+    for (const auto& [t, p] : run().p1)
+        if (t >= 3.3 && t <= 5.0) plateau += p, ++n;
+    plateau /= n;
+    std::printf(
+        "buchner: RMS error over t sqrt(g/H) in [2, 7.3]: P1 %.3f, P2 %.3f rho g H; P1's "
+        "plateau (3.3-5) %.3f (experiment 0.542)\n",
+        p1, p2, plateau);
+    // Known gaps (docs/validation.md): summed density holds the wall's pressure after the
+    // impact at a fifth to a quarter of the experiment's. At 56f0e16: P1 0.380 (0.417 avx2,
+    // 0.410 sse4, 0.423 hwy_scalar), P2 0.107, plateau 0.139 (0.098, 0.153, 0.110).
+    EXPECT_LT(p1, 0.5);
+    EXPECT_LT(p2, 0.2);
+    EXPECT_GT(plateau, 0.05);
+}
+
+}  // namespace
+}  // namespace buoy
