@@ -118,7 +118,7 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
             for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
             // The rate's sums and constants (unused without Continuity).
             V rate_acc[G], vxi[G], vyi[G], vzi[G], rhoi[G], volume_i[G];
-            const V vm = hn::Set(d, m), r2_min = hn::Set(d, 1e-12f * kc.h2);
+            const V vm = hn::Set(d, m);
             const V two_diffusion = hn::Set(d, 2.0f * params.diffusion);
             const V hydro_x = hn::Set(d, hydrostatic.x), hydro_y = hn::Set(d, hydrostatic.y);
             const V hydro_z = hn::Set(d, hydrostatic.z);
@@ -130,42 +130,40 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                     vzi[q] = hn::Set(d, vz[i]);
                     rhoi[q] = hn::Set(d, carried[i]), volume_i[q] = hn::Set(d, m / carried[i]);
                 }
+            // The rate's terms of one candidate vector's pairs (pair_visit: no coincident ones).
+            auto rate_terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+                                  const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
+                const V vzj = hn::LoadU(d, vz + j), rhoj = hn::LoadU(d, carried + j);
+                const V volume_j = hn::Mul(vm, reciprocal(d, rhoj));
+                V rate_j = hn::Zero(d);
+                M any = pair[0];
+                for (int q = 0; q < G; ++q) {
+                    if (q > 0) any = hn::Or(any, pair[q]);
+                    const V g =
+                        hn::IfThenElseZero(pair[q], Kernels::grad_over_r(k, r[q], inv_r[q]));
+                    const V approach = hn::MulAdd(hn::Sub(vxi[q], vxj), dx[q],
+                                                  hn::MulAdd(hn::Sub(vyi[q], vyj), dy[q],
+                                                             hn::Mul(hn::Sub(vzi[q], vzj), dz[q])));
+                    const V velocity = hn::Mul(vm, approach);
+                    const V hydro = hn::MulAdd(hydro_x, dx[q],
+                                               hn::MulAdd(hydro_y, dy[q], hn::Mul(hydro_z, dz[q])));
+                    const V diffusion =
+                        hn::Mul(two_diffusion, hn::Sub(hn::Sub(rhoi[q], rhoj), hydro));
+                    rate_acc[q] =
+                        hn::MulAdd(g, hn::MulAdd(diffusion, volume_j, velocity), rate_acc[q]);
+                    rate_j = hn::MulAdd(g, hn::NegMulAdd(diffusion, volume_i[q], velocity), rate_j);
+                }
+                add_to_lanes(d, any, rate_j, rate, j, owned);
+            };
+            auto rate_pairs = pair_visit<G>(d, 1e-12f * kc.h2, rate_terms);
             for_each_forward_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
                 [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found, sum,
                                                           count, j, owned);
-                        if constexpr (Continuity) {
-                            const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
-                            const V vzj = hn::LoadU(d, vz + j), rhoj = hn::LoadU(d, carried + j);
-                            const V volume_j = hn::Mul(vm, reciprocal(d, rhoj));
-                            V rate_j = hn::Zero(d);
-                            M any = hn::FirstN(d, 0);
-                            for (int q = 0; q < G; ++q) {
-                                const M pair = hn::And(near[q], hn::Ge(r2[q], r2_min));
-                                any = hn::Or(any, pair);
-                                const V safe_r2 = hn::Max(r2[q], r2_min);
-                                const V inv_r = reciprocal_sqrt(d, safe_r2);
-                                const V g = hn::IfThenElseZero(
-                                    pair, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r));
-                                const V approach =
-                                    hn::MulAdd(hn::Sub(vxi[q], vxj), dx[q],
-                                               hn::MulAdd(hn::Sub(vyi[q], vyj), dy[q],
-                                                          hn::Mul(hn::Sub(vzi[q], vzj), dz[q])));
-                                const V velocity = hn::Mul(vm, approach);
-                                const V hydro =
-                                    hn::MulAdd(hydro_x, dx[q],
-                                               hn::MulAdd(hydro_y, dy[q], hn::Mul(hydro_z, dz[q])));
-                                const V diffusion =
-                                    hn::Mul(two_diffusion, hn::Sub(hn::Sub(rhoi[q], rhoj), hydro));
-                                rate_acc[q] = hn::MulAdd(
-                                    g, hn::MulAdd(diffusion, volume_j, velocity), rate_acc[q]);
-                                rate_j = hn::MulAdd(
-                                    g, hn::NegMulAdd(diffusion, volume_i[q], velocity), rate_j);
-                            }
-                            add_to_lanes(d, any, rate_j, rate, j, owned);
-                        }
+                        if constexpr (Continuity) rate_pairs(j, near, dx, dy, dz, r2);
                     },
                 log);
             for (int q = 0; q < G; ++q) {
@@ -313,35 +311,35 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
                 ubx[q] = hn::Set(d, ux ? ux[w] : 0.0f), uby[q] = hn::Set(d, uy ? uy[w] : 0.0f);
                 ubz[q] = hn::Set(d, uz ? uz[w] : 0.0f);
             }
-            const V r2_min = hn::Set(d, 1e-12f * kc.h2);
+            // The rate's terms of one candidate vector's pairs (pair_visit: no coincident ones).
+            // (dx, dy, dz) = x_b - x_j: psi_b W'/r (u_j - u_b) . (x_j - x_b).
+            auto rate_terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+                                  const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
+                const V vzj = hn::LoadU(d, vz + j);
+                V rate_j = hn::Zero(d);
+                M any = pair[0];
+                for (int q = 0; q < G; ++q) {
+                    if (q > 0) any = hn::Or(any, pair[q]);
+                    const V w = hn::IfThenElseZero(
+                        pair[q], hn::Mul(psi[q], Kernels::grad_over_r(k, r[q], inv_r[q])));
+                    const V u = hn::MulAdd(hn::Sub(vxj, ubx[q]), dx[q],
+                                           hn::MulAdd(hn::Sub(vyj, uby[q]), dy[q],
+                                                      hn::Mul(hn::Sub(vzj, ubz[q]), dz[q])));
+                    rate_j = hn::NegMulAdd(w, u, rate_j);
+                }
+                add_to_lanes(d, any, rate_j, wall_rate, j, owned);
+            };
+            auto rate_pairs = pair_visit<G>(d, 1e-12f * kc.h2, rate_terms);
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b,
-                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz,
-                    const V* r2) BUOY_LAMBDA_INLINE {
-                    add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached, wall_sum,
-                                                      count, j, owned);
-                    if (!wall_rate) return;
-                    // (dx, dy, dz) = x_b - x_j: psi_b W'/r (u_j - u_b) . (x_j - x_b)
-                    const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
-                    const V vzj = hn::LoadU(d, vz + j);
-                    V rate_j = hn::Zero(d);
-                    M any = hn::FirstN(d, 0);
-                    for (int q = 0; q < G; ++q) {
-                        const M pair = hn::And(near[q], hn::Ge(r2[q], r2_min));
-                        any = hn::Or(any, pair);
-                        const V safe_r2 = hn::Max(r2[q], r2_min);
-                        const V inv_r = reciprocal_sqrt(d, safe_r2);
-                        const V w = hn::IfThenElseZero(
-                            pair, hn::Mul(psi[q],
-                                          Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-                        const V u = hn::MulAdd(hn::Sub(vxj, ubx[q]), dx[q],
-                                               hn::MulAdd(hn::Sub(vyj, uby[q]), dy[q],
-                                                          hn::Mul(hn::Sub(vzj, ubz[q]), dz[q])));
-                        rate_j = hn::NegMulAdd(w, u, rate_j);
-                    }
-                    add_to_lanes(d, any, rate_j, wall_rate, j, owned);
-                });
+                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
+                    BUOY_LAMBDA_INLINE {
+                        add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
+                                                          wall_sum, count, j, owned);
+                        if (wall_rate) rate_pairs(j, near, dx, dy, dz, r2);
+                    });
             for (int q = 0; q < G; ++q) fluid_sum[q] = hn::GetLane(hn::SumOfLanes(d, acc[q]));
         });
         finish_boundary_density<Kernels, G>(sets, params, fluid, walls, wall_share, b, fluid_sum,
