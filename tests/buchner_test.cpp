@@ -7,9 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,20 +21,11 @@ constexpr double kH = 0.6, kG = 9.81;
 const double kTimeScale = std::sqrt(kG / kH);    // t sqrt(g / H)
 const double kPressureScale = 1000.0 * kG * kH;  // rho g H
 
-using Series = std::vector<std::pair<double, double>>;  // (t sqrt(g/H), p / (rho g H))
+// (t sqrt(g/H), p / (rho g H))
+using Series = std::vector<testing::Point>;
 
 std::map<std::string, Series> experiment() {
-    std::ifstream in(BUOY_SOURCE_DIR "/tests/data/buchner_2002_pressure.csv");
-    std::map<std::string, Series> data;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#' || line.rfind("sensor", 0) == 0) continue;
-        std::istringstream row(line);
-        std::string sensor, t, p;
-        std::getline(row, sensor, ','), std::getline(row, t, ','), std::getline(row, p, ',');
-        data[sensor].push_back({std::stod(t), std::stod(p)});
-    }
-    return data;
+    return testing::read_experiment(BUOY_SOURCE_DIR "/tests/data/buchner_2002_pressure.csv");
 }
 
 // The run's two sensors after every step, in the experiment's units.

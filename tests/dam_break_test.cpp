@@ -22,22 +22,8 @@ namespace {
 
 constexpr double kA = 0.05715, kG = 9.81;
 
-struct Point {
-    double time, value;
-};
-
-std::map<std::string, std::vector<Point>> experiment() {
-    std::ifstream in(BUOY_SOURCE_DIR "/tests/data/martin_moyce_1952.csv");
-    std::map<std::string, std::vector<Point>> data;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#' || line.rfind("kind", 0) == 0) continue;
-        std::stringstream ss(line);
-        std::string kind, t, v;
-        std::getline(ss, kind, ','), std::getline(ss, t, ','), std::getline(ss, v, ',');
-        data[kind].push_back({std::stod(t), std::stod(v)});
-    }
-    return data;
+std::map<std::string, std::vector<testing::Point>> experiment() {
+    return testing::read_experiment(BUOY_SOURCE_DIR "/tests/data/martin_moyce_1952.csv");
 }
 
 struct Sample {

@@ -33,6 +33,11 @@ std::string minimal_with(const std::string& from, const std::string& to) {
     return s.replace(pos, from.size(), to);
 }
 
+// The minimal scene with a "solver" object of these keys.
+std::string with_solver(const std::string& keys) {
+    return minimal_with("\"container\"", "\"solver\": {" + keys + "}, \"container\"");
+}
+
 TEST(Scene, DefaultsMatchTheDocumentation) {
     const WorldDef w = parse_scene(kMinimal, "ok.json");
     EXPECT_EQ(w.solver.method, "wcsph");
@@ -57,22 +62,15 @@ TEST(Scene, DefaultsMatchTheDocumentation) {
 
 // Diffusion alone asks for the continuity density; an object takes the model and delta.
 TEST(Scene, DensityDiffusionKeys) {
-    const WorldDef plain = parse_scene(
-        minimal_with("\"container\"", "\"solver\": {\"density_diffusion\": 0.05}, \"container\""),
-        "ok.json");
+    const WorldDef plain = parse_scene(with_solver("\"density_diffusion\": 0.05"), "ok.json");
     EXPECT_EQ(plain.solver.density, DensityMethod::Continuity);
     EXPECT_FLOAT_EQ(plain.solver.density_diffusion.delta, 0.05f);
     EXPECT_EQ(plain.solver.density_diffusion.model, DensityDiffusionModel::Fourtakas2019);
-    const WorldDef object = parse_scene(
-        minimal_with("\"container\"",
-                     "\"solver\": {\"density_diffusion\": {\"model\": \"molteni2009\"}}, "
-                     "\"container\""),
-        "ok.json");
+    const WorldDef object =
+        parse_scene(with_solver("\"density_diffusion\": {\"model\": \"molteni2009\"}"), "ok.json");
     EXPECT_EQ(object.solver.density_diffusion.model, DensityDiffusionModel::Molteni2009);
     EXPECT_FLOAT_EQ(object.solver.density_diffusion.delta, kDefaultDiffusionDelta);
-    const WorldDef undiffused = parse_scene(
-        minimal_with("\"container\"", "\"solver\": {\"density\": \"continuity\"}, \"container\""),
-        "ok.json");
+    const WorldDef undiffused = parse_scene(with_solver("\"density\": \"continuity\""), "ok.json");
     EXPECT_TRUE(undiffused.solver.carries_density());
     EXPECT_FALSE(undiffused.solver.density_diffusion.on());
 }
@@ -107,40 +105,30 @@ struct BadCase {
 TEST(Scene, BadInputNamesFileKeyAndValue) {
     const BadCase cases[] = {
         {"{\"container\": {\"min\": [0,0,0],\n \"max\": [1,1,1]", "bad.json:2:"},  // malformed
-        {minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": -0.02}, \"container\""),
+        {with_solver("\"particle_spacing\": -0.02"),
          "bad.json: solver.particle_spacing: must be > 0 (got -0.02)"},
-        {minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 0}, \"container\""),
-         "solver.particle_spacing: must be > 0 (got 0)"},
-        {minimal_with("\"container\"", "\"solver\": {\"viscosty\": 0.1}, \"container\""),
-         "solver.viscosty: unknown key"},
+        {with_solver("\"particle_spacing\": 0"), "solver.particle_spacing: must be > 0 (got 0)"},
+        {with_solver("\"viscosty\": 0.1"), "solver.viscosty: unknown key"},
         {minimal_with("\"container\"", "\"colour\": 3, \"container\""),
          "bad.json: colour: unknown key"},
-        {minimal_with("\"container\"", "\"solver\": {\"rest_density\": \"water\"}, \"container\""),
+        {with_solver("\"rest_density\": \"water\""),
          "solver.rest_density: must be a number (got \"water\")"},
         {minimal_with("[0.3,0.6,0.5]", "[1.3,0.6,0.5]"),
          "fluid[0].box: block lies (partly) outside the container"},
         {minimal_with("[0.3,0.6,0.5]", "[0.3,0.6]"),
          "fluid[0].box.max: must be an array of 3 numbers"},
-        {minimal_with("\"container\"",
-                      "\"solver\": {\"time_step\": {\"mode\": \"rk4\"}}, \"container\""),
+        {with_solver("\"time_step\": {\"mode\": \"rk4\"}"),
          "solver.time_step.mode: must be \"cfl\" or \"fixed\" (got \"rk4\")"},
-        {minimal_with("\"container\"", "\"solver\": {\"kernel\": \"gauss\"}, \"container\""),
-         "solver.kernel: must be"},
-        {minimal_with("\"container\"", "\"solver\": {\"density\": \"sph\"}, \"container\""),
+        {with_solver("\"kernel\": \"gauss\""), "solver.kernel: must be"},
+        {with_solver("\"density\": \"sph\""),
          "solver.density: must be \"summation\" or \"continuity\" (got \"sph\")"},
-        {minimal_with("\"container\"", "\"solver\": {\"density_diffusion\": 2}, \"container\""),
+        {with_solver("\"density_diffusion\": 2"),
          "solver.density_diffusion: must be between 0 and 1 (delta), or an object (got 2)"},
-        {minimal_with("\"container\"",
-                      "\"solver\": {\"density_diffusion\": {\"model\": \"antuono\"}}, "
-                      "\"container\""),
+        {with_solver("\"density_diffusion\": {\"model\": \"antuono\"}"),
          "solver.density_diffusion.model: must be \"fourtakas2019\" or \"molteni2009\""},
-        {minimal_with("\"container\"",
-                      "\"solver\": {\"density\": \"summation\", \"density_diffusion\": 0.1}, "
-                      "\"container\""),
+        {with_solver("\"density\": \"summation\", \"density_diffusion\": 0.1"),
          "solver.density_diffusion: diffuses the continuity density"},
-        {minimal_with("\"container\"",
-                      "\"solver\": {\"method\": \"dfsph\", \"density_diffusion\": 0.1}, "
-                      "\"container\""),
+        {with_solver("\"method\": \"dfsph\", \"density_diffusion\": 0.1"),
          "solver.density_diffusion: the continuity density and its diffusion are WCSPH's"},
         {minimal_with("\"fluid\"",
                       "\"probes\": [{\"name\": \"a\", \"type\": \"height\", \"position\": [0.5, "
@@ -155,7 +143,7 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "bad.json: output.fps: must be at most 10000 frames per simulated second (got "
          "1000000000000.0)"},
         // Beyond float range: would be infinity in the solver.
-        {minimal_with("\"container\"", "\"solver\": {\"viscosity\": 3.5e38}, \"container\""),
+        {with_solver("\"viscosity\": 3.5e38"),
          "solver.viscosity: must be finite (at most 3.4e38 in size) (got 3.5e+38)"},
         {minimal_with("[0.3,0.6,0.5]", "[0.3,0.6,3.5e38]"),
          "fluid[0].box.max: must be an array of 3 finite numbers"},
@@ -171,7 +159,7 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "bad.json:2:14: malformed JSON: number overflow parsing '1e400'"},
         // Found by tests/fuzz/world_fuzzer.cpp: an infinite support radius; a nozzle whose
         // disc of particles would never finish sampling.
-        {minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 3.4e38}, \"container\""),
+        {with_solver("\"particle_spacing\": 3.4e38"),
          "solver.particle_spacing: must be at most 1000 m (got 3.4e+38)"},
         {minimal_with("\"fluid\"",
                       "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"radius\": 3.4e38}], "
@@ -274,8 +262,7 @@ TEST(Scene, WorldsBeyondFloatRangeAreRefusedWithTheirKey) {
               std::string::npos)
         << world_error_of(tiny);
     // A rest density of 1e-45 kg/m^3 (float's smallest): the particle mass is 0.
-    EXPECT_NE(world_error_of(minimal_with("\"container\"",
-                                          "\"solver\": {\"rest_density\": 1e-45}, \"container\""))
+    EXPECT_NE(world_error_of(with_solver("\"rest_density\": 1e-45"))
                   .find("particle mass of 0 kg, beyond float's range"),
               std::string::npos);
     // A nozzle pointing along [1e38, 0, 0] is a nozzle pointing along x: its squared length
@@ -288,9 +275,7 @@ TEST(Scene, WorldsBeyondFloatRangeAreRefusedWithTheirKey) {
 }
 
 TEST(Scene, TooManyParticlesForMemoryIsRefusedBeforeAllocating) {
-    const WorldDef w = parse_scene(
-        minimal_with("\"container\"", "\"solver\": {\"particle_spacing\": 0.0001}, \"container\""),
-        "huge.json");
+    const WorldDef w = parse_scene(with_solver("\"particle_spacing\": 0.0001"), "huge.json");
     try {
         Simulation world(w, testing::test_options());
         FAIL() << "built a world of " << world.fluid().size() << " particles";

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,32 @@
 #include "test_options.hpp"
 
 namespace buoy::testing {
+
+// One measured value of an experiment's series.
+struct Point {
+    double time, value;
+};
+
+// The series of a data file under tests/data: '#' lines of source and units, a header, then
+// rows "series,time,value", gathered by series in file order.
+inline std::map<std::string, std::vector<Point>> read_experiment(const std::string& path) {
+    std::ifstream in(path);
+    std::map<std::string, std::vector<Point>> data;
+    std::string line;
+    bool header = true;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (header) {
+            header = false;
+            continue;
+        }
+        std::stringstream row(line);
+        std::string series, t, v;
+        std::getline(row, series, ','), std::getline(row, t, ','), std::getline(row, v, ',');
+        data[series].push_back({std::stod(t), std::stod(v)});
+    }
+    return data;
+}
 
 inline Simulation world_from(const std::string& json) {
     return Simulation(parse_scene(json, "test-scene"), testing::test_options());
