@@ -117,6 +117,20 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "fluid[0].box: block lies (partly) outside the container"},
         {minimal_with("[0.3,0.6,0.5]", "[0.3,0.6]"),
          "fluid[0].box.max: must be an array of 3 numbers"},
+        {minimal_with("{\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}}", "{}"),
+         "fluid[0]: give a fluid block either a \"box\" or a \"sphere\""},
+        {minimal_with("{\"box\"",
+                      "{\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.1}, \"box\""),
+         "fluid[0]: give a fluid block either a \"box\" or a \"sphere\""},
+        {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                      "\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.005}"),
+         "fluid[0].sphere.radius: must be at least half the particle spacing (0.010000 m)"},
+        {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                      "\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.3}"),
+         "fluid[0].sphere: block lies (partly) outside the container"},
+        {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                      "\"sphere\": {\"center\": [0.5, 0.5, 0.2], \"radius\": 0.1}"),
+         "fluid[0].sphere.center: unknown key"},
         {with_solver("\"time_step\": {\"mode\": \"rk4\"}"),
          "solver.time_step.mode: must be \"cfl\" or \"fixed\" (got \"rk4\")"},
         {with_solver("\"kernel\": \"gauss\""), "solver.kernel: must be"},
@@ -200,6 +214,32 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
             << "message: " << msg << "\nexpected: " << c.expected;
         EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
     }
+}
+
+// A ball of fluid: the lattice points within the radius, centred on the centre.
+TEST(Scene, ASphereOfFluidFillsItsBall) {
+    const WorldDef def =
+        parse_scene(minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                                 "\"sphere\": {\"centre\": [0.5, 0.5, 0.25], \"radius\": 0.2}"),
+                    "ball.json");
+    ASSERT_EQ(def.fluid.size(), 1u);
+    const Simulation w(def);
+    const FluidState& f = w.fluid();
+    const double s = def.solver.particle_spacing, r = 0.2;
+    const double ball = 4.0 / 3.0 * 3.14159265358979 * r * r * r / (s * s * s);
+    EXPECT_NEAR(double(f.size()), ball, 0.02 * ball);  // the volume, within 2 %
+    double cx = 0, cy = 0, cz = 0, farthest = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+        cx += f.x[i], cy += f.y[i], cz += f.z[i];
+        const double dx = f.x[i] - 0.5, dy = f.y[i] - 0.5, dz = f.z[i] - 0.25;
+        farthest = std::max(farthest, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    const double n = double(f.size());
+    EXPECT_NEAR(cx / n, 0.5, 1e-5);  // symmetric about its centre
+    EXPECT_NEAR(cy / n, 0.5, 1e-5);
+    EXPECT_NEAR(cz / n, 0.25, 1e-5);
+    EXPECT_LE(farthest, r + 1e-6);
+    EXPECT_GT(farthest, r - s);
 }
 
 TEST(Scene, EveryShippedSceneLoadsAndBuilds) {

@@ -117,9 +117,27 @@ struct ContainerDef {
     std::optional<TankMotionDef> motion;  // a still tank when unset
 };
 
+// A block of fluid at rest density on the cubic lattice: a box, or the ball inscribed in `box`
+// (a cube) where sphere_radius > 0.
 struct FluidBlockDef {
     Aabb box;
     glm::vec3 velocity{0.0f};
+    float sphere_radius = 0.0f;
+
+    bool is_sphere() const { return sphere_radius > 0.0f; }
+    glm::vec3 centre() const { return 0.5f * (box.min + box.max); }
+    bool contains(glm::vec3 p) const {
+        if (!is_sphere()) return box.contains(p);
+        const glm::vec3 d = p - centre();
+        return d.x * d.x + d.y * d.y + d.z * d.z <= sphere_radius * sphere_radius;
+    }
+    double volume() const {
+        const glm::vec3 e = box.extent();
+        if (is_sphere())
+            return 4.0 / 3.0 * 3.14159265358979 * double(sphere_radius) * sphere_radius *
+                   sphere_radius;
+        return double(e.x) * double(e.y) * double(e.z);
+    }
 };
 
 struct EmitterDef {

@@ -46,10 +46,7 @@ std::string builtin_scene_names() {
 
 void rescale_to_particles(WorldDef& def, long particles) {
     double volume = 0.0;
-    for (const auto& b : def.fluid) {
-        const glm::vec3 e = b.box.extent();
-        volume += double(e.x) * double(e.y) * double(e.z);
-    }
+    for (const auto& b : def.fluid) volume += b.volume();
     if (volume <= 0.0 || particles <= 0) return;
     const float old_spacing = def.solver.particle_spacing;
     const float spacing = float(std::cbrt(volume / double(particles)));

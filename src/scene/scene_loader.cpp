@@ -460,10 +460,25 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         const JsonReader list = top.child("fluid");
         for (size_t i = 0; i < list.array_size(); ++i) {
             const JsonReader f = list.element(i);
-            f.expect_object({"box", "velocity"});
-            FluidBlockDef block{read_box(f, "box"), f.vec3("velocity", glm::vec3(0.0f))};
+            f.expect_object({"box", "sphere", "velocity"});
+            if (f.has("box") == f.has("sphere"))
+                f.fail_here("give a fluid block either a \"box\" or a \"sphere\"");
+            FluidBlockDef block{f.has("box") ? read_box(f, "box") : Aabb{},
+                                f.vec3("velocity", glm::vec3(0.0f))};
+            if (f.has("sphere")) {
+                const JsonReader ball = f.child("sphere");
+                ball.expect_object({"centre", "radius"});
+                const glm::vec3 centre = ball.required_vec3("centre");
+                block.sphere_radius = float(ball.required_number("radius"));
+                if (!(block.sphere_radius >= 0.5f * s))
+                    ball.fail("radius", "must be at least half the particle spacing (" +
+                                            std::to_string(0.5f * s) + " m)");
+                block.box = {centre - glm::vec3(block.sphere_radius),
+                             centre + glm::vec3(block.sphere_radius)};
+            }
             if (!inside(block.box, tank, 1e-6f))
-                f.child("box").fail_here("block lies (partly) outside the container");
+                f.child(f.has("box") ? "box" : "sphere")
+                    .fail_here("block lies (partly) outside the container");
             w.fluid.push_back(block);
         }
     }
