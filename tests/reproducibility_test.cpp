@@ -30,6 +30,16 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
         def.solver.method = "dfsph";
         def.solver.time_step_max = 0.003f;
     }
+    if (coupling == "csf" || coupling == "csf-dfsph") {  // CSF surface tension
+        def.solver.surface_tension = 0.0728f;
+        def.solver.surface_tension_model = SurfaceTensionModel::Csf;
+        def.solver.density = DensityMethod::Continuity;
+        if (coupling == "csf-dfsph") {
+            def.solver.method = "dfsph";
+            def.solver.density = DensityMethod::Summation;
+            def.solver.time_step_max = 0.003f;
+        }
+    }
     if (coupling == "diffusion") {  // WCSPH with the diffused continuity density
         def.solver.density = DensityMethod::Continuity;
         def.solver.density_diffusion.delta = 0.1f;
@@ -106,6 +116,21 @@ TEST(Reproducibility, ContinuityDensityAnyThreadCount) {
         expect_identical(one, run(3, steps, scene, "diffusion"));
         // It is another density from the summed one.
         EXPECT_FALSE(bitwise_equal(run(1, steps, scene).density, one.density));
+    }
+}
+
+// CSF surface tension: each particle's normal, curvature and force are its own sums over its
+// neighbours in the grid's order, so the threads change nothing; with bodies, under both
+// methods.
+TEST(Reproducibility, CsfSurfaceTensionAnyThreadCount) {
+    for (const std::string method : {"csf", "csf-dfsph"}) {
+        SCOPED_TRACE(method);
+        const int steps = method == "csf" ? 150 : 40;
+        const Snapshot one = run(1, steps, "small_bodies.json", method);
+        expect_identical(one, run(2, steps, "small_bodies.json", method));
+        expect_identical(one, run(3, steps, "small_bodies.json", method));
+        EXPECT_FALSE(bitwise_equal(
+            run(1, steps, "small_bodies.json", method == "csf" ? "" : "dfsph").x, one.x));
     }
 }
 

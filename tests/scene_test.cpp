@@ -75,6 +75,32 @@ TEST(Scene, DensityDiffusionKeys) {
     EXPECT_FALSE(undiffused.solver.density_diffusion.on());
 }
 
+TEST(Scene, SurfaceTensionKeys) {
+    const WorldDef number = parse_scene(with_solver("\"surface_tension\": 0.07"), "ok.json");
+    EXPECT_EQ(number.solver.surface_tension_model, SurfaceTensionModel::Muller2003);
+    EXPECT_FLOAT_EQ(number.solver.surface_tension, 0.07f);
+    EXPECT_EQ(number.solver.density, DensityMethod::Summation);
+    const WorldDef csf =
+        parse_scene(with_solver("\"surface_tension\": {\"sigma\": 0.0728}"), "ok.json");
+    EXPECT_EQ(csf.solver.surface_tension_model, SurfaceTensionModel::Csf);
+    EXPECT_FLOAT_EQ(csf.solver.surface_tension, 0.0728f);
+    EXPECT_EQ(csf.solver.density, DensityMethod::Continuity);  // CSF's default under WCSPH
+    const WorldDef summed = parse_scene(
+        with_solver("\"density\": \"summation\", \"surface_tension\": {\"sigma\": 0.07}"),
+        "ok.json");
+    EXPECT_EQ(summed.solver.density, DensityMethod::Summation);
+    const WorldDef dfsph = parse_scene(
+        with_solver("\"method\": \"dfsph\", \"surface_tension\": {\"sigma\": 0.07}"), "ok.json");
+    EXPECT_EQ(dfsph.solver.density, DensityMethod::Summation);
+    const WorldDef muller =
+        parse_scene(with_solver("\"surface_tension\": {\"model\": \"muller2003\", \"sigma\": 0.07, "
+                                "\"surface_threshold\": 40}"),
+                    "ok.json");
+    EXPECT_EQ(muller.solver.surface_tension_model, SurfaceTensionModel::Muller2003);
+    EXPECT_FLOAT_EQ(muller.solver.surface_threshold, 40.0f);
+    EXPECT_EQ(muller.solver.density, DensityMethod::Summation);
+}
+
 TEST(Scene, TheExampleOfTheIssueParses) {
     const std::string text = R"({
       "solver": {"method": "wcsph", "particle_spacing": 0.02, "support_factor": 2.0,
@@ -134,6 +160,18 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
         {with_solver("\"time_step\": {\"mode\": \"rk4\"}"),
          "solver.time_step.mode: must be \"cfl\" or \"fixed\" (got \"rk4\")"},
         {with_solver("\"kernel\": \"gauss\""), "solver.kernel: must be"},
+        {with_solver("\"surface_tension\": {\"model\": \"akinci\", \"sigma\": 0.07}"),
+         "solver.surface_tension.model: must be \"csf\" or \"muller2003\" (got \"akinci\")"},
+        {with_solver("\"surface_tension\": {\"model\": \"csf\"}"),
+         "solver.surface_tension.sigma: is required"},
+        {with_solver("\"surface_tension\": {\"sigma\": -1}"),
+         "solver.surface_tension.sigma: must be >= 0 (got -1)"},
+        {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"surface_threshold\": 5}"),
+         "solver.surface_tension.surface_threshold: is Müller's (model \"muller2003\") only"},
+        {with_solver("\"surface_tension\": {\"sigma\": 0.07}, \"surface_threshold\": 5"),
+         "solver.surface_threshold: goes inside the surface_tension object"},
+        {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"gamma\": 1}"),
+         "solver.surface_tension.gamma: unknown key"},
         {with_solver("\"density\": \"sph\""),
          "solver.density: must be \"summation\" or \"continuity\" (got \"sph\")"},
         {with_solver("\"density_diffusion\": 2"),

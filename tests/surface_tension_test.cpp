@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -57,6 +59,103 @@ TEST(SurfaceTension, RoundsAWeightlessCube) {
         start, without, with);
     EXPECT_NEAR(without, start, 0.02 * start);  // no tension: the cube keeps its corners
     EXPECT_LT(with, 0.95 * start);              // tension: they retract by more than 5 %
+}
+
+// Laplace's law: a resting weightless drop of radius R holds a pressure 2 sigma / R above the
+// air's (0 here: the equation of state's zero, at the free surface). The drop: a ball of
+// lattice points, spacing s, at rest, with CSF surface tension and otherwise default settings
+// but for mu = 0.05 Pa s, which damps its first ringing. The pressure inside: the mean over the
+// particles within R / 2 of the centroid, sampled 20 times over a window after it has settled.
+struct LaplaceDrop {
+    size_t particles = 0;
+    double radius = 0.0;           // from the particles' volume [m]
+    double inside = 0.0;           // mean pressure within R / 2 [Pa]
+    double gyration_spread = 0.0;  // (max - min) / mean of the radius of gyration over the window
+};
+
+double radius_of_gyration(const FluidState& f) {
+    const auto c = testing::centroid(f);
+    double sum = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+        const double dx = f.x[i] - c[0], dy = f.y[i] - c[1], dz = f.z[i] - c[2];
+        sum += dx * dx + dy * dy + dz * dz;
+    }
+    return std::sqrt(sum / double(f.size()));
+}
+
+LaplaceDrop laplace_drop(const std::string& method, double sigma, double radius, double spacing,
+                         double settle, double window) {
+    char json[1024];
+    std::snprintf(json, sizeof json, R"({
+      "solver": {"method": "%s", "particle_spacing": %g, "viscosity": 0.05, "gravity": [0, 0, 0],
+                 "surface_tension": {"model": "csf", "sigma": %g}},
+      "container": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1]},
+      "fluid": [{"sphere": {"centre": [0.05, 0.05, 0.05], "radius": %g}}]})",
+                  method.c_str(), spacing, sigma, radius);
+    Simulation w = testing::world_from(json);
+    LaplaceDrop out;
+    out.particles = w.fluid().size();
+    const double volume = double(w.fluid().size()) * std::pow(spacing, 3);
+    out.radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
+    testing::run_until(w, settle);
+    double sum = 0.0, gmin = 1e30, gmax = 0.0, gsum = 0.0;
+    const int samples = 20;
+    for (int k = 1; k <= samples; ++k) {
+        testing::run_until(w, settle + window * k / samples);
+        const FluidState& f = w.fluid();
+        const auto c = testing::centroid(f);
+        double p = 0.0;
+        long n = 0;
+        for (size_t i = 0; i < f.size(); ++i) {
+            const double dx = f.x[i] - c[0], dy = f.y[i] - c[1], dz = f.z[i] - c[2];
+            if (dx * dx + dy * dy + dz * dz < 0.25 * out.radius * out.radius)
+                p += f.pressure[i], ++n;
+        }
+        sum += p / double(n);
+        const double g = radius_of_gyration(f);
+        gmin = std::min(gmin, g), gmax = std::max(gmax, g), gsum += g;
+    }
+    out.inside = sum / samples;
+    out.gyration_spread = (gmax - gmin) / (gsum / samples);
+    return out;
+}
+
+// CSF under WCSPH (its default density with CSF, the continuity density): within 5 % of
+// Laplace's jump for two radii and two sigmas, and the drop stays round.
+TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
+    for (const double sigma : {0.1, 0.3})
+        for (const double radius : {0.012, 0.016}) {
+            const LaplaceDrop d = laplace_drop("wcsph", sigma, radius, 0.001, 0.05, 0.03);
+            const double laplace = 2.0 * sigma / d.radius;
+            std::printf(
+                "%zu particles, sigma %.2f N/m, R %.4f m: inside %.2f Pa, Laplace 2 sigma / R %.2f "
+                "Pa (%+.1f %%); "
+                "radius of gyration within %.3f %%\n",
+                d.particles, sigma, d.radius, d.inside, laplace, 100.0 * (d.inside / laplace - 1.0),
+                100.0 * d.gyration_spread);
+            EXPECT_NEAR(d.inside, laplace, 0.05 * laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
+        }
+}
+
+// Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2. Reported with a band:
+// it reads 15 to 24 % high (docs/validation.md, "Surface tension": the summed density's deficit
+// at the free surface), held within 30 %.
+TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
+    for (const double sigma : {0.1, 0.3})
+        for (const double radius : {0.012, 0.016}) {
+            const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.03, 0.03);
+            const double laplace = 2.0 * sigma / d.radius;
+            std::printf(
+                "DFSPH, %zu particles, sigma %.2f N/m, R %.4f m: inside %.2f Pa, Laplace %.2f Pa "
+                "(%+.1f %%); "
+                "radius of gyration within %.3f %%\n",
+                d.particles, sigma, d.radius, d.inside, laplace, 100.0 * (d.inside / laplace - 1.0),
+                100.0 * d.gyration_spread);
+            EXPECT_GT(d.inside, laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_LT(d.inside, 1.3 * laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
+        }
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ enum class DensityDiffusionModel { Fourtakas2019, Molteni2009 };
 // Molteni & Colagrossi 2009's and Fourtakas et al. 2019's choice, the default where the key is
 // given as an object without "delta".
 constexpr float kDefaultDiffusionDelta = 0.1f;
+// The surface force (sph/surface_tension.hpp gives the formulas): Müller et al. 2003's
+// colour-field force (the design's), or a continuum surface force (Brackbill et al. 1992 in
+// Morris 2000's SPH form) whose sigma is the physical surface tension.
+enum class SurfaceTensionModel { Muller2003, Csf };
 struct DensityDiffusionDef {
     DensityDiffusionModel model = DensityDiffusionModel::Fourtakas2019;
     float delta = 0.0f;  // the term's coefficient; 0: no diffusion
@@ -72,10 +76,11 @@ struct SolverDef {
     KernelPair kernel = KernelPair::Cubic;
     float rest_density = 1000.0f;
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
-    float viscosity = 0.01f;              // dynamic viscosity mu [Pa s]
-    float artificial_viscosity = 0.0f;    // Monaghan's alpha (smoothing-length form)
-    float surface_tension = 0.0f;         // sigma [N/m]
-    float surface_threshold = 0.0f;       // |grad c| [1/m] above which tension acts; 0 = default
+    float viscosity = 0.01f;            // dynamic viscosity mu [Pa s]
+    float artificial_viscosity = 0.0f;  // Monaghan's alpha (smoothing-length form)
+    float surface_tension = 0.0f;       // sigma [N/m]; 0: none
+    SurfaceTensionModel surface_tension_model = SurfaceTensionModel::Muller2003;
+    float surface_threshold = 0.0f;  // Müller's: |grad c| [1/m] above which it acts; 0 = default
     std::optional<float> speed_of_sound;  // [m/s]; default 10 x expected max speed
     EquationOfState eos = EquationOfState::Tait;
     float tait_gamma = 7.0f;

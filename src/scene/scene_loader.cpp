@@ -70,7 +70,14 @@ void read_density(const JsonReader& r, SolverDef& s) {
                 r.fail("density_diffusion", "must be between 0 and 1 (delta), or an object");
         }
     }
-    const std::string density = r.string("density", diffusion.on() ? "continuity" : "summation");
+    // CSF's Laplace jump is right with the continuity density; the summed density's deficit
+    // at the free surface lowers the outer particles' pressure, and the drop's reads about
+    // 15 % high (docs/validation.md, "Surface tension").
+    const bool csf =
+        s.surface_tension > 0.0f && s.surface_tension_model == SurfaceTensionModel::Csf;
+    const bool continuity_default = diffusion.on() || (csf && !s.is_dfsph());
+    const std::string density =
+        r.string("density", continuity_default ? "continuity" : "summation");
     if (density == "summation")
         s.density = DensityMethod::Summation;
     else if (density == "continuity")
@@ -84,6 +91,36 @@ void read_density(const JsonReader& r, SolverDef& s) {
         r.fail("density_diffusion",
                "diffuses the continuity density: set solver.density to \"continuity\" (or "
                "leave it out)");
+}
+
+// solver.surface_tension: a number (Müller's sigma, as before the models), or {"model",
+// "sigma", ...}; solver.surface_threshold beside the number, inside the object for Müller's.
+void read_surface_tension(const JsonReader& r, SolverDef& s) {
+    if (r.has("surface_tension") && r.child("surface_tension").value().is_object()) {
+        const JsonReader t = r.child("surface_tension");
+        t.expect_object({"model", "sigma", "surface_threshold"});
+        if (r.has("surface_threshold"))
+            r.fail("surface_threshold",
+                   "goes inside the surface_tension object when that is an object");
+        const std::string model = t.string("model", "csf");
+        if (model == "muller2003")
+            s.surface_tension_model = SurfaceTensionModel::Muller2003;
+        else if (model == "csf")
+            s.surface_tension_model = SurfaceTensionModel::Csf;
+        else
+            t.fail("model", "must be \"csf\" or \"muller2003\"");
+        s.surface_tension = float(t.required_number("sigma"));
+        non_negative(t, "sigma", s.surface_tension);
+        if (t.has("surface_threshold") && model != "muller2003")
+            t.fail("surface_threshold", "is Müller's (model \"muller2003\") only");
+        s.surface_threshold = float(t.number("surface_threshold", s.surface_threshold));
+        non_negative(t, "surface_threshold", s.surface_threshold);
+        return;
+    }
+    s.surface_tension = float(r.number("surface_tension", s.surface_tension));
+    non_negative(r, "surface_tension", s.surface_tension);
+    s.surface_threshold = float(r.number("surface_threshold", s.surface_threshold));
+    non_negative(r, "surface_threshold", s.surface_threshold);
 }
 
 SolverDef read_solver(const JsonReader& r) {
@@ -143,10 +180,7 @@ SolverDef read_solver(const JsonReader& r) {
     s.artificial_viscosity = float(r.number("artificial_viscosity", s.artificial_viscosity));
     if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
         r.fail("artificial_viscosity", "must be between 0 and 1");
-    s.surface_tension = float(r.number("surface_tension", s.surface_tension));
-    non_negative(r, "surface_tension", s.surface_tension);
-    s.surface_threshold = float(r.number("surface_threshold", s.surface_threshold));
-    non_negative(r, "surface_threshold", s.surface_threshold);
+    read_surface_tension(r, s);
     if (r.has("speed_of_sound")) {
         s.speed_of_sound = float(r.required_number("speed_of_sound"));
         positive(r, "speed_of_sound", *s.speed_of_sound);
@@ -648,8 +682,12 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         w.output.checkpoint = o.boolean("checkpoint", w.output.checkpoint);
         w.output.loads = o.boolean("loads", w.output.loads);
     }
-    if (w.solver.carries_density() && w.coupling.method == CouplingMethod::Impulse &&
-        !w.bodies.empty())
+    const bool impulse_bodies = w.coupling.method == CouplingMethod::Impulse && !w.bodies.empty();
+    // CSF's default density where the continuity density cannot go.
+    if (impulse_bodies && w.solver.carries_density() && !w.solver.density_diffusion.on() &&
+        !(top.has("solver") && top.child("solver").has("density")))
+        w.solver.density = DensityMethod::Summation;
+    if (w.solver.carries_density() && impulse_bodies)
         top.child("solver").fail("density",
                                  "\"continuity\" works with coupling.method \"pressure\": "
                                  "impulse coupling shares the bodies' density into the summed "

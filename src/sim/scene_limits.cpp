@@ -86,7 +86,7 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
     constexpr double kBytesPerProbe = 256.0;
     const double fluid_bytes =
         fluid *
-        (double(bytes_per_fluid_particle(def.solver.surface_tension > 0.0f)) + method_bytes);
+        (double(bytes_per_fluid_particle(def.solver)) + method_bytes);
     const double wall_bytes = boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes);
     const double body_bytes = body_samples * (kBytesPerBodySample + wall_dfsph_bytes);
     const double probe_bytes = double(def.probes.size()) * kBytesPerProbe;

@@ -89,6 +89,7 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     params_.viscosity = sd.viscosity;
     params_.artificial_viscosity = sd.artificial_viscosity;
     params_.surface_tension = sd.surface_tension;
+    params_.tension_model = sd.surface_tension_model;
     // Default threshold: a tenth of the colour-field gradient across a flat free surface
     // (about 1/h), so only particles within about one support of the surface feel tension.
     params_.surface_threshold = sd.surface_threshold > 0.0f ? sd.surface_threshold : 0.1f / h;
@@ -175,7 +176,8 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
          {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy, &scratch_.vz})
         a->reserve(capacity);
     scratch_.id.reserve(capacity);
-    if (params_.surface_tension > 0.0f) scratch_.spare.reserve(capacity);
+    if (params_.muller_tension()) scratch_.spare.reserve(capacity);
+    if (params_.csf_tension()) normals_.reserve(capacity);
     if (params_.continuity) {
         carried_density_.reserve(capacity);
         scratch_.density.reserve(capacity);
@@ -254,7 +256,7 @@ NeighbourSets Simulation::neighbour_sets() const {
                        &bodies_->cells(),
                        def_.coupling.slip == Slip::NoSlip};
     // The force sums take 3 arrays, 7 with surface tension.
-    if (params_.surface_tension > 0.0f) scratch_.spare.resize(fluid_.size());
+    if (params_.muller_tension()) scratch_.spare.resize(fluid_.size());
     sets.scratch = {scratch_.x.data(),    scratch_.y.data(),  scratch_.z.data(),
                     scratch_.vx.data(),   scratch_.vy.data(), scratch_.vz.data(),
                     scratch_.spare.data()};
@@ -447,8 +449,11 @@ void Simulation::step_wcsph(double dt_limit) {
     start_load_balance();
     StageSeconds& t = stats_.stage_seconds;
     MotionStats motion = timed(t.forces, [&] {
-        return compute_accelerations(neighbour_sets(), params_, fluid_, true,
-                                     bodies_->particle_forces_to_fill());
+        MotionStats forces = compute_accelerations(neighbour_sets(), params_, fluid_, true,
+                                                   bodies_->particle_forces_to_fill());
+        if (!params_.csf_tension()) return forces;
+        add_csf_tension(neighbour_sets());
+        return measure_motion(fluid_);
     });
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_); });
     throw_if_diverged(motion);
@@ -484,7 +489,10 @@ void Simulation::step_dfsph(double dt_limit) {
         t.pressure, [&] { return solve_divergence(params_, dt_before, settings, fluid_, dfsph_); });
     stats_.divergence_iterations += stats_.last_divergence_solve.iterations;
     // Non-pressure accelerations: the WCSPH force loop's, every pressure zero.
-    timed(t.forces, [&] { compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_); });
+    timed(t.forces, [&] {
+        compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_);
+        if (params_.csf_tension()) add_csf_tension(sets);
+    });
     MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
@@ -505,6 +513,11 @@ void Simulation::step_dfsph(double dt_limit) {
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_); });
     throw_if_diverged(timed(t.integrate, [&] { return advance_positions(dt, fluid_); }));
     finish_step(dt);
+}
+
+void Simulation::add_csf_tension(const NeighbourSets& sets) {
+    compute_surface_normals(sets, params_, fluid_, normals_);
+    add_csf_accelerations(sets, params_, normals_, fluid_);
 }
 
 // p = kappa rho^2 from the kappa the solvers applied this step; the boundary particles get

@@ -18,17 +18,21 @@
 #include "sph/grid.hpp"
 #include "sph/pair_visit_log.hpp"
 #include "sph/simd/simd_mode.hpp"
+#include "sph/surface_tension.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
 
 // Memory a Simulation holds per particle: for a fluid particle its state, the re-sort buffers (6
 // floats and the id), the sort plan (key, order and a migrant slot) and, with surface tension,
-// a spare scratch float; for a wall particle its position, psi, density, pressure and own share of
-// density. Used by the memory check and reported by `buoy bench`.
+// Müller's spare scratch float or CSF's normals; for a wall particle its position, psi, density,
+// pressure and own share of density. Used by the memory check and reported by `buoy bench`.
 constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 3 * 4;
-constexpr size_t bytes_per_fluid_particle(bool surface_tension) {
-    return kBytesPerFluidParticle + (surface_tension ? 4 : 0);
+constexpr size_t bytes_per_fluid_particle(const SolverDef& solver) {
+    if (solver.surface_tension <= 0.0f) return kBytesPerFluidParticle;
+    return kBytesPerFluidParticle + (solver.surface_tension_model == SurfaceTensionModel::Csf
+                                         ? SurfaceNormals::bytes_per_particle
+                                         : 4);
 }
 constexpr size_t kBytesPerWallParticle = 7 * 4;
 
@@ -174,6 +178,8 @@ class Simulation {
     void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
     DensityStats use_carried_density(const ContinuityRate& continuity);
+    // CSF surface tension added to the accelerations (sph/surface_tension.hpp).
+    void add_csf_tension(const NeighbourSets& sets);
 
     WorldDef def_;
     ExecutionOptions options_;
@@ -198,6 +204,7 @@ class Simulation {
     std::vector<float> carried_density_;
     float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
     DfsphState dfsph_;           // DFSPH only
+    SurfaceNormals normals_;     // CSF surface tension only
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;

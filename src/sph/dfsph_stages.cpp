@@ -428,7 +428,7 @@ bool compute_non_pressure_accelerations(const NeighbourSets& sets, const FluidPa
     // Surface tension needs the colour field's sums, which the grid pass adds up with the
     // rest; the walls' and bodies' no-slip terms come from their own passes either way.
     const bool pairs_serve =
-        !params.simd.scalar && params.surface_tension <= 0.0f && state.pairs.size() == fluid.size();
+        !params.simd.scalar && !params.muller_tension() && state.pairs.size() == fluid.size();
     if (!pairs_serve) {
         compute_accelerations(sets, params, fluid, /*pressure=*/false);
         return false;

@@ -18,7 +18,8 @@ struct FluidParams {
     float viscosity = 0.0f;             // mu [Pa s]
     float artificial_viscosity = 0.0f;  // Monaghan's alpha
     float surface_tension = 0.0f;       // sigma [N/m]
-    float surface_threshold = 0.0f;     // [1/m]
+    SurfaceTensionModel tension_model = SurfaceTensionModel::Muller2003;
+    float surface_threshold = 0.0f;  // Müller's [1/m]
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
     EquationOfState eos = EquationOfState::Tait;
     float tait_b = 0.0f;  // B = rho0 c^2 / gamma (Becker & Teschner 2007, eq. 7)
@@ -35,6 +36,15 @@ struct FluidParams {
     // How this world's neighbour sums run: the scalar loops or the SIMD path on one target
     // (the world's option, sph/simd/simd_mode.hpp).
     SimdChoice simd = SimdChoice::best();
+
+    // Which surface force acts: Müller's in the force pass, or the CSF stages
+    // (sph/surface_tension.hpp) after it.
+    bool muller_tension() const {
+        return surface_tension > 0.0f && tension_model == SurfaceTensionModel::Muller2003;
+    }
+    bool csf_tension() const {
+        return surface_tension > 0.0f && tension_model == SurfaceTensionModel::Csf;
+    }
 };
 
 }  // namespace buoy

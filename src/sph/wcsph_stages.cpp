@@ -308,7 +308,7 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
     const float m = fluid.mass;
     const float mu = params.viscosity;
     const float sigma = params.surface_tension;
-    const bool tension = sigma > 0.0f;
+    const bool tension = params.muller_tension();
     const bool no_slip = params.no_slip;
     const float rho0 = params.rest_density;
     const float threshold2 = params.surface_threshold * params.surface_threshold;

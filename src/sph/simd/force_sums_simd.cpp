@@ -93,7 +93,7 @@ ForceConstants force_constants(const NeighbourSets& sets, const FluidParams& par
     c.artificial = c.alpha_hc2 > 0.0f;
     c.eps_h2 = 0.01f * k.h2;
     c.r2_min = 1e-12f * k.h2;
-    c.tension = params.surface_tension > 0.0f;
+    c.tension = params.muller_tension();
     c.wall_no_slip = params.no_slip;
     c.body_no_slip = sets.body_no_slip;
     return c;
@@ -620,7 +620,7 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
 void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState& fluid,
                      bool pressure, MotionStats* motion, BodyParticleForces* onto_bodies) {
     const size_t n = fluid.size();
-    const bool tension = params.surface_tension > 0.0f;
+    const bool tension = params.muller_tension();
     const Scratch scratch(sets, n, tension ? 7 : 3);
     PairForceSums sums{fluid.ax.data(), fluid.ay.data(), fluid.az.data()};
     if (tension)
@@ -668,7 +668,7 @@ void simd_accelerate(const NeighbourSets& sets, const FluidParams& params, Fluid
 
 void simd_add_boundary_forces_and_gravity(const NeighbourSets& sets, const FluidParams& params,
                                           FluidState& fluid, bool pressure) {
-    if (params.surface_tension > 0.0f)
+    if (params.muller_tension())
         throw std::logic_error(
             "simd_add_boundary_forces_and_gravity: surface tension needs "
             "the colour field's pair sums (simd_accelerate)");

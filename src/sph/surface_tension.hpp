@@ -1,0 +1,73 @@
+#pragma once
+// The continuum surface force (Brackbill, Kothe & Zemach 1992) in SPH for a fluid with a free
+// surface: the stages that give the solver.surface_tension model "csf" (Müller et al. 2003's
+// colour-field force, "muller2003", lives in the force pass of wcsph_stages.cpp).
+//
+// CSF replaces the surface's jump of pressure by a force per unit volume at the interface,
+//   f = sigma kappa grad c,
+// with c the colour (1 in the fluid, 0 outside), so that its integral across the interface is
+// sigma kappa, Laplace's pressure jump. In SPH (Morris 2000's colour gradient, normal and
+// curvature; Adami, Hu & Adams 2010), with V_j = m / rho_j and the walls and bodies filled with
+// colour (V_b = psi_b / rho0), so that only the surface towards the air pulls:
+//   g_i = sum_j V_j grad W_ij + sum_b V_b grad W_ib          (grad c_i, pointing into the fluid)
+//   n_i = -<g>_i / |<g>_i|,  <g>_i = sum_j V_j W_ij g_j / sum_j V_j W_ij   (j over the fluid,
+//         i included; the outward normal, defined where |<g>_i| h > kCsfNormalThreshold)
+//   kappa_i = 2 sum_j V_j (n_j - n_i) . P_i grad W_ij / sum_j V_j (-W'_ij / r_ij) |P_i x_ij|^2
+//   a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i
+//   <kappa>_i = sum_j V_j W_ij kappa_j / sum_j V_j W_ij             (j over the fluid, i included)
+// with P_i = I - n_i n_i the projection on i's tangent plane, and the sums of kappa and
+// <kappa> over the neighbours with a normal (as Morris 2000 does: elsewhere its direction is
+// noise). Three corrections to the published forms, each measured on the Laplace drop
+// (docs/validation.md, "Surface tension"):
+// - The normal is taken from the gradient smoothed over the neighbours: from the raw g_i the
+//   normals of a particle-scale rough surface make the curvature several times too large.
+// - kappa is the surface divergence of n: the derivative of n along the surface (P_i), over the
+//   tangential moment of the neighbours (the denominator), in place of Morris's division by
+//   the Shepard sum, which is right for a value but not for a derivative over a support the
+//   surface cuts off. For a field n with n_j - n_i = G x_ji and G tangential (a surface of
+//   curvatures k1, k2: tr G = k1 + k2), the ratio is exactly tr G whatever neighbours there
+//   are; over a full support the denominator is 2 and this is the usual divergence.
+// - One phase: the force is doubled. The fluid's pressure term at a free surface, with every
+//   pressure p, is -sum_j m 2 p / rho^2 grad W_ij = -2 p g_i / rho: the same g_i, twice p. So
+//   the force above balances it particle by particle at p = sigma kappa, Laplace's jump (a
+//   two-phase model has the air's particles carry the other half).
+
+#include <vector>
+
+#include "sph/fluid_params.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/wcsph_stages.hpp"
+
+namespace buoy {
+
+// |<g>| h above which a particle's normal is defined. Across a flat surface |g| h runs from
+// about 1 at the outer particles to 0 a support inside; lower thresholds let the disordered
+// interior's noise in.
+constexpr float kCsfNormalThreshold = 0.25f;
+
+// Per fluid particle, in the fluid's order: g, |g|, the outward unit normal (0 where
+// undefined) and the curvature before its smoothing.
+struct SurfaceNormals {
+    std::vector<float> gx, gy, gz;       // grad c [1/m]
+    std::vector<float> colour_gradient;  // |grad c| [1/m]
+    std::vector<float> nx, ny, nz;
+    std::vector<float> curvature;  // kappa [1/m], before its smoothing
+
+    void resize(size_t n) {
+        for (auto* a : {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature}) a->resize(n);
+    }
+    void reserve(size_t n) {
+        for (auto* a : {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature}) a->reserve(n);
+    }
+    static constexpr size_t bytes_per_particle = 8 * sizeof(float);
+};
+
+// g_i and n_i for every fluid particle (the fluid's densities must be current).
+void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
+                             const FluidState& fluid, SurfaceNormals& normals);
+
+// kappa_i from the normals, and a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i.
+void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                           SurfaceNormals& normals, FluidState& fluid);
+
+}  // namespace buoy
