@@ -1,9 +1,11 @@
 // Scene files: defaults, and one-line errors naming the file, the key path and the value.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
@@ -144,16 +146,19 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
         {minimal_with("[0.3,0.6,0.5]", "[0.3,0.6]"),
          "fluid[0].box.max: must be an array of 3 numbers"},
         {minimal_with("{\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}}", "{}"),
-         "fluid[0]: give a fluid block either a \"box\" or a \"sphere\""},
+         "fluid[0]: give a fluid block one of \"box\", \"sphere\" or \"ellipsoid\""},
         {minimal_with("{\"box\"",
                       "{\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.1}, \"box\""),
-         "fluid[0]: give a fluid block either a \"box\" or a \"sphere\""},
+         "fluid[0]: give a fluid block one of \"box\", \"sphere\" or \"ellipsoid\""},
         {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
                       "\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.005}"),
          "fluid[0].sphere.radius: must be at least half the particle spacing (0.010000 m)"},
         {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
                       "\"sphere\": {\"centre\": [0.5, 0.5, 0.2], \"radius\": 0.3}"),
          "fluid[0].sphere: block lies (partly) outside the container"},
+        {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                      "\"ellipsoid\": {\"centre\": [0.5, 0.5, 0.2], \"radii\": [0.1, 0, 0.1]}"),
+         "fluid[0].ellipsoid.radii: must be at least half the particle spacing"},
         {minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
                       "\"sphere\": {\"center\": [0.5, 0.5, 0.2], \"radius\": 0.1}"),
          "fluid[0].sphere.center: unknown key"},
@@ -278,6 +283,26 @@ TEST(Scene, ASphereOfFluidFillsItsBall) {
     EXPECT_NEAR(cz / n, 0.25, 1e-5);
     EXPECT_LE(farthest, r + 1e-6);
     EXPECT_GT(farthest, r - s);
+}
+
+// An ellipsoid: its volume, and its reach along each axis its radius.
+TEST(Scene, AnEllipsoidOfFluidFillsItsVolume) {
+    const WorldDef def = parse_scene(
+        minimal_with("\"box\": {\"min\": [0,0,0], \"max\": [0.3,0.6,0.5]}",
+                     "\"ellipsoid\": {\"centre\": [0.5, 0.5, 0.25], \"radii\": [0.3, 0.2, 0.15]}"),
+        "ellipsoid.json");
+    const Simulation w(def);
+    const FluidState& f = w.fluid();
+    const double s = def.solver.particle_spacing;
+    const double volume = 4.0 / 3.0 * 3.14159265358979 * 0.3 * 0.2 * 0.15 / (s * s * s);
+    EXPECT_NEAR(double(f.size()), volume, 0.02 * volume);
+    const double radii[3] = {0.3, 0.2, 0.15}, centre[3] = {0.5, 0.5, 0.25};
+    const std::vector<float>* axes[3] = {&f.x, &f.y, &f.z};
+    for (int a = 0; a < 3; ++a) {
+        const auto [lo, hi] = std::minmax_element(axes[a]->begin(), axes[a]->end());
+        EXPECT_NEAR(*hi - centre[a], radii[a], s) << "axis " << a;
+        EXPECT_NEAR(centre[a] - *lo, radii[a], s) << "axis " << a;
+    }
 }
 
 TEST(Scene, EveryShippedSceneLoadsAndBuilds) {

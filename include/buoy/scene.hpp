@@ -122,25 +122,24 @@ struct ContainerDef {
     std::optional<TankMotionDef> motion;  // a still tank when unset
 };
 
-// A block of fluid at rest density on the cubic lattice: a box, or the ball inscribed in `box`
-// (a cube) where sphere_radius > 0.
+// A block of fluid at rest density on the cubic lattice: a box, or the ellipsoid (a ball
+// where its radii are equal) inscribed in `box` where radii are > 0.
 struct FluidBlockDef {
     Aabb box;
     glm::vec3 velocity{0.0f};
-    float sphere_radius = 0.0f;
+    glm::vec3 radii{0.0f};  // the ellipsoid's semi-axes along x, y, z; 0: a box
 
-    bool is_sphere() const { return sphere_radius > 0.0f; }
+    bool is_ellipsoid() const { return radii.x > 0.0f; }
     glm::vec3 centre() const { return 0.5f * (box.min + box.max); }
     bool contains(glm::vec3 p) const {
-        if (!is_sphere()) return box.contains(p);
-        const glm::vec3 d = p - centre();
-        return d.x * d.x + d.y * d.y + d.z * d.z <= sphere_radius * sphere_radius;
+        if (!is_ellipsoid()) return box.contains(p);
+        const glm::vec3 d = (p - centre()) / radii;
+        return d.x * d.x + d.y * d.y + d.z * d.z <= 1.0f;
     }
     double volume() const {
+        if (is_ellipsoid())
+            return 4.0 / 3.0 * 3.14159265358979 * double(radii.x) * radii.y * radii.z;
         const glm::vec3 e = box.extent();
-        if (is_sphere())
-            return 4.0 / 3.0 * 3.14159265358979 * double(sphere_radius) * sphere_radius *
-                   sphere_radius;
         return double(e.x) * double(e.y) * double(e.z);
     }
 };

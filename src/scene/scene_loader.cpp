@@ -494,25 +494,29 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         const JsonReader list = top.child("fluid");
         for (size_t i = 0; i < list.array_size(); ++i) {
             const JsonReader f = list.element(i);
-            f.expect_object({"box", "sphere", "velocity"});
-            if (f.has("box") == f.has("sphere"))
-                f.fail_here("give a fluid block either a \"box\" or a \"sphere\"");
+            f.expect_object({"box", "sphere", "ellipsoid", "velocity"});
+            const int shapes = int(f.has("box")) + int(f.has("sphere")) + int(f.has("ellipsoid"));
+            if (shapes != 1)
+                f.fail_here("give a fluid block one of \"box\", \"sphere\" or \"ellipsoid\"");
             FluidBlockDef block{f.has("box") ? read_box(f, "box") : Aabb{},
                                 f.vec3("velocity", glm::vec3(0.0f))};
-            if (f.has("sphere")) {
-                const JsonReader ball = f.child("sphere");
-                ball.expect_object({"centre", "radius"});
-                const glm::vec3 centre = ball.required_vec3("centre");
-                block.sphere_radius = float(ball.required_number("radius"));
-                if (!(block.sphere_radius >= 0.5f * s))
-                    ball.fail("radius", "must be at least half the particle spacing (" +
-                                            std::to_string(0.5f * s) + " m)");
-                block.box = {centre - glm::vec3(block.sphere_radius),
-                             centre + glm::vec3(block.sphere_radius)};
+            const char* shape = f.has("box") ? "box" : f.has("sphere") ? "sphere" : "ellipsoid";
+            if (!f.has("box")) {
+                const JsonReader e = f.child(shape);
+                const bool ball = f.has("sphere");
+                e.expect_object({"centre", ball ? "radius" : "radii"});
+                const glm::vec3 centre = e.required_vec3("centre");
+                block.radii =
+                    ball ? glm::vec3(float(e.required_number("radius"))) : e.required_vec3("radii");
+                for (int a = 0; a < 3; ++a)
+                    if (!(block.radii[a] >= 0.5f * s))
+                        e.fail(ball ? "radius" : "radii",
+                               "must be at least half the particle spacing (" +
+                                   std::to_string(0.5f * s) + " m)");
+                block.box = {centre - block.radii, centre + block.radii};
             }
             if (!inside(block.box, tank, 1e-6f))
-                f.child(f.has("box") ? "box" : "sphere")
-                    .fail_here("block lies (partly) outside the container");
+                f.child(shape).fail_here("block lies (partly) outside the container");
             w.fluid.push_back(block);
         }
     }

@@ -148,17 +148,17 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
         const FluidBlockDef& block = def.fluid[bi];
         long n[3];
         for (int a = 0; a < 3; ++a) n[a] = std::max(1L, std::lround(block.box.extent()[a] / s));
-        // A box's first particle half a spacing inside its corner; a ball's lattice centred on
-        // its centre, so that the drop is symmetric.
+        // A box's first particle half a spacing inside its corner; an ellipsoid's lattice
+        // centred on its centre, so that the drop is symmetric.
         glm::vec3 corner = block.box.min;
-        if (block.is_sphere())
+        if (block.is_ellipsoid())
             for (int a = 0; a < 3; ++a) corner[a] = block.centre()[a] - 0.5f * float(n[a]) * s;
         for (long i = 0; i < n[0]; ++i)
             for (long j = 0; j < n[1]; ++j)
                 for (long k = 0; k < n[2]; ++k) {
                     const glm::vec3 p =
                         corner + glm::vec3(float(i) + 0.5f, float(j) + 0.5f, float(k) + 0.5f) * s;
-                    if (!block.contains(p)) continue;  // outside the ball
+                    if (!block.contains(p)) continue;  // outside the ellipsoid
                     if (inside_any(def.obstacles, p, 0.5f * s)) continue;
                     // Fluid where a body starts is not created (it would be squeezed out).
                     bool in_body = false;
