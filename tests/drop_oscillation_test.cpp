@@ -2,10 +2,10 @@
 // in its l = 2 mode (prolate, then oblate) has the angular frequency
 //   omega^2 = l (l - 1) (l + 2) sigma / (rho R^3) = 8 sigma / (rho R^3)
 // (Rayleigh 1879; Lamb 1932, Hydrodynamics, section 275). Viscosity damps the mode at the rate
-// (l - 1) (2 l + 1) nu / R^2 = 5 nu / R^2 (Lamb, section 355): 0.41 per second here, which
-// moves the frequency by under 0.1 %.
+// (l - 1) (2 l + 1) nu / R^2 = 5 nu / R^2 (Lamb, section 355).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -17,21 +17,23 @@
 namespace buoy {
 namespace {
 
-// The drop: a box of the volume of a 40 mm cube, 1.2 times as long along x as across, at rest;
-// spacing 2 mm (7,776 particles, R / s = 12.3), mu = 0.05 Pa s, no gravity. Surface tension
-// rounds it; it then swings about the sphere in mostly its l = 2 mode.
-constexpr double kSide = 0.04, kStretch = 1.2;
+// The drop: an ellipsoid of radius R = 12 mm's volume, 1.1 times as long along x as R and
+// 1 / sqrt(1.1) across, at rest, with CSF surface tension (otherwise default settings: WCSPH,
+// with CSF the continuity density), spacing 1.5 mm (2,130 particles, R / s = 8), no gravity,
+// mu = 0.02 Pa s: the mode's viscous damping 5 nu / R^2 = 0.69 per second takes its swing
+// down by 22 to 30 % over three periods and moves the frequency by under 0.1 %. Surface
+// tension swings it about the sphere in its l = 2 mode.
+constexpr double kRadius = 0.012, kStretch = 1.1, kSpacing = 0.0015;
 
 std::string drop_scene(double sigma) {
-    const double lx = kSide * kStretch, ly = kSide / std::sqrt(kStretch);
+    const double a = kRadius * kStretch, b = kRadius / std::sqrt(kStretch);
     char json[1024];
     std::snprintf(json, sizeof json, R"({
-      "solver": {"particle_spacing": 0.002, "speed_of_sound": 10, "viscosity": 0.05,
-                 "gravity": [0, 0, 0], "surface_tension": %g},
-      "container": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
-      "fluid": [{"box": {"min": [%.6f, %.6f, %.6f], "max": [%.6f, %.6f, %.6f]}}]})",
-                  sigma, 0.1 - lx / 2, 0.1 - ly / 2, 0.1 - ly / 2, 0.1 + lx / 2, 0.1 + ly / 2,
-                  0.1 + ly / 2);
+      "solver": {"particle_spacing": %g, "viscosity": 0.02, "gravity": [0, 0, 0],
+                 "surface_tension": {"model": "csf", "sigma": %g}},
+      "container": {"min": [0, 0, 0], "max": [0.04, 0.04, 0.04]},
+      "fluid": [{"ellipsoid": {"centre": [0.02, 0.02, 0.02], "radii": [%.6f, %.6f, %.6f]}}]})",
+                  kSpacing, sigma, a, b, b);
     return json;
 }
 
@@ -48,46 +50,61 @@ double elongation(const FluidState& f) {
 }
 
 struct DropResult {
-    double rayleigh = 0.0;  // Rayleigh's period [s]
+    double rayleigh = 0.0;     // Rayleigh's period [s]
+    double radius = 0.0;       // of the particles' volume [m]
+    double first_swing = 0.0;  // the largest |elongation| of the first and the last half period
+    double last_swing = 0.0;
+    double farthest = 0.0;  // the largest distance of a particle from the centroid at the end
     testing::Oscillation swing;
 };
 
-// The period from the elongation's crossings of zero, from its first (the box's corners must
-// round off before the drop swings as a whole) over four of Rayleigh's periods.
+// The period from the elongation's crossings of zero over 3.5 of Rayleigh's periods, sampled
+// every hundredth of one.
 DropResult oscillate(double sigma) {
     Simulation w = testing::world_from(drop_scene(sigma));
-    // The radius of the particles' volume (the lattice fills a little less than the box).
-    const double volume = double(w.fluid().size()) * std::pow(double(w.params().spacing), 3);
-    const double radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
+    const double volume = double(w.fluid().size()) * std::pow(kSpacing, 3);
     DropResult out;
+    out.radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
     const double rho = w.params().rest_density;
-    out.rayleigh = 2.0 * std::numbers::pi / std::sqrt(8.0 * sigma / (rho * std::pow(radius, 3)));
-    const double sample = out.rayleigh / 100.0;
-    double t = 0.0;
-    while (elongation(w.fluid()) > 0.0 && t < 2.0 * out.rayleigh)
-        testing::run_until(w, t += sample);
-    std::vector<double> times, shape;
-    for (const double end = t + 4.0 * out.rayleigh; t <= end; t += sample) {
-        testing::run_until(w, t);
+    out.rayleigh =
+        2.0 * std::numbers::pi / std::sqrt(8.0 * sigma / (rho * std::pow(out.radius, 3)));
+    std::vector<double> times{0.0}, shape{elongation(w.fluid())};
+    for (int k = 1; k <= 350; ++k) {
+        testing::run_until(w, k * out.rayleigh / 100.0);
         times.push_back(w.time()), shape.push_back(elongation(w.fluid()));
     }
     out.swing = testing::measure_oscillation(times, shape, 0.0);
+    const auto& c = out.swing.crossings;
+    for (size_t k = 0; k < times.size() && !c.empty(); ++k) {
+        if (times[k] < c.front()) out.first_swing = std::max(out.first_swing, std::abs(shape[k]));
+        if (c.size() > 1 && times[k] > c[c.size() - 2] && times[k] < c.back())
+            out.last_swing = std::max(out.last_swing, std::abs(shape[k]));
+    }
+    const FluidState& f = w.fluid();
+    const auto centre = testing::centroid(f);
+    for (size_t i = 0; i < f.size(); ++i)
+        out.farthest =
+            std::max(out.farthest, std::sqrt((f.x[i] - centre[0]) * (f.x[i] - centre[0]) +
+                                             (f.y[i] - centre[1]) * (f.y[i] - centre[1]) +
+                                             (f.z[i] - centre[2]) * (f.z[i] - centre[2])));
     return out;
 }
 
-// The drop swings at Rayleigh's frequency within 10 %, for a weak and a strong tension. Not met
-// by Müller's colour-field force (docs/validation.md, "Surface tension": the period 52 % and
-// 25 % long); run it with --gtest_also_run_disabled_tests.
-TEST(DropOscillation, DISABLED_PeriodWithinTenPercentOfRayleigh) {
-    for (const double sigma : {0.1, 0.4}) {
+// CSF under WCSPH: the drop swings at Rayleigh's frequency within 10 % over three periods, for
+// two tensions; it decays by less than half over them, and holds together.
+TEST(DropOscillation, CsfPeriodWithinTenPercentOfRayleigh) {
+    for (const double sigma : {0.3, 0.6}) {
         const DropResult r = oscillate(sigma);
         std::printf(
-            "sigma %.2f N/m: period %.4f s over %d half periods (Rayleigh %.4f s, %+.1f %%), "
-            "largest elongation %.3g m^2\n",
+            "sigma %.2f N/m: period %.4f s over %d half periods (Rayleigh %.4f s, %+.1f %%); "
+            "swing %.3g m^2 first, %.3g last; farthest particle %.2f R\n",
             sigma, r.swing.period, r.swing.half_periods, r.rayleigh,
-            100.0 * (r.swing.period / r.rayleigh - 1.0), r.swing.amplitude);
-        EXPECT_GE(r.swing.half_periods, 4) << "sigma = " << sigma;
+            100.0 * (r.swing.period / r.rayleigh - 1.0), r.first_swing, r.last_swing,
+            r.farthest / r.radius);
+        EXPECT_GE(r.swing.half_periods, 6) << "sigma = " << sigma;
         EXPECT_NEAR(r.swing.period, r.rayleigh, 0.10 * r.rayleigh) << "sigma = " << sigma;
+        EXPECT_GT(r.last_swing, 0.5 * r.first_swing) << "sigma = " << sigma;
+        EXPECT_LT(r.farthest, 1.5 * r.radius) << "sigma = " << sigma;
     }
 }
 

@@ -18,7 +18,7 @@
 // with P_i = I - n_i n_i the projection on i's tangent plane, and the sums of kappa and
 // <kappa> over the neighbours with a normal (as Morris 2000 does: elsewhere its direction is
 // noise). Three corrections to the published forms, each measured on the Laplace drop
-// (docs/validation.md, "Surface tension"):
+// (docs/validation.md, "Surface tension"; docs/notes/2026-12-24-csf-surface-tension.md):
 // - The normal is taken from the gradient smoothed over the neighbours: from the raw g_i the
 //   normals of a particle-scale rough surface make the curvature several times too large.
 // - kappa is the surface divergence of n: the derivative of n along the surface (P_i), over the
