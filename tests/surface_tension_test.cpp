@@ -120,19 +120,24 @@ LaplaceDrop laplace_drop(const std::string& method, double sigma, double radius,
     return out;
 }
 
+// Prints the drop's figures; returns Laplace's 2 sigma / R.
+double report(const char* method, double sigma, const LaplaceDrop& d) {
+    const double laplace = 2.0 * sigma / d.radius;
+    std::printf(
+        "%s, %zu particles, sigma %.2f N/m, R %.4f m: inside %.2f Pa, Laplace 2 sigma / R %.2f Pa "
+        "(%+.1f %%); radius of gyration within %.3f %%\n",
+        method, d.particles, sigma, d.radius, d.inside, laplace, 100.0 * (d.inside / laplace - 1.0),
+        100.0 * d.gyration_spread);
+    return laplace;
+}
+
 // CSF under WCSPH (its default density with CSF, the continuity density): within 5 % of
 // Laplace's jump for two radii and two sigmas, and the drop stays round.
 TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
             const LaplaceDrop d = laplace_drop("wcsph", sigma, radius, 0.001, 0.05, 0.03);
-            const double laplace = 2.0 * sigma / d.radius;
-            std::printf(
-                "%zu particles, sigma %.2f N/m, R %.4f m: inside %.2f Pa, Laplace 2 sigma / R %.2f "
-                "Pa (%+.1f %%); "
-                "radius of gyration within %.3f %%\n",
-                d.particles, sigma, d.radius, d.inside, laplace, 100.0 * (d.inside / laplace - 1.0),
-                100.0 * d.gyration_spread);
+            const double laplace = report("WCSPH", sigma, d);
             EXPECT_NEAR(d.inside, laplace, 0.05 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
         }
@@ -145,13 +150,7 @@ TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
             const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.03, 0.03);
-            const double laplace = 2.0 * sigma / d.radius;
-            std::printf(
-                "DFSPH, %zu particles, sigma %.2f N/m, R %.4f m: inside %.2f Pa, Laplace %.2f Pa "
-                "(%+.1f %%); "
-                "radius of gyration within %.3f %%\n",
-                d.particles, sigma, d.radius, d.inside, laplace, 100.0 * (d.inside / laplace - 1.0),
-                100.0 * d.gyration_spread);
+            const double laplace = report("DFSPH", sigma, d);
             EXPECT_GT(d.inside, laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.inside, 1.3 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
