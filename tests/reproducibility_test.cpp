@@ -30,6 +30,11 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
         def.solver.method = "dfsph";
         def.solver.time_step_max = 0.003f;
     }
+    if (coupling == "akinci") {  // Akinci et al. 2013's surface tension and adhesion
+        def.solver.surface_tension = 1.0f;
+        def.solver.adhesion = 1.0f;
+        def.solver.surface_tension_model = SurfaceTensionModel::Akinci2013;
+    }
     if (coupling == "csf" || coupling == "csf-dfsph") {  // CSF surface tension
         def.solver.surface_tension = 0.0728f;
         def.solver.surface_tension_model = SurfaceTensionModel::Csf;
@@ -119,18 +124,18 @@ TEST(Reproducibility, ContinuityDensityAnyThreadCount) {
     }
 }
 
-// CSF surface tension: each particle's normal, curvature and force are its own sums over its
-// neighbours in the grid's order, so the threads change nothing; with bodies, under both
-// methods.
-TEST(Reproducibility, CsfSurfaceTensionAnyThreadCount) {
-    for (const std::string method : {"csf", "csf-dfsph"}) {
+// CSF's and Akinci's surface tension: each particle's normal, curvature and force are its own
+// sums over its neighbours in the grid's order, so the threads change nothing; with bodies,
+// under both methods (CSF) and with adhesion (Akinci).
+TEST(Reproducibility, SurfaceTensionModelsAnyThreadCount) {
+    for (const std::string method : {"csf", "csf-dfsph", "akinci"}) {
         SCOPED_TRACE(method);
-        const int steps = method == "csf" ? 150 : 40;
+        const int steps = method == "csf-dfsph" ? 40 : 150;
         const Snapshot one = run(1, steps, "small_bodies.json", method);
         expect_identical(one, run(2, steps, "small_bodies.json", method));
         expect_identical(one, run(3, steps, "small_bodies.json", method));
         EXPECT_FALSE(bitwise_equal(
-            run(1, steps, "small_bodies.json", method == "csf" ? "" : "dfsph").x, one.x));
+            run(1, steps, "small_bodies.json", method == "csf-dfsph" ? "dfsph" : "").x, one.x));
     }
 }
 

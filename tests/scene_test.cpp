@@ -101,6 +101,14 @@ TEST(Scene, SurfaceTensionKeys) {
     EXPECT_EQ(muller.solver.surface_tension_model, SurfaceTensionModel::Muller2003);
     EXPECT_FLOAT_EQ(muller.solver.surface_threshold, 40.0f);
     EXPECT_EQ(muller.solver.density, DensityMethod::Summation);
+    const WorldDef akinci =
+        parse_scene(with_solver("\"surface_tension\": {\"model\": \"akinci2013\", \"gamma\": 2, "
+                                "\"adhesion\": 0.5}"),
+                    "ok.json");
+    EXPECT_EQ(akinci.solver.surface_tension_model, SurfaceTensionModel::Akinci2013);
+    EXPECT_FLOAT_EQ(akinci.solver.surface_tension, 2.0f);
+    EXPECT_FLOAT_EQ(akinci.solver.adhesion, 0.5f);
+    EXPECT_EQ(akinci.solver.density, DensityMethod::Summation);
 }
 
 TEST(Scene, TheExampleOfTheIssueParses) {
@@ -166,7 +174,14 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "solver.time_step.mode: must be \"cfl\" or \"fixed\" (got \"rk4\")"},
         {with_solver("\"kernel\": \"gauss\""), "solver.kernel: must be"},
         {with_solver("\"surface_tension\": {\"model\": \"akinci\", \"sigma\": 0.07}"),
-         "solver.surface_tension.model: must be \"csf\" or \"muller2003\" (got \"akinci\")"},
+         "solver.surface_tension.model: must be \"csf\", \"akinci2013\" or \"muller2003\" (got "
+         "\"akinci\")"},
+        {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"adhesion\": 1}"),
+         "solver.surface_tension.adhesion: is Akinci's (model \"akinci2013\") only"},
+        {with_solver("\"surface_tension\": {\"model\": \"akinci2013\", \"sigma\": 0.07}"),
+         "solver.surface_tension.sigma: akinci2013 takes \"gamma\""},
+        {with_solver("\"surface_tension\": {\"model\": \"akinci2013\", \"gamma\": -1}"),
+         "solver.surface_tension.gamma: must be >= 0 (got -1)"},
         {with_solver("\"surface_tension\": {\"model\": \"csf\"}"),
          "solver.surface_tension.sigma: is required"},
         {with_solver("\"surface_tension\": {\"sigma\": -1}"),
@@ -176,7 +191,7 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
         {with_solver("\"surface_tension\": {\"sigma\": 0.07}, \"surface_threshold\": 5"),
          "solver.surface_threshold: goes inside the surface_tension object"},
         {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"gamma\": 1}"),
-         "solver.surface_tension.gamma: unknown key"},
+         "solver.surface_tension.gamma: is Akinci's (model \"akinci2013\") only"},
         {with_solver("\"density\": \"sph\""),
          "solver.density: must be \"summation\" or \"continuity\" (got \"sph\")"},
         {with_solver("\"density_diffusion\": 2"),

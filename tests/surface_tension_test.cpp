@@ -9,6 +9,7 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "validation_support.hpp"
 
@@ -155,6 +156,64 @@ TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
             EXPECT_LT(d.inside, 1.3 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
         }
+}
+
+// Akinci et al. 2013's pairwise forces pull a weightless cube into a ball: a 20 mm cube at
+// 1.5 mm spacing (2,197 particles), gamma 1, mu 0.05 Pa s, WCSPH. After 1 s the farthest
+// particle in each of 400 directions (cones of 12 degrees about a Fibonacci sphere's points)
+// lies within 2 % of the nearest such one, less one spacing of roughness; and no two particles
+// ever come closer than half a spacing (no clumping), sampled every 0.05 s.
+TEST(SurfaceTension, AkinciPullsACubeIntoABall) {
+    const double s = 0.0015, side = 0.02;
+    char json[1024];
+    std::snprintf(json, sizeof json, R"({
+      "solver": {"particle_spacing": %g, "viscosity": 0.05, "gravity": [0, 0, 0],
+                 "surface_tension": {"model": "akinci2013", "gamma": 1}},
+      "container": {"min": [0, 0, 0], "max": [0.04, 0.04, 0.04]},
+      "fluid": [{"box": {"min": [%g, %g, %g], "max": [%g, %g, %g]}}]})",
+                  s, 0.02 - side / 2, 0.02 - side / 2, 0.02 - side / 2, 0.02 + side / 2,
+                  0.02 + side / 2, 0.02 + side / 2);
+    Simulation w = testing::world_from(json);
+    constexpr int kDirections = 400;
+    std::vector<std::array<double, 3>> directions;
+    for (int k = 0; k < kDirections; ++k) {
+        const double polar = std::acos(1.0 - 2.0 * (k + 0.5) / kDirections);
+        const double azimuth = std::numbers::pi * (1.0 + std::sqrt(5.0)) * (k + 0.5);
+        directions.push_back({std::cos(azimuth) * std::sin(polar),
+                              std::sin(azimuth) * std::sin(polar), std::cos(polar)});
+    }
+    const double cone = std::cos(12.0 * std::numbers::pi / 180.0);
+    double closest = 1e30;
+    for (int k = 1; k <= 20; ++k) {
+        testing::run_until(w, 0.05 * k);
+        const FluidState& f = w.fluid();
+        for (size_t i = 0; i < f.size(); ++i)
+            for (size_t j = i + 1; j < f.size(); ++j) {
+                const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j], dz = f.z[i] - f.z[j];
+                closest = std::min(closest, dx * dx + dy * dy + dz * dz);
+            }
+    }
+    closest = std::sqrt(closest);
+    const FluidState& f = w.fluid();
+    const auto c = testing::centroid(f);
+    std::vector<double> farthest(kDirections, 0.0);
+    for (size_t i = 0; i < f.size(); ++i) {
+        const double d[3] = {f.x[i] - c[0], f.y[i] - c[1], f.z[i] - c[2]};
+        const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int k = 0; k < kDirections; ++k) {
+            const auto& u = directions[size_t(k)];
+            if (d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > cone * r)
+                farthest[size_t(k)] = std::max(farthest[size_t(k)], r);
+        }
+    }
+    const auto [lo, hi] = std::minmax_element(farthest.begin(), farthest.end());
+    const double radius = std::cbrt(3.0 * double(f.size()) * s * s * s / (4.0 * std::numbers::pi));
+    std::printf(
+        "%zu particles after 1 s: farthest per direction %.3f to %.3f R (spread less one "
+        "spacing: %+.2f %% of the smallest); closest pair ever %.3f spacings\n",
+        f.size(), *lo / radius, *hi / radius, 100.0 * (*hi - *lo - s) / *lo, closest / s);
+    EXPECT_LE(*hi - *lo - s, 0.02 * *lo);
+    EXPECT_GE(closest, 0.5 * s);
 }
 
 }  // namespace

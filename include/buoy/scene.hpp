@@ -45,9 +45,10 @@ enum class DensityDiffusionModel { Fourtakas2019, Molteni2009 };
 // given as an object without "delta".
 constexpr float kDefaultDiffusionDelta = 0.1f;
 // The surface force (sph/surface_tension.hpp gives the formulas): Müller et al. 2003's
-// colour-field force (the design's), or a continuum surface force (Brackbill et al. 1992 in
-// Morris 2000's SPH form) whose sigma is the physical surface tension.
-enum class SurfaceTensionModel { Muller2003, Csf };
+// colour-field force (the design's), a continuum surface force (Brackbill et al. 1992 in
+// Morris 2000's SPH form) whose sigma is the physical surface tension, or Akinci, Akinci &
+// Teschner 2013's pairwise cohesion and curvature forces with adhesion to the walls.
+enum class SurfaceTensionModel { Muller2003, Csf, Akinci2013 };
 struct DensityDiffusionDef {
     DensityDiffusionModel model = DensityDiffusionModel::Fourtakas2019;
     float delta = 0.0f;  // the term's coefficient; 0: no diffusion
@@ -78,8 +79,9 @@ struct SolverDef {
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
     float viscosity = 0.01f;            // dynamic viscosity mu [Pa s]
     float artificial_viscosity = 0.0f;  // Monaghan's alpha (smoothing-length form)
-    float surface_tension = 0.0f;       // sigma [N/m]; 0: none
+    float surface_tension = 0.0f;       // sigma [N/m]; Akinci's gamma for akinci2013; 0: none
     SurfaceTensionModel surface_tension_model = SurfaceTensionModel::Muller2003;
+    float adhesion = 0.0f;  // Akinci's beta, the walls' pull on the fluid (akinci2013 only)
     float surface_threshold = 0.0f;  // Müller's: |grad c| [1/m] above which it acts; 0 = default
     std::optional<float> speed_of_sound;  // [m/s]; default 10 x expected max speed
     EquationOfState eos = EquationOfState::Tait;

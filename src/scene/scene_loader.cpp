@@ -98,7 +98,7 @@ void read_density(const JsonReader& r, SolverDef& s) {
 void read_surface_tension(const JsonReader& r, SolverDef& s) {
     if (r.has("surface_tension") && r.child("surface_tension").value().is_object()) {
         const JsonReader t = r.child("surface_tension");
-        t.expect_object({"model", "sigma", "surface_threshold"});
+        t.expect_object({"model", "sigma", "surface_threshold", "gamma", "adhesion"});
         if (r.has("surface_threshold"))
             r.fail("surface_threshold",
                    "goes inside the surface_tension object when that is an object");
@@ -107,8 +107,22 @@ void read_surface_tension(const JsonReader& r, SolverDef& s) {
             s.surface_tension_model = SurfaceTensionModel::Muller2003;
         else if (model == "csf")
             s.surface_tension_model = SurfaceTensionModel::Csf;
+        else if (model == "akinci2013")
+            s.surface_tension_model = SurfaceTensionModel::Akinci2013;
         else
-            t.fail("model", "must be \"csf\" or \"muller2003\"");
+            t.fail("model", "must be \"csf\", \"akinci2013\" or \"muller2003\"");
+        const bool akinci = s.surface_tension_model == SurfaceTensionModel::Akinci2013;
+        for (const char* key : {"gamma", "adhesion"})
+            if (t.has(key) && !akinci) t.fail(key, "is Akinci's (model \"akinci2013\") only");
+        if (akinci) {
+            if (t.has("sigma"))
+                t.fail("sigma", "akinci2013 takes \"gamma\", its own coefficient, not yet sigma");
+            s.surface_tension = float(t.number("gamma", 0.0));
+            non_negative(t, "gamma", s.surface_tension);
+            s.adhesion = float(t.number("adhesion", 0.0));
+            non_negative(t, "adhesion", s.adhesion);
+            return;
+        }
         s.surface_tension = float(t.required_number("sigma"));
         non_negative(t, "sigma", s.surface_tension);
         if (t.has("surface_threshold") && model != "muller2003")

@@ -85,8 +85,7 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
     // Probes: a definition and a row of values each.
     constexpr double kBytesPerProbe = 256.0;
     const double fluid_bytes =
-        fluid *
-        (double(bytes_per_fluid_particle(def.solver)) + method_bytes);
+        fluid * (double(bytes_per_fluid_particle(def.solver)) + method_bytes);
     const double wall_bytes = boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes);
     const double body_bytes = body_samples * (kBytesPerBodySample + wall_dfsph_bytes);
     const double probe_bytes = double(def.probes.size()) * kBytesPerProbe;

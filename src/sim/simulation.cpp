@@ -90,6 +90,7 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     params_.artificial_viscosity = sd.artificial_viscosity;
     params_.surface_tension = sd.surface_tension;
     params_.tension_model = sd.surface_tension_model;
+    params_.adhesion = sd.adhesion;
     // Default threshold: a tenth of the colour-field gradient across a flat free surface
     // (about 1/h), so only particles within about one support of the surface feel tension.
     params_.surface_threshold = sd.surface_threshold > 0.0f ? sd.surface_threshold : 0.1f / h;
@@ -177,7 +178,7 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
         a->reserve(capacity);
     scratch_.id.reserve(capacity);
     if (params_.muller_tension()) scratch_.spare.reserve(capacity);
-    if (params_.csf_tension()) normals_.reserve(capacity);
+    if (params_.csf_tension() || params_.akinci_tension()) normals_.reserve(capacity);
     if (params_.continuity) {
         carried_density_.reserve(capacity);
         scratch_.density.reserve(capacity);
@@ -451,8 +452,8 @@ void Simulation::step_wcsph(double dt_limit) {
     MotionStats motion = timed(t.forces, [&] {
         MotionStats forces = compute_accelerations(neighbour_sets(), params_, fluid_, true,
                                                    bodies_->particle_forces_to_fill());
-        if (!params_.csf_tension()) return forces;
-        add_csf_tension(neighbour_sets());
+        if (!params_.csf_tension() && !params_.akinci_tension()) return forces;
+        add_surface_tension(neighbour_sets());
         return measure_motion(fluid_);
     });
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_); });
@@ -491,7 +492,7 @@ void Simulation::step_dfsph(double dt_limit) {
     // Non-pressure accelerations: the WCSPH force loop's, every pressure zero.
     timed(t.forces, [&] {
         compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_);
-        if (params_.csf_tension()) add_csf_tension(sets);
+        add_surface_tension(sets);
     });
     MotionStats motion = measure_motion(fluid_);
     throw_if_diverged(motion);
@@ -515,9 +516,14 @@ void Simulation::step_dfsph(double dt_limit) {
     finish_step(dt);
 }
 
-void Simulation::add_csf_tension(const NeighbourSets& sets) {
-    compute_surface_normals(sets, params_, fluid_, normals_);
-    add_csf_accelerations(sets, params_, normals_, fluid_);
+void Simulation::add_surface_tension(const NeighbourSets& sets) {
+    if (params_.csf_tension()) {
+        compute_surface_normals(sets, params_, fluid_, normals_);
+        add_csf_accelerations(sets, params_, normals_, fluid_);
+    } else if (params_.akinci_tension()) {
+        compute_colour_gradients(sets, params_, fluid_, normals_);
+        add_akinci_accelerations(sets, params_, normals_, fluid_);
+    }
 }
 
 // p = kappa rho^2 from the kappa the solvers applied this step; the boundary particles get

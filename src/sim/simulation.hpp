@@ -29,6 +29,8 @@ namespace buoy {
 // pressure and own share of density. Used by the memory check and reported by `buoy bench`.
 constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 3 * 4;
 constexpr size_t bytes_per_fluid_particle(const SolverDef& solver) {
+    if (solver.surface_tension_model == SurfaceTensionModel::Akinci2013)
+        return kBytesPerFluidParticle + SurfaceNormals::bytes_per_particle;
     if (solver.surface_tension <= 0.0f) return kBytesPerFluidParticle;
     return kBytesPerFluidParticle + (solver.surface_tension_model == SurfaceTensionModel::Csf
                                          ? SurfaceNormals::bytes_per_particle
@@ -178,8 +180,8 @@ class Simulation {
     void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
     DensityStats use_carried_density(const ContinuityRate& continuity);
-    // CSF surface tension added to the accelerations (sph/surface_tension.hpp).
-    void add_csf_tension(const NeighbourSets& sets);
+    // CSF's or Akinci's surface tension added to the accelerations (sph/surface_tension.hpp).
+    void add_surface_tension(const NeighbourSets& sets);
 
     WorldDef def_;
     ExecutionOptions options_;
@@ -204,7 +206,7 @@ class Simulation {
     std::vector<float> carried_density_;
     float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
     DfsphState dfsph_;           // DFSPH only
-    SurfaceNormals normals_;     // CSF surface tension only
+    SurfaceNormals normals_;     // CSF's and Akinci's surface tension only
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;

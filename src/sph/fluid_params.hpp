@@ -17,8 +17,9 @@ struct FluidParams {
     float speed_of_sound = 20.0f;
     float viscosity = 0.0f;             // mu [Pa s]
     float artificial_viscosity = 0.0f;  // Monaghan's alpha
-    float surface_tension = 0.0f;       // sigma [N/m]
+    float surface_tension = 0.0f;       // sigma [N/m]; for Akinci's model its gamma
     SurfaceTensionModel tension_model = SurfaceTensionModel::Muller2003;
+    float adhesion = 0.0f;           // Akinci's beta
     float surface_threshold = 0.0f;  // Müller's [1/m]
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
     EquationOfState eos = EquationOfState::Tait;
@@ -44,6 +45,10 @@ struct FluidParams {
     }
     bool csf_tension() const {
         return surface_tension > 0.0f && tension_model == SurfaceTensionModel::Csf;
+    }
+    bool akinci_tension() const {
+        return tension_model == SurfaceTensionModel::Akinci2013 &&
+               (surface_tension > 0.0f || adhesion > 0.0f);
     }
 };
 

@@ -8,15 +8,17 @@ namespace buoy {
 
 namespace {
 
+// g_i = sum_j V_j grad W_ij over the fluid, and with `boundary` over the walls and bodies too
+// (V_b = psi_b / rho0).
 template <class Kernels>
-void normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                SurfaceNormals& out) {
+void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
+                         const FluidState& fluid, bool boundary, SurfaceNormals& out) {
+    out.resize(fluid.size());
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float m = fluid.mass;
     const float r2_min = 1e-12f * k.h2;  // coincident particles: no direction
     const float inv_rho0 = 1.0f / params.rest_density;
-    const float threshold = kCsfNormalThreshold / k.h;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
@@ -44,11 +46,25 @@ void normals_of(const NeighbourSets& sets, const FluidParams& params, const Flui
                                    gx += g * dx, gy += g * dy, gz += g * dz;
                                });
         };
-        add_boundary(sets.boundary, sets.boundary_cells);
-        if (body) add_boundary(body->particles, *sets.body_cells);
+        if (boundary) add_boundary(sets.boundary, sets.boundary_cells);
+        if (boundary && body) add_boundary(body->particles, *sets.body_cells);
         out.gx[i] = gx, out.gy[i] = gy, out.gz[i] = gz;
         out.colour_gradient[i] = std::sqrt(gx * gx + gy * gy + gz * gz);
     }
+}
+
+template <class Kernels>
+void normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                SurfaceNormals& out) {
+    colour_gradients_of<Kernels>(sets, params, fluid, true, out);
+    const KernelConstants& k = params.kernel;
+    const long n = long(fluid.size());
+    const float m = fluid.mass;
+    const float threshold = kCsfNormalThreshold / k.h;
+    const float* x = fluid.x.data();
+    const float* y = fluid.y.data();
+    const float* z = fluid.z.data();
+    const float* rho = fluid.density.data();
     // The normal from the gradient smoothed over the fluid neighbours (Shepard).
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -137,11 +153,94 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
     }
 }
 
+// Akinci et al. 2013, eq. 2: the cohesion spline over the support radius h.
+float cohesion_kernel(float r, float h) {
+    const float c = 32.0f / (3.14159265f * std::pow(h, 9.0f));
+    if (r > h || r <= 0.0f) return 0.0f;
+    const float d = (h - r) * (h - r) * (h - r) * r * r * r;
+    if (2.0f * r > h) return c * d;
+    return c * (2.0f * d - std::pow(h, 6.0f) / 64.0f);
+}
+
+// Akinci et al. 2013, eq. 7: the adhesion kernel.
+float adhesion_kernel(float r, float h) {
+    if (2.0f * r <= h || r > h) return 0.0f;
+    return 0.007f / std::pow(h, 3.25f) * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
+}
+
+void add_akinci(const NeighbourSets& sets, const FluidParams& params, const SurfaceNormals& colour,
+                FluidState& fluid) {
+    const KernelConstants& k = params.kernel;
+    const long n = long(fluid.size());
+    const float m = fluid.mass;
+    const float h = k.h;
+    const float r2_min = 1e-12f * k.h2;
+    const float gamma = params.surface_tension, beta = params.adhesion;
+    const float two_rho0 = 2.0f * params.rest_density;
+    const float* x = fluid.x.data();
+    const float* y = fluid.y.data();
+    const float* z = fluid.z.data();
+    const float* rho = fluid.density.data();
+    const float* gx = colour.gx.data();
+    const float* gy = colour.gy.data();
+    const float* gz = colour.gz.data();
+    const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
+
+#pragma omp parallel for schedule(static)
+    for (long il = 0; il < n; ++il) {
+        const size_t i = size_t(il);
+        const float xi = x[i], yi = y[i], zi = z[i];
+        float ax = 0.0f, ay = 0.0f, az = 0.0f;
+        if (gamma > 0.0f)
+            for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
+                               [&](uint32_t j, float dx, float dy, float dz, float r2) {
+                                   if (r2 < r2_min) return;
+                                   const float r = std::sqrt(r2);
+                                   // Eq. 5's symmetric correction K_ij, times eqs. 1 and 4 over
+                                   // m_i, with n = h g (eq. 3): a_i += K_ij (-gamma m_j C x_ij / r
+                                   // - gamma h (g_i - g_j)).
+                                   const float correction = two_rho0 / (rho[i] + rho[j]);
+                                   const float pull = -gamma * m * cohesion_kernel(r, h) / r;
+                                   const float curve = -gamma * h;
+                                   ax += correction * (pull * dx + curve * (gx[i] - gx[j]));
+                                   ay += correction * (pull * dy + curve * (gy[i] - gy[j]));
+                                   az += correction * (pull * dz + curve * (gz[i] - gz[j]));
+                               });
+        // Eq. 6 over m_i: a_i += -beta psi_b A x_ib / r, towards the walls and bodies.
+        auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells) {
+            const float* psi = set.psi.data();
+            for_each_neighbour(sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi,
+                               zi, k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
+                                   if (r2 < r2_min) return;
+                                   const float r = std::sqrt(r2);
+                                   const float s = -beta * psi[b] * adhesion_kernel(r, h) / r;
+                                   ax += s * dx, ay += s * dy, az += s * dz;
+                               });
+        };
+        if (beta > 0.0f) {
+            add_boundary(sets.boundary, sets.boundary_cells);
+            if (body) add_boundary(body->particles, *sets.body_cells);
+        }
+        fluid.ax[i] += ax, fluid.ay[i] += ay, fluid.az[i] += az;
+    }
+}
+
 }  // namespace
+
+void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
+                              const FluidState& fluid, SurfaceNormals& colour) {
+    with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+        colour_gradients_of<decltype(kernels)>(sets, params, fluid, false, colour);
+    });
+}
+
+void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                              const SurfaceNormals& colour, FluidState& fluid) {
+    add_akinci(sets, params, colour, fluid);
+}
 
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
                              const FluidState& fluid, SurfaceNormals& normals) {
-    normals.resize(fluid.size());
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         normals_of<decltype(kernels)>(sets, params, fluid, normals);
     });

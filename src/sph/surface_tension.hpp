@@ -70,4 +70,17 @@ void compute_surface_normals(const NeighbourSets& sets, const FluidParams& param
 void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
                            SurfaceNormals& normals, FluidState& fluid);
 
+// Akinci, Akinci & Teschner 2013, "Versatile surface tension and adhesion for SPH fluids":
+// pairwise forces, so that momentum is conserved pair by pair (the model "akinci2013", with
+// gamma in params.surface_tension and beta in params.adhesion):
+//   a_i += sum_j K_ij (-gamma m_j C(r_ij) x_ij / r_ij - gamma (n_i - n_j))      (eqs. 1, 4, 5)
+//   K_ij = 2 rho0 / (rho_i + rho_j),  n_i = h g_i (eq. 3, over the fluid only)
+//   a_i += sum_b -beta psi_b A(r_ib) x_ib / r_ib                 (eq. 6; walls and bodies)
+// with the cohesion spline C (eq. 2) and the adhesion kernel A (eq. 7) over the support h.
+// g_i over the fluid only (colour.gx, gy, gz, colour_gradient), for Akinci's normals.
+void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
+                              const FluidState& fluid, SurfaceNormals& colour);
+void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                              const SurfaceNormals& colour, FluidState& fluid);
+
 }  // namespace buoy
