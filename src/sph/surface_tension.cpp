@@ -153,20 +153,25 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
     }
 }
 
-// Akinci et al. 2013, eq. 2: the cohesion spline over the support radius h.
-float cohesion_kernel(float r, float h) {
-    const float c = 32.0f / (3.14159265f * std::pow(h, 9.0f));
-    if (r > h || r <= 0.0f) return 0.0f;
-    const float d = (h - r) * (h - r) * (h - r) * r * r * r;
-    if (2.0f * r > h) return c * d;
-    return c * (2.0f * d - std::pow(h, 6.0f) / 64.0f);
-}
-
-// Akinci et al. 2013, eq. 7: the adhesion kernel.
-float adhesion_kernel(float r, float h) {
-    if (2.0f * r <= h || r > h) return 0.0f;
-    return 0.007f / std::pow(h, 3.25f) * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
-}
+// Akinci et al. 2013, eq. 2 (the cohesion spline) and eq. 7 (the adhesion kernel) over the
+// support radius h, their constants taken once.
+struct AkinciKernels {
+    float h, cohesion_scale, cohesion_offset, adhesion_scale;
+    explicit AkinciKernels(float support)
+        : h(support),
+          cohesion_scale(float(32.0 / (3.14159265358979 * std::pow(double(support), 9.0)))),
+          cohesion_offset(float(std::pow(double(support), 6.0) / 64.0)),
+          adhesion_scale(float(0.007 / std::pow(double(support), 3.25))) {}
+    float cohesion(float r) const {
+        if (r > h || r <= 0.0f) return 0.0f;
+        const float d = (h - r) * (h - r) * (h - r) * r * r * r;
+        return cohesion_scale * (2.0f * r > h ? d : 2.0f * d - cohesion_offset);
+    }
+    float adhesion(float r) const {
+        if (2.0f * r <= h || r > h) return 0.0f;
+        return adhesion_scale * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
+    }
+};
 
 void add_akinci(const NeighbourSets& sets, const FluidParams& params, const SurfaceNormals& colour,
                 FluidState& fluid) {
@@ -174,6 +179,7 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
     const long n = long(fluid.size());
     const float m = fluid.mass;
     const float h = k.h;
+    const AkinciKernels kernels(h);
     const float r2_min = 1e-12f * k.h2;
     const float gamma = params.surface_tension, beta = params.adhesion;
     const float two_rho0 = 2.0f * params.rest_density;
@@ -200,7 +206,7 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
                                    // m_i, with n = h g (eq. 3): a_i += K_ij (-gamma m_j C x_ij / r
                                    // - gamma h (g_i - g_j)).
                                    const float correction = two_rho0 / (rho[i] + rho[j]);
-                                   const float pull = -gamma * m * cohesion_kernel(r, h) / r;
+                                   const float pull = -gamma * m * kernels.cohesion(r) / r;
                                    const float curve = -gamma * h;
                                    ax += correction * (pull * dx + curve * (gx[i] - gx[j]));
                                    ay += correction * (pull * dy + curve * (gy[i] - gy[j]));
@@ -213,7 +219,7 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
                                zi, k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
                                    if (r2 < r2_min) return;
                                    const float r = std::sqrt(r2);
-                                   const float s = -beta * psi[b] * adhesion_kernel(r, h) / r;
+                                   const float s = -beta * psi[b] * kernels.adhesion(r) / r;
                                    ax += s * dx, ay += s * dy, az += s * dz;
                                });
         };
