@@ -35,6 +35,11 @@ std::string minimal_with(const std::string& from, const std::string& to) {
     return s.replace(pos, from.size(), to);
 }
 
+// A ball's keys, open for more of them.
+constexpr const char* kBall =
+    "{\"shape\": \"sphere\", \"radius\": 0.05, \"density\": 500, \"position\": [0.6, 0.5, "
+    "0.25], ";
+
 // The minimal scene with a "solver" object of these keys.
 std::string with_solver(const std::string& keys) {
     return minimal_with("\"container\"", "\"solver\": {" + keys + "}, \"container\"");
@@ -109,6 +114,27 @@ TEST(Scene, SurfaceTensionKeys) {
     EXPECT_FLOAT_EQ(akinci.solver.surface_tension, 2.0f);
     EXPECT_FLOAT_EQ(akinci.solver.adhesion, 0.5f);
     EXPECT_EQ(akinci.solver.density, DensityMethod::Summation);
+    // A body's own beta, or the walls' where it sets none.
+    const WorldDef adhesive = parse_scene(
+        minimal_with("\"container\"",
+                     "\"solver\": {\"surface_tension\": {\"model\": "
+                     "\"akinci2013\", \"adhesion\": 0.5}}, \"bodies\": [" +
+                         std::string(kBall) + "\"adhesion\": 2}, " + std::string(kBall) +
+                         "\"name\": \"other\"}], "
+                         "\"container\""),
+        "ok.json");
+    ASSERT_EQ(adhesive.bodies.size(), 2u);
+    EXPECT_FLOAT_EQ(adhesive.bodies[0].adhesion.value_or(-1.0f), 2.0f);
+    EXPECT_FALSE(adhesive.bodies[1].adhesion.has_value());
+    // CSF's continuity density gives way to the summed one beside bodies under impulse
+    // coupling (which shares the bodies' density into the sum).
+    const WorldDef impulse =
+        parse_scene(minimal_with("\"container\"",
+                                 "\"solver\": {\"surface_tension\": {\"sigma\": 0.07}}, "
+                                 "\"coupling\": {\"method\": \"impulse\"}, \"bodies\": [" +
+                                     std::string(kBall) + "\"name\": \"b\"}], \"container\""),
+                    "ok.json");
+    EXPECT_EQ(impulse.solver.density, DensityMethod::Summation);
 }
 
 TEST(Scene, TheExampleOfTheIssueParses) {
@@ -190,6 +216,15 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "solver.surface_tension.surface_threshold: is Müller's (model \"muller2003\") only"},
         {with_solver("\"surface_tension\": {\"sigma\": 0.07}, \"surface_threshold\": 5"),
          "solver.surface_threshold: goes inside the surface_tension object"},
+        {minimal_with("\"fluid\"",
+                      "\"bodies\": [" + std::string(kBall) + "\"adhesion\": 1}], \"fluid\""),
+         "bodies[0].adhesion: body \"body0\": is Akinci's: set solver.surface_tension.model to "
+         "\"akinci2013\""},
+        {minimal_with("\"container\"",
+                      "\"solver\": {\"surface_tension\": {\"model\": "
+                      "\"akinci2013\", \"gamma\": 1}}, \"bodies\": [" +
+                          std::string(kBall) + "\"adhesion\": -1}], \"container\""),
+         "bodies[0].adhesion: body \"body0\": must be >= 0"},
         {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"gamma\": 1}"),
          "solver.surface_tension.gamma: is Akinci's (model \"akinci2013\") only"},
         {with_solver("\"density\": \"sph\""),

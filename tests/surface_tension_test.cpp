@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -214,6 +215,64 @@ TEST(SurfaceTension, AkinciPullsACubeIntoABall) {
         f.size(), *lo / radius, *hi / radius, 100.0 * (*hi - *lo - s) / *lo, closest / s);
     EXPECT_LE(*hi - *lo - s, 0.02 * *lo);
     EXPECT_GE(closest, 0.5 * s);
+}
+
+// Akinci's adhesion between the fluid and a body acts both ways (Newton's third law pair by
+// pair): a weightless drop beside a free ball of water's density pulls the ball as hard as the
+// ball pulls it, so the total momentum stays zero; and `bodies[i].adhesion` 0 overrides the
+// walls' beta for that body, so that the run is the one without adhesion. The drop: a 20 mm cube at
+// 2 mm spacing (1,000 particles), a spacing from the ball of radius 20 mm, gamma 1, beta 2, 0.2 s.
+struct AdhesionPull {
+    double ball = 0.0;   // the ball's momentum towards the drop at the end [kg m/s]
+    double drift = 0.0;  // the largest |total momentum| over the run [kg m/s]
+};
+AdhesionPull adhesion_pull(double walls_beta, std::optional<double> ball_beta) {
+    const double s = 0.002;
+    const std::string ball_key =
+        ball_beta ? ", \"adhesion\": " + std::to_string(*ball_beta) : std::string();
+    char json[1024];
+    std::snprintf(json, sizeof json, R"({
+      "solver": {"particle_spacing": %g, "viscosity": 0.01, "gravity": [0, 0, 0],
+                 "surface_tension": {"model": "akinci2013", "gamma": 1, "adhesion": %g}},
+      "container": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
+      "fluid": [{"box": {"min": [0.122, 0.09, 0.09], "max": [0.142, 0.11, 0.11]}}],
+      "bodies": [{"name": "ball", "shape": "sphere", "radius": 0.02, "density": 1000,
+                  "position": [0.1, 0.1, 0.1]%s}]})",
+                  s, walls_beta, ball_key.c_str());
+    Simulation w = testing::world_from(json);
+    auto momentum = [&] {
+        const FluidState& f = w.fluid();
+        glm::dvec3 p(0.0);
+        for (size_t i = 0; i < f.size(); ++i)
+            p += double(f.mass) * glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
+        return p + double(w.bodies().mass(0)) * glm::dvec3(w.bodies().state(0).velocity);
+    };
+    AdhesionPull pull;
+    for (int k = 1; k <= 10; ++k) {
+        testing::run_until(w, 0.02 * k);
+        pull.drift = std::max(pull.drift, glm::length(momentum()));
+    }
+    pull.ball = double(w.bodies().mass(0)) * double(w.bodies().state(0).velocity.x);
+    return pull;
+}
+
+TEST(SurfaceTension, AkinciAdhesionPullsBodiesBothWays) {
+    const AdhesionPull own = adhesion_pull(0.0, 2.0);
+    const AdhesionPull walls = adhesion_pull(2.0, std::nullopt);
+    const AdhesionPull off = adhesion_pull(2.0, 0.0);
+    const AdhesionPull none = adhesion_pull(0.0, std::nullopt);
+    std::printf(
+        "ball's momentum towards the drop after 0.2 s (largest |total|): beta 2 of its own "
+        "%.3e kg m/s (%.1e), the walls' beta 2 %.3e (%.1e), its own 0 beside the walls' 2 "
+        "%.3e (%.1e), none %.3e (%.1e)\n",
+        own.ball, own.drift, walls.ball, walls.drift, off.ball, off.drift, none.ball, none.drift);
+    // The contact's pressure pushes the ball away; the adhesion pulls it back.
+    EXPECT_GT(own.ball - none.ball, 0.5 * std::abs(none.ball));
+    const double pull = own.ball - none.ball;
+    EXPECT_LT(own.drift, 0.01 * pull);  // the pull on the ball is the pull on the drop
+    EXPECT_NEAR(walls.ball, own.ball, 1e-6 * std::abs(pull));  // the same beta, from the walls'
+    EXPECT_EQ(off.ball, none.ball);                            // its own 0: no pull, exactly
+    EXPECT_LT(off.drift, 0.01 * pull);
 }
 
 }  // namespace

@@ -205,6 +205,8 @@ struct BodyDef {
     double hold_until = 0.0;   // held in place (but coupled) until this time [s]
     float friction = 0.5f;     // contact friction with bodies and walls (Bullet)
     float restitution = 0.2f;  // contact restitution with bodies and walls (Bullet)
+    // Akinci's beta between this body and the fluid (akinci2013 only); unset: the walls'.
+    std::optional<float> adhesion;
 
     float volume() const {
         if (shape == BodyShape::Mesh) return mesh->volume;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bodies/pressure_coupling.hpp"
+#include "sph/surface_tension.hpp"
 
 namespace buoy {
 
@@ -59,11 +60,14 @@ BodyParticleForces* RigidBodies::particle_forces_to_fill() {
 }
 
 void RigidBodies::sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
-                                   const FluidState& fluid) {
+                                   const FluidState& fluid, std::span<const float> adhesion) {
     if (coupling_.method != CouplingMethod::Pressure) return;
     if (!particle_forces_.filled || fx_.size() != sorted_.size())
         body_particle_forces(sets, params, fluid, fx_, fy_, fz_);
     particle_forces_.filled = false;  // used once
+    if (params.akinci_tension() && adhesion.size() == defs_.size())
+        add_akinci_adhesion_onto_bodies(sets, params, adhesion, fluid, fx_.data(), fy_.data(),
+                                        fz_.data());
     // Per body, in the particles' sorted order (fixed by their positions, not by threads).
     std::fill(force_.begin(), force_.end(), glm::dvec3(0.0));
     std::fill(torque_.begin(), torque_.end(), glm::dvec3(0.0));

@@ -3,6 +3,7 @@
 // motion, boundary particles on their surfaces (pressure coupling) or particle impulses
 // (impulse coupling), and the per-body force, torque and impulse of each step.
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "bodies/body_density_share.hpp"
@@ -47,9 +48,10 @@ class RigidBodies {
     BodyParticleForces* particle_forces_to_fill();
     // Pressure coupling: the fluid's force and torque on each body for the current state,
     // from the particle forces the force stage filled in since particle_forces_to_fill, or
-    // else summed here (body_particle_forces).
+    // else summed here (body_particle_forces), with the reaction of Akinci's adhesion where
+    // the surface tension model is akinci2013 (beta per body in `adhesion`).
     void sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid);
+                          const FluidState& fluid, std::span<const float> adhesion = {});
     // Impulse coupling: whether the bodies add their share to the fluid's density, and adding
     // it (call after the density sum, before the pressures; body_density_share.hpp).
     bool shares_density() const { return !density_shares_.empty(); }

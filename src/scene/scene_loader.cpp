@@ -47,8 +47,9 @@ bool inside(const Aabb& inner, const Aabb& outer, float tolerance) {
 }
 
 // solver.density and solver.density_diffusion: a number (delta) or {"model", "delta"}.
-// Diffusion asks for the continuity density, which is then the default.
-void read_density(const JsonReader& r, SolverDef& s) {
+// Diffusion asks for the continuity density, which is then the default; so does CSF, except
+// where impulse coupling moves bodies (it shares the bodies' density into the summed density).
+void read_density(const JsonReader& r, SolverDef& s, bool impulse_bodies) {
     DensityDiffusionDef& diffusion = s.density_diffusion;
     if (r.has("density_diffusion")) {
         if (r.child("density_diffusion").value().is_object()) {
@@ -75,7 +76,7 @@ void read_density(const JsonReader& r, SolverDef& s) {
     // 15 % high (docs/validation.md, "Surface tension").
     const bool csf =
         s.surface_tension > 0.0f && s.surface_tension_model == SurfaceTensionModel::Csf;
-    const bool continuity_default = diffusion.on() || (csf && !s.is_dfsph());
+    const bool continuity_default = diffusion.on() || (csf && !s.is_dfsph() && !impulse_bodies);
     const std::string density =
         r.string("density", continuity_default ? "continuity" : "summation");
     if (density == "summation")
@@ -91,6 +92,10 @@ void read_density(const JsonReader& r, SolverDef& s) {
         r.fail("density_diffusion",
                "diffuses the continuity density: set solver.density to \"continuity\" (or "
                "leave it out)");
+    if (s.carries_density() && impulse_bodies)
+        r.fail(r.has("density") ? "density" : "density_diffusion",
+               "\"continuity\" works with coupling.method \"pressure\": impulse coupling "
+               "shares the bodies' density into the summed density");
 }
 
 // solver.surface_tension: a number (Müller's sigma, as before the models), or {"model",
@@ -216,7 +221,6 @@ SolverDef read_solver(const JsonReader& r) {
             positive(e, "stiffness", *s.stiffness);
         }
     }
-    read_density(r, s);
     if (r.has("time_step")) {
         const JsonReader t = r.child("time_step");
         t.expect_object({"mode", "cfl", "max", "fixed"});
@@ -350,14 +354,15 @@ void check_mesh_work(const JsonReader& r, const std::string& where, const MeshSh
 }
 
 std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& container,
-                                 float spacing, const std::string& file) {
+                                 const SolverDef& solver, const std::string& file) {
+    const float spacing = solver.particle_spacing;
     std::vector<BodyDef> bodies;
     std::set<std::string> names;
     for (size_t i = 0; i < list.array_size(); ++i) {
         const JsonReader r = list.element(i);
         r.expect_object({"name", "shape", "radius", "size", "mesh", "scale", "density", "mass",
                          "position", "orientation", "velocity", "angular_velocity", "dynamic",
-                         "hold_until", "friction", "restitution"});
+                         "hold_until", "friction", "restitution", "adhesion"});
         BodyDef b;
         b.name = r.string("name", "body" + std::to_string(i));
         if (b.name.empty() || b.name.find_first_of(",\"\n\r") != std::string::npos)
@@ -431,6 +436,14 @@ std::vector<BodyDef> read_bodies(const JsonReader& list, const ContainerDef& con
         b.restitution = float(r.number("restitution", b.restitution));
         if (!(b.restitution >= 0.0f && b.restitution <= 1.0f))
             r.fail("restitution", where + "must be between 0 and 1");
+        if (r.has("adhesion")) {
+            if (solver.surface_tension_model != SurfaceTensionModel::Akinci2013)
+                r.fail("adhesion", where +
+                                       "is Akinci's: set solver.surface_tension.model to "
+                                       "\"akinci2013\"");
+            b.adhesion = float(r.required_number("adhesion"));
+            if (!(*b.adhesion >= 0.0f)) r.fail("adhesion", where + "must be >= 0");
+        }
         // Boundary particles a spacing apart sample the body's surface: across less than two
         // spacings, the fluid sees a few particles, not the body (a 1 um ball of half water's
         // density sank, with one particle).
@@ -654,8 +667,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             w.probes.push_back(probe);
         }
     }
-    if (top.has("bodies"))
-        w.bodies = read_bodies(top.child("bodies"), w.container, w.solver.particle_spacing, file);
+    if (top.has("bodies")) w.bodies = read_bodies(top.child("bodies"), w.container, w.solver, file);
     if (top.has("coupling")) {
         const JsonReader c = top.child("coupling");
         c.expect_object({"method", "slip", "restitution"});
@@ -700,16 +712,9 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
         w.output.checkpoint = o.boolean("checkpoint", w.output.checkpoint);
         w.output.loads = o.boolean("loads", w.output.loads);
     }
+    // The density last: its default and its checks depend on the coupling and the bodies.
     const bool impulse_bodies = w.coupling.method == CouplingMethod::Impulse && !w.bodies.empty();
-    // CSF's default density where the continuity density cannot go.
-    if (impulse_bodies && w.solver.carries_density() && !w.solver.density_diffusion.on() &&
-        !(top.has("solver") && top.child("solver").has("density")))
-        w.solver.density = DensityMethod::Summation;
-    if (w.solver.carries_density() && impulse_bodies)
-        top.child("solver").fail("density",
-                                 "\"continuity\" works with coupling.method \"pressure\": "
-                                 "impulse coupling shares the bodies' density into the summed "
-                                 "density");
+    if (top.has("solver")) read_density(top.child("solver"), w.solver, impulse_bodies);
     if (w.fluid.empty() && w.emitters.empty() && w.bodies.empty())
         top.fail("fluid",
                  "the scene has neither fluid nor bodies: give a \"fluid\" block, an "

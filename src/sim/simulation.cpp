@@ -90,7 +90,7 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     params_.artificial_viscosity = sd.artificial_viscosity;
     params_.surface_tension = sd.surface_tension;
     params_.tension_model = sd.surface_tension_model;
-    params_.adhesion = sd.adhesion;
+    set_adhesion(sd.adhesion);
     // Default threshold: a tenth of the colour-field gradient across a flat free surface
     // (about 1/h), so only particles within about one support of the surface feel tension.
     params_.surface_threshold = sd.surface_threshold > 0.0f ? sd.surface_threshold : 0.1f / h;
@@ -178,7 +178,8 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
         a->reserve(capacity);
     scratch_.id.reserve(capacity);
     if (params_.muller_tension()) scratch_.spare.reserve(capacity);
-    if (params_.csf_tension() || params_.akinci_tension()) normals_.reserve(capacity);
+    if (params_.csf_tension() || params_.akinci_tension())
+        normals_.reserve(capacity, params_.csf_tension());
     if (params_.continuity) {
         carried_density_.reserve(capacity);
         scratch_.density.reserve(capacity);
@@ -449,14 +450,16 @@ void Simulation::step_wcsph(double dt_limit) {
     if (step_start_observer_) step_start_observer_();
     start_load_balance();
     StageSeconds& t = stats_.stage_seconds;
+    const NeighbourSets sets = neighbour_sets();
     MotionStats motion = timed(t.forces, [&] {
-        MotionStats forces = compute_accelerations(neighbour_sets(), params_, fluid_, true,
-                                                   bodies_->particle_forces_to_fill());
+        const MotionStats forces =
+            compute_accelerations(sets, params_, fluid_, true, bodies_->particle_forces_to_fill());
         if (!params_.csf_tension() && !params_.akinci_tension()) return forces;
-        add_surface_tension(neighbour_sets());
+        add_surface_tension(sets);
+        // The force pass measured the accelerations before surface tension joined them.
         return measure_motion(fluid_);
     });
-    timed(t.coupling, [&] { bodies_->sum_fluid_forces(neighbour_sets(), params_, fluid_); });
+    timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_, body_adhesion_); });
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     const float dt =
@@ -511,9 +514,16 @@ void Simulation::step_dfsph(double dt_limit) {
     stats_.last_density_solve = density;
     stats_.density_iterations += density.iterations;
     stats_.max_solver_density_error = std::max(stats_.max_solver_density_error, density.mean_error);
-    timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_); });
+    timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_, body_adhesion_); });
     throw_if_diverged(timed(t.integrate, [&] { return advance_positions(dt, fluid_); }));
     finish_step(dt);
+}
+
+void Simulation::set_adhesion(float beta) {
+    params_.adhesion = beta;
+    body_adhesion_.resize(def_.bodies.size());
+    for (size_t k = 0; k < def_.bodies.size(); ++k)
+        body_adhesion_[k] = def_.bodies[k].adhesion.value_or(beta);
 }
 
 void Simulation::add_surface_tension(const NeighbourSets& sets) {
@@ -522,7 +532,7 @@ void Simulation::add_surface_tension(const NeighbourSets& sets) {
         add_csf_accelerations(sets, params_, normals_, fluid_);
     } else if (params_.akinci_tension()) {
         compute_colour_gradients(sets, params_, fluid_, normals_);
-        add_akinci_accelerations(sets, params_, normals_, fluid_);
+        add_akinci_accelerations(sets, params_, body_adhesion_, normals_, fluid_);
     }
 }
 

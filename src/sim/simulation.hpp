@@ -30,10 +30,10 @@ namespace buoy {
 constexpr size_t kBytesPerFluidParticle = FluidState::bytes_per_particle + 7 * 4 + 3 * 4;
 constexpr size_t bytes_per_fluid_particle(const SolverDef& solver) {
     if (solver.surface_tension_model == SurfaceTensionModel::Akinci2013)
-        return kBytesPerFluidParticle + SurfaceNormals::bytes_per_particle;
+        return kBytesPerFluidParticle + SurfaceNormals::bytes_per_particle(false);
     if (solver.surface_tension <= 0.0f) return kBytesPerFluidParticle;
     return kBytesPerFluidParticle + (solver.surface_tension_model == SurfaceTensionModel::Csf
-                                         ? SurfaceNormals::bytes_per_particle
+                                         ? SurfaceNormals::bytes_per_particle(true)
                                          : 4);
 }
 constexpr size_t kBytesPerWallParticle = 7 * 4;
@@ -150,6 +150,8 @@ class Simulation {
     // Live changes (the viewer's controls), in effect from the next step.
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
+    // Akinci's beta of the walls, and of each body that sets none of its own.
+    void set_adhesion(float beta);
     void set_max_time_step(float dt) { def_.solver.time_step_max = dt; }
     // Pours `particles` more, starting now, from the scene's first emitter (which then also
     // pours its own budget from now on), or from `nozzle` when the scene has none. One
@@ -207,6 +209,7 @@ class Simulation {
     float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
     DfsphState dfsph_;           // DFSPH only
     SurfaceNormals normals_;     // CSF's and Akinci's surface tension only
+    std::vector<float> body_adhesion_;  // Akinci's beta per body (akinci2013 only)
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;

@@ -46,10 +46,7 @@ struct FluidParams {
     bool csf_tension() const {
         return surface_tension > 0.0f && tension_model == SurfaceTensionModel::Csf;
     }
-    bool akinci_tension() const {
-        return tension_model == SurfaceTensionModel::Akinci2013 &&
-               (surface_tension > 0.0f || adhesion > 0.0f);
-    }
+    bool akinci_tension() const { return tension_model == SurfaceTensionModel::Akinci2013; }
 };
 
 }  // namespace buoy

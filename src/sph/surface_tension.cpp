@@ -1,5 +1,6 @@
 #include "sph/surface_tension.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sph/kernel_pairs.hpp"
@@ -13,7 +14,7 @@ namespace {
 template <class Kernels>
 void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, bool boundary, SurfaceNormals& out) {
-    out.resize(fluid.size());
+    out.resize(fluid.size(), false);
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float m = fluid.mass;
@@ -53,32 +54,46 @@ void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
     }
 }
 
-template <class Kernels>
-void normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                SurfaceNormals& out) {
-    colour_gradients_of<Kernels>(sets, params, fluid, true, out);
-    const KernelConstants& k = params.kernel;
-    const long n = long(fluid.size());
-    const float m = fluid.mass;
-    const float threshold = kCsfNormalThreshold / k.h;
+// Visits particle i and each of its fluid neighbours j with the Shepard weight V_j W_ij, and
+// returns the sum of the weights of those `take(j, w)` takes (returns true for): the
+// denominator of the smoothed value sum_j w f_j / sum_j w.
+template <class Kernels, class Take>
+float shepard_weights(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
+                      size_t i, Take&& take) {
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
     const float* rho = fluid.density.data();
+    const float m = fluid.mass;
+    float weights = 0.0f;
+    const float own = m / rho[i] * Kernels::density(k, 0.0f);
+    if (take(uint32_t(i), own)) weights += own;
+    for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, x[i], y[i], z[i], k.h2,
+                       [&](uint32_t j, float, float, float, float r2) {
+                           if (j == i) return;
+                           const float w = m / rho[j] * Kernels::density(k, r2);
+                           if (take(j, w)) weights += w;
+                       });
+    return weights;
+}
+
+template <class Kernels>
+void normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                SurfaceNormals& out) {
+    out.resize(fluid.size(), true);
+    colour_gradients_of<Kernels>(sets, params, fluid, true, out);
+    const KernelConstants& k = params.kernel;
+    const long n = long(fluid.size());
+    const float threshold = kCsfNormalThreshold / k.h;
     // The normal from the gradient smoothed over the fluid neighbours (Shepard).
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
         const size_t i = size_t(il);
-        const float xi = x[i], yi = y[i], zi = z[i];
-        float weights = m / rho[i] * Kernels::density(k, 0.0f);
-        float gx = weights * out.gx[i], gy = weights * out.gy[i], gz = weights * out.gz[i];
-        for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
-                           [&](uint32_t j, float, float, float, float r2) {
-                               if (j == i) return;
-                               const float w = m / rho[j] * Kernels::density(k, r2);
-                               weights += w;
-                               gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];
-                           });
+        float gx = 0.0f, gy = 0.0f, gz = 0.0f;
+        const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
+            gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];
+            return true;
+        });
         gx /= weights, gy /= weights, gz /= weights;
         const float length = std::sqrt(gx * gx + gy * gy + gz * gz);
         const float to_unit = length > threshold ? -1.0f / length : 0.0f;
@@ -136,16 +151,12 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
         const size_t i = size_t(il);
         const float nxi = nx[i], nyi = ny[i], nzi = nz[i];
         if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) continue;  // no normal: no force
-        const float xi = x[i], yi = y[i], zi = z[i];
-        float weights = m / rho[i] * Kernels::density(k, 0.0f);
-        float sum = weights * curvature[i];
-        for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
-                           [&](uint32_t j, float, float, float, float r2) {
-                               if (j == i) return;
-                               if (nx[j] == 0.0f && ny[j] == 0.0f && nz[j] == 0.0f) return;
-                               const float w = m / rho[j] * Kernels::density(k, r2);
-                               weights += w, sum += w * curvature[j];
-                           });
+        float sum = 0.0f;
+        const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
+            if (nx[j] == 0.0f && ny[j] == 0.0f && nz[j] == 0.0f) return false;
+            sum += w * curvature[j];
+            return true;
+        });
         const float smooth = sum / weights;
         // grad c_i = -|grad c_i| n_i
         const float s = -two_sigma * smooth * normals.colour_gradient[i] / rho[i];
@@ -169,11 +180,14 @@ struct AkinciKernels {
     }
     float adhesion(float r) const {
         if (2.0f * r <= h || r > h) return 0.0f;
-        return adhesion_scale * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
+        // (2 / h) (2r - h)(h - r) >= 0 here, but rounded it may fall below 0 at either end.
+        const float base = -4.0f * r * r / h + 6.0f * r - 2.0f * h;
+        return adhesion_scale * std::pow(std::max(base, 0.0f), 0.25f);
     }
 };
 
-void add_akinci(const NeighbourSets& sets, const FluidParams& params, const SurfaceNormals& colour,
+void add_akinci(const NeighbourSets& sets, const FluidParams& params,
+                std::span<const float> body_adhesion, const SurfaceNormals& colour,
                 FluidState& fluid) {
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
@@ -181,7 +195,7 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
     const float h = k.h;
     const AkinciKernels kernels(h);
     const float r2_min = 1e-12f * k.h2;
-    const float gamma = params.surface_tension, beta = params.adhesion;
+    const float gamma = params.surface_tension, walls_beta = params.adhesion;
     const float two_rho0 = 2.0f * params.rest_density;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
@@ -191,6 +205,8 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
     const float* gy = colour.gy.data();
     const float* gz = colour.gz.data();
     const BodyBoundary* body = sets.has_bodies() ? sets.bodies : nullptr;
+    const bool bodies_adhere = body && std::any_of(body_adhesion.begin(), body_adhesion.end(),
+                                                   [](float b) { return b > 0; });
 
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
@@ -213,21 +229,54 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params, const Surf
                                    az += correction * (pull * dz + curve * (gz[i] - gz[j]));
                                });
         // Eq. 6 over m_i: a_i += -beta psi_b A x_ib / r, towards the walls and bodies.
-        auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells) {
+        auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells,
+                                auto beta_of) {
             const float* psi = set.psi.data();
             for_each_neighbour(sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), xi, yi,
                                zi, k.h2, [&](uint32_t b, float dx, float dy, float dz, float r2) {
                                    if (r2 < r2_min) return;
                                    const float r = std::sqrt(r2);
-                                   const float s = -beta * psi[b] * kernels.adhesion(r) / r;
+                                   const float s = -beta_of(b) * psi[b] * kernels.adhesion(r) / r;
                                    ax += s * dx, ay += s * dy, az += s * dz;
                                });
         };
-        if (beta > 0.0f) {
-            add_boundary(sets.boundary, sets.boundary_cells);
-            if (body) add_boundary(body->particles, *sets.body_cells);
-        }
+        if (walls_beta > 0.0f)
+            add_boundary(sets.boundary, sets.boundary_cells, [&](uint32_t) { return walls_beta; });
+        if (bodies_adhere)
+            add_boundary(body->particles, *sets.body_cells,
+                         [&](uint32_t b) { return body_adhesion[body->body[b]]; });
         fluid.ax[i] += ax, fluid.ay[i] += ay, fluid.az[i] += az;
+    }
+}
+
+void add_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
+                              std::span<const float> body_adhesion, const FluidState& fluid,
+                              float* fx, float* fy, float* fz) {
+    if (!sets.has_bodies()) return;
+    const BodyBoundary& body = *sets.bodies;
+    const KernelConstants& k = params.kernel;
+    const AkinciKernels kernels(k.h);
+    const float r2_min = 1e-12f * k.h2;
+    const float m = fluid.mass;
+    const long n = long(body.size());
+    const BoundaryParticles& q = body.particles;
+#pragma omp parallel for schedule(static)
+    for (long bl = 0; bl < n; ++bl) {
+        const size_t b = size_t(bl);
+        const float beta = body_adhesion[body.body[b]];
+        if (!(beta > 0.0f)) continue;
+        const float scale = m * beta * q.psi[b];
+        float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+        // (dx, dy, dz) = x_b - x_i = -x_ib: the body particle is pulled towards the fluid.
+        for_each_neighbour(sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(),
+                           fluid.z.data(), q.x[b], q.y[b], q.z[b], k.h2,
+                           [&](uint32_t, float dx, float dy, float dz, float r2) {
+                               if (r2 < r2_min) return;
+                               const float r = std::sqrt(r2);
+                               const float s = -scale * kernels.adhesion(r) / r;
+                               sx += s * dx, sy += s * dy, sz += s * dz;
+                           });
+        fx[b] += sx, fy[b] += sy, fz[b] += sz;
     }
 }
 
@@ -241,8 +290,15 @@ void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& para
 }
 
 void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                              const SurfaceNormals& colour, FluidState& fluid) {
-    add_akinci(sets, params, colour, fluid);
+                              std::span<const float> body_adhesion, const SurfaceNormals& colour,
+                              FluidState& fluid) {
+    add_akinci(sets, params, body_adhesion, colour, fluid);
+}
+
+void add_akinci_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
+                                     std::span<const float> body_adhesion, const FluidState& fluid,
+                                     float* fx, float* fy, float* fz) {
+    add_adhesion_onto_bodies(sets, params, body_adhesion, fluid, fx, fy, fz);
 }
 
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,

@@ -32,6 +32,7 @@
 //   the force above balances it particle by particle at p = sigma kappa, Laplace's jump (a
 //   two-phase model has the air's particles carry the other half).
 
+#include <span>
 #include <vector>
 
 #include "sph/fluid_params.hpp"
@@ -45,21 +46,30 @@ namespace buoy {
 // interior's noise in.
 constexpr float kCsfNormalThreshold = 0.25f;
 
-// Per fluid particle, in the fluid's order: g, |g|, the outward unit normal (0 where
-// undefined) and the curvature before its smoothing.
+// Per fluid particle, in the fluid's order: g, |g|, and for CSF the outward unit normal (0
+// where undefined) and the curvature before its smoothing. Akinci's model uses the first four
+// arrays only and leaves the others empty.
 struct SurfaceNormals {
     std::vector<float> gx, gy, gz;       // grad c [1/m]
     std::vector<float> colour_gradient;  // |grad c| [1/m]
     std::vector<float> nx, ny, nz;
     std::vector<float> curvature;  // kappa [1/m], before its smoothing
 
-    void resize(size_t n) {
-        for (auto* a : {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature}) a->resize(n);
+    void resize(size_t n, bool with_normals) {
+        for (auto* a : arrays(with_normals)) a->resize(n);
     }
-    void reserve(size_t n) {
-        for (auto* a : {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature}) a->reserve(n);
+    void reserve(size_t n, bool with_normals) {
+        for (auto* a : arrays(with_normals)) a->reserve(n);
     }
-    static constexpr size_t bytes_per_particle = 8 * sizeof(float);
+    static constexpr size_t bytes_per_particle(bool with_normals) {
+        return (with_normals ? 8 : 4) * sizeof(float);
+    }
+
+  private:
+    std::vector<std::vector<float>*> arrays(bool with_normals) {
+        if (!with_normals) return {&gx, &gy, &gz, &colour_gradient};
+        return {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature};
+    }
 };
 
 // g_i and n_i for every fluid particle (the fluid's densities must be current).
@@ -72,7 +82,8 @@ void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
 
 // Akinci, Akinci & Teschner 2013, "Versatile surface tension and adhesion for SPH fluids":
 // pairwise forces, so that momentum is conserved pair by pair (the model "akinci2013", with
-// gamma in params.surface_tension and beta in params.adhesion):
+// gamma in params.surface_tension, beta in params.adhesion for the walls and per body in
+// body_adhesion, indexed like BodyBoundary::body):
 //   a_i += sum_j K_ij (-gamma m_j C(r_ij) x_ij / r_ij - gamma (n_i - n_j))      (eqs. 1, 4, 5)
 //   K_ij = 2 rho0 / (rho_i + rho_j),  n_i = h g_i (eq. 3, over the fluid only)
 //   a_i += sum_b -beta psi_b A(r_ib) x_ib / r_ib                 (eq. 6; walls and bodies)
@@ -81,6 +92,13 @@ void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
 void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, SurfaceNormals& colour);
 void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                              const SurfaceNormals& colour, FluidState& fluid);
+                              std::span<const float> body_adhesion, const SurfaceNormals& colour,
+                              FluidState& fluid);
+// The adhesion's reaction on the bodies' particles, the opposite of what each pair gives the
+// fluid: f_b += sum_i m beta psi_b A(r_ib) x_ib / r_ib, added to fx, fy, fz (one per body
+// particle of sets.bodies).
+void add_akinci_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
+                                     std::span<const float> body_adhesion, const FluidState& fluid,
+                                     float* fx, float* fy, float* fz);
 
 }  // namespace buoy
