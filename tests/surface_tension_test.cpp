@@ -275,5 +275,71 @@ TEST(SurfaceTension, AkinciAdhesionPullsBodiesBothWays) {
     EXPECT_LT(off.drift, 0.01 * pull);
 }
 
+// The contact angle of a spherical cap of this volume whose centroid lies zbar above its base:
+// the cap of angle theta has radius R = cbrt(3 V / (pi (1 - cos)^2 (2 + cos))), height
+// H = R (1 - cos theta) and centroid H (4R - H) / (4 (3R - H)) above the base, which grows
+// with theta; solved by bisection.
+double cap_contact_angle(double volume, double zbar) {
+    auto centroid = [&](double theta) {
+        const double c = std::cos(theta);
+        const double r = std::cbrt(3.0 * volume / (std::numbers::pi * (1 - c) * (1 - c) * (2 + c)));
+        const double h = r * (1 - c);
+        return h * (4 * r - h) / (4 * (3 * r - h));
+    };
+    double lo = 1e-3, hi = std::numbers::pi - 1e-3;
+    for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (centroid(mid) < zbar ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi) * 180.0 / std::numbers::pi;
+}
+
+// Akinci's adhesion wets the floor: a drop of radius 5 mm at 1 mm spacing (552 particles)
+// released onto it, gamma 5, mu 0.05 Pa s, gravity, WCSPH. Its contact angle, from the
+// spherical cap of its volume (particles x s^3) and its centroid's height, averaged over 0.3
+// to 0.5 s (it settles within 0.2 s), falls as beta grows: above 90 degrees without adhesion,
+// below 60 at the largest beta tested. The height of its top particle gives a second cap,
+// reported only (its one particle makes it coarse).
+struct Wetting {
+    double angle = 0.0;         // from the centroid [degrees]
+    double height_angle = 0.0;  // from the top particle's height [degrees]
+};
+Wetting wetting_angle(double beta) {
+    const double s = 0.001, radius = 0.005;
+    char json[1024];
+    std::snprintf(json, sizeof json, R"({
+      "solver": {"particle_spacing": %g, "viscosity": 0.05,
+                 "surface_tension": {"model": "akinci2013", "gamma": 5, "adhesion": %g}},
+      "container": {"min": [0, 0, 0], "max": [0.04, 0.02, 0.04]},
+      "fluid": [{"sphere": {"centre": [0.02, %g, 0.02], "radius": %g}}]})",
+                  s, beta, radius + 0.5 * s, radius);
+    Simulation w = testing::world_from(json);
+    const double volume = double(w.fluid().size()) * s * s * s;
+    Wetting result;
+    for (int k = 3; k <= 5; ++k) {
+        testing::run_until(w, 0.1 * k);
+        const FluidState& f = w.fluid();
+        const double top = *std::max_element(f.y.begin(), f.y.end()) + 0.5 * s;
+        const double cap_radius = volume / (std::numbers::pi * top * top) + top / 3;
+        result.angle += cap_contact_angle(volume, testing::centroid(f)[1]) / 3;
+        result.height_angle += std::acos(1 - top / cap_radius) * 180.0 / std::numbers::pi / 3;
+    }
+    return result;
+}
+
+TEST(Wetting, ContactAngleFallsAsAdhesionGrows) {
+    const std::array<double, 3> betas = {0.0, 20.0, 60.0};
+    std::array<Wetting, 3> drops;
+    for (size_t k = 0; k < betas.size(); ++k) {
+        drops[k] = wetting_angle(betas[k]);
+        std::printf("beta %4.0f: contact angle %.1f degrees (from the top's height %.1f)\n",
+                    betas[k], drops[k].angle, drops[k].height_angle);
+    }
+    EXPECT_GT(drops[0].angle, 90.0);
+    EXPECT_LT(drops[1].angle, drops[0].angle);
+    EXPECT_LT(drops[2].angle, drops[1].angle);
+    EXPECT_LT(drops[2].angle, 60.0);
+}
+
 }  // namespace
 }  // namespace buoy
