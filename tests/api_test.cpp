@@ -165,6 +165,32 @@ TEST(PublicApi, BodiesProbesAndControls) {
     EXPECT_GE(dam.size(), before + 50);
 }
 
+// The live surface tension controls: a world switched to Akinci's model with its gamma and beta
+// before its first step runs as one whose scene chose them (the same density method in both).
+TEST(PublicApi, SurfaceTensionModelSwitchesLive) {
+    auto scene = [](const std::string& tension) {
+        return buoy::parse_scene(R"({
+          "solver": {"particle_spacing": 0.002, "viscosity": 0.05, "density": "summation",
+                     "surface_tension": )" +
+                                     tension + R"(},
+          "container": {"min": [0, 0, 0], "max": [0.03, 0.03, 0.03]},
+          "fluid": [{"sphere": {"centre": [0.015, 0.008, 0.015], "radius": 0.006}}]})",
+                                 "drop.json");
+    };
+    buoy::World chosen(scene(R"({"model": "akinci2013", "gamma": 5, "adhesion": 20})"));
+    buoy::World switched(scene(R"({"model": "csf", "sigma": 0.07})"));
+    switched.set_surface_tension_model(buoy::SurfaceTensionModel::Akinci2013);
+    switched.set_surface_tension(5.0f);
+    switched.set_adhesion(20.0f);
+    for (int k = 0; k < 20; ++k) chosen.step(), switched.step();
+    EXPECT_EQ(copy(chosen.y()), copy(switched.y()));
+    // And back to CSF: another run from there on.
+    switched.set_surface_tension_model(buoy::SurfaceTensionModel::Csf);
+    switched.set_surface_tension(0.07f);
+    for (int k = 0; k < 20; ++k) chosen.step(), switched.step();
+    EXPECT_NE(copy(chosen.y()), copy(switched.y()));
+}
+
 TEST(PublicApi, WritersWriteWhatParaViewAndTheTablesRead) {
     const auto dir = fresh_folder("writers");
     buoy::World w(buoy::load_scene(kBodies));

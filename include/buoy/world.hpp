@@ -160,8 +160,13 @@ class World {
 
     // Live controls, in effect from the next step.
     void set_viscosity(float mu);           // [Pa s]
-    void set_surface_tension(float sigma);  // [N/m]
-    void set_max_time_step(float dt);       // [s]
+    void set_surface_tension(float sigma);  // [N/m]; Akinci's gamma under akinci2013
+    // The surface tension's model (solver.surface_tension.model); the density method stays as
+    // the scene chose it (CSF's continuity default is the scene's, not the switch's).
+    void set_surface_tension_model(SurfaceTensionModel model);
+    // Akinci's beta of the walls, and of each body that sets no adhesion of its own.
+    void set_adhesion(float beta);
+    void set_max_time_step(float dt);  // [s]
     // Pours `particles` more from the scene's first nozzle, or, when it has none, from
     // `nozzle` (by default pour_nozzle(scene()): above the tank's centre).
     void pour(long particles);

@@ -204,6 +204,12 @@ void World::set_viscosity(float mu) {
 void World::set_surface_tension(float sigma) {
     simulation_->set_surface_tension(sigma);
 }
+void World::set_surface_tension_model(SurfaceTensionModel model) {
+    simulation_->set_surface_tension_model(model);
+}
+void World::set_adhesion(float beta) {
+    simulation_->set_adhesion(beta);
+}
 void World::set_max_time_step(float dt) {
     simulation_->set_max_time_step(dt);
 }

@@ -80,6 +80,17 @@ py::tuple dvec3(glm::dvec3 v) {
     return py::make_tuple(v.x, v.y, v.z);
 }
 
+// A surface tension model by its scene-file name (solver.surface_tension.model).
+buoy::SurfaceTensionModel surface_tension_model(const std::string& name) {
+    if (name == "csf") return buoy::SurfaceTensionModel::Csf;
+    if (name == "akinci2013") return buoy::SurfaceTensionModel::Akinci2013;
+    if (name == "muller2003") return buoy::SurfaceTensionModel::Muller2003;
+    throw buoy::SceneError(
+        "set_surface_tension: model must be \"csf\", \"akinci2013\" or "
+        "\"muller2003\" (got \"" +
+        name + "\")");
+}
+
 // Ctrl-C while the GIL is released: Python's own handler cannot run then, so a handler of our
 // own notes it for the stepping loop, which stops after the current step. Installed only on
 // the main thread (where Python receives signals), put back after the run.
@@ -463,8 +474,19 @@ PYBIND11_MODULE(buoy, m) {
             "The dynamic viscosity from the next step on [Pa s].")
         .def(
             "set_surface_tension",
-            [](PyWorld& w, float sigma) { w.world.set_surface_tension(sigma); }, py::arg("sigma"),
-            "The surface tension coefficient from the next step on [N/m].")
+            [](PyWorld& w, float sigma, std::optional<std::string> model) {
+                if (model) w.world.set_surface_tension_model(surface_tension_model(*model));
+                w.world.set_surface_tension(sigma);
+            },
+            py::arg("sigma"), py::arg("model") = py::none(),
+            "The surface tension from the next step on: sigma [N/m], or gamma for "
+            "\"akinci2013\"; with model (\"csf\", \"akinci2013\" or \"muller2003\") also "
+            "the force's model.")
+        .def(
+            "set_adhesion", [](PyWorld& w, float beta) { w.world.set_adhesion(beta); },
+            py::arg("beta"),
+            "Akinci's adhesion beta of the walls, and of the bodies that set none, from the "
+            "next step on (akinci2013 only).")
         .def(
             "set_max_time_step", [](PyWorld& w, float dt) { w.world.set_max_time_step(dt); },
             py::arg("dt"), "The largest time step from the next step on [s].")

@@ -150,6 +150,9 @@ class Simulation {
     // Live changes (the viewer's controls), in effect from the next step.
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
+    // The force's model: its coefficient (set_surface_tension) is then sigma, or gamma for
+    // Akinci's. The density method stays as the scene chose it.
+    void set_surface_tension_model(SurfaceTensionModel model) { params_.tension_model = model; }
     // Akinci's beta of the walls, and of each body that sets none of its own.
     void set_adhesion(float beta);
     void set_max_time_step(float dt) { def_.solver.time_step_max = dt; }

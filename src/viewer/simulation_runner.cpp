@@ -34,7 +34,8 @@ SimulationRunner::SimulationRunner(const WorldDef& def, const ExecutionOptions& 
       back_(std::make_unique<FrameSnapshot>()),
       middle_(std::make_unique<FrameSnapshot>()) {
     settings_ = {world_->params().viscosity, world_->params().surface_tension,
-                 def.solver.time_step_max};
+                 def.solver.time_step_max, world_->params().tension_model,
+                 world_->params().adhesion};
     // The panel's first message: the view would otherwise just seem frozen.
     start_warning_ = tiny_time_step_warning(def.solver, world_->params());
     if (!start_warning_.empty()) status_.message = "warning: " + start_warning_;
@@ -176,9 +177,15 @@ void SimulationRunner::publish() {
 
 void SimulationRunner::rebuild() {
     world_ = std::make_unique<Simulation>(def_, world_->options());
-    world_->set_viscosity(settings_.viscosity);
-    world_->set_surface_tension(settings_.surface_tension);
-    world_->set_max_time_step(settings_.max_time_step);
+    apply(settings_);
+}
+
+void SimulationRunner::apply(const LiveSettings& settings) {
+    world_->set_viscosity(settings.viscosity);
+    world_->set_surface_tension_model(settings.tension_model);
+    world_->set_surface_tension(settings.surface_tension);
+    world_->set_adhesion(settings.adhesion);
+    world_->set_max_time_step(settings.max_time_step);
 }
 
 void SimulationRunner::apply_commands() {
@@ -190,9 +197,7 @@ void SimulationRunner::apply_commands() {
     std::string message;
     if (!c.method.empty()) def_.solver.method = c.method;
     if (c.settings_changed) {
-        world_->set_viscosity(c.settings.viscosity);
-        world_->set_surface_tension(c.settings.surface_tension);
-        world_->set_max_time_step(c.settings.max_time_step);
+        apply(c.settings);
     }
     if (c.reset) {
         rebuild();

@@ -22,8 +22,10 @@ class Simulation;
 // The parameters the panel's sliders change, live.
 struct LiveSettings {
     float viscosity = 0.0f;        // [Pa s]
-    float surface_tension = 0.0f;  // [N/m]
+    float surface_tension = 0.0f;  // sigma [N/m], or Akinci's gamma
     float max_time_step = 0.001f;  // [s]
+    SurfaceTensionModel tension_model = SurfaceTensionModel::Muller2003;
+    float adhesion = 0.0f;  // Akinci's beta of the walls
 };
 
 struct RunnerStatus {
@@ -79,7 +81,8 @@ class SimulationRunner {
     void apply_commands();
     void publish();
     void rebuild();
-    std::string shake_tank(glm::vec3 axis);  // returns the status message
+    void apply(const LiveSettings& settings);  // onto the world, from its next step
+    std::string shake_tank(glm::vec3 axis);    // returns the status message
 
     WorldDef def_;
     std::string start_warning_;

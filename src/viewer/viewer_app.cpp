@@ -365,8 +365,22 @@ void Viewer::draw_panel(const RunnerStatus& s) {
     bool changed = false;
     changed |= ImGui::SliderFloat("viscosity [Pa s]", &live.viscosity, 0.0f, 2.0f, "%.4f",
                                   ImGuiSliderFlags_Logarithmic);
-    changed |= ImGui::SliderFloat("surface tension [N/m]", &live.surface_tension, 0.0f, 1.0f,
-                                  "%.4f", ImGuiSliderFlags_Logarithmic);
+    // The models in the order of SurfaceTensionModel; Akinci's coefficient is its gamma.
+    static const char* models[] = {"muller2003", "csf", "akinci2013"};
+    static_assert(int(SurfaceTensionModel::Muller2003) == 0 && int(SurfaceTensionModel::Csf) == 1 &&
+                  int(SurfaceTensionModel::Akinci2013) == 2);
+    int model = int(live.tension_model);
+    if (ImGui::Combo("surface tension model", &model, models, IM_ARRAYSIZE(models))) {
+        live.tension_model = SurfaceTensionModel(model);
+        changed = true;
+    }
+    const bool akinci = live.tension_model == SurfaceTensionModel::Akinci2013;
+    changed |= ImGui::SliderFloat(akinci ? "cohesion gamma" : "surface tension [N/m]",
+                                  &live.surface_tension, 0.0f, akinci ? 20.0f : 1.0f, "%.4f",
+                                  ImGuiSliderFlags_Logarithmic);
+    if (akinci)
+        changed |= ImGui::SliderFloat("adhesion beta", &live.adhesion, 0.0f, 100.0f, "%.2f",
+                                      ImGuiSliderFlags_Logarithmic);
     float dt_ms = live.max_time_step * 1000.0f;
     if (ImGui::SliderFloat("max time step [ms]", &dt_ms, 0.05f, 10.0f, "%.2f",
                            ImGuiSliderFlags_Logarithmic)) {

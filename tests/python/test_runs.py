@@ -187,3 +187,23 @@ def test_a_diverging_run_raises_simulation_error():
     with pytest.raises(buoy.SimulationError):
         for _ in range(200):
             again.step()
+
+
+def test_surface_tension_model_switches_live():
+    """The live surface tension controls name a model as the scene file does; switched before
+    the first step, the run is the one whose scene chose it."""
+    def drop(tension):
+        return {"solver": {"particle_spacing": 0.002, "viscosity": 0.05, "density": "summation",
+                           "surface_tension": tension},
+                "container": {"min": [0, 0, 0], "max": [0.03, 0.03, 0.03]},
+                "fluid": [{"sphere": {"centre": [0.015, 0.008, 0.015], "radius": 0.006}}]}
+    chosen = buoy.World(drop({"model": "akinci2013", "gamma": 5, "adhesion": 20}), threads=1)
+    switched = buoy.World(drop({"model": "csf", "sigma": 0.07}), threads=1)
+    switched.set_surface_tension(5.0, model="akinci2013")
+    switched.set_adhesion(20.0)
+    for _ in range(10):
+        chosen.step()
+        switched.step()
+    assert np.array_equal(chosen.y, switched.y)
+    with pytest.raises(buoy.SceneError, match='model must be .* \\(got "akinci"\\)'):
+        switched.set_surface_tension(1.0, model="akinci")
