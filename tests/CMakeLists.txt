@@ -86,6 +86,17 @@ if(NOT BUOY_INSTRUMENTED)
 endif()
 
 if(BUOY_BUILD_APP)
+  # Every buoy command line the README and the docs quote: options that exist, concrete lines
+  # that run (tests/docs/check_commands.py), and the check finds those that do not. Release
+  # only: the docs label is not the sanitizer tree's.
+  if(NOT BUOY_INSTRUMENTED)
+    add_test(NAME docs.commands COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_commands.py
+                                        $<TARGET_FILE:buoy_cli> ${PROJECT_SOURCE_DIR})
+    add_test(NAME docs.commands_self_test
+             COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_commands.py --self-test)
+    set_tests_properties(docs.commands docs.commands_self_test PROPERTIES LABELS docs TIMEOUT 600
+                         ENVIRONMENT ${BUOY_TEST_ENV})
+  endif()
   # The command itself: exit codes and messages, Ctrl-C, output read back by VTK's own reader.
   add_test(NAME cli.bad_scenes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenes.sh $<TARGET_FILE:buoy_cli>)
   add_test(NAME cli.interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:buoy_cli> ${SYSTEM_PYTHON})
