@@ -11,6 +11,11 @@ add_test(NAME docs.links COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/do
 add_test(NAME docs.links_self_test
          COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --self-test)
 set_tests_properties(docs.links docs.links_self_test PROPERTIES LABELS docs TIMEOUT 60)
+# Every file of bench/results/ follows the one schema (bench/results_schema.py).
+add_test(NAME docs.bench_results COMMAND ${SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/bench/results_table.py --check)
+add_test(NAME docs.bench_results_self_test
+         COMMAND ${SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/bench/results_table.py --self-test)
+set_tests_properties(docs.bench_results docs.bench_results_self_test PROPERTIES LABELS docs TIMEOUT 60)
 
 # The layering (src/CMakeLists.txt): no include goes up a layer, no folders include each other
 # in a circle, the core includes nothing of GL, windows or the command line; and the check

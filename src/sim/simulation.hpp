@@ -39,7 +39,7 @@ constexpr size_t bytes_per_fluid_particle(const SolverDef& solver) {
 constexpr size_t kBytesPerWallParticle = 7 * 4;
 
 // z-cells per support radius of the neighbour grid (grid.hpp): measured fastest for the
-// SIMD sums on seed20k (docs/performance.md).
+// SIMD sums on seed20k (docs/notes/2026-12-13-performance.md).
 constexpr int kGridZSplit = 2;
 
 // Wall-clock seconds spent in each stage of the step, summed over the run.

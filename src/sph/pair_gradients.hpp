@@ -10,14 +10,12 @@
 //
 // A pair is kept as 4 floats, 16 bytes: the gradient (x, y, z) and, in the 4th, the bits of
 // the neighbour's index j, so that the iterations work on one pair per 4-lane vector: the
-// pair in one load and the neighbour's velocity in another (DfsphState::velocity4). Measured
-// on AMD EPYC (Zen 4), this beats vectors of 16 pairs, whose neighbour values must be
-// gathered lane by lane: 15 against 45 ns per particle for the density rate, 11 against 17
-// for the impulses. With the indices in an array of their own, 20 bytes a pair (a second
-// load per pair), the solver stage was about 9 % slower on one thread. Keeping each fluid pair
-// once instead (j > i, its share scattered to both particles: half of seed20k's 10 MB) made
-// it no faster but 10 to 17 % slower (docs/performance.md): the passes are bound by the work
-// and latency of each pair, not by the bytes they stream. The walls and bodies need no list:
+// pair in one load and the neighbour's velocity in another (DfsphState::velocity4). Measured,
+// this beats vectors of 16 pairs (whose neighbour values must be gathered lane by lane), the
+// indices in an array of their own (a second load per pair), and each fluid pair kept once
+// (j > i, its share scattered to both particles), which halves the bytes but is slower: the
+// passes are bound by the work and latency of each pair, not by the bytes they stream
+// (docs/notes/2026-12-13-performance.md). The walls and bodies need no list:
 // their velocities are fixed within the step, so their share of every sum is a per-particle
 // constant, sum_b psi_b grad W_ib and sum_b psi_b u_b . grad W_ib.
 //

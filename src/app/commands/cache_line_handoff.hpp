@@ -2,9 +2,9 @@
 // A second check of the machine under a benchmark: how long a cache line that one thread
 // writes takes to reach another. Two threads of the SPH step hand each other the particles at
 // the edge of their shares, the sums' cursors and the barriers' flags, so the step's 2-thread
-// speed-up falls as this time grows. The project's 2-vCPU VMs measured 55 to 85 ns in some
-// spells and 150 to 245 ns in others (the host places the vCPUs, and moves them), and
-// seed20k's 2-thread speed-up went from 1.9 to 1.4 ... 1.6 with it (docs/performance.md).
+// speed-up falls as this time grows. A VM's host places its vCPUs and may move them, so the
+// time changes from one spell to the next (docs/notes/2026-12-22-performance.md has the
+// measurements).
 
 namespace buoy {
 
