@@ -60,8 +60,8 @@ struct DfsphDef {
     float density_tolerance = 0.0005f;    // mean (rho - rho0) / rho0 at which the solve stops
     float divergence_tolerance = 0.001f;  // mean dt (D rho / Dt) / rho0 at which it stops
     // Of the density solver: at least 2, as Bender & Koschier 2017 (Algorithm 3). With one
-    // correction a step (8 to 12 % more steps/s) the warm-started solve left the water ringing
-    // vertically, undamped, at about an eighth of the step rate (docs/validation.md).
+    // correction a step (faster) the warm-started solve left the water ringing vertically,
+    // undamped (docs/validation.md has the figures).
     int min_iterations = 2;
     int max_iterations = 100;  // of each solver
     bool warm_start = true;    // start from last step's kappa (Bender & Koschier 2017, sec. 4.3)

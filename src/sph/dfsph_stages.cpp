@@ -20,19 +20,20 @@ namespace {
 constexpr int kSurfaceNeighbours = 20;
 // The pressure walls' Jacobi updates are relaxed by this factor. A wall's alpha_b counts only
 // the fluid's response to its own kappa_b; the fluid layer next to it answers the same error
-// with its own kappa at the same time, so the full update overshoots. Measured in the still
-// tank (docs/validation.md): 0.5, IISPH's relaxation (Ihmsen et al. 2014), leaves the column
-// moving at up to 0.04 m/s and the bottom pressure 1 % low or 1.5 % high depending on the
-// SIMD path; 0.7 moves at 0.07 m/s; 0.3 settles to 0.02 m/s within +0.5 ... +1 %.
+// with its own kappa at the same time, so the full update overshoots. Of 0.3, 0.5 (IISPH's
+// relaxation, Ihmsen et al. 2014) and 0.7, the still tank settles best at 0.3, the others
+// leaving the column moving and its bottom pressure further off (docs/validation.md, "DFSPH:
+// the still tank", has the figures).
 constexpr float kWallRelaxation = 0.3f;
 
 // With "boundary": "mirror" a wall particle pushes with the fluid particle's kappa_i alone,
 // psi_b kappa_i grad W_ib, as in Akinci et al. 2012 and Bender & Koschier's implementation,
-// and alpha_i is derived with it. Measured in a still tank (docs/validation.md): stable, but
-// the first fluid layer's pressure comes out 38 % above rho0 g H, since it alone must hold
-// the column. Pushing with twice kappa_i, or kappa_i + kappa_b extrapolated from the fluid,
-// makes the solver's operator unsymmetric and kept the column jittering at 0.6 m/s; the
-// pressure walls (sph/dfsph_stages.hpp) keep it symmetric and the pressure right.
+// and alpha_i is derived with it. In a still tank that is stable, but the first fluid layer's
+// pressure comes out far above rho0 g H, since it alone must hold the column. Pushing with
+// twice kappa_i, or kappa_i + kappa_b extrapolated from the fluid, makes the solver's
+// operator unsymmetric and kept the column jittering; the pressure walls
+// (sph/dfsph_stages.hpp) keep it symmetric and the pressure right (docs/validation.md, "DFSPH:
+// the still tank", has the figures).
 
 // Fills the pairs of the particles [begin, end), one block, with their density (the WCSPH
 // summation, sph/wcsph_stages.cpp), neighbour count and factor alpha_i (Bender & Koschier

@@ -460,8 +460,8 @@ namespace {
 // The motion loops below run over blocks of this many particles, each block in a function
 // whose arrays are declared not to alias, so that the compiler keeps each particle's values
 // in registers and vectorizes the loop. Over the FluidState's vectors it could not tell the
-// arrays apart and stored and reloaded every value, one particle at a time: 0.18 ms per step
-// for seed20k's 19,440 particles, against 0.09 ms now (1 thread).
+// arrays apart and stored and reloaded every value, one particle at a time, at twice the cost
+// (docs/notes/2026-12-14-performance.md).
 constexpr long kMotionBlock = 1024;
 
 // Calls block(begin, end) over [0, n) on all threads, folding each block's largest squared

@@ -118,8 +118,8 @@ inline uint32_t column_start(const GridGeometry& g, const CellRanges& cells, lon
 // Hands out a schedule's entries one at a time, a pass's phase after the other: threads of the
 // lower half of the team take each phase's columns from its left end, the others from its
 // right end. A thread thus keeps to the same side of the tank in every pass and step, so the
-// particles it writes stay in its own core's caches (on a VM whose two vCPUs sit on different
-// dies, a cache line the other core wrote costs about 200 ns), and the two sides meet where
+// particles it writes stay in its own core's caches (a cache line the other core wrote costs
+// far more than one of its own: docs/notes/2026-12-22-performance.md), and the two sides meet where
 // their work balances. A phase is only begun once all of the phase before it has been taken,
 // so an entry a column waits for is always held by a running thread or finished.
 class PhaseClaims {
