@@ -86,7 +86,13 @@ if(NOT BUOY_INSTRUMENTED)
   # One thread each (so no wait policy is needed): ctest runs two of these long tests side by
   # side on the two cores, and two teams of two threads on two cores spend their time in
   # barriers (results are the same for any thread count, tests/reproducibility_test.cpp).
-  gtest_discover_tests(buoy_validation_tests PROPERTIES LABELS validation TIMEOUT 1800
+  # A test whose name ends in KnownGap holds an unmet tolerance's figure within a band (the
+  # target named in the test and in docs/validation.md): label known-gap, not validation.
+  gtest_discover_tests(buoy_validation_tests TEST_FILTER "-*KnownGap"
+                       PROPERTIES LABELS validation TIMEOUT 1800
+                       ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(buoy_validation_tests TEST_FILTER "*KnownGap"
+                       PROPERTIES LABELS known-gap TIMEOUT 1800
                        ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endif()
 

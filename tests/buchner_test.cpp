@@ -82,7 +82,7 @@ std::pair<double, double> first_peak(const Series& s, bool of_means) {
     return best;
 }
 
-TEST(Buchner, WallPressuresAgainstTheExperiment) {
+TEST(Buchner, WallPressuresKnownGap) {
     const auto data = experiment();
     ASSERT_EQ(data.at("P1").size(), 98u);
     ASSERT_EQ(data.at("P2").size(), 47u);

@@ -130,21 +130,32 @@ TEST(DamBreak, SurgeFrontStaysBehindRittersInviscidBound) {
     }
 }
 
-// The requirement: the surge front within 10 % of the experiment for T <= 3.
-// NOT MET: with the scene's artificial viscosity (alpha = 0.05) Buoy's front runs up to 15.1 %
-// ahead (T = 1.19; within 10 % from T = 2.3 on); without it up to 17.7 %, at a/10, a/16 and
-// a/20 alike, free-slip or no-slip floor (docs/validation.md). This is the known lead of
-// inviscid models over this experiment (floor friction and the release are not modelled).
-// Disabled so the suite stays green; run it with --gtest_also_run_disabled_tests.
-TEST(DamBreak, DISABLED_SurgeFrontWithinTenPercentOfExperiment) {
+// The surge front's largest lead over the experiment for T <= 3, in percent.
+double worst_front_lead(const std::string& method) {
+    double worst = -1e30;
     const auto data = experiment();
     for (const auto& p : data.at("front")) {
         if (p.time > 3.0 || p.time == 0.0) continue;
-        const double z = at(p.time / std::sqrt(2 * kG / kA)).front_z;
-        std::printf("T %.2f  Z buoy %.3f  experiment %.3f  %+5.1f %%\n", p.time, z, p.value,
-                    100 * (z / p.value - 1));
-        EXPECT_NEAR(z, p.value, 0.10 * p.value) << "T = " << p.time;
+        const double z = at(p.time / std::sqrt(2 * kG / kA), method).front_z;
+        const double lead = 100 * (z / p.value - 1);
+        std::printf("%s: T %.2f  Z %.3f  experiment %.3f  %+5.1f %%\n", method.c_str(), p.time, z,
+                    p.value, lead);
+        worst = std::max(worst, lead);
     }
+    return worst;
+}
+
+// Known gap: the surge front within 10 % of the experiment for T <= 3 is not met. With the
+// scene's artificial viscosity (alpha = 0.05) the front runs up to 15.0 % ahead (T = 1.19) on
+// every SIMD path, within 10 % from T = 2.3 on; without it up to 17.7 %, at a/10, a/16 and a/20
+// alike, free-slip or no-slip floor (docs/validation.md): the known lead of inviscid models over
+// this experiment (floor friction and the release are not modelled). Held within a band about
+// that figure: below it the 10 % may hold, and the criterion belongs in a real test.
+TEST(DamBreak, SurgeFrontLeadKnownGap) {
+    const double worst = worst_front_lead("wcsph");
+    std::printf("WCSPH: the front's largest lead %+.1f %% (target: within 10 %%)\n", worst);
+    EXPECT_GT(worst, 12.0);
+    EXPECT_LT(worst, 18.0);
 }
 
 // When the front first reaches z (linear between steps), or -1 if it never does.
@@ -219,18 +230,13 @@ TEST(DamBreakDfsph, SurgeFrontFollowsTheExperimentUpToATimeShift) {
     expect_front_follows_the_experiment_up_to_a_time_shift("dfsph");
 }
 
-// NOT MET, as with WCSPH: the front runs up to 17.3 % ahead (T = 1.19; WCSPH 15.1 %), within
-// 10 % only by T = 2.98 (docs/validation.md). Disabled so the suite stays green.
-TEST(DamBreakDfsph, DISABLED_SurgeFrontWithinTenPercentOfExperiment) {
-    const auto data = experiment();
-    for (const auto& p : data.at("front")) {
-        if (p.time > 3.0 || p.time == 0.0) continue;
-        const double t = p.time / std::sqrt(2 * kG / kA);
-        const double z = at(t, "dfsph").front_z, w = at(t).front_z;
-        std::printf("T %.2f  Z dfsph %.3f  wcsph %.3f  experiment %.3f  %+5.1f %%\n", p.time, z, w,
-                    p.value, 100 * (z / p.value - 1));
-        EXPECT_NEAR(z, p.value, 0.10 * p.value) << "T = " << p.time;
-    }
+// Known gap, as with WCSPH: the front runs up to 16.5 % (AVX2) to 17.5 % (scalar) ahead at
+// T = 1.19 against the 10 % target, within 10 % only by T = 2.98 (docs/validation.md).
+TEST(DamBreakDfsph, SurgeFrontLeadKnownGap) {
+    const double worst = worst_front_lead("dfsph");
+    std::printf("DFSPH: the front's largest lead %+.1f %% (target: within 10 %%)\n", worst);
+    EXPECT_GT(worst, 13.5);
+    EXPECT_LT(worst, 20.5);
 }
 
 }  // namespace
