@@ -20,6 +20,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_links import documents  # noqa: E402  (the README and every page under docs/)
+
 INVOCATION = re.compile(r"(?:^|[\s`;])((?:build/)?buoy\s+(?:run|bench|view)\b.*)$")
 INLINE = re.compile(r"`([^`]+)`")
 
@@ -55,14 +58,6 @@ def quoted_lines(path):
                 m = INVOCATION.search(piece)
                 if m:
                     yield number, m.group(1).strip()
-
-
-def documents(root):
-    yield os.path.join(root, "README.md")
-    for folder, _, files in os.walk(os.path.join(root, "docs")):
-        for name in sorted(files):
-            if name.endswith(".md"):
-                yield os.path.join(folder, name)
 
 
 def options_of(buoy, sub, cache={}):
