@@ -25,15 +25,15 @@ namespace {
 // tension swings it about the sphere in its l = 2 mode.
 constexpr double kRadius = 0.012, kStretch = 1.1, kSpacing = 0.0015;
 
-std::string drop_scene(double sigma) {
+std::string drop_scene(double sigma, const char* method) {
     const double a = kRadius * kStretch, b = kRadius / std::sqrt(kStretch);
     char json[1024];
     std::snprintf(json, sizeof json, R"({
-      "solver": {"particle_spacing": %g, "viscosity": 0.02, "gravity": [0, 0, 0],
+      "solver": {"method": "%s", "particle_spacing": %g, "viscosity": 0.02, "gravity": [0, 0, 0],
                  "surface_tension": {"model": "csf", "sigma": %g}},
       "container": {"min": [0, 0, 0], "max": [0.04, 0.04, 0.04]},
       "fluid": [{"ellipsoid": {"centre": [0.02, 0.02, 0.02], "radii": [%.6f, %.6f, %.6f]}}]})",
-                  kSpacing, sigma, a, b, b);
+                  method, kSpacing, sigma, a, b, b);
     return json;
 }
 
@@ -60,8 +60,8 @@ struct DropResult {
 
 // The period from the elongation's crossings of zero over 3.5 of Rayleigh's periods, sampled
 // every hundredth of one.
-DropResult oscillate(double sigma) {
-    Simulation w = testing::world_from(drop_scene(sigma));
+DropResult oscillate(double sigma, const char* method = "wcsph") {
+    Simulation w = testing::world_from(drop_scene(sigma, method));
     const double volume = double(w.fluid().size()) * std::pow(kSpacing, 3);
     DropResult out;
     out.radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
@@ -105,6 +105,30 @@ TEST(DropOscillation, CsfPeriodWithinTenPercentOfRayleigh) {
         EXPECT_NEAR(r.swing.period, r.rayleigh, 0.10 * r.rayleigh) << "sigma = " << sigma;
         EXPECT_GT(r.last_swing, 0.5 * r.first_swing) << "sigma = " << sigma;
         EXPECT_LT(r.farthest, 1.5 * r.radius) << "sigma = " << sigma;
+    }
+}
+
+// Known gap: under DFSPH (its pressure from the solvers, summed density) the same drop holds
+// together and swings, but fast: at sigma 0.3 its period is 11.3 to 11.6 % short of Rayleigh's
+// on every SIMD path (2026-12-24), against the 10 % of the test above; held within 10 to 15 %
+// short, the drop within 1.5 R (within 10 %, it belongs in the test above). At sigma 0.6 it is
+// reported only: 10.4 to 11.1 % short on three paths, but on SSE4 the swing breaks up after
+// two half periods.
+TEST(DropOscillation, CsfUnderDfsphKnownGap) {
+    for (const double sigma : {0.3, 0.6}) {
+        const DropResult r = oscillate(sigma, "dfsph");
+        const double short_by = 1.0 - r.swing.period / r.rayleigh;
+        std::printf(
+            "DFSPH, sigma %.2f N/m: period %.4f s over %d half periods (Rayleigh %.4f s, %+.1f "
+            "%%; target within 10 %%); swing %.3g m^2 first, %.3g last; farthest particle %.2f "
+            "R\n",
+            sigma, r.swing.period, r.swing.half_periods, r.rayleigh, -100.0 * short_by,
+            r.first_swing, r.last_swing, r.farthest / r.radius);
+        if (sigma != 0.3) continue;
+        EXPECT_GE(r.swing.half_periods, 6);
+        EXPECT_GT(short_by, 0.10);
+        EXPECT_LT(short_by, 0.15);
+        EXPECT_LT(r.farthest, 1.5 * r.radius);
     }
 }
 
