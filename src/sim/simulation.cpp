@@ -531,7 +531,9 @@ void Simulation::add_surface_tension(const NeighbourSets& sets) {
         compute_surface_normals(sets, params_, fluid_, normals_);
         add_csf_accelerations(sets, params_, normals_, fluid_);
     } else if (params_.akinci_tension()) {
-        compute_colour_gradients(sets, params_, fluid_, normals_);
+        // The colour gradient feeds the curvature term only, which gamma scales.
+        if (params_.surface_tension > 0.0f)
+            compute_colour_gradients(sets, params_, fluid_, normals_);
         add_akinci_accelerations(sets, params_, body_adhesion_, normals_, fluid_);
     }
 }

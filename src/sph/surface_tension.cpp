@@ -182,7 +182,7 @@ struct AkinciKernels {
         if (2.0f * r <= h || r > h) return 0.0f;
         // (2 / h) (2r - h)(h - r) >= 0 here, but rounded it may fall below 0 at either end.
         const float base = -4.0f * r * r / h + 6.0f * r - 2.0f * h;
-        return adhesion_scale * std::pow(std::max(base, 0.0f), 0.25f);
+        return adhesion_scale * std::sqrt(std::sqrt(std::max(base, 0.0f)));  // base^(1/4)
     }
 };
 
