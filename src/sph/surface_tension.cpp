@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "sph/kernel_pairs.hpp"
 
@@ -85,10 +86,31 @@ void normals_of(const NeighbourSets& sets, const FluidParams& params, const Flui
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float threshold = kCsfNormalThreshold / k.h;
+    // The smoothed gradient is a mean with positive weights, no longer than the longest of the
+    // gradients it averages: where no candidate neighbour's |g| comes near the threshold (the
+    // interior), there is no normal, and the particle skips the smoothing. The margin is far
+    // above the mean's rounding, so the normals are those of the full pass.
+    const float near_threshold = threshold * (1.0f - 1e-4f);
+    uint8_t* steep = out.steep.data();
+#pragma omp parallel for schedule(static)
+    for (long il = 0; il < n; ++il)
+        steep[il] = out.colour_gradient[size_t(il)] >= near_threshold ? 1 : 0;
+    const float* x = fluid.x.data();
+    const float* y = fluid.y.data();
+    const float* z = fluid.z.data();
     // The normal from the gradient smoothed over the fluid neighbours (Shepard).
 #pragma omp parallel for schedule(static)
     for (long il = 0; il < n; ++il) {
         const size_t i = size_t(il);
+        bool near_surface = false;
+        for_each_neighbour_run(
+            sets.grid, sets.fluid_cells, x[i], y[i], z[i], [&](uint32_t begin, uint32_t end) {
+                near_surface = near_surface || std::memchr(steep + begin, 1, end - begin);
+            });
+        if (!near_surface) {
+            out.nx[i] = out.ny[i] = out.nz[i] = 0.0f;
+            continue;
+        }
         float gx = 0.0f, gy = 0.0f, gz = 0.0f;
         const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
             gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];

@@ -32,6 +32,7 @@
 //   the force above balances it particle by particle at p = sigma kappa, Laplace's jump (a
 //   two-phase model has the air's particles carry the other half).
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -54,15 +55,19 @@ struct SurfaceNormals {
     std::vector<float> colour_gradient;  // |grad c| [1/m]
     std::vector<float> nx, ny, nz;
     std::vector<float> curvature;  // kappa [1/m], before its smoothing
+    // CSF: 1 where |g| is within a hair of the normal's threshold or above it, else 0.
+    std::vector<uint8_t> steep;
 
     void resize(size_t n, bool with_normals) {
         for (auto* a : arrays(with_normals)) a->resize(n);
+        if (with_normals) steep.resize(n);
     }
     void reserve(size_t n, bool with_normals) {
         for (auto* a : arrays(with_normals)) a->reserve(n);
+        if (with_normals) steep.reserve(n);
     }
     static constexpr size_t bytes_per_particle(bool with_normals) {
-        return (with_normals ? 8 : 4) * sizeof(float);
+        return with_normals ? 8 * sizeof(float) + 1 : 4 * sizeof(float);
     }
 
   private:
