@@ -1,6 +1,7 @@
 #pragma once
 // Plain description of a simulation, as read from a scene file (docs/scene-format.md).
 // Units are SI, y is up. Nothing here allocates particles; sim/simulation.cpp builds from it.
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -49,6 +51,15 @@ constexpr float kDefaultDiffusionDelta = 0.1f;
 // Morris 2000's SPH form) whose sigma is the physical surface tension, or Akinci, Akinci &
 // Teschner 2013's pairwise cohesion and curvature forces with adhesion to the walls.
 enum class SurfaceTensionModel { Muller2003, Csf, Akinci2013 };
+// The models' names in a scene file (solver.surface_tension.model), in the enum's order.
+inline constexpr std::array<const char*, 3> kSurfaceTensionModelNames = {"muller2003", "csf",
+                                                                         "akinci2013"};
+// The model a name stands for, or none.
+inline std::optional<SurfaceTensionModel> surface_tension_model_named(std::string_view name) {
+    for (size_t k = 0; k < kSurfaceTensionModelNames.size(); ++k)
+        if (name == kSurfaceTensionModelNames[k]) return SurfaceTensionModel(k);
+    return std::nullopt;
+}
 struct DensityDiffusionDef {
     DensityDiffusionModel model = DensityDiffusionModel::Fourtakas2019;
     float delta = 0.0f;  // the term's coefficient; 0: no diffusion

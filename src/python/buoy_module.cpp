@@ -82,9 +82,7 @@ py::tuple dvec3(glm::dvec3 v) {
 
 // A surface tension model by its scene-file name (solver.surface_tension.model).
 buoy::SurfaceTensionModel surface_tension_model(const std::string& name) {
-    if (name == "csf") return buoy::SurfaceTensionModel::Csf;
-    if (name == "akinci2013") return buoy::SurfaceTensionModel::Akinci2013;
-    if (name == "muller2003") return buoy::SurfaceTensionModel::Muller2003;
+    if (const auto model = buoy::surface_tension_model_named(name)) return *model;
     throw buoy::SceneError(
         "set_surface_tension: model must be \"csf\", \"akinci2013\" or "
         "\"muller2003\" (got \"" +

@@ -107,15 +107,10 @@ void read_surface_tension(const JsonReader& r, SolverDef& s) {
         if (r.has("surface_threshold"))
             r.fail("surface_threshold",
                    "goes inside the surface_tension object when that is an object");
-        const std::string model = t.string("model", "csf");
-        if (model == "muller2003")
-            s.surface_tension_model = SurfaceTensionModel::Muller2003;
-        else if (model == "csf")
-            s.surface_tension_model = SurfaceTensionModel::Csf;
-        else if (model == "akinci2013")
-            s.surface_tension_model = SurfaceTensionModel::Akinci2013;
-        else
-            t.fail("model", "must be \"csf\", \"akinci2013\" or \"muller2003\"");
+        const std::optional<SurfaceTensionModel> model =
+            surface_tension_model_named(t.string("model", "csf"));
+        if (!model) t.fail("model", "must be \"csf\", \"akinci2013\" or \"muller2003\"");
+        s.surface_tension_model = *model;
         const bool akinci = s.surface_tension_model == SurfaceTensionModel::Akinci2013;
         for (const char* key : {"gamma", "adhesion"})
             if (t.has(key) && !akinci) t.fail(key, "is Akinci's (model \"akinci2013\") only");
@@ -130,7 +125,7 @@ void read_surface_tension(const JsonReader& r, SolverDef& s) {
         }
         s.surface_tension = float(t.required_number("sigma"));
         non_negative(t, "sigma", s.surface_tension);
-        if (t.has("surface_threshold") && model != "muller2003")
+        if (t.has("surface_threshold") && *model != SurfaceTensionModel::Muller2003)
             t.fail("surface_threshold", "is Müller's (model \"muller2003\") only");
         s.surface_threshold = float(t.number("surface_threshold", s.surface_threshold));
         non_negative(t, "surface_threshold", s.surface_threshold);

@@ -365,12 +365,10 @@ void Viewer::draw_panel(const RunnerStatus& s) {
     bool changed = false;
     changed |= ImGui::SliderFloat("viscosity [Pa s]", &live.viscosity, 0.0f, 2.0f, "%.4f",
                                   ImGuiSliderFlags_Logarithmic);
-    // The models in the order of SurfaceTensionModel; Akinci's coefficient is its gamma.
-    static const char* models[] = {"muller2003", "csf", "akinci2013"};
-    static_assert(int(SurfaceTensionModel::Muller2003) == 0 && int(SurfaceTensionModel::Csf) == 1 &&
-                  int(SurfaceTensionModel::Akinci2013) == 2);
+    // The models by their scene-file names; Akinci's coefficient is its gamma.
     int model = int(live.tension_model);
-    if (ImGui::Combo("surface tension model", &model, models, IM_ARRAYSIZE(models))) {
+    if (ImGui::Combo("surface tension model", &model, kSurfaceTensionModelNames.data(),
+                     int(kSurfaceTensionModelNames.size()))) {
         live.tension_model = SurfaceTensionModel(model);
         changed = true;
     }
