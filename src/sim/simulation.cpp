@@ -454,10 +454,8 @@ void Simulation::step_wcsph(double dt_limit) {
     MotionStats motion = timed(t.forces, [&] {
         const MotionStats forces =
             compute_accelerations(sets, params_, fluid_, true, bodies_->particle_forces_to_fill());
-        if (!params_.csf_tension() && !params_.akinci_tension()) return forces;
-        add_surface_tension(sets);
         // The force pass measured the accelerations before surface tension joined them.
-        return measure_motion(fluid_);
+        return add_surface_tension(sets) ? measure_motion(fluid_) : forces;
     });
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_, body_adhesion_); });
     throw_if_diverged(motion);
@@ -526,16 +524,20 @@ void Simulation::set_adhesion(float beta) {
         body_adhesion_[k] = def_.bodies[k].adhesion.value_or(beta);
 }
 
-void Simulation::add_surface_tension(const NeighbourSets& sets) {
+bool Simulation::add_surface_tension(const NeighbourSets& sets) {
     if (params_.csf_tension()) {
         compute_surface_normals(sets, params_, fluid_, normals_);
         add_csf_accelerations(sets, params_, normals_, fluid_);
-    } else if (params_.akinci_tension()) {
+        return true;
+    }
+    if (params_.akinci_tension()) {
         // The colour gradient feeds the curvature term only, which gamma scales.
         if (params_.surface_tension > 0.0f)
             compute_colour_gradients(sets, params_, fluid_, normals_);
         add_akinci_accelerations(sets, params_, body_adhesion_, normals_, fluid_);
+        return true;
     }
+    return false;  // Müller's is in the force pass; or none
 }
 
 // p = kappa rho^2 from the kappa the solvers applied this step; the boundary particles get

@@ -185,8 +185,9 @@ class Simulation {
     void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
     DensityStats use_carried_density(const ContinuityRate& continuity);
-    // CSF's or Akinci's surface tension added to the accelerations (sph/surface_tension.hpp).
-    void add_surface_tension(const NeighbourSets& sets);
+    // CSF's or Akinci's surface tension added to the accelerations (sph/surface_tension.hpp);
+    // false where there is none to add.
+    bool add_surface_tension(const NeighbourSets& sets);
 
     WorldDef def_;
     ExecutionOptions options_;

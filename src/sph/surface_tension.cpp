@@ -208,9 +208,11 @@ struct AkinciKernels {
     }
 };
 
-void add_akinci(const NeighbourSets& sets, const FluidParams& params,
-                std::span<const float> body_adhesion, const SurfaceNormals& colour,
-                FluidState& fluid) {
+}  // namespace
+
+void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
+                              std::span<const float> body_adhesion, const SurfaceNormals& colour,
+                              FluidState& fluid) {
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float m = fluid.mass;
@@ -271,9 +273,9 @@ void add_akinci(const NeighbourSets& sets, const FluidParams& params,
     }
 }
 
-void add_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
-                              std::span<const float> body_adhesion, const FluidState& fluid,
-                              float* fx, float* fy, float* fz) {
+void add_akinci_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
+                                     std::span<const float> body_adhesion, const FluidState& fluid,
+                                     float* fx, float* fy, float* fz) {
     if (!sets.has_bodies()) return;
     const BodyBoundary& body = *sets.bodies;
     const KernelConstants& k = params.kernel;
@@ -302,25 +304,11 @@ void add_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& para
     }
 }
 
-}  // namespace
-
 void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, SurfaceNormals& colour) {
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         colour_gradients_of<decltype(kernels)>(sets, params, fluid, false, colour);
     });
-}
-
-void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
-                              std::span<const float> body_adhesion, const SurfaceNormals& colour,
-                              FluidState& fluid) {
-    add_akinci(sets, params, body_adhesion, colour, fluid);
-}
-
-void add_akinci_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParams& params,
-                                     std::span<const float> body_adhesion, const FluidState& fluid,
-                                     float* fx, float* fy, float* fz) {
-    add_adhesion_onto_bodies(sets, params, body_adhesion, fluid, fx, fy, fz);
 }
 
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
