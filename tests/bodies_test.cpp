@@ -13,6 +13,7 @@
 #include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 #include "test_options.hpp"
+#include "validation_support.hpp"
 
 namespace buoy {
 namespace {
@@ -84,16 +85,7 @@ TEST(Bodies, AHeldBodyWaitsAndThenFalls) {
     EXPECT_NEAR(1.5 - w.bodies().state(0).position.y, 0.5 * 9.81 * 0.3 * 0.3, 0.005);
 }
 
-// Total linear momentum of fluid and bodies.
-glm::dvec3 momentum(const Simulation& w) {
-    const FluidState& f = w.fluid();
-    glm::dvec3 p(0.0);
-    for (size_t i = 0; i < f.size(); ++i)
-        p += double(f.mass) * glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
-    for (size_t k = 0; k < w.bodies().size(); ++k)
-        p += double(w.bodies().mass(k)) * glm::dvec3(w.bodies().state(k).velocity);
-    return p;
-}
+using testing::total_momentum;
 
 // A blob of fluid shot at a ball, gravity off, far from the walls: the ball takes momentum
 // and the total is conserved.
@@ -109,12 +101,12 @@ void check_momentum_exchange(const std::string& method, double tolerance) {
                               method + R"("}
     })");
     ASSERT_EQ(w.fluid().size(), 1000u);
-    const glm::dvec3 p0 = momentum(w);
+    const glm::dvec3 p0 = total_momentum(w);
     const double scale = std::sqrt(glm::dot(p0, p0));
     double worst = 0.0;
     for (double t = 0.02; t <= 0.3 + 1e-9; t += 0.02) {
         run_until(w, t);
-        const glm::dvec3 d = momentum(w) - p0;
+        const glm::dvec3 d = total_momentum(w) - p0;
         worst = std::max(worst, std::sqrt(glm::dot(d, d)) / scale);
     }
     const double ball = w.bodies().mass(0) * double(w.bodies().state(0).velocity.x);
@@ -189,12 +181,12 @@ TEST(Bodies, AFixedBodyStaysAndTheFluidFlowsAroundIt) {
       "bodies": [{"name": "post", "shape": "sphere", "radius": 0.08, "density": 500,
                   "position": [1.0, 1.02, 1.01], "dynamic": false}]
     })");
-    const glm::dvec3 p0 = momentum(w);
+    const glm::dvec3 p0 = total_momentum(w);
     run_until(w, 0.3);
     const BodyState& s = w.bodies().state(0);
     EXPECT_EQ(s.position, w.def().bodies[0].position);
     EXPECT_EQ(s.velocity, glm::vec3(0.0f));
-    EXPECT_LT(momentum(w).x, 0.9 * p0.x);  // it did hit the ball
+    EXPECT_LT(total_momentum(w).x, 0.9 * p0.x);  // it did hit the ball
     const FluidState& f = w.fluid();
     for (size_t i = 0; i < f.size(); ++i)
         ASSERT_GT(glm::length(glm::vec3(f.x[i], f.y[i], f.z[i]) - s.position),

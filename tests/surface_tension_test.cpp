@@ -240,17 +240,10 @@ AdhesionPull adhesion_pull(double walls_beta, std::optional<double> ball_beta) {
                   "position": [0.1, 0.1, 0.1]%s}]})",
                   s, walls_beta, ball_key.c_str());
     Simulation w = testing::world_from(json);
-    auto momentum = [&] {
-        const FluidState& f = w.fluid();
-        glm::dvec3 p(0.0);
-        for (size_t i = 0; i < f.size(); ++i)
-            p += double(f.mass) * glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
-        return p + double(w.bodies().mass(0)) * glm::dvec3(w.bodies().state(0).velocity);
-    };
     AdhesionPull pull;
     for (int k = 1; k <= 10; ++k) {
         testing::run_until(w, 0.02 * k);
-        pull.drift = std::max(pull.drift, glm::length(momentum()));
+        pull.drift = std::max(pull.drift, glm::length(testing::total_momentum(w)));
     }
     pull.ball = double(w.bodies().mass(0)) * double(w.bodies().state(0).velocity.x);
     return pull;

@@ -65,6 +65,17 @@ inline std::array<double, 3> centroid(const FluidState& f) {
     return {c[0] / double(f.size()), c[1] / double(f.size()), c[2] / double(f.size())};
 }
 
+// The total linear momentum of the fluid and the bodies [kg m/s].
+inline glm::dvec3 total_momentum(const Simulation& w) {
+    const FluidState& f = w.fluid();
+    glm::dvec3 p(0.0);
+    for (size_t i = 0; i < f.size(); ++i)
+        p += double(f.mass) * glm::dvec3(f.vx[i], f.vy[i], f.vz[i]);
+    for (size_t k = 0; k < w.bodies().size(); ++k)
+        p += double(w.bodies().mass(k)) * glm::dvec3(w.bodies().state(k).velocity);
+    return p;
+}
+
 struct Oscillation {
     std::vector<double> crossings;  // times the signal crossed its centre
     double period = 0.0;
