@@ -12,7 +12,7 @@
 # sanitizers, far longer than the rest: listed first, longest first, they start first and the
 # other files compile beside them.
 set(BUOY_SIMD_SOURCES sph/simd/force_sums_simd.cpp sph/simd/density_sums_simd.cpp
-                      sph/simd/dfsph_sums_simd.cpp)
+                      sph/simd/dfsph_sums_simd.cpp sph/simd/surface_sums_simd.cpp)
 file(GLOB BUOY_CORE_SOURCES CONFIGURE_DEPENDS base/*.cpp scene/*.cpp sph/*.cpp sph/simd/*.cpp
      boundary/*.cpp bodies/*.cpp sim/*.cpp api/*.cpp)
 list(TRANSFORM BUOY_SIMD_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -13,6 +13,7 @@
 #include "sim/simulation.hpp"
 #include "sph/simd/neighbour_sums_simd.hpp"
 #include "sph/simd/simd_mode.hpp"
+#include "sph/surface_tension.hpp"
 
 namespace buoy {
 namespace {
@@ -464,6 +465,84 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
                 worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
             }
             EXPECT_LT(worst / scale, kTolerance) << "largest force " << scale << " N";
+        }
+    }
+}
+
+// CSF's passes (colour gradient, normals, curvature, force) and Akinci's (colour gradient,
+// cohesion, curvature, adhesion to the walls and a body) on every target agree with the
+// scalar loops on the same state: the same band, the same particles with a normal, the
+// normals within 1e-5 and the accelerations within kTolerance of the field's largest.
+TEST(Simd, SurfaceTensionPassesAgreeWithScalarOnEveryTarget) {
+    for (const SurfaceTensionModel model :
+         {SurfaceTensionModel::Csf, SurfaceTensionModel::Akinci2013}) {
+        const bool csf = model == SurfaceTensionModel::Csf;
+        SCOPED_TRACE(kSurfaceTensionModelNames[size_t(model)]);
+        WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/small_bodies.json");
+        def.solver.surface_tension_model = model;
+        def.solver.surface_tension = csf ? 0.0728f : 1.0f;  // sigma [N/m], or gamma
+        def.solver.adhesion = csf ? 0.0f : 1.0f;
+        if (!csf) def.bodies.at(0).adhesion = 3.0f;
+        Simulation world(def, scalar_options());
+        for (int i = 0; i < 60; ++i) world.step();
+        world.refresh();
+        const NeighbourSets sets = world.neighbour_sets();
+        std::vector<float> body_adhesion;
+        for (const BodyDef& body : def.bodies)
+            body_adhesion.push_back(body.adhesion.value_or(def.solver.adhesion));
+        auto surface_forces = [&](const SimdChoice& simd, SurfaceNormals& normals) {
+            FluidParams params = world.params();
+            params.simd = simd;
+            FluidState fluid = world.fluid();
+            for (auto* a : {&fluid.ax, &fluid.ay, &fluid.az}) std::fill(a->begin(), a->end(), 0.0f);
+            if (csf) {
+                compute_surface_normals(sets, params, fluid, normals);
+                add_csf_accelerations(sets, params, normals, fluid);
+            } else {
+                compute_colour_gradients(sets, params, fluid, normals);
+                add_akinci_accelerations(sets, params, body_adhesion, normals, fluid);
+            }
+            return fluid;
+        };
+        SurfaceNormals scalar_normals;
+        const FluidState scalar = surface_forces(SimdChoice::scalar_loops(), scalar_normals);
+        auto has_normal = [](const SurfaceNormals& s, size_t i) {
+            return s.nx[i] != 0.0f || s.ny[i] != 0.0f || s.nz[i] != 0.0f;
+        };
+        size_t normals = 0;  // Akinci's model has none
+        for (size_t i = 0; csf && i < scalar.size(); ++i) normals += has_normal(scalar_normals, i);
+        if (csf) {
+            ASSERT_GT(normals, scalar.size() / 10) << "a surface with normals";
+        }
+        for (int64_t target : simd_targets()) {
+            SCOPED_TRACE(simd_target_name(target));
+            SurfaceNormals simd_normals;
+            const FluidState simd = surface_forces(SimdChoice::on_target(target), simd_normals);
+            EXPECT_LT(max_relative_field(simd_normals.gx, scalar_normals.gx), kTolerance);
+            EXPECT_LT(
+                max_relative_field(simd_normals.colour_gradient, scalar_normals.colour_gradient),
+                kTolerance);
+            if (csf) {
+                EXPECT_EQ(simd_normals.band, scalar_normals.band);
+                double worst_normal = 0.0;
+                size_t either = 0;
+                for (size_t i = 0; i < scalar.size(); ++i) {
+                    either += has_normal(scalar_normals, i) != has_normal(simd_normals, i);
+                    worst_normal = std::max(
+                        {worst_normal, std::abs(double(simd_normals.nx[i]) - scalar_normals.nx[i]),
+                         std::abs(double(simd_normals.ny[i]) - scalar_normals.ny[i]),
+                         std::abs(double(simd_normals.nz[i]) - scalar_normals.nz[i])});
+                }
+                EXPECT_EQ(either, 0u) << "particles with a normal on one path only";
+                EXPECT_LT(worst_normal, 1e-5);
+                std::printf(
+                    "%s: %zu of %zu particles with a normal, largest normal difference %.2g\n",
+                    simd_target_name(target).c_str(), normals, scalar.size(), worst_normal);
+            }
+            const double error = max_relative_vector(simd, scalar);
+            EXPECT_LT(error, kTolerance);
+            std::printf("%s: accelerations %.2g of the largest\n", simd_target_name(target).c_str(),
+                        error);
         }
     }
 }

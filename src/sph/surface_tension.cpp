@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "sph/kernel_pairs.hpp"
+#include "sph/simd/surface_sums_simd.hpp"
 
 namespace buoy {
 
@@ -78,39 +79,17 @@ float shepard_weights(const NeighbourSets& sets, const KernelConstants& k, const
     return weights;
 }
 
+// The normal from the gradient smoothed over the fluid neighbours (Shepard), for the band's
+// particles (find_surface_band: the others have none).
 template <class Kernels>
-void normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
-                SurfaceNormals& out) {
-    out.resize(fluid.size(), true);
-    colour_gradients_of<Kernels>(sets, params, fluid, true, out);
+void band_normals_of(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                     SurfaceNormals& out) {
     const KernelConstants& k = params.kernel;
-    const long n = long(fluid.size());
     const float threshold = kCsfNormalThreshold / k.h;
-    // The smoothed gradient is a mean with positive weights, no longer than the longest of the
-    // gradients it averages: where no candidate neighbour's |g| comes near the threshold (the
-    // interior), there is no normal, and the particle skips the smoothing. The margin is far
-    // above the mean's rounding, so the normals are those of the full pass.
-    const float near_threshold = threshold * (1.0f - 1e-4f);
-    uint8_t* steep = out.steep.data();
+    const long count = long(out.band.size());
 #pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il)
-        steep[il] = out.colour_gradient[size_t(il)] >= near_threshold ? 1 : 0;
-    const float* x = fluid.x.data();
-    const float* y = fluid.y.data();
-    const float* z = fluid.z.data();
-    // The normal from the gradient smoothed over the fluid neighbours (Shepard).
-#pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il) {
-        const size_t i = size_t(il);
-        bool near_surface = false;
-        for_each_neighbour_run(
-            sets.grid, sets.fluid_cells, x[i], y[i], z[i], [&](uint32_t begin, uint32_t end) {
-                near_surface = near_surface || std::memchr(steep + begin, 1, end - begin);
-            });
-        if (!near_surface) {
-            out.nx[i] = out.ny[i] = out.nz[i] = 0.0f;
-            continue;
-        }
+    for (long b = 0; b < count; ++b) {
+        const size_t i = out.band[size_t(b)];
         float gx = 0.0f, gy = 0.0f, gz = 0.0f;
         const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
             gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];
@@ -123,17 +102,16 @@ void normals_of(const NeighbourSets& sets, const FluidParams& params, const Flui
     }
 }
 
+// kappa_i from the normals, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, over the band.
 template <class Kernels>
 void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormals& normals,
              FluidState& fluid) {
     const KernelConstants& k = params.kernel;
-    const long n = long(fluid.size());
+    const long count = long(normals.band.size());
+    const uint32_t* band = normals.band.data();
     float* curvature = normals.curvature.data();
     const float m = fluid.mass;
     const float r2_min = 1e-12f * k.h2;
-    // Below a twentieth of a full support's tangential moment (2) a particle has too few
-    // neighbours with a normal to tell its curvature: a lone drop of a few particles.
-    const float min_moment = 0.1f;
     const float two_sigma = 2.0f * params.surface_tension;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
@@ -144,8 +122,8 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
     const float* nz = normals.nz.data();
 
 #pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il) {
-        const size_t i = size_t(il);
+    for (long b = 0; b < count; ++b) {
+        const size_t i = band[b];
         const float nxi = nx[i], nyi = ny[i], nzi = nz[i];
         curvature[i] = 0.0f;
         if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) continue;  // no normal: no curvature
@@ -165,12 +143,12 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
                     v_grad * ((nx[j] - nxi) * tx + (ny[j] - nyi) * ty + (nz[j] - nzi) * tz);
                 moment -= v_grad * (r2 - along * along);
             });
-        curvature[i] = moment > min_moment ? 2.0f * divergence / moment : 0.0f;
+        curvature[i] = moment > kCsfMinMoment ? 2.0f * divergence / moment : 0.0f;
     }
     // The curvature smoothed over the neighbours with a normal (Shepard), then the force.
 #pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il) {
-        const size_t i = size_t(il);
+    for (long b = 0; b < count; ++b) {
+        const size_t i = band[b];
         const float nxi = nx[i], nyi = ny[i], nzi = nz[i];
         if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) continue;  // no normal: no force
         float sum = 0.0f;
@@ -186,33 +164,12 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
     }
 }
 
-// Akinci et al. 2013, eq. 2 (the cohesion spline) and eq. 7 (the adhesion kernel) over the
-// support radius h, their constants taken once.
-struct AkinciKernels {
-    float h, cohesion_scale, cohesion_offset, adhesion_scale;
-    explicit AkinciKernels(float support)
-        : h(support),
-          cohesion_scale(float(32.0 / (3.14159265358979 * std::pow(double(support), 9.0)))),
-          cohesion_offset(float(std::pow(double(support), 6.0) / 64.0)),
-          adhesion_scale(float(0.007 / std::pow(double(support), 3.25))) {}
-    float cohesion(float r) const {
-        if (r > h || r <= 0.0f) return 0.0f;
-        const float d = (h - r) * (h - r) * (h - r) * r * r * r;
-        return cohesion_scale * (2.0f * r > h ? d : 2.0f * d - cohesion_offset);
-    }
-    float adhesion(float r) const {
-        if (2.0f * r <= h || r > h) return 0.0f;
-        // (2 / h) (2r - h)(h - r) >= 0 here, but rounded it may fall below 0 at either end.
-        const float base = -4.0f * r * r / h + 6.0f * r - 2.0f * h;
-        return adhesion_scale * std::sqrt(std::sqrt(std::max(base, 0.0f)));  // base^(1/4)
-    }
-};
-
 }  // namespace
 
 void add_akinci_accelerations(const NeighbourSets& sets, const FluidParams& params,
                               std::span<const float> body_adhesion, const SurfaceNormals& colour,
                               FluidState& fluid) {
+    if (!params.simd.scalar) return simd_add_akinci(sets, params, body_adhesion, colour, fluid);
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
     const float m = fluid.mass;
@@ -304,8 +261,42 @@ void add_akinci_adhesion_onto_bodies(const NeighbourSets& sets, const FluidParam
     }
 }
 
+void find_surface_band(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
+                       SurfaceNormals& out) {
+    const long n = long(fluid.size());
+    // The smoothed gradient is a mean with positive weights, no longer than the longest of the
+    // gradients it averages: where no neighbour's |g| comes near the threshold (the interior),
+    // there is no normal. The margin is far above the mean's rounding, so the band holds
+    // every particle that can have one.
+    const float near_threshold = kCsfNormalThreshold / k.h * (1.0f - 1e-4f);
+    uint8_t* steep = out.steep.data();
+    uint8_t* in_band = out.in_band.data();
+#pragma omp parallel for schedule(static)
+    for (long il = 0; il < n; ++il)
+        steep[il] = out.colour_gradient[size_t(il)] >= near_threshold ? 1 : 0;
+    const float* x = fluid.x.data();
+    const float* y = fluid.y.data();
+    const float* z = fluid.z.data();
+#pragma omp parallel for schedule(static)
+    for (long il = 0; il < n; ++il) {
+        const size_t i = size_t(il);
+        bool near_surface = false;
+        for_each_neighbour_run(
+            sets.grid, sets.fluid_cells, x[i], y[i], z[i], [&](uint32_t begin, uint32_t end) {
+                near_surface = near_surface || std::memchr(steep + begin, 1, end - begin);
+            });
+        in_band[i] = near_surface ? 1 : 0;
+    }
+    out.band.clear();
+    for (size_t i = 0; i < size_t(n); ++i)
+        if (in_band[i]) out.band.push_back(uint32_t(i));
+    for (auto* a : {&out.nx, &out.ny, &out.nz, &out.curvature})
+        std::fill(a->begin(), a->end(), 0.0f);
+}
+
 void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, SurfaceNormals& colour) {
+    if (!params.simd.scalar) return simd_colour_gradients(sets, params, fluid, false, colour);
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         colour_gradients_of<decltype(kernels)>(sets, params, fluid, false, colour);
     });
@@ -313,13 +304,23 @@ void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& para
 
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
                              const FluidState& fluid, SurfaceNormals& normals) {
-    with_kernel_pair(params.kernel_pair, [&](auto kernels) {
-        normals_of<decltype(kernels)>(sets, params, fluid, normals);
-    });
+    normals.resize(fluid.size(), true);
+    if (params.simd.scalar) {
+        with_kernel_pair(params.kernel_pair, [&](auto kernels) {
+            colour_gradients_of<decltype(kernels)>(sets, params, fluid, true, normals);
+            find_surface_band(sets, params.kernel, fluid, normals);
+            band_normals_of<decltype(kernels)>(sets, params, fluid, normals);
+        });
+        return;
+    }
+    simd_colour_gradients(sets, params, fluid, true, normals);
+    find_surface_band(sets, params.kernel, fluid, normals);
+    simd_band_normals(sets, params, fluid, normals);
 }
 
 void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
                            SurfaceNormals& normals, FluidState& fluid) {
+    if (!params.simd.scalar) return simd_add_csf(sets, params, normals, fluid);
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         add_csf<decltype(kernels)>(sets, params, normals, fluid);
     });

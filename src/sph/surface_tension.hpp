@@ -32,6 +32,8 @@
 //   the force above balances it particle by particle at p = sigma kappa, Laplace's jump (a
 //   two-phase model has the air's particles carry the other half).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -46,6 +48,9 @@ namespace buoy {
 // about 1 at the outer particles to 0 a support inside; lower thresholds let the disordered
 // interior's noise in.
 constexpr float kCsfNormalThreshold = 0.25f;
+// The curvature's denominator (a full support's is 2) below which a particle has too few
+// neighbours with a normal to tell its curvature: a lone drop of a few particles.
+constexpr float kCsfMinMoment = 0.1f;
 
 // Per fluid particle, in the fluid's order: g, |g|, and for CSF the outward unit normal (0
 // where undefined) and the curvature before its smoothing. Akinci's model uses the first four
@@ -57,17 +62,22 @@ struct SurfaceNormals {
     std::vector<float> curvature;  // kappa [1/m], before its smoothing
     // CSF: 1 where |g| is within a hair of the normal's threshold or above it, else 0.
     std::vector<uint8_t> steep;
+    // CSF: 1 where a fluid neighbour (or the particle) is steep: the surface band, the only
+    // particles that can have a normal; and the band's particles in increasing order, which
+    // the later passes visit alone.
+    std::vector<uint8_t> in_band;
+    std::vector<uint32_t> band;
 
     void resize(size_t n, bool with_normals) {
         for (auto* a : arrays(with_normals)) a->resize(n);
-        if (with_normals) steep.resize(n);
+        if (with_normals) steep.resize(n), in_band.resize(n);
     }
     void reserve(size_t n, bool with_normals) {
         for (auto* a : arrays(with_normals)) a->reserve(n);
-        if (with_normals) steep.reserve(n);
+        if (with_normals) steep.reserve(n), in_band.reserve(n), band.reserve(n);
     }
     static constexpr size_t bytes_per_particle(bool with_normals) {
-        return with_normals ? 8 * sizeof(float) + 1 : 4 * sizeof(float);
+        return with_normals ? 9 * sizeof(float) + 2 : 4 * sizeof(float);
     }
 
   private:
@@ -76,6 +86,33 @@ struct SurfaceNormals {
         return {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature};
     }
 };
+
+// Akinci et al. 2013, eq. 2 (the cohesion spline) and eq. 7 (the adhesion kernel) over the
+// support radius h, their constants taken once.
+struct AkinciKernels {
+    float h, cohesion_scale, cohesion_offset, adhesion_scale;
+    explicit AkinciKernels(float support)
+        : h(support),
+          cohesion_scale(float(32.0 / (3.14159265358979 * std::pow(double(support), 9.0)))),
+          cohesion_offset(float(std::pow(double(support), 6.0) / 64.0)),
+          adhesion_scale(float(0.007 / std::pow(double(support), 3.25))) {}
+    float cohesion(float r) const {
+        if (r > h || r <= 0.0f) return 0.0f;
+        const float d = (h - r) * (h - r) * (h - r) * r * r * r;
+        return cohesion_scale * (2.0f * r > h ? d : 2.0f * d - cohesion_offset);
+    }
+    float adhesion(float r) const {
+        if (2.0f * r <= h || r > h) return 0.0f;
+        // (2 / h) (2r - h)(h - r) >= 0 here, but rounded it may fall below 0 at either end.
+        const float base = -4.0f * r * r / h + 6.0f * r - 2.0f * h;
+        return adhesion_scale * std::sqrt(std::sqrt(std::max(base, 0.0f)));  // base^(1/4)
+    }
+};
+
+// steep, in_band and band from the colour gradients (CSF), with every normal and curvature
+// zeroed for the passes that follow to fill in the band.
+void find_surface_band(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
+                       SurfaceNormals& normals);
 
 // g_i and n_i for every fluid particle (the fluid's densities must be current).
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,

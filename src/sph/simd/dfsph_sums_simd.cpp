@@ -55,11 +55,6 @@ namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <class D>
-HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
-    return hn::GetLane(hn::SumOfLanes(d, v));
-}
-
 // One boundary set (the walls, or the bodies' particles with their surface velocities).
 struct SetRef {
     const NeighbourRuns* runs;                    // around the particle
@@ -91,31 +86,6 @@ HWY_INLINE size_t candidate_count(const NeighbourRuns& runs) {
     for (int r = 0; r < runs.count; ++r) candidates += runs.end[r] - runs.begin[r];
     return candidates;
 }
-
-// One candidate vector's gradients: weight grad W(p - x_j) in the lanes of `near` not closer
-// than r2_min (`pair`; no direction closer), zero elsewhere; and the kernel's value there,
-// from the same 1 / r, one reciprocal square root per vector instead of two. Where
-// r^2 >= r2_min that r is the one Kernels::density takes, and at r = 0 (the particle itself)
-// both give 0: the same densities to the bit.
-template <class Kernels, class D, class M, class V = hn::Vec<D>>
-struct PairGradient {
-    M pair;
-    V gx, gy, gz;
-    V inv_r;
-    HWY_INLINE PairGradient(D d, const KernelVectors<D>& k, M near, V vmin, V weight, V dx, V dy,
-                            V dz, V r2)
-        : pair(hn::And(near, hn::Ge(r2, vmin))) {
-        const V safe_r2 = hn::Max(r2, vmin);
-        inv_r = reciprocal_sqrt(d, safe_r2);
-        const V grad = hn::IfThenElseZero(
-            pair, hn::Mul(weight, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-        gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
-    }
-    // W(r) in the lanes of `near`, zero elsewhere.
-    HWY_INLINE V density(const KernelVectors<D>& k, M near, V r2) const {
-        return hn::IfThenElseZero(near, Kernels::density_at(k, hn::Mul(r2, inv_r), r2));
-    }
-};
 
 // The targets of up to 8 float lanes permute by kCompressOrders; the others (AVX-512's
 // 16 lanes, with its own compress instruction; one lane) keep Highway's Compress.
@@ -300,7 +270,7 @@ HWY_INLINE void store_quad(QuadV v, float* p) {
     for (int c = 0; c < 4; ++c) p[c] = v.lane[c];
 }
 #else
-using QuadV = hn::Vec<hn::FixedTag<float, 4>>;
+using QuadV = hn::Vec<hn::FixedTag<float, 4> >;
 HWY_INLINE QuadV load_quad(const float* p) {
     return hn::LoadU(hn::FixedTag<float, 4>(), p);
 }

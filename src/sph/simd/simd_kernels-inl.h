@@ -59,6 +59,12 @@ HWY_INLINE V reciprocal(D d, V x) {
 }
 #endif
 
+// The sum of a vector's lanes.
+template <class D>
+HWY_INLINE float sum_lanes(D d, hn::Vec<D> v) {
+    return hn::GetLane(hn::SumOfLanes(d, v));
+}
+
 // dx^2 + dy^2 + dz^2 rounded exactly as the scalar reference rounds it (no fused
 // multiply-add), so that both find the very same pairs within h.
 template <class V>
@@ -336,6 +342,31 @@ HWY_INLINE void for_each_pair_vector_of_group(D d, const KernelVectors<D>& k, co
     for_each_near_vector_of_group<G>(d, k, g, cells, x, y, z, px, py, pz,
                                      pair_visit<G>(d, r2_min, visit));
 }
+
+// One candidate vector's gradients: weight grad W(p - x_j) in the lanes of `near` not closer
+// than r2_min (`pair`; no direction closer), zero elsewhere; and the kernel's value there,
+// from the same 1 / r, one reciprocal square root per vector instead of two. Where
+// r^2 >= r2_min that r is the one Kernels::density takes, and at r = 0 (the particle itself)
+// both give 0: the same densities to the bit.
+template <class Kernels, class D, class M, class V = hn::Vec<D>>
+struct PairGradient {
+    M pair;
+    V gx, gy, gz;
+    V inv_r;
+    HWY_INLINE PairGradient(D d, const KernelVectors<D>& k, M near, V vmin, V weight, V dx, V dy,
+                            V dz, V r2)
+        : pair(hn::And(near, hn::Ge(r2, vmin))) {
+        const V safe_r2 = hn::Max(r2, vmin);
+        inv_r = reciprocal_sqrt(d, safe_r2);
+        const V grad = hn::IfThenElseZero(
+            pair, hn::Mul(weight, Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+        gx = hn::Mul(grad, dx), gy = hn::Mul(grad, dy), gz = hn::Mul(grad, dz);
+    }
+    // W(r) in the lanes of `near`, zero elsewhere.
+    HWY_INLINE V density(const KernelVectors<D>& k, M near, V r2) const {
+        return hn::IfThenElseZero(near, Kernels::density_at(k, hn::Mul(r2, inv_r), r2));
+    }
+};
 
 // Symmetric sums visit each pair of the fluid once, from its lower index. For a group
 // [i0, i0 + G) of one query cell that is its candidates above i0 + q for particle q. In the

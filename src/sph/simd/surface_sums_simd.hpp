@@ -1,0 +1,28 @@
+#pragma once
+// SIMD (Highway, dynamic dispatch) versions of the surface-tension passes of
+// sph/surface_tension.cpp; each writes what its scalar twin writes (to float rounding).
+#include <span>
+
+#include "sph/fluid_params.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/surface_tension.hpp"
+#include "sph/wcsph_stages.hpp"
+
+namespace buoy {
+
+// g_i, |g_i| (over the fluid, and with `boundary` over the walls and bodies too).
+void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
+                           const FluidState& fluid, bool boundary, SurfaceNormals& out);
+// n_i for the particles of out.band (the others' normals are left as they are).
+void simd_band_normals(const NeighbourSets& sets, const FluidParams& params,
+                       const FluidState& fluid, SurfaceNormals& out);
+// kappa_i, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, for the particles of
+// normals.band with a normal.
+void simd_add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormals& normals,
+                  FluidState& fluid);
+// Akinci et al. 2013's cohesion, curvature and adhesion (add_akinci_accelerations).
+void simd_add_akinci(const NeighbourSets& sets, const FluidParams& params,
+                     std::span<const float> body_adhesion, const SurfaceNormals& colour,
+                     FluidState& fluid);
+
+}  // namespace buoy
