@@ -1,5 +1,6 @@
 // Microbenchmarks on seed20k: the grid build (counting sort), and one density pass and one
-// force pass, scalar and SIMD; DFSPH's solver passes over the step's pairs at three sizes.
+// force pass, scalar and SIMD; the surface-tension passes; DFSPH's solver passes over the
+// step's pairs at three sizes.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "sim/simulation.hpp"
 #include "sph/dfsph_stages.hpp"
 #include "sph/simd/simd_mode.hpp"
+#include "sph/surface_tension.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
@@ -73,6 +75,50 @@ void BM_ForcesPass(benchmark::State& state) {
     state.SetLabel(params.simd.name());
 }
 BENCHMARK(BM_ForcesPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The surface-tension passes on seed20k's state, one call of each a step runs: CSF's colour
+// gradient with its band and normals, CSF's curvature and force, Akinci's colour gradient
+// over the fluid, Akinci's cohesion, curvature and adhesion (gamma 1, beta 1).
+// Argument 0: scalar, 1: SIMD (as selected); the pass: range(1).
+void BM_SurfaceTensionPass(benchmark::State& state) {
+    Simulation& w = dam_break();
+    FluidState fluid = w.fluid();
+    const NeighbourSets sets = w.neighbour_sets();
+    FluidParams params = selected(state, w.params());
+    params.surface_tension = state.range(1) < 2 ? 0.0728f : 1.0f;
+    params.adhesion = 1.0f;
+    SurfaceNormals normals;
+    compute_surface_normals(sets, params, fluid, normals);
+    SurfaceNormals colour;
+    compute_colour_gradients(sets, params, fluid, colour);
+    const std::vector<float> body_adhesion;
+    static const char* const names[] = {"csf normals", "csf forces", "akinci colour",
+                                        "akinci forces"};
+    for (auto _ : state) {
+        switch (state.range(1)) {
+            case 0:
+                compute_surface_normals(sets, params, fluid, normals);
+                break;
+            case 1:
+                add_csf_accelerations(sets, params, normals, fluid);
+                break;
+            case 2:
+                compute_colour_gradients(sets, params, fluid, colour);
+                break;
+            default:
+                add_akinci_accelerations(sets, params, body_adhesion, colour, fluid);
+        }
+        benchmark::DoNotOptimize(fluid.ax.data());
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(fluid.size()));
+    char label[96];
+    std::snprintf(label, sizeof label, "%s, %s, band %zu of %zu", names[state.range(1)],
+                  params.simd.name().c_str(), normals.band.size(), fluid.size());
+    state.SetLabel(label);
+}
+BENCHMARK(BM_SurfaceTensionPass)
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
+    ->Unit(benchmark::kMicrosecond);
 
 // seed20k under DFSPH, rescaled to about `particles` fluid particles, after 20 steps.
 Simulation& dfsph_dam_break(long particles) {

@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "sph/simd/particle_blocks.hpp"
+#include "sph/simd/scratch_arrays.hpp"
 #include "sph/simd/simd_dispatch.hpp"
 #include "sph/simd/simd_kernels-inl.h"
 #include "sph/simd/surface_sums_simd.hpp"
@@ -58,8 +59,62 @@ HWY_INLINE hn::Mask<D> with_normal(D d, const SurfaceNormals& s, size_t j) {
                   hn::Ne(hn::LoadU(d, s.nz.data() + j), zero));
 }
 
-// g_i = sum_j V_j grad W_ij over the fluid, and with `boundary` + sum_b psi_b / rho0 grad W_ib
-// over the walls and bodies, for [begin, end).
+// The fluid pairs of the x-column [begin, end), each once: g_i += V_j grad W_ij and g_j +=
+// V_i grad W_ji = -V_i grad W_ij (V = m / rho), into gx, gy, gz (the neighbours' shares into
+// the owned columns, add_to_lanes).
+template <class Kernels>
+void colour_pairs_column(const NeighbourSets& sets, const FluidParams& params,
+                         const FluidState& fluid, float* gx, float* gy, float* gz, size_t begin,
+                         size_t end, OwnedRange owned) {
+    const KernelConstants& kc = params.kernel;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
+    const float* rho = fluid.density.data();
+    const float m = fluid.mass;
+    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
+        constexpr int G = decltype(size)::value;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            const V vm = hn::Set(d, m);
+            V ax[G], ay[G], az[G], volume_i[G];
+            for (int q = 0; q < G; ++q) {
+                ax[q] = ay[q] = az[q] = hn::Zero(d);
+                volume_i[q] = hn::Set(d, m / rho[i0 + size_t(q)]);
+            }
+            auto terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+                             const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                const V volume_j = fluid_volumes(d, vm, rho, j);
+                V jx = hn::Zero(d), jy = jx, jz = jx;
+                M any = pair[0];
+                for (int q = 0; q < G; ++q) {
+                    if (q > 0) any = hn::Or(any, pair[q]);
+                    const V grad =
+                        hn::IfThenElseZero(pair[q], Kernels::grad_over_r(k, r[q], inv_r[q]));
+                    const V wi = hn::Mul(volume_j, grad), wj = hn::Mul(volume_i[q], grad);
+                    ax[q] = hn::MulAdd(wi, dx[q], ax[q]), jx = hn::NegMulAdd(wj, dx[q], jx);
+                    ay[q] = hn::MulAdd(wi, dy[q], ay[q]), jy = hn::NegMulAdd(wj, dy[q], jy);
+                    az[q] = hn::MulAdd(wi, dz[q], az[q]), jz = hn::NegMulAdd(wj, dz[q], jz);
+                }
+                add_to_lanes(d, any, jx, gx, j, owned);
+                add_to_lanes(d, any, jy, gy, j, owned);
+                add_to_lanes(d, any, jz, gz, j, owned);
+            };
+            for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
+                                                     pair_visit<G>(d, 1e-12f * kc.h2, terms));
+            for (int q = 0; q < G; ++q) {
+                const size_t i = i0 + size_t(q);
+                gx[i] += sum_lanes(d, ax[q]), gy[i] += sum_lanes(d, ay[q]);
+                gz[i] += sum_lanes(d, az[q]);
+            }
+        });
+    });
+}
+
+// g_i += sum_b psi_b / rho0 grad W_ib over the walls and the bodies' particles (filled with
+// colour, so that only the surface towards the air pulls) with `boundary`, on top of the
+// fluid pairs' sums in out.gx, gy, gz; then |g_i|; for [begin, end) in groups of one query
+// cell.
 template <class Kernels>
 void colour_gradient_block(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, bool boundary, SurfaceNormals& out,
@@ -67,50 +122,52 @@ void colour_gradient_block(const NeighbourSets& sets, const FluidParams& params,
     const KernelConstants& kc = params.kernel;
     const float r2_min = 1e-12f * kc.h2, inv_rho0 = 1.0f / params.rest_density;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    const float* rho = fluid.density.data();
-    RunsAround runs;
-    for (size_t i = begin; i < end; ++i) {
-        const float px = x[i], py = y[i], pz = z[i];
-        runs.update(sets, px, py, pz, boundary);
-        float g[3] = {0.0f, 0.0f, 0.0f};
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            const V m = hn::Set(d, fluid.mass), vmin = hn::Set(d, r2_min);
-            V sx = hn::Zero(d), sy = sx, sz = sx;
-            for_each_near_vector_in(
-                d, k, runs.fluid, x, y, z, px, py, pz,
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                    const PairGradient<Kernels, decltype(d), decltype(near)> pg(
-                        d, k, near, vmin, fluid_volumes(d, m, rho, j), dx, dy, dz, r2);
-                    sx = hn::Add(sx, pg.gx), sy = hn::Add(sy, pg.gy), sz = hn::Add(sz, pg.gz);
-                });
-            g[0] = sum_lanes(d, sx), g[1] = sum_lanes(d, sy), g[2] = sum_lanes(d, sz);
-        });
-        auto add_boundary = [&](const BoundaryParticles& set, const NeighbourRuns& set_runs) {
+    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t first, auto size) {
+        constexpr int G = decltype(size)::value;
+        float g[G][3];
+        for (int q = 0; q < G; ++q) {
+            const size_t i = first + size_t(q);
+            g[q][0] = out.gx[i], g[q][1] = out.gy[i], g[q][2] = out.gz[i];
+        }
+        auto add_set = [&](const BoundaryParticles& set, const CellRanges& cells) {
             with_lanes_for(set.size(), [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
+                using M = hn::Mask<decltype(d)>;
                 const KernelVectors<decltype(d)> k(d, kc);
-                const V vmin = hn::Set(d, r2_min), to_volume = hn::Set(d, inv_rho0);
-                V sx = hn::Zero(d), sy = sx, sz = sx;
-                for_each_near_vector_in(
-                    d, k, set_runs, set.x.data(), set.y.data(), set.z.data(), px, py, pz,
-                    [&](size_t b, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                const V to_volume = hn::Set(d, inv_rho0);
+                V ax[G], ay[G], az[G];
+                for (int q = 0; q < G; ++q) ax[q] = ay[q] = az[q] = hn::Zero(d);
+                for_each_pair_vector_of_group<G>(
+                    d, k, sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), x + first,
+                    y + first, z + first, r2_min,
+                    [&](size_t b, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                        const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                         const V volume = hn::Mul(hn::LoadU(d, set.psi.data() + b), to_volume);
-                        const PairGradient<Kernels, decltype(d), decltype(near)> pg(
-                            d, k, near, vmin, volume, dx, dy, dz, r2);
-                        sx = hn::Add(sx, pg.gx), sy = hn::Add(sy, pg.gy), sz = hn::Add(sz, pg.gz);
+                        for (int q = 0; q < G; ++q) {
+                            const V w = hn::IfThenElseZero(
+                                pair[q], hn::Mul(volume, Kernels::grad_over_r(k, r[q], inv_r[q])));
+                            ax[q] = hn::MulAdd(w, dx[q], ax[q]);
+                            ay[q] = hn::MulAdd(w, dy[q], ay[q]);
+                            az[q] = hn::MulAdd(w, dz[q], az[q]);
+                        }
                     });
-                g[0] += sum_lanes(d, sx), g[1] += sum_lanes(d, sy), g[2] += sum_lanes(d, sz);
+                for (int q = 0; q < G; ++q) {
+                    g[q][0] += sum_lanes(d, ax[q]), g[q][1] += sum_lanes(d, ay[q]);
+                    g[q][2] += sum_lanes(d, az[q]);
+                }
             });
         };
         if (boundary) {
-            add_boundary(sets.boundary, runs.walls);
-            if (sets.has_bodies()) add_boundary(sets.bodies->particles, runs.bodies);
+            add_set(sets.boundary, sets.boundary_cells);
+            if (sets.has_bodies()) add_set(sets.bodies->particles, *sets.body_cells);
         }
-        out.gx[i] = g[0], out.gy[i] = g[1], out.gz[i] = g[2];
-        out.colour_gradient[i] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    }
+        for (int q = 0; q < G; ++q) {
+            const size_t i = first + size_t(q);
+            out.gx[i] = g[q][0], out.gy[i] = g[q][1], out.gz[i] = g[q][2];
+            out.colour_gradient[i] =
+                std::sqrt(g[q][0] * g[q][0] + g[q][1] * g[q][1] + g[q][2] * g[q][2]);
+        }
+    });
 }
 
 // Calls visit(i) for the band's particles band[begin, end), with their fluid runs current.
@@ -365,6 +422,14 @@ void akinci_block(const NeighbourSets& sets, const FluidParams& params, const fl
     }
 }
 
+void ColourPairsColumn(const NeighbourSets& sets, const FluidParams& params,
+                       const FluidState& fluid, float* gx, float* gy, float* gz, size_t begin,
+                       size_t end, OwnedRange owned) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        colour_pairs_column<decltype(kernels)>(sets, params, fluid, gx, gy, gz, begin, end, owned);
+    });
+}
+
 void ColourGradientBlock(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, bool boundary, SurfaceNormals& out, size_t begin,
                          size_t end) {
@@ -410,6 +475,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace buoy {
 
+HWY_EXPORT(ColourPairsColumn);
 HWY_EXPORT(ColourGradientBlock);
 HWY_EXPORT(NormalsBlock);
 HWY_EXPORT(CurvatureBlock);
@@ -419,6 +485,16 @@ HWY_EXPORT(AkinciBlock);
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, bool boundary, SurfaceNormals& out) {
     out.resize(fluid.size(), false);
+    float *gx = out.gx.data(), *gy = out.gy.data(), *gz = out.gz.data();
+    fill_zero({gx, gy, gz}, fluid.size());
+    // The fluid pairs once each, column by column in two phases; then per particle the walls'
+    // and bodies' shares and the length.
+    for_each_column_of_passes(
+        sets.grid, column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
+            BUOY_DISPATCH(ColourPairsColumn, params.simd)
+            (sets, params, fluid, gx, gy, gz, begin, end,
+             owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
+        }));
     for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
         BUOY_DISPATCH(ColourGradientBlock, params.simd)
         (sets, params, fluid, boundary, out, begin, end);
