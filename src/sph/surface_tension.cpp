@@ -277,15 +277,26 @@ void find_surface_band(const NeighbourSets& sets, const KernelConstants& k, cons
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
+    // Whether a particle is in the band depends on its query cell alone: found once for each
+    // run of particles of one cell, in blocks of fixed size.
+    constexpr long kBlock = 256;
 #pragma omp parallel for schedule(static)
-    for (long il = 0; il < n; ++il) {
-        const size_t i = size_t(il);
-        bool near_surface = false;
-        for_each_neighbour_run(
-            sets.grid, sets.fluid_cells, x[i], y[i], z[i], [&](uint32_t begin, uint32_t end) {
-                near_surface = near_surface || std::memchr(steep + begin, 1, end - begin);
-            });
-        in_band[i] = near_surface ? 1 : 0;
+    for (long block = 0; block < (n + kBlock - 1) / kBlock; ++block) {
+        CellCoords cell{-1, -1, -1};
+        uint8_t near_surface = 0;
+        for (long il = block * kBlock; il < std::min(n, (block + 1) * kBlock); ++il) {
+            const size_t i = size_t(il);
+            if (const CellCoords c = query_cell(sets.grid, x[i], y[i], z[i]); !(c == cell)) {
+                cell = c;
+                near_surface = 0;
+                for_each_neighbour_run(
+                    sets.grid, sets.fluid_cells, x[i], y[i], z[i],
+                    [&](uint32_t begin, uint32_t end) {
+                        near_surface = near_surface || std::memchr(steep + begin, 1, end - begin);
+                    });
+            }
+            in_band[i] = near_surface;
+        }
     }
     out.band.clear();
     for (size_t i = 0; i < size_t(n); ++i)

@@ -182,6 +182,21 @@ HWY_INLINE void for_each_band_particle(const NeighbourSets& sets, const FluidSta
     }
 }
 
+// Calls group(first, size) over the band's particles band[begin, end) in groups of
+// consecutive particles of one query cell (for_each_cell_group over each run of consecutive
+// indices in the band).
+template <class Group>
+HWY_INLINE void for_each_band_group(const NeighbourSets& sets, const FluidState& fluid,
+                                    const uint32_t* band, size_t begin, size_t end, Group&& group) {
+    for (size_t b = begin; b < end;) {
+        size_t run = 1;
+        while (b + run < end && band[b + run] == band[b] + run) ++run;
+        for_each_cell_group(sets.grid, fluid.x.data(), fluid.y.data(), fluid.z.data(), band[b],
+                            band[b] + run, kMaxGroup, group);
+        b += run;
+    }
+}
+
 // n_i = -<g>_i / |<g>_i| where |<g>_i| h > kCsfNormalThreshold, else 0, with <g>_i the
 // Shepard mean sum_j V_j W_ij g_j / sum_j V_j W_ij over the fluid (i included), for the
 // band's particles band[begin, end).
@@ -192,31 +207,46 @@ void normals_block(const NeighbourSets& sets, const FluidParams& params, const F
     const float threshold = kCsfNormalThreshold / kc.h;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     const float* rho = fluid.density.data();
-    RunsAround runs;
-    for_each_band_particle(sets, fluid, out.band.data(), begin, end, runs, [&](size_t i) {
-        float sums[4];  // the weights, then the weighted gradient
+    for_each_band_group(sets, fluid, out.band.data(), begin, end, [&](size_t first, auto size) {
+        constexpr int G = decltype(size)::value;
+        float sums[G][4];  // the weights, then the weighted gradient
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
             const KernelVectors<decltype(d)> k(d, kc);
             const V m = hn::Set(d, fluid.mass);
-            V weights = hn::Zero(d), sx = weights, sy = weights, sz = weights;
-            for_each_near_vector_in(
-                d, k, runs.fluid, x, y, z, x[i], y[i], z[i],
-                [&](size_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
-                    const V w = hn::IfThenElseZero(
-                        near, hn::Mul(fluid_volumes(d, m, rho, j), Kernels::density(k, r2)));
-                    weights = hn::Add(weights, w);
-                    sx = hn::MulAdd(w, hn::LoadU(d, out.gx.data() + j), sx);
-                    sy = hn::MulAdd(w, hn::LoadU(d, out.gy.data() + j), sy);
-                    sz = hn::MulAdd(w, hn::LoadU(d, out.gz.data() + j), sz);
-                });
-            sums[0] = sum_lanes(d, weights), sums[1] = sum_lanes(d, sx);
-            sums[2] = sum_lanes(d, sy), sums[3] = sum_lanes(d, sz);
+            V weights[G], sx[G], sy[G], sz[G];
+            for (int q = 0; q < G; ++q) weights[q] = sx[q] = sy[q] = sz[q] = hn::Zero(d);
+            for_each_near_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, x, y, z, x + first, y + first, z + first,
+                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                    BUOY_LAMBDA_INLINE {
+                        const V volume = fluid_volumes(d, m, rho, j);
+                        const V gxj = hn::LoadU(d, out.gx.data() + j);
+                        const V gyj = hn::LoadU(d, out.gy.data() + j);
+                        const V gzj = hn::LoadU(d, out.gz.data() + j);
+                        for (int q = 0; q < G; ++q) {
+                            const V w = hn::IfThenElseZero(
+                                near[q], hn::Mul(volume, Kernels::density(k, r2[q])));
+                            weights[q] = hn::Add(weights[q], w);
+                            sx[q] = hn::MulAdd(w, gxj, sx[q]);
+                            sy[q] = hn::MulAdd(w, gyj, sy[q]);
+                            sz[q] = hn::MulAdd(w, gzj, sz[q]);
+                        }
+                    });
+            for (int q = 0; q < G; ++q) {
+                sums[q][0] = sum_lanes(d, weights[q]), sums[q][1] = sum_lanes(d, sx[q]);
+                sums[q][2] = sum_lanes(d, sy[q]), sums[q][3] = sum_lanes(d, sz[q]);
+            }
         });
-        const float gx = sums[1] / sums[0], gy = sums[2] / sums[0], gz = sums[3] / sums[0];
-        const float length = std::sqrt(gx * gx + gy * gy + gz * gz);
-        const float to_unit = length > threshold ? -1.0f / length : 0.0f;
-        out.nx[i] = gx * to_unit, out.ny[i] = gy * to_unit, out.nz[i] = gz * to_unit;
+        for (int q = 0; q < G; ++q) {
+            const size_t i = first + size_t(q);
+            const float gx = sums[q][1] / sums[q][0], gy = sums[q][2] / sums[q][0];
+            const float gz = sums[q][3] / sums[q][0];
+            const float length = std::sqrt(gx * gx + gy * gy + gz * gz);
+            const float to_unit = length > threshold ? -1.0f / length : 0.0f;
+            out.nx[i] = gx * to_unit, out.ny[i] = gy * to_unit, out.nz[i] = gz * to_unit;
+        }
     });
 }
 
@@ -308,70 +338,103 @@ void csf_force_block(const NeighbourSets& sets, const FluidParams& params, const
     });
 }
 
-// Akinci et al. 2013 (add_akinci_accelerations in sph/surface_tension.cpp), for [begin, end):
-// eqs. 1, 4 and 5 over the fluid, eq. 6 over the walls and the bodies.
+// Akinci et al. 2013, eqs. 1, 4 and 5 (add_akinci_accelerations in sph/surface_tension.cpp):
+// the fluid pairs of the x-column [begin, end), each once. A pair's term
+//   a_ij = K_ij (-gamma m C(r) x_ij / r - gamma h (g_i - g_j)),  K_ij = 2 rho0 / (rho_i + rho_j)
+// is antisymmetric (a_ji = -a_ij): i gets it, j its opposite (owned columns, add_to_lanes),
+// into ax, ay, az.
 template <class Kernels>
-void akinci_block(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
-                  bool bodies_adhere, const SurfaceNormals& colour, FluidState& fluid, size_t begin,
-                  size_t end) {
+void akinci_pairs_column(const NeighbourSets& sets, const FluidParams& params,
+                         const SurfaceNormals& colour, const FluidState& fluid, float* ax,
+                         float* ay, float* az, size_t begin, size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const AkinciKernels ak(kc.h);
-    const float r2_min = 1e-12f * kc.h2;
-    const float gamma = params.surface_tension, walls_beta = params.adhesion;
+    const float gamma = params.surface_tension;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     const float* rho = fluid.density.data();
     const float *gx = colour.gx.data(), *gy = colour.gy.data(), *gz = colour.gz.data();
+    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
+        constexpr int G = decltype(size)::value;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            const V two_rho0 = hn::Set(d, 2.0f * params.rest_density);
+            const V minus_gamma_m = hn::Set(d, -gamma * fluid.mass);
+            const V curve = hn::Set(d, -gamma * kc.h);
+            const V cohesion_scale = hn::Set(d, ak.cohesion_scale);
+            const V cohesion_offset = hn::Set(d, ak.cohesion_offset);
+            const V two = hn::Set(d, 2.0f);
+            V sx[G], sy[G], sz[G], rhoi[G], gxi[G], gyi[G], gzi[G];
+            for (int q = 0; q < G; ++q) {
+                const size_t i = i0 + size_t(q);
+                sx[q] = sy[q] = sz[q] = hn::Zero(d);
+                rhoi[q] = hn::Set(d, rho[i]);
+                gxi[q] = hn::Set(d, gx[i]), gyi[q] = hn::Set(d, gy[i]), gzi[q] = hn::Set(d, gz[i]);
+            }
+            auto terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+                             const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                const V rhoj = hn::LoadU(d, rho + j);
+                const V gxj = hn::LoadU(d, gx + j), gyj = hn::LoadU(d, gy + j);
+                const V gzj = hn::LoadU(d, gz + j);
+                V jx = hn::Zero(d), jy = jx, jz = jx;
+                M any = pair[0];
+                for (int q = 0; q < G; ++q) {
+                    if (q > 0) any = hn::Or(any, pair[q]);
+                    // Eq. 2: C = scale (h - r)^3 r^3, minus h^6 / 64 and doubled within h / 2.
+                    const V hr = hn::Sub(k.h, r[q]);
+                    const V spline =
+                        hn::Mul(hn::Mul(hn::Mul(hr, hr), hr), hn::Mul(hn::Mul(r[q], r[q]), r[q]));
+                    const V inner = hn::MulSub(two, spline, cohesion_offset);
+                    const V cohesion =
+                        hn::Mul(cohesion_scale,
+                                hn::IfThenElse(hn::Gt(hn::Add(r[q], r[q]), k.h), spline, inner));
+                    // Eq. 5's K_ij times eqs. 1 and 4 over m_i, n = h g (eq. 3).
+                    const V correction = hn::IfThenElseZero(
+                        pair[q], hn::Mul(two_rho0, reciprocal(d, hn::Add(rhoi[q], rhoj))));
+                    const V pull = hn::Mul(minus_gamma_m, hn::Mul(cohesion, inv_r[q]));
+                    const V cx = hn::Mul(
+                        correction, hn::MulAdd(pull, dx[q], hn::Mul(curve, hn::Sub(gxi[q], gxj))));
+                    const V cy = hn::Mul(
+                        correction, hn::MulAdd(pull, dy[q], hn::Mul(curve, hn::Sub(gyi[q], gyj))));
+                    const V cz = hn::Mul(
+                        correction, hn::MulAdd(pull, dz[q], hn::Mul(curve, hn::Sub(gzi[q], gzj))));
+                    sx[q] = hn::Add(sx[q], cx), jx = hn::Sub(jx, cx);
+                    sy[q] = hn::Add(sy[q], cy), jy = hn::Sub(jy, cy);
+                    sz[q] = hn::Add(sz[q], cz), jz = hn::Sub(jz, cz);
+                }
+                add_to_lanes(d, any, jx, ax, j, owned);
+                add_to_lanes(d, any, jy, ay, j, owned);
+                add_to_lanes(d, any, jz, az, j, owned);
+            };
+            for_each_forward_near_vector_of_group<G>(d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
+                                                     pair_visit<G>(d, 1e-12f * kc.h2, terms));
+            for (int q = 0; q < G; ++q) {
+                const size_t i = i0 + size_t(q);
+                ax[i] += sum_lanes(d, sx[q]), ay[i] += sum_lanes(d, sy[q]);
+                az[i] += sum_lanes(d, sz[q]);
+            }
+        });
+    });
+}
+
+// Akinci et al. 2013, eq. 6 over m_i, for [begin, end): a_i += -beta psi_b A x_ib / r over the
+// walls (beta the walls') and the bodies' particles (their bodies' beta, when any adheres),
+// added to the fluid pairs' sums in ax, ay, az; then the whole into fluid.ax, ay, az.
+template <class Kernels>
+void akinci_block(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
+                  bool bodies_adhere, const float* ax, const float* ay, const float* az,
+                  FluidState& fluid, size_t begin, size_t end) {
+    const KernelConstants& kc = params.kernel;
+    const AkinciKernels ak(kc.h);
+    const float r2_min = 1e-12f * kc.h2;
+    const float walls_beta = params.adhesion;
+    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     RunsAround runs;
     for (size_t i = begin; i < end; ++i) {
         const float px = x[i], py = y[i], pz = z[i];
         runs.update(sets, px, py, pz, true);
-        float a[3] = {0.0f, 0.0f, 0.0f};
-        if (gamma > 0.0f)
-            with_lanes_for(fluid.size(), [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                const KernelVectors<decltype(d)> k(d, kc);
-                const V vmin = hn::Set(d, r2_min);
-                const V two_rho0 = hn::Set(d, 2.0f * params.rest_density);
-                const V rhoi = hn::Set(d, rho[i]);
-                const V minus_gamma_m = hn::Set(d, -gamma * fluid.mass);
-                const V curve = hn::Set(d, -gamma * kc.h);
-                const V cohesion_scale = hn::Set(d, ak.cohesion_scale);
-                const V cohesion_offset = hn::Set(d, ak.cohesion_offset);
-                const V two = hn::Set(d, 2.0f);
-                const V gxi = hn::Set(d, gx[i]), gyi = hn::Set(d, gy[i]), gzi = hn::Set(d, gz[i]);
-                V sx = hn::Zero(d), sy = sx, sz = sx;
-                for_each_near_vector_in(
-                    d, k, runs.fluid, x, y, z, px, py, pz,
-                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                        const auto pair = hn::And(near, hn::Ge(r2, vmin));
-                        const V safe_r2 = hn::Max(r2, vmin);
-                        const V inv_r = reciprocal_sqrt(d, safe_r2);
-                        const V r = hn::Mul(safe_r2, inv_r);
-                        // Eq. 2: C = scale (h - r)^3 r^3, minus h^6 / 64 and doubled within h/2.
-                        const V hr = hn::Sub(k.h, r);
-                        const V spline =
-                            hn::Mul(hn::Mul(hn::Mul(hr, hr), hr), hn::Mul(hn::Mul(r, r), r));
-                        const V inner = hn::MulSub(two, spline, cohesion_offset);
-                        const V cohesion =
-                            hn::Mul(cohesion_scale,
-                                    hn::IfThenElse(hn::Gt(hn::Add(r, r), k.h), spline, inner));
-                        // Eq. 5's K_ij times eqs. 1 and 4 over m_i, n = h g (eq. 3).
-                        const V correction = hn::IfThenElseZero(
-                            pair,
-                            hn::Mul(two_rho0, reciprocal(d, hn::Add(rhoi, hn::LoadU(d, rho + j)))));
-                        const V pull = hn::Mul(minus_gamma_m, hn::Mul(cohesion, inv_r));
-                        const V cx = hn::MulAdd(pull, dx,
-                                                hn::Mul(curve, hn::Sub(gxi, hn::LoadU(d, gx + j))));
-                        const V cy = hn::MulAdd(pull, dy,
-                                                hn::Mul(curve, hn::Sub(gyi, hn::LoadU(d, gy + j))));
-                        const V cz = hn::MulAdd(pull, dz,
-                                                hn::Mul(curve, hn::Sub(gzi, hn::LoadU(d, gz + j))));
-                        sx = hn::MulAdd(correction, cx, sx);
-                        sy = hn::MulAdd(correction, cy, sy);
-                        sz = hn::MulAdd(correction, cz, sz);
-                    });
-                a[0] = sum_lanes(d, sx), a[1] = sum_lanes(d, sy), a[2] = sum_lanes(d, sz);
-            });
+        float a[3] = {ax[i], ay[i], az[i]};
         // Eq. 6 over m_i: a_i += -beta psi_b A x_ib / r; beta from body_of's bodies when given.
         auto add_boundary = [&](const BoundaryParticles& set, const NeighbourRuns& set_runs,
                                 const uint32_t* body_of) {
@@ -459,12 +522,21 @@ void CsfForceBlock(const NeighbourSets& sets, const FluidParams& params, const S
     });
 }
 
-void AkinciBlock(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
-                 bool bodies_adhere, const SurfaceNormals& colour, FluidState& fluid, size_t begin,
-                 size_t end) {
+void AkinciPairsColumn(const NeighbourSets& sets, const FluidParams& params,
+                       const SurfaceNormals& colour, const FluidState& fluid, float* ax, float* ay,
+                       float* az, size_t begin, size_t end, OwnedRange owned) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        akinci_block<decltype(kernels)>(sets, params, body_adhesion, bodies_adhere, colour, fluid,
-                                        begin, end);
+        akinci_pairs_column<decltype(kernels)>(sets, params, colour, fluid, ax, ay, az, begin, end,
+                                               owned);
+    });
+}
+
+void AkinciBlock(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
+                 bool bodies_adhere, const float* ax, const float* ay, const float* az,
+                 FluidState& fluid, size_t begin, size_t end) {
+    with_simd_kernels(params.kernel_pair, [&](auto kernels) {
+        akinci_block<decltype(kernels)>(sets, params, body_adhesion, bodies_adhere, ax, ay, az,
+                                        fluid, begin, end);
     });
 }
 
@@ -480,6 +552,7 @@ HWY_EXPORT(ColourGradientBlock);
 HWY_EXPORT(NormalsBlock);
 HWY_EXPORT(CurvatureBlock);
 HWY_EXPORT(CsfForceBlock);
+HWY_EXPORT(AkinciPairsColumn);
 HWY_EXPORT(AkinciBlock);
 
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
@@ -524,9 +597,22 @@ void simd_add_akinci(const NeighbourSets& sets, const FluidParams& params,
     const bool bodies_adhere =
         sets.has_bodies() &&
         std::any_of(body_adhesion.begin(), body_adhesion.end(), [](float b) { return b > 0; });
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
+    const size_t n = fluid.size();
+    const Scratch scratch(sets, n, 3);
+    float *ax = scratch[0], *ay = scratch[1], *az = scratch[2];
+    fill_zero({ax, ay, az}, n);
+    // The fluid pairs once each, column by column in two phases (gamma scales them all); then
+    // per particle the adhesion and the sum into the accelerations.
+    if (params.surface_tension > 0.0f)
+        for_each_column_of_passes(
+            sets.grid, column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
+                BUOY_DISPATCH(AkinciPairsColumn, params.simd)
+                (sets, params, colour, fluid, ax, ay, az, begin, end,
+                 owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
+            }));
+    for_each_particle_block(n, [&](size_t begin, size_t end) {
         BUOY_DISPATCH(AkinciBlock, params.simd)
-        (sets, params, body_adhesion.data(), bodies_adhere, colour, fluid, begin, end);
+        (sets, params, body_adhesion.data(), bodies_adhere, ax, ay, az, fluid, begin, end);
     });
 }
 
