@@ -111,62 +111,46 @@ void colour_pairs_column(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-// g_i += sum_b psi_b / rho0 grad W_ib over the walls and the bodies' particles (filled with
-// colour, so that only the surface towards the air pulls) with `boundary`, on top of the
-// fluid pairs' sums in out.gx, gy, gz; then |g_i|; for [begin, end) in groups of one query
-// cell.
+// The boundary particles (walls, or the bodies' particles) of the x-column [begin, end) with
+// their fluid neighbours, each pair once from the boundary's side: g_j += psi_b / rho0
+// grad W_jb into gx, gy, gz (the fluid's columns beside it, owned; add_to_lanes). The walls
+// and bodies are filled with colour, so that only the surface towards the air pulls.
 template <class Kernels>
-void colour_gradient_block(const NeighbourSets& sets, const FluidParams& params,
-                           const FluidState& fluid, bool boundary, SurfaceNormals& out,
-                           size_t begin, size_t end) {
+void colour_boundary_column(const NeighbourSets& sets, const FluidParams& params,
+                            const FluidState& fluid, const BoundaryParticles& set, float* gx,
+                            float* gy, float* gz, size_t begin, size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const float r2_min = 1e-12f * kc.h2, inv_rho0 = 1.0f / params.rest_density;
-    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t first, auto size) {
+    const float *tx = set.x.data(), *ty = set.y.data(), *tz = set.z.data();
+    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
         constexpr int G = decltype(size)::value;
-        float g[G][3];
-        for (int q = 0; q < G; ++q) {
-            const size_t i = first + size_t(q);
-            g[q][0] = out.gx[i], g[q][1] = out.gy[i], g[q][2] = out.gz[i];
-        }
-        auto add_set = [&](const BoundaryParticles& set, const CellRanges& cells) {
-            with_lanes_for(set.size(), [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                using M = hn::Mask<decltype(d)>;
-                const KernelVectors<decltype(d)> k(d, kc);
-                const V to_volume = hn::Set(d, inv_rho0);
-                V ax[G], ay[G], az[G];
-                for (int q = 0; q < G; ++q) ax[q] = ay[q] = az[q] = hn::Zero(d);
-                for_each_pair_vector_of_group<G>(
-                    d, k, sets.grid, cells, set.x.data(), set.y.data(), set.z.data(), x + first,
-                    y + first, z + first, r2_min,
-                    [&](size_t b, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
-                        const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
-                        const V volume = hn::Mul(hn::LoadU(d, set.psi.data() + b), to_volume);
-                        for (int q = 0; q < G; ++q) {
-                            const V w = hn::IfThenElseZero(
-                                pair[q], hn::Mul(volume, Kernels::grad_over_r(k, r[q], inv_r[q])));
-                            ax[q] = hn::MulAdd(w, dx[q], ax[q]);
-                            ay[q] = hn::MulAdd(w, dy[q], ay[q]);
-                            az[q] = hn::MulAdd(w, dz[q], az[q]);
-                        }
-                    });
-                for (int q = 0; q < G; ++q) {
-                    g[q][0] += sum_lanes(d, ax[q]), g[q][1] += sum_lanes(d, ay[q]);
-                    g[q][2] += sum_lanes(d, az[q]);
-                }
-            });
-        };
-        if (boundary) {
-            add_set(sets.boundary, sets.boundary_cells);
-            if (sets.has_bodies()) add_set(sets.bodies->particles, *sets.body_cells);
-        }
-        for (int q = 0; q < G; ++q) {
-            const size_t i = first + size_t(q);
-            out.gx[i] = g[q][0], out.gy[i] = g[q][1], out.gz[i] = g[q][2];
-            out.colour_gradient[i] =
-                std::sqrt(g[q][0] * g[q][0] + g[q][1] * g[q][1] + g[q][2] * g[q][2]);
-        }
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            V volume[G];
+            for (int q = 0; q < G; ++q) volume[q] = hn::Set(d, set.psi[b + size_t(q)] * inv_rho0);
+            for_each_pair_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
+                tx + b, ty + b, tz + b, r2_min,
+                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                    const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                    // (dx, dy, dz) = x_b - x_j, so grad W_jb = -W'/r (dx, dy, dz).
+                    V jx = hn::Zero(d), jy = jx, jz = jx;
+                    M any = pair[0];
+                    for (int q = 0; q < G; ++q) {
+                        if (q > 0) any = hn::Or(any, pair[q]);
+                        const V w = hn::IfThenElseZero(
+                            pair[q], hn::Mul(volume[q], Kernels::grad_over_r(k, r[q], inv_r[q])));
+                        jx = hn::NegMulAdd(w, dx[q], jx);
+                        jy = hn::NegMulAdd(w, dy[q], jy);
+                        jz = hn::NegMulAdd(w, dz[q], jz);
+                    }
+                    add_to_lanes(d, any, jx, gx, j, owned);
+                    add_to_lanes(d, any, jy, gy, j, owned);
+                    add_to_lanes(d, any, jz, gz, j, owned);
+                });
+        });
     });
 }
 
@@ -418,71 +402,67 @@ void akinci_pairs_column(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-// Akinci et al. 2013, eq. 6 over m_i, for [begin, end): a_i += -beta psi_b A x_ib / r over the
-// walls (beta the walls') and the bodies' particles (their bodies' beta, when any adheres),
-// added to the fluid pairs' sums in ax, ay, az; then the whole into fluid.ax, ay, az.
+// Akinci et al. 2013, eq. 6 over m_j: the boundary particles (walls, or the bodies'
+// particles) of the x-column [begin, end) with their fluid neighbours, each pair once from the
+// boundary's side: a_j += -beta_b psi_b A(r) x_jb / r into ax, ay, az (the fluid's columns
+// beside it, owned; add_to_lanes), beta_b the walls' or, with body_of, its body's.
 template <class Kernels>
-void akinci_block(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
-                  bool bodies_adhere, const float* ax, const float* ay, const float* az,
-                  FluidState& fluid, size_t begin, size_t end) {
+void adhesion_column(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                     const BoundaryParticles& set, const uint32_t* body_of,
+                     const float* body_adhesion, float* ax, float* ay, float* az, size_t begin,
+                     size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const AkinciKernels ak(kc.h);
-    const float r2_min = 1e-12f * kc.h2;
-    const float walls_beta = params.adhesion;
-    const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    RunsAround runs;
-    for (size_t i = begin; i < end; ++i) {
-        const float px = x[i], py = y[i], pz = z[i];
-        runs.update(sets, px, py, pz, true);
-        float a[3] = {ax[i], ay[i], az[i]};
-        // Eq. 6 over m_i: a_i += -beta psi_b A x_ib / r; beta from body_of's bodies when given.
-        auto add_boundary = [&](const BoundaryParticles& set, const NeighbourRuns& set_runs,
-                                const uint32_t* body_of) {
-            with_lanes_for(set.size(), [&](auto d) {
-                using V = hn::Vec<decltype(d)>;
-                const hn::RebindToSigned<decltype(d)> di;
-                const KernelVectors<decltype(d)> k(d, kc);
-                const V vmin = hn::Set(d, r2_min), walls = hn::Set(d, -walls_beta);
-                const V adhesion_scale = hn::Set(d, ak.adhesion_scale);
-                const V four_over_h = hn::Set(d, 4.0f / kc.h), six = hn::Set(d, 6.0f);
-                const V two_h = hn::Set(d, 2.0f * kc.h);
-                V sx = hn::Zero(d), sy = sx, sz = sx;
-                for_each_near_vector_in(
-                    d, k, set_runs, set.x.data(), set.y.data(), set.z.data(), px, py, pz,
-                    [&](size_t b, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                        const V safe_r2 = hn::Max(r2, vmin);
-                        const V inv_r = reciprocal_sqrt(d, safe_r2);
-                        const V r = hn::Mul(safe_r2, inv_r);
+    const float *tx = set.x.data(), *ty = set.y.data(), *tz = set.z.data();
+    for_each_cell_group(sets.grid, tx, ty, tz, begin, end, kMaxGroup, [&](size_t b, auto size) {
+        constexpr int G = decltype(size)::value;
+        float pull[G];  // beta_b psi_b A's scale
+        bool any_pull = false;
+        for (int q = 0; q < G; ++q) {
+            const size_t w = b + size_t(q);
+            const float beta = body_of ? body_adhesion[body_of[w]] : params.adhesion;
+            pull[q] = beta > 0.0f ? beta * set.psi[w] * ak.adhesion_scale : 0.0f;
+            any_pull = any_pull || pull[q] != 0.0f;
+        }
+        if (!any_pull) return;
+        with_lanes_for(fluid.size(), [&](auto d) {
+            using V = hn::Vec<decltype(d)>;
+            using M = hn::Mask<decltype(d)>;
+            const KernelVectors<decltype(d)> k(d, kc);
+            const V four_over_h = hn::Set(d, 4.0f / kc.h), six = hn::Set(d, 6.0f);
+            const V two_h = hn::Set(d, 2.0f * kc.h);
+            V scale[G];
+            for (int q = 0; q < G; ++q) scale[q] = hn::Set(d, pull[q]);
+            for_each_pair_vector_of_group<G>(
+                d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
+                tx + b, ty + b, tz + b, 1e-12f * kc.h2,
+                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                    const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
+                    // (dx, dy, dz) = x_b - x_j = -x_jb: the fluid is pulled towards b.
+                    V jx = hn::Zero(d), jy = jx, jz = jx;
+                    M any = hn::FirstN(d, 0);
+                    for (int q = 0; q < G; ++q) {
                         // Eq. 7 beyond h / 2: (2/h)(2r - h)(h - r) = -4 r^2 / h + 6 r - 2 h,
                         // rounded perhaps just below 0 at either end.
-                        const auto pair =
-                            hn::And(hn::And(near, hn::Ge(r2, vmin)), hn::Gt(hn::Add(r, r), k.h));
-                        if (hn::AllFalse(d, pair)) return;
-                        const V base = hn::Max(
-                            hn::Sub(hn::NegMulAdd(hn::Mul(four_over_h, r), r, hn::Mul(six, r)),
-                                    two_h),
-                            k.zero);
-                        const V kernel = hn::Mul(adhesion_scale, hn::Sqrt(hn::Sqrt(base)));
-                        V minus_beta = walls;
-                        if (body_of) {
-                            const auto body = hn::BitCast(
-                                di, hn::LoadU(hn::RebindToUnsigned<decltype(d)>(), body_of + b));
-                            minus_beta = hn::Neg(hn::GatherIndex(d, body_adhesion, body));
-                        }
+                        const M take = hn::And(pair[q], hn::Gt(hn::Add(r[q], r[q]), k.h));
+                        any = hn::Or(any, take);
+                        const V base = hn::Max(hn::Sub(hn::NegMulAdd(hn::Mul(four_over_h, r[q]),
+                                                                     r[q], hn::Mul(six, r[q])),
+                                                       two_h),
+                                               k.zero);
                         const V s = hn::IfThenElseZero(
-                            pair, hn::Mul(hn::Mul(minus_beta, hn::LoadU(d, set.psi.data() + b)),
-                                          hn::Mul(kernel, inv_r)));
-                        sx = hn::MulAdd(s, dx, sx), sy = hn::MulAdd(s, dy, sy);
-                        sz = hn::MulAdd(s, dz, sz);
-                    });
-                a[0] += sum_lanes(d, sx), a[1] += sum_lanes(d, sy), a[2] += sum_lanes(d, sz);
-            });
-        };
-        if (walls_beta > 0.0f) add_boundary(sets.boundary, runs.walls, nullptr);
-        if (bodies_adhere)
-            add_boundary(sets.bodies->particles, runs.bodies, sets.bodies->body.data());
-        fluid.ax[i] += a[0], fluid.ay[i] += a[1], fluid.az[i] += a[2];
-    }
+                            take, hn::Mul(hn::Mul(scale[q], hn::Sqrt(hn::Sqrt(base))), inv_r[q]));
+                        jx = hn::MulAdd(s, dx[q], jx);
+                        jy = hn::MulAdd(s, dy[q], jy);
+                        jz = hn::MulAdd(s, dz[q], jz);
+                    }
+                    if (hn::AllFalse(d, any)) return;
+                    add_to_lanes(d, any, jx, ax, j, owned);
+                    add_to_lanes(d, any, jy, ay, j, owned);
+                    add_to_lanes(d, any, jz, az, j, owned);
+                });
+        });
+    });
 }
 
 void ColourPairsColumn(const NeighbourSets& sets, const FluidParams& params,
@@ -493,11 +473,13 @@ void ColourPairsColumn(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-void ColourGradientBlock(const NeighbourSets& sets, const FluidParams& params,
-                         const FluidState& fluid, bool boundary, SurfaceNormals& out, size_t begin,
-                         size_t end) {
+void ColourBoundaryColumn(const NeighbourSets& sets, const FluidParams& params,
+                          const FluidState& fluid, bool bodies, float* gx, float* gy, float* gz,
+                          size_t begin, size_t end, OwnedRange owned) {
+    const BoundaryParticles& set = bodies ? sets.bodies->particles : sets.boundary;
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        colour_gradient_block<decltype(kernels)>(sets, params, fluid, boundary, out, begin, end);
+        colour_boundary_column<decltype(kernels)>(sets, params, fluid, set, gx, gy, gz, begin, end,
+                                                  owned);
     });
 }
 
@@ -531,12 +513,14 @@ void AkinciPairsColumn(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-void AkinciBlock(const NeighbourSets& sets, const FluidParams& params, const float* body_adhesion,
-                 bool bodies_adhere, const float* ax, const float* ay, const float* az,
-                 FluidState& fluid, size_t begin, size_t end) {
+void AdhesionColumn(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
+                    bool bodies, const float* body_adhesion, float* ax, float* ay, float* az,
+                    size_t begin, size_t end, OwnedRange owned) {
+    const BoundaryParticles& set = bodies ? sets.bodies->particles : sets.boundary;
+    const uint32_t* body_of = bodies ? sets.bodies->body.data() : nullptr;
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        akinci_block<decltype(kernels)>(sets, params, body_adhesion, bodies_adhere, ax, ay, az,
-                                        fluid, begin, end);
+        adhesion_column<decltype(kernels)>(sets, params, fluid, set, body_of, body_adhesion, ax, ay,
+                                           az, begin, end, owned);
     });
 }
 
@@ -548,29 +532,59 @@ HWY_AFTER_NAMESPACE();
 namespace buoy {
 
 HWY_EXPORT(ColourPairsColumn);
-HWY_EXPORT(ColourGradientBlock);
+HWY_EXPORT(ColourBoundaryColumn);
 HWY_EXPORT(NormalsBlock);
 HWY_EXPORT(CurvatureBlock);
 HWY_EXPORT(CsfForceBlock);
 HWY_EXPORT(AkinciPairsColumn);
-HWY_EXPORT(AkinciBlock);
+HWY_EXPORT(AdhesionColumn);
 
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, bool boundary, SurfaceNormals& out) {
-    out.resize(fluid.size(), false);
+    const size_t n = fluid.size();
+    out.resize(n, false);
     float *gx = out.gx.data(), *gy = out.gy.data(), *gz = out.gz.data();
-    fill_zero({gx, gy, gz}, fluid.size());
-    // The fluid pairs once each, column by column in two phases; then per particle the walls'
-    // and bodies' shares and the length.
-    for_each_column_of_passes(
-        sets.grid, column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
-            BUOY_DISPATCH(ColourPairsColumn, params.simd)
-            (sets, params, fluid, gx, gy, gz, begin, end,
-             owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
-        }));
-    for_each_particle_block(fluid.size(), [&](size_t begin, size_t end) {
-        BUOY_DISPATCH(ColourGradientBlock, params.simd)
-        (sets, params, fluid, boundary, out, begin, end);
+    // The walls' and bodies' shares sum apart, so that their passes run beside the fluid
+    // pairs'.
+    const Scratch scratch(sets, n, boundary ? 3 : 0);
+    float *bx = scratch[0], *by = scratch[1], *bz = scratch[2];
+    fill_zero({gx, gy, gz, bx, by, bz}, n);
+    // The fluid pairs once each, column by column in two phases; the walls' and then the
+    // bodies' pairs from their side in three (a boundary column writes into the fluid's
+    // columns beside it); then per particle the sum and its length.
+    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
+        BUOY_DISPATCH(ColourPairsColumn, params.simd)
+        (sets, params, fluid, gx, gy, gz, begin, end,
+         owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
+    });
+    auto boundary_pairs = [&](bool bodies, bool follows) {
+        return column_pass(
+            bodies ? *sets.body_cells : sets.boundary_cells, 3,
+            [&, bodies](size_t begin, size_t end, long c) {
+                const OwnedRange near = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
+                if (near.empty()) return;
+                BUOY_DISPATCH(ColourBoundaryColumn, params.simd)
+                (sets, params, fluid, bodies, bx, by, bz, begin, end, near);
+            },
+            follows);
+    };
+    const bool walls = boundary && sets.boundary.size() > 0;
+    const bool bodies = boundary && sets.has_bodies();
+    if (walls && bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(false, false),
+                                  boundary_pairs(true, true));
+    else if (walls)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(false, false));
+    else if (bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(true, false));
+    else
+        for_each_column_of_passes(sets.grid, fluid_pairs);
+    float* length = out.colour_gradient.data();
+    for_each_particle_block(n, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            if (boundary) gx[i] += bx[i], gy[i] += by[i], gz[i] += bz[i];
+            length[i] = std::sqrt(gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i]);
+        }
     });
 }
 
@@ -594,25 +608,52 @@ void simd_add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceN
 void simd_add_akinci(const NeighbourSets& sets, const FluidParams& params,
                      std::span<const float> body_adhesion, const SurfaceNormals& colour,
                      FluidState& fluid) {
-    const bool bodies_adhere =
-        sets.has_bodies() &&
-        std::any_of(body_adhesion.begin(), body_adhesion.end(), [](float b) { return b > 0; });
     const size_t n = fluid.size();
-    const Scratch scratch(sets, n, 3);
+    const bool pairs = params.surface_tension > 0.0f;  // gamma scales them all
+    const bool walls = params.adhesion > 0.0f && sets.boundary.size() > 0;
+    const bool bodies = sets.has_bodies() && std::any_of(body_adhesion.begin(), body_adhesion.end(),
+                                                         [](float b) { return b > 0; });
+    // The fluid pairs' terms and the boundary's sum apart, so that their passes run side by
+    // side.
+    const Scratch scratch(sets, n, 6);
     float *ax = scratch[0], *ay = scratch[1], *az = scratch[2];
-    fill_zero({ax, ay, az}, n);
-    // The fluid pairs once each, column by column in two phases (gamma scales them all); then
-    // per particle the adhesion and the sum into the accelerations.
-    if (params.surface_tension > 0.0f)
-        for_each_column_of_passes(
-            sets.grid, column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
-                BUOY_DISPATCH(AkinciPairsColumn, params.simd)
-                (sets, params, colour, fluid, ax, ay, az, begin, end,
-                 owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
-            }));
+    float *bx = scratch[3], *by = scratch[4], *bz = scratch[5];
+    fill_zero({ax, ay, az, bx, by, bz}, n);
+    // The fluid pairs once each, column by column in two phases; the walls' and then the
+    // bodies' adhesion from their side in three; then per particle the sum into the
+    // accelerations.
+    auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
+        if (!pairs) return;
+        BUOY_DISPATCH(AkinciPairsColumn, params.simd)
+        (sets, params, colour, fluid, ax, ay, az, begin, end,
+         owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
+    });
+    auto adhesion = [&](bool on_bodies, bool follows) {
+        return column_pass(
+            on_bodies ? *sets.body_cells : sets.boundary_cells, 3,
+            [&, on_bodies](size_t begin, size_t end, long c) {
+                const OwnedRange near = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
+                if (near.empty()) return;
+                BUOY_DISPATCH(AdhesionColumn, params.simd)
+                (sets, params, fluid, on_bodies, body_adhesion.data(), bx, by, bz, begin, end,
+                 near);
+            },
+            follows);
+    };
+    if (walls && bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(false, false),
+                                  adhesion(true, true));
+    else if (walls)
+        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(false, false));
+    else if (bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(true, false));
+    else if (pairs)
+        for_each_column_of_passes(sets.grid, fluid_pairs);
     for_each_particle_block(n, [&](size_t begin, size_t end) {
-        BUOY_DISPATCH(AkinciBlock, params.simd)
-        (sets, params, body_adhesion.data(), bodies_adhere, ax, ay, az, fluid, begin, end);
+        for (size_t i = begin; i < end; ++i) {
+            fluid.ax[i] += ax[i] + bx[i], fluid.ay[i] += ay[i] + by[i];
+            fluid.az[i] += az[i] + bz[i];
+        }
     });
 }
 
