@@ -109,11 +109,10 @@ TEST(DropOscillation, CsfPeriodWithinTenPercentOfRayleigh) {
 }
 
 // Known gap: under DFSPH (its pressure from the solvers, summed density) the same drop holds
-// together and swings, but fast: at sigma 0.3 its period is 11.3 to 11.6 % short of Rayleigh's
-// on every SIMD path (2026-12-24), against the 10 % of the test above; held within 10 to 15 %
-// short, the drop within 1.5 R (within 10 %, it belongs in the test above). At sigma 0.6 it is
-// reported only: 10.4 to 11.1 % short on three paths, but on SSE4 the swing breaks up after
-// two half periods.
+// together and swings, but fast: at sigma 0.3 its period is short of Rayleigh's by more than
+// the 10 % of the test above on every SIMD path; held within 10 to 15 % short, the drop within
+// 1.5 R (within 10 %, it belongs in the test above). At sigma 0.6 it is reported only: on some
+// paths the swing breaks up after two half periods (docs/validation.md has the figures).
 TEST(DropOscillation, CsfUnderDfsphKnownGap) {
     for (const double sigma : {0.3, 0.6}) {
         const DropResult r = oscillate(sigma, "dfsph");

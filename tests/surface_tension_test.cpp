@@ -146,8 +146,8 @@ TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
 }
 
 // Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2. Reported with a band:
-// it reads 15 to 24 % high (docs/validation.md, "Surface tension": the summed density's deficit
-// at the free surface), held within 30 %.
+// it reads high (docs/validation.md, "Surface tension": the summed density's deficit at the
+// free surface), held within 30 %.
 TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
