@@ -93,12 +93,11 @@ TEST(Buchner, WallPressuresKnownGap) {
         "buchner: P1 first peak %.3f rho g H at t sqrt(g/H) = %.2f; experiment %.3f at "
         "%.2f (%+.1f %%, %+.0f ms)\n",
         peak, when, measured, measured_when, 100.0 * (peak / measured - 1.0), late_ms);
-    // Known gaps: the issue asks for the peak within 25 % and 20 ms. At 56f0e16 on AVX-512
-    // this run gives -28.6 % and 118 ms late. The impact is a broad, noisy hump in the summed
-    // density's pressure: on the other SIMD paths, whose sums add in other orders, the peak
-    // is 0.267 (hwy_scalar), 0.443 (sse4) and 0.639 (avx2), 57 to 125 ms late. Its size is
-    // not a figure a test can hold at this resolution; its lateness is.
-    EXPECT_GT(late_ms, -20.0);
+    // Known gaps (docs/validation.md has the figures of every SIMD path): the criterion is the
+    // peak within 25 % and 20 ms. The impact is a broad, noisy hump in the summed density's
+    // pressure, whose size the sums' order moves by half: not a figure a test can hold at this
+    // resolution. Its lateness is: held between the criterion's 20 ms and 150 ms.
+    EXPECT_GT(late_ms, 20.0);
     EXPECT_LT(late_ms, 150.0);
 
     // The histories (in the same test as the first impact: ctest runs each test in a process
@@ -115,11 +114,14 @@ TEST(Buchner, WallPressuresKnownGap) {
         "plateau (3.3-5) %.3f (experiment 0.542)\n",
         p1, p2, plateau);
     // Known gaps (docs/validation.md): summed density holds the wall's pressure after the
-    // impact at a fifth to a quarter of the experiment's. At 56f0e16: P1 0.380 (0.417 avx2,
-    // 0.410 sse4, 0.423 hwy_scalar), P2 0.107, plateau 0.139 (0.098, 0.153, 0.110).
+    // impact at a fifth to a quarter of the experiment's. Each figure is held within a band
+    // about every SIMD path's, so that a change for the better fails it too.
+    EXPECT_GT(p1, 0.3);
     EXPECT_LT(p1, 0.5);
+    EXPECT_GT(p2, 0.05);
     EXPECT_LT(p2, 0.2);
     EXPECT_GT(plateau, 0.05);
+    EXPECT_LT(plateau, 0.3);
 }
 
 }  // namespace

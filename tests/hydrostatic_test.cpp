@@ -50,12 +50,14 @@ std::string tank_with(const std::string& solver_extra) {
     return scene;
 }
 
-// `surface_face_tolerance`: of the sensor face across the surface, whose reading depends on
-// how the top layer's pressure is held (below).
-void expect_settled_hydrostatic(const std::string& scene, double surface_face_tolerance = 0.15) {
+// Asserts the settled tank's figures; the sensor face across the surface (whose reading depends
+// on how the top layer's pressure is held, below) within 15 % only with `check_surface_face`.
+// Returns that face's relative error.
+double expect_settled_hydrostatic(const std::string& scene, bool check_surface_face = true) {
     Simulation world = testing::world_from(scene);
     const size_t particles = world.fluid().size();
-    ASSERT_EQ(particles, 16u * 16u * 8u);
+    EXPECT_EQ(particles, 16u * 16u * 8u);
+    if (particles != 16u * 16u * 8u) return 0.0;
     const double g = 9.81, rho0 = 1000.0, y_bottom = 0.00625, y_mid = 0.1;
 
     // Settle for 1.5 s, then average the probes over 0.5 s (every 0.025 s).
@@ -97,7 +99,9 @@ void expect_settled_hydrostatic(const std::string& scene, double surface_face_to
         s_deep, expect_deep, 100 * (s_deep / expect_deep - 1), s_surface, expect_surface,
         100 * (s_surface / expect_surface - 1), p_surface);
     EXPECT_NEAR(s_deep, expect_deep, 0.03 * expect_deep);
-    EXPECT_NEAR(s_surface, expect_surface, surface_face_tolerance * expect_surface);
+    if (check_surface_face) {
+        EXPECT_NEAR(s_surface, expect_surface, 0.15 * expect_surface);
+    }
 
     // Density: at most 1 % above rest anywhere; below the surface layer (deeper than one
     // support radius) also at most 1 % below rest.
@@ -125,6 +129,7 @@ void expect_settled_hydrostatic(const std::string& scene, double surface_face_to
     EXPECT_EQ(world.stats().particles_lost, 0);
     EXPECT_DOUBLE_EQ(double(f.size()) * f.mass, double(particles) * f.mass);
     EXPECT_EQ(world.stats().wall_corrections, 0);  // the boundary particles alone held it
+    return s_surface / expect_surface - 1.0;
 }
 
 TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
@@ -133,13 +138,22 @@ TEST(Hydrostatic, BottomPressureAndDensityAfterSettling) {
 
 // The continuity density with Fourtakas et al. 2019's diffusion holds the same balance, to the
 // same tolerances but one (Molteni & Colagrossi's term as published does not: its bottom
-// pressure reads 9 % low, docs/scene-format.md). The known gap: the face across the surface
-// reads 18 % high, not within 15 %. The top layers carry pressure here (their density is
-// carried, not summed short of the neighbours they lack), and the symmetric pressure term's
-// p_i sum_j V_j grad W_ij, which does not vanish at the surface, holds them up with a smaller
-// pressure gradient than rho0 g (docs/validation.md). The band below fails if it grows.
+// pressure reads 9 % low, docs/scene-format.md).
 TEST(Hydrostatic, DiffusedContinuityDensityKeepsTheBalance) {
-    expect_settled_hydrostatic(tank_with(R"(, "density_diffusion": 0.1)"), 0.20);
+    expect_settled_hydrostatic(tank_with(R"(, "density_diffusion": 0.1)"), false);
+}
+
+// The known gap: with the diffused density the face across the surface reads high, not within
+// the 15 % of the test above. The top layers carry pressure here (their density is carried,
+// not summed short of the neighbours they lack), and the symmetric pressure term's
+// p_i sum_j V_j grad W_ij, which does not vanish at the surface, holds them up with a smaller
+// pressure gradient than rho0 g (docs/validation.md). Held between the 15 % and 20 %: past
+// either end the figure has moved, and the docs with it.
+TEST(Hydrostatic, DiffusedDensitySurfaceFaceKnownGap) {
+    const double error =
+        expect_settled_hydrostatic(tank_with(R"(, "density_diffusion": 0.1)"), false);
+    EXPECT_GT(error, 0.15);
+    EXPECT_LT(error, 0.20);
 }
 
 }  // namespace

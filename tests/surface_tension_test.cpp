@@ -145,15 +145,15 @@ TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
         }
 }
 
-// Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2. Reported with a band:
-// it reads high (docs/validation.md, "Surface tension": the summed density's deficit at the
-// free surface), held within 30 %.
+// Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2. Known gap: it reads
+// high (docs/validation.md, "Surface tension": the summed density's deficit at the free
+// surface), held between the 5 % of the test above and 30 %.
 TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
             const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.03, 0.03);
             const double laplace = report("DFSPH", sigma, d);
-            EXPECT_GT(d.inside, laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_GT(d.inside, 1.05 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.inside, 1.3 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
         }
