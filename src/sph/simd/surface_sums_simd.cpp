@@ -27,20 +27,17 @@ namespace buoy {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The runs of the fluid, the walls and the bodies around a particle, found again only when
-// its query cell differs from the last one's (the particles of a cell are consecutive).
-struct RunsAround {
+// The fluid's runs around a particle, found again only when its query cell differs from the
+// last one's (the particles of a cell are consecutive).
+struct FluidRunsAround {
     CellCoords cell{-1, -1, -1};
-    NeighbourRuns fluid, walls, bodies;
+    NeighbourRuns fluid;
 
-    HWY_INLINE void update(const NeighbourSets& sets, float px, float py, float pz, bool boundary) {
+    HWY_INLINE void update(const NeighbourSets& sets, float px, float py, float pz) {
         const CellCoords c = query_cell(sets.grid, px, py, pz);
         if (c == cell) return;
         cell = c;
         fluid = neighbour_runs(sets.grid, sets.fluid_cells, px, py, pz);
-        if (!boundary) return;
-        walls = neighbour_runs(sets.grid, sets.boundary_cells, px, py, pz);
-        if (sets.has_bodies()) bodies = neighbour_runs(sets.grid, *sets.body_cells, px, py, pz);
     }
 };
 
@@ -154,15 +151,16 @@ void colour_boundary_column(const NeighbourSets& sets, const FluidParams& params
     });
 }
 
-// Calls visit(i) for the band's particles band[begin, end), with their fluid runs current.
+// Calls visit(i, runs) for the band's particles band[begin, end), with their fluid runs.
 template <class Visit>
 HWY_INLINE void for_each_band_particle(const NeighbourSets& sets, const FluidState& fluid,
                                        const uint32_t* band, size_t begin, size_t end,
-                                       RunsAround& runs, Visit&& visit) {
+                                       Visit&& visit) {
+    FluidRunsAround runs;
     for (size_t b = begin; b < end; ++b) {
         const size_t i = band[b];
-        runs.update(sets, fluid.x[i], fluid.y[i], fluid.z[i], false);
-        visit(i);
+        runs.update(sets, fluid.x[i], fluid.y[i], fluid.z[i]);
+        visit(i, runs.fluid);
     }
 }
 
@@ -245,44 +243,44 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     const float* rho = fluid.density.data();
     const float *nx = s.nx.data(), *ny = s.ny.data(), *nz = s.nz.data();
-    RunsAround runs;
-    for_each_band_particle(sets, fluid, s.band.data(), begin, end, runs, [&](size_t i) {
-        s.curvature[i] = 0.0f;
-        if (nx[i] == 0.0f && ny[i] == 0.0f && nz[i] == 0.0f) return;  // no normal
-        float divergence = 0.0f, moment = 0.0f;
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            const V m = hn::Set(d, fluid.mass), vmin = hn::Set(d, r2_min);
-            const V nxi = hn::Set(d, nx[i]), nyi = hn::Set(d, ny[i]), nzi = hn::Set(d, nz[i]);
-            V div = hn::Zero(d), mom = div;
-            for_each_near_vector_in(
-                d, k, runs.fluid, x, y, z, x[i], y[i], z[i],
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
-                    const auto pair =
-                        hn::And(hn::And(near, hn::Ge(r2, vmin)), with_normal(d, s, j));
-                    if (hn::AllFalse(d, pair)) return;
-                    const V safe_r2 = hn::Max(r2, vmin);
-                    const V inv_r = reciprocal_sqrt(d, safe_r2);
-                    const V v_grad = hn::IfThenElseZero(
-                        pair, hn::Mul(fluid_volumes(d, m, rho, j),
-                                      Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
-                    // (dx, dy, dz) = x_i - x_j; its part in i's tangent plane:
-                    const V along = hn::MulAdd(nxi, dx, hn::MulAdd(nyi, dy, hn::Mul(nzi, dz)));
-                    const V tx = hn::NegMulAdd(along, nxi, dx);
-                    const V ty = hn::NegMulAdd(along, nyi, dy);
-                    const V tz = hn::NegMulAdd(along, nzi, dz);
-                    const V change =
-                        hn::MulAdd(hn::Sub(hn::LoadU(d, nx + j), nxi), tx,
-                                   hn::MulAdd(hn::Sub(hn::LoadU(d, ny + j), nyi), ty,
-                                              hn::Mul(hn::Sub(hn::LoadU(d, nz + j), nzi), tz)));
-                    div = hn::MulAdd(v_grad, change, div);
-                    mom = hn::NegMulAdd(v_grad, hn::NegMulAdd(along, along, r2), mom);
-                });
-            divergence = sum_lanes(d, div), moment = sum_lanes(d, mom);
+    for_each_band_particle(
+        sets, fluid, s.band.data(), begin, end, [&](size_t i, const NeighbourRuns& runs) {
+            s.curvature[i] = 0.0f;
+            if (nx[i] == 0.0f && ny[i] == 0.0f && nz[i] == 0.0f) return;  // no normal
+            float divergence = 0.0f, moment = 0.0f;
+            with_lanes_for(fluid.size(), [&](auto d) {
+                using V = hn::Vec<decltype(d)>;
+                const KernelVectors<decltype(d)> k(d, kc);
+                const V m = hn::Set(d, fluid.mass), vmin = hn::Set(d, r2_min);
+                const V nxi = hn::Set(d, nx[i]), nyi = hn::Set(d, ny[i]), nzi = hn::Set(d, nz[i]);
+                V div = hn::Zero(d), mom = div;
+                for_each_near_vector_in(
+                    d, k, runs, x, y, z, x[i], y[i], z[i],
+                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                        const auto pair =
+                            hn::And(hn::And(near, hn::Ge(r2, vmin)), with_normal(d, s, j));
+                        if (hn::AllFalse(d, pair)) return;
+                        const V safe_r2 = hn::Max(r2, vmin);
+                        const V inv_r = reciprocal_sqrt(d, safe_r2);
+                        const V v_grad = hn::IfThenElseZero(
+                            pair, hn::Mul(fluid_volumes(d, m, rho, j),
+                                          Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
+                        // (dx, dy, dz) = x_i - x_j; its part in i's tangent plane:
+                        const V along = hn::MulAdd(nxi, dx, hn::MulAdd(nyi, dy, hn::Mul(nzi, dz)));
+                        const V tx = hn::NegMulAdd(along, nxi, dx);
+                        const V ty = hn::NegMulAdd(along, nyi, dy);
+                        const V tz = hn::NegMulAdd(along, nzi, dz);
+                        const V change =
+                            hn::MulAdd(hn::Sub(hn::LoadU(d, nx + j), nxi), tx,
+                                       hn::MulAdd(hn::Sub(hn::LoadU(d, ny + j), nyi), ty,
+                                                  hn::Mul(hn::Sub(hn::LoadU(d, nz + j), nzi), tz)));
+                        div = hn::MulAdd(v_grad, change, div);
+                        mom = hn::NegMulAdd(v_grad, hn::NegMulAdd(along, along, r2), mom);
+                    });
+                divergence = sum_lanes(d, div), moment = sum_lanes(d, mom);
+            });
+            s.curvature[i] = moment > kCsfMinMoment ? 2.0f * divergence / moment : 0.0f;
         });
-        s.curvature[i] = moment > kCsfMinMoment ? 2.0f * divergence / moment : 0.0f;
-    });
 }
 
 // a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, with <kappa>_i the Shepard mean of the
@@ -295,31 +293,31 @@ void csf_force_block(const NeighbourSets& sets, const FluidParams& params, const
     const float two_sigma = 2.0f * params.surface_tension;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     const float* rho = fluid.density.data();
-    RunsAround runs;
-    for_each_band_particle(sets, fluid, s.band.data(), begin, end, runs, [&](size_t i) {
-        const float nxi = s.nx[i], nyi = s.ny[i], nzi = s.nz[i];
-        if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) return;  // no normal: no force
-        float weights = 0.0f, sum = 0.0f;
-        with_lanes_for(fluid.size(), [&](auto d) {
-            using V = hn::Vec<decltype(d)>;
-            const KernelVectors<decltype(d)> k(d, kc);
-            const V m = hn::Set(d, fluid.mass);
-            V w_sum = hn::Zero(d), c_sum = w_sum;
-            for_each_near_vector_in(
-                d, k, runs.fluid, x, y, z, x[i], y[i], z[i],
-                [&](size_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
-                    const auto take = hn::And(near, with_normal(d, s, j));
-                    const V w = hn::IfThenElseZero(
-                        take, hn::Mul(fluid_volumes(d, m, rho, j), Kernels::density(k, r2)));
-                    w_sum = hn::Add(w_sum, w);
-                    c_sum = hn::MulAdd(w, hn::LoadU(d, s.curvature.data() + j), c_sum);
-                });
-            weights = sum_lanes(d, w_sum), sum = sum_lanes(d, c_sum);
+    for_each_band_particle(
+        sets, fluid, s.band.data(), begin, end, [&](size_t i, const NeighbourRuns& runs) {
+            const float nxi = s.nx[i], nyi = s.ny[i], nzi = s.nz[i];
+            if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) return;  // no normal: no force
+            float weights = 0.0f, sum = 0.0f;
+            with_lanes_for(fluid.size(), [&](auto d) {
+                using V = hn::Vec<decltype(d)>;
+                const KernelVectors<decltype(d)> k(d, kc);
+                const V m = hn::Set(d, fluid.mass);
+                V w_sum = hn::Zero(d), c_sum = w_sum;
+                for_each_near_vector_in(
+                    d, k, runs, x, y, z, x[i], y[i], z[i],
+                    [&](size_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
+                        const auto take = hn::And(near, with_normal(d, s, j));
+                        const V w = hn::IfThenElseZero(
+                            take, hn::Mul(fluid_volumes(d, m, rho, j), Kernels::density(k, r2)));
+                        w_sum = hn::Add(w_sum, w);
+                        c_sum = hn::MulAdd(w, hn::LoadU(d, s.curvature.data() + j), c_sum);
+                    });
+                weights = sum_lanes(d, w_sum), sum = sum_lanes(d, c_sum);
+            });
+            // grad c_i = -|grad c_i| n_i
+            const float f = -two_sigma * (sum / weights) * s.colour_gradient[i] / rho[i];
+            fluid.ax[i] += f * nxi, fluid.ay[i] += f * nyi, fluid.az[i] += f * nzi;
         });
-        // grad c_i = -|grad c_i| n_i
-        const float f = -two_sigma * (sum / weights) * s.colour_gradient[i] / rho[i];
-        fluid.ax[i] += f * nxi, fluid.ay[i] += f * nyi, fluid.az[i] += f * nzi;
-    });
 }
 
 // Akinci et al. 2013, eqs. 1, 4 and 5 (add_akinci_accelerations in sph/surface_tension.cpp):
