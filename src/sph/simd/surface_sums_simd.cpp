@@ -2,10 +2,12 @@
 // Akinci et al. 2013's cohesion and adhesion, compiled once per Highway target
 // (foreach_target.h re-includes this file) and dispatched at run time. The formulas, and the
 // papers and equations they come from, are those of the scalar reference in
-// sph/surface_tension.cpp; here one particle at a time takes Lanes(d) candidate neighbours
-// per instruction over the contiguous runs of the cell-sorted arrays around it
-// (sph/simd/simd_kernels-inl.h). No sum is shared between two particles, so a particle's
-// results do not depend on how the particles are split between threads.
+// sph/surface_tension.cpp; here each instruction takes Lanes(d) candidate neighbours over the
+// contiguous runs of the cell-sorted arrays (sph/simd/simd_kernels-inl.h). The pair sums (the
+// colour gradient, Akinci's pair terms, the walls' and bodies' shares) visit each pair once,
+// in the density pass's column schedule (particle_blocks.hpp), so that every particle gets
+// its shares in an order fixed by the grid; the band's passes sum each particle's neighbours
+// for it alone. Either way the results do not depend on the number of threads.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "sph/simd/surface_sums_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
