@@ -539,6 +539,39 @@ HWY_EXPORT(CsfForceBlock);
 HWY_EXPORT(AkinciPairsColumn);
 HWY_EXPORT(AdhesionColumn);
 
+namespace {
+
+// Runs `fluid_pairs` and the boundary's pairs from their side in one schedule: the walls' (with
+// `walls`), then the bodies' particles (with `bodies`), three phases of x-columns each (a
+// boundary column writes into the fluid's columns beside it), the bodies after the walls so
+// that every fluid particle gets their shares in an order fixed by the grid.
+// column(bodies, begin, end, near) runs one boundary column whose fluid columns `near` hold
+// particles.
+template <class Pairs, class BoundaryColumn>
+void run_with_boundary_pairs(const NeighbourSets& sets, ColumnPass<Pairs> fluid_pairs, bool walls,
+                             bool bodies, BoundaryColumn&& column) {
+    auto boundary = [&](bool on_bodies, bool follows) {
+        return column_pass(
+            on_bodies ? *sets.body_cells : sets.boundary_cells, 3,
+            [&, on_bodies](size_t begin, size_t end, long c) {
+                const OwnedRange near = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
+                if (!near.empty()) column(on_bodies, begin, end, near);
+            },
+            follows);
+    };
+    if (walls && bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(false, false),
+                                  boundary(true, true));
+    else if (walls)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(false, false));
+    else if (bodies)
+        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(true, false));
+    else
+        for_each_column_of_passes(sets.grid, fluid_pairs);
+}
+
+}  // namespace
+
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
                            const FluidState& fluid, bool boundary, SurfaceNormals& out) {
     const size_t n = fluid.size();
@@ -549,36 +582,19 @@ void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
     const Scratch scratch(sets, n, boundary ? 3 : 0);
     float *bx = scratch[0], *by = scratch[1], *bz = scratch[2];
     fill_zero({gx, gy, gz, bx, by, bz}, n);
-    // The fluid pairs once each, column by column in two phases; the walls' and then the
-    // bodies' pairs from their side in three (a boundary column writes into the fluid's
-    // columns beside it); then per particle the sum and its length.
+    // The fluid pairs once each, column by column in two phases; the walls' and bodies' pairs
+    // from their side; then per particle the sum and its length.
     auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
         BUOY_DISPATCH(ColourPairsColumn, params.simd)
         (sets, params, fluid, gx, gy, gz, begin, end,
          owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
     });
-    auto boundary_pairs = [&](bool bodies, bool follows) {
-        return column_pass(
-            bodies ? *sets.body_cells : sets.boundary_cells, 3,
-            [&, bodies](size_t begin, size_t end, long c) {
-                const OwnedRange near = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
-                if (near.empty()) return;
-                BUOY_DISPATCH(ColourBoundaryColumn, params.simd)
-                (sets, params, fluid, bodies, bx, by, bz, begin, end, near);
-            },
-            follows);
-    };
-    const bool walls = boundary && sets.boundary.size() > 0;
-    const bool bodies = boundary && sets.has_bodies();
-    if (walls && bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(false, false),
-                                  boundary_pairs(true, true));
-    else if (walls)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(false, false));
-    else if (bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary_pairs(true, false));
-    else
-        for_each_column_of_passes(sets.grid, fluid_pairs);
+    run_with_boundary_pairs(sets, fluid_pairs, boundary && sets.boundary.size() > 0,
+                            boundary && sets.has_bodies(),
+                            [&](bool bodies, size_t begin, size_t end, OwnedRange near) {
+                                BUOY_DISPATCH(ColourBoundaryColumn, params.simd)
+                                (sets, params, fluid, bodies, bx, by, bz, begin, end, near);
+                            });
     float* length = out.colour_gradient.data();
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
@@ -619,36 +635,20 @@ void simd_add_akinci(const NeighbourSets& sets, const FluidParams& params,
     float *ax = scratch[0], *ay = scratch[1], *az = scratch[2];
     float *bx = scratch[3], *by = scratch[4], *bz = scratch[5];
     fill_zero({ax, ay, az, bx, by, bz}, n);
-    // The fluid pairs once each, column by column in two phases; the walls' and then the
-    // bodies' adhesion from their side in three; then per particle the sum into the
-    // accelerations.
+    // The fluid pairs once each, column by column in two phases; the walls' and bodies'
+    // adhesion from their side; then per particle the sum into the accelerations.
     auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
         if (!pairs) return;
         BUOY_DISPATCH(AkinciPairsColumn, params.simd)
         (sets, params, colour, fluid, ax, ay, az, begin, end,
          owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
     });
-    auto adhesion = [&](bool on_bodies, bool follows) {
-        return column_pass(
-            on_bodies ? *sets.body_cells : sets.boundary_cells, 3,
-            [&, on_bodies](size_t begin, size_t end, long c) {
-                const OwnedRange near = owned_columns(sets.grid, sets.fluid_cells, c - 1, c + 2);
-                if (near.empty()) return;
-                BUOY_DISPATCH(AdhesionColumn, params.simd)
-                (sets, params, fluid, on_bodies, body_adhesion.data(), bx, by, bz, begin, end,
-                 near);
-            },
-            follows);
-    };
-    if (walls && bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(false, false),
-                                  adhesion(true, true));
-    else if (walls)
-        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(false, false));
-    else if (bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, adhesion(true, false));
-    else if (pairs)
-        for_each_column_of_passes(sets.grid, fluid_pairs);
+    run_with_boundary_pairs(sets, fluid_pairs, walls, bodies,
+                            [&](bool on_bodies, size_t begin, size_t end, OwnedRange near) {
+                                BUOY_DISPATCH(AdhesionColumn, params.simd)
+                                (sets, params, fluid, on_bodies, body_adhesion.data(), bx, by, bz,
+                                 begin, end, near);
+                            });
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             fluid.ax[i] += ax[i] + bx[i], fluid.ay[i] += ay[i] + by[i];
