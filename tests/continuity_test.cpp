@@ -44,7 +44,9 @@ TEST(Continuity, RateIsTheTimeDerivativeOfTheSummedDensity) {
     std::vector<float> rate;
     summed_density(world, world.fluid(), &rate);
 
-    const float dt = 1e-4f;  // long enough that the float sums' rounding is small beside it
+    // Long enough that the float sums' rounding, which the difference divides by 2 dt, is small
+    // beside the rate; the error falls as 1 / dt up to twice this, so truncation is not yet felt.
+    const float dt = 2e-4f;
     FluidState ahead = world.fluid(), behind = world.fluid();
     for (size_t i = 0; i < ahead.size(); ++i) {
         ahead.x[i] += dt * ahead.vx[i], ahead.y[i] += dt * ahead.vy[i];
