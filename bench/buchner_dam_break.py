@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """scenes/buchner_2002.json against Buchner's wall pressures (tests/data/buchner_2002_pressure.csv)
-with summed and diffused density, with and without artificial viscosity, at H/40 and H/60.
+with summed and diffused density and several artificial viscosities (each variant names its
+keys, so the figures do not move with the defaults), at H/40 and H/60 (or --levels).
 Prints, per run and sensor, the RMS error over t sqrt(g/H) in [2, 7.3] of the pressure
 averaged over +-0.05 in that time, its mean over [3.3, 5] (the plateau after the impact) and
-its first peak (t sqrt(g/H) < 3.3) with its time. Figures: docs/notes/2026-12-24-density-diffusion.md.
+its first peak (t sqrt(g/H) < 3.3) with its time. Figures: docs/notes/2026-12-24-density-diffusion.md
+and docs/notes/2026-12-24-artificial-viscosity.md.
 
     python3 bench/buchner_dam_break.py --buoy build/buoy --out /tmp/buchner [--levels 40 60]
 """
@@ -11,9 +13,14 @@ import argparse, csv, json, math, os, subprocess
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 H, G = 0.6, 9.81
-VARIANTS = {"summed": {}, "summed_alpha0.02": {"artificial_viscosity": 0.02},
-            "diffused": {"density_diffusion": 0.1},
-            "diffused_alpha0.02": {"density_diffusion": 0.1, "artificial_viscosity": 0.02}}
+SUMMED = {"density": "summation"}
+DIFFUSED = {"density": "continuity", "density_diffusion": 0.1}
+VARIANTS = {"summed": {**SUMMED, "artificial_viscosity": 0.0},
+            "summed_alpha0.01": {**SUMMED, "artificial_viscosity": 0.01},
+            "summed_alpha0.02": {**SUMMED, "artificial_viscosity": 0.02},
+            "summed_alpha0.05": {**SUMMED, "artificial_viscosity": 0.05},
+            "diffused": {**DIFFUSED, "artificial_viscosity": 0.0},
+            "diffused_alpha0.02": {**DIFFUSED, "artificial_viscosity": 0.02}}
 
 
 def experiment():

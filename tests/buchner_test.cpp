@@ -1,8 +1,8 @@
 // Dam break onto a wall against Buchner 2002's pressure sensors (tests/data/
 // buchner_2002_pressure.csv), at the default settings: scenes/buchner_2002.json, quasi-2D,
-// H/40. Issue 32's criteria for the first impact are not met: the measured figures are held
-// within bands (known gaps: docs/validation.md), so that a change for the worse fails and
-// one for the better shows.
+// H/40, and H/60 for the convergence. Issue 32's criteria for the first impact and for
+// convergence are not met: the measured figures are held within bands (known gaps:
+// docs/validation.md), so that a change for the worse fails and one for the better shows.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,22 +33,29 @@ struct Run {
     Series p1, p2;
 };
 
-const Run& run() {
-    static const Run result = [] {
-        WorldDef def = load_scene(BUOY_SOURCE_DIR "/scenes/buchner_2002.json");
-        def.probes.resize(2);  // P1 and P2, read after every step; the others are not needed
-        Simulation world(def, testing::test_options());
-        Run r;
-        while (world.time() < 7.3 / kTimeScale) {
-            world.step();
-            const std::vector<double> v = world.probe_values();  // P1, P2, ...
-            const double t = world.time() * kTimeScale;
-            r.p1.push_back({t, v[0] / kPressureScale});
-            r.p2.push_back({t, v[1] / kPressureScale});
-        }
-        return r;
-    }();
-    return result;
+// The scene at spacing H / level: scenes/buchner_2002.json is H/40, and a finer level keeps
+// its 4 layers across the tank, the sensors at their middle.
+const Run& run(int level = 40) {
+    static std::map<int, Run> runs;
+    if (const auto found = runs.find(level); found != runs.end()) return found->second;
+    WorldDef def = load_scene(BUOY_SOURCE_DIR "/scenes/buchner_2002.json");
+    def.probes.resize(2);  // P1 and P2, read after every step; the others are not needed
+    if (level != 40) {
+        const float s = float(kH / level);
+        def.solver.particle_spacing = s;
+        def.container.box.max.z = def.fluid[0].box.max.z = 4.0f * s;
+        for (ProbeDef& probe : def.probes) probe.position.z = 2.0f * s;
+    }
+    Simulation world(def, testing::test_options());
+    Run& r = runs[level];
+    while (world.time() < 7.3 / kTimeScale) {
+        world.step();
+        const std::vector<double> v = world.probe_values();  // P1, P2, ...
+        const double t = world.time() * kTimeScale;
+        r.p1.push_back({t, v[0] / kPressureScale});
+        r.p2.push_back({t, v[1] / kPressureScale});
+    }
+    return r;
 }
 
 // The mean of the series over [t - w, t + w].
@@ -71,6 +78,15 @@ double rms_error(const Series& run, const Series& measured) {
     return std::sqrt(sum / n);
 }
 
+// The mean over t in [3.3, 5], after the first impact.
+double plateau(const Series& s) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& [t, p] : s)
+        if (t >= 3.3 && t <= 5.0) sum += p, ++n;
+    return sum / n;
+}
+
 // The largest value before t = 3.3 (the first impact) and when, of the run's means.
 std::pair<double, double> first_peak(const Series& s, bool of_means) {
     std::pair<double, double> best{-1e30, 0.0};
@@ -82,7 +98,7 @@ std::pair<double, double> first_peak(const Series& s, bool of_means) {
     return best;
 }
 
-TEST(Buchner, WallPressuresKnownGap) {
+TEST(Buchner, WallPressuresAndTheirConvergenceKnownGap) {
     const auto data = experiment();
     ASSERT_EQ(data.at("P1").size(), 98u);
     ASSERT_EQ(data.at("P2").size(), 47u);
@@ -104,15 +120,11 @@ TEST(Buchner, WallPressuresKnownGap) {
     // of its own, which would run the scene again).
     const double p1 = rms_error(run().p1, data.at("P1"));
     const double p2 = rms_error(run().p2, data.at("P2"));
-    double plateau = 0.0;
-    int n = 0;
-    for (const auto& [t, p] : run().p1)
-        if (t >= 3.3 && t <= 5.0) plateau += p, ++n;
-    plateau /= n;
+    const double p1_plateau = plateau(run().p1);
     std::printf(
         "buchner: RMS error over t sqrt(g/H) in [2, 7.3]: P1 %.3f, P2 %.3f rho g H; P1's "
         "plateau (3.3-5) %.3f (experiment 0.542)\n",
-        p1, p2, plateau);
+        p1, p2, p1_plateau);
     // Known gaps (docs/validation.md): summed density holds the wall's pressure after the
     // impact at a fifth to a quarter of the experiment's. Each figure is held within a band
     // about every SIMD path's, so that a change for the better fails it too.
@@ -120,8 +132,20 @@ TEST(Buchner, WallPressuresKnownGap) {
     EXPECT_LT(p1, 0.5);
     EXPECT_GT(p2, 0.05);
     EXPECT_LT(p2, 0.2);
-    EXPECT_GT(plateau, 0.05);
-    EXPECT_LT(plateau, 0.3);
+    EXPECT_GT(p1_plateau, 0.05);
+    EXPECT_LT(p1_plateau, 0.3);
+
+    // Convergence (issue 32's criterion: the error at the middle of three resolutions, each
+    // 1.5 times finer, at most 90 % of the coarsest's). At the defaults P1's error grows as
+    // the spacing is refined, and its plateau falls: held within bands about every path's.
+    const double p1_fine = rms_error(run(60).p1, data.at("P1"));
+    const double plateau_fine = plateau(run(60).p1);
+    std::printf(
+        "buchner: H/40 -> H/60: P1 RMS error %.3f -> %.3f (%.2f times), plateau %.3f -> %.3f\n", p1,
+        p1_fine, p1_fine / p1, p1_plateau, plateau_fine);
+    EXPECT_GT(p1_fine / p1, 0.9);
+    EXPECT_LT(p1_fine / p1, 1.6);
+    EXPECT_LT(plateau_fine, p1_plateau);
 }
 
 }  // namespace
