@@ -601,15 +601,7 @@ void run_with_boundary_forces(const NeighbourSets& sets, const FluidParams& para
     };
     const bool walls = (pressure || params.no_slip) && sets.boundary.size() > 0;
     const bool bodies = (pressure || sets.body_no_slip) && sets.has_bodies();
-    if (walls && bodies)
-        for_each_column_of_passes(sets.grid, leading..., boundary(false, false),
-                                  boundary(true, true));
-    else if (walls)
-        for_each_column_of_passes(sets.grid, leading..., boundary(false, false));
-    else if (bodies)
-        for_each_column_of_passes(sets.grid, leading..., boundary(true, false));
-    else if constexpr (sizeof...(Leading) > 0)
-        for_each_column_of_passes(sets.grid, leading...);
+    for_each_column_with_boundary(sets.grid, walls, bodies, boundary, leading...);
 }
 
 }  // namespace

@@ -211,6 +211,22 @@ void for_each_column_of_passes(const GridGeometry& g, ColumnPass<Column>... pass
     }
 }
 
+// for_each_column_of_passes over the `leading` passes and the walls' and bodies' passes, each
+// where it is on; boundary(on_bodies, follows) makes either. The bodies' pass follows the
+// walls', so that every fluid particle gets their shares in an order fixed by the grid.
+template <class Boundary, class... Leading>
+void for_each_column_with_boundary(const GridGeometry& g, bool walls, bool bodies,
+                                   Boundary&& boundary, ColumnPass<Leading>... leading) {
+    if (walls && bodies)
+        for_each_column_of_passes(g, leading..., boundary(false, false), boundary(true, true));
+    else if (walls)
+        for_each_column_of_passes(g, leading..., boundary(false, false));
+    else if (bodies)
+        for_each_column_of_passes(g, leading..., boundary(true, false));
+    else if constexpr (sizeof...(Leading) > 0)
+        for_each_column_of_passes(g, leading...);
+}
+
 // The index range [lo, hi) of a cell-sorted set's arrays that only one column's thread writes
 // while that column of for_each_column_of_passes runs: the set's x-columns [first, last)
 // (clamped to the grid) that the column writes into, which no column running beside it writes

@@ -541,12 +541,10 @@ HWY_EXPORT(AdhesionColumn);
 
 namespace {
 
-// Runs `fluid_pairs` and the boundary's pairs from their side in one schedule: the walls' (with
-// `walls`), then the bodies' particles (with `bodies`), three phases of x-columns each (a
-// boundary column writes into the fluid's columns beside it), the bodies after the walls so
-// that every fluid particle gets their shares in an order fixed by the grid.
-// column(bodies, begin, end, near) runs one boundary column whose fluid columns `near` hold
-// particles.
+// Runs `fluid_pairs` and the walls' and bodies' pairs from their side in one schedule, three
+// phases of x-columns for the boundary (a boundary column writes into the fluid's columns
+// beside it). column(on_bodies, begin, end, near) runs one boundary column whose fluid columns
+// `near` hold particles.
 template <class Pairs, class BoundaryColumn>
 void run_with_boundary_pairs(const NeighbourSets& sets, ColumnPass<Pairs> fluid_pairs, bool walls,
                              bool bodies, BoundaryColumn&& column) {
@@ -559,15 +557,7 @@ void run_with_boundary_pairs(const NeighbourSets& sets, ColumnPass<Pairs> fluid_
             },
             follows);
     };
-    if (walls && bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(false, false),
-                                  boundary(true, true));
-    else if (walls)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(false, false));
-    else if (bodies)
-        for_each_column_of_passes(sets.grid, fluid_pairs, boundary(true, false));
-    else
-        for_each_column_of_passes(sets.grid, fluid_pairs);
+    for_each_column_with_boundary(sets.grid, walls, bodies, boundary, fluid_pairs);
 }
 
 }  // namespace
@@ -629,6 +619,7 @@ void simd_add_akinci(const NeighbourSets& sets, const FluidParams& params,
     const bool walls = params.adhesion > 0.0f && sets.boundary.size() > 0;
     const bool bodies = sets.has_bodies() && std::any_of(body_adhesion.begin(), body_adhesion.end(),
                                                          [](float b) { return b > 0; });
+    if (!pairs && !walls && !bodies) return;
     // The fluid pairs' terms and the boundary's sum apart, so that their passes run side by
     // side.
     const Scratch scratch(sets, n, 6);
