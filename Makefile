@@ -3,6 +3,7 @@
 DEPS := cmake g++ make pkg-config libbullet-dev libtinyobjloader-dev libhwy-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev \
         libglm-dev python3 python3-vtk9 gnuplot-nox clang libclang-rt-14-dev libomp-14-dev \
         python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib \
+        libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev \
         libepoxy-dev libegl-dev libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev ffmpeg xvfb xauth xdotool
 JOBS ?= $(shell nproc)
 BUILD ?= build

@@ -4,6 +4,7 @@
 #                 the scene definition and loader, and the public World (include/buoy/); Highway, Bullet, glm, OpenMP, nlohmann-json,
 #                 tinyobjloader, and nothing of GL, windows or the command line
 #   Buoy::io      io: VTK frames, CSVs, checkpoints
+#   Buoy::parallel  parallel: a world split over MPI processes (Open MPI, Zoltan)
 #   Buoy::render  render: EGL/OpenGL offscreen drawing, PNG and MP4 output
 #   Buoy::viewer  viewer: the GLFW window and the Dear ImGui panel
 #   buoy          app: the command (CLI11)
@@ -41,6 +42,15 @@ add_library(Buoy::io ALIAS buoy_io)
 set_target_properties(buoy_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(buoy_io PUBLIC buoy_core)
 
+if(BUOY_WITH_MPI)
+  file(GLOB BUOY_PARALLEL_SOURCES CONFIGURE_DEPENDS parallel/*.cpp)
+  add_library(buoy_parallel STATIC ${BUOY_PARALLEL_SOURCES})
+  add_library(Buoy::parallel ALIAS buoy_parallel)
+  set_target_properties(buoy_parallel PROPERTIES EXPORT_NAME parallel)
+  target_include_directories(buoy_parallel SYSTEM PRIVATE ${ZOLTAN_INCLUDE_DIR})
+  target_link_libraries(buoy_parallel PUBLIC buoy_core MPI::MPI_CXX PRIVATE ${ZOLTAN_LIBRARY})
+endif()
+
 if(BUOY_BUILD_RENDER)
   file(GLOB BUOY_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp render/shaders/*.cpp)
   add_library(buoy_render STATIC ${BUOY_RENDER_SOURCES})
@@ -67,6 +77,10 @@ if(BUOY_BUILD_APP)
                         PkgConfig::HWY)
   target_compile_definitions(buoy_cli PRIVATE BUOY_VERSION="${PROJECT_VERSION}"
                              "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL)")
+  if(BUOY_WITH_MPI)
+    target_link_libraries(buoy_cli PRIVATE buoy_parallel)
+    target_compile_definitions(buoy_cli PRIVATE BUOY_WITH_MPI=1)
+  endif()
 endif()
 
 if(BUOY_BUILD_PYTHON)

@@ -136,6 +136,14 @@ if(BUOY_BUILD_APP)
     set_tests_properties(cli.viewer PROPERTIES LABELS viewer ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
   endif()
+  # mpirun -np 1 to 4 against one process (tests/cli/mpi_split.py): Release only (under the
+  # sanitizers MPI_Init's own allocations would need suppressions).
+  if(BUOY_WITH_MPI AND NOT BUOY_INSTRUMENTED)
+    add_test(NAME cli.mpi_split COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_split.py
+                                        $<TARGET_FILE:buoy_cli>)
+    set_tests_properties(cli.mpi_split PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  endif()
   # SIGKILL at ten moments, then --resume: Release only (its moments are wall-clock times,
   # and it needs a run of some seconds).
   if(NOT BUOY_INSTRUMENTED)

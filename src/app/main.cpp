@@ -8,9 +8,12 @@
 #include <string>
 
 #include <omp.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include "app/commands/bench_command.hpp"
+#include "app/commands/distributed_run.hpp"
+#include "app/commands/mpi_launch.hpp"
 #include "app/commands/run_command.hpp"
 #include "render/image_size.hpp"
 #include "scene/builtin_scenes.hpp"
@@ -37,6 +40,16 @@ CLI::Validator seconds(bool zero_allowed) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Under mpirun, every process reads the same command line: rank 0 alone says what is wrong
+    // with it (the others' stderr is closed until a run starts).
+    const buoy::MpiLaunch launch = buoy::mpi_launch_from_environment();
+    const int saved_stderr = launch.rank > 0 ? dup(STDERR_FILENO) : -1;
+    if (saved_stderr >= 0 && !std::freopen("/dev/null", "w", stderr)) return buoy::kExitFailure;
+    auto restore_stderr = [&] {
+        if (saved_stderr < 0) return;
+        std::fflush(stderr);
+        dup2(saved_stderr, STDERR_FILENO);
+    };
     CLI::App app{"Buoy: SPH fluid simulation with rigid-body coupling"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("buoy ") + BUOY_VERSION);
@@ -174,6 +187,8 @@ int main(int argc, char** argv) {
         return buoy::kExitBadInput;
     }
     run.simd = bench.simd = *simd_choice;
+    restore_stderr();
+    if (*run_cmd && launch.split()) return buoy::distributed_run_command(run, launch, &argc, &argv);
     if (*run_cmd) return buoy::run_command(run);
     if (*bench_cmd) {
         if (!bench_render.empty()) {

@@ -11,6 +11,7 @@
 #include "boundary/containment.hpp"
 #include "boundary/tank_motion.hpp"
 #include "buoy/scene.hpp"
+#include "sim/fluid_exchange.hpp"
 #include "sim/scene_limits.hpp"
 #include "sim/stage_timer.hpp"
 #include "sim/thread_count_scope.hpp"
@@ -273,7 +274,67 @@ NeighbourSets Simulation::neighbour_sets() const {
     return sets;
 }
 
+void Simulation::set_exchange(FluidExchange* exchange) {
+    auto refuse = [&](const std::string& key, const std::string& what) {
+        throw SceneError(def_.source + ": " + key + ": " + what +
+                         " not yet run split over processes (run the scene without mpirun)");
+    };
+    const SolverDef& sd = def_.solver;
+    if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
+    if (params_.continuity) refuse("solver.density", "the continuity density does");
+    if (!def_.bodies.empty()) refuse("bodies", "rigid bodies do");
+    if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
+    if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
+    if (!def_.probes.empty()) refuse("probes", "probes do");
+    exchange_ = exchange;
+    mark_stale();
+}
+
+size_t Simulation::owned_particles() const {
+    size_t ghosts = 0;
+    for (size_t i = 0; i < ghost_.size(); ++i) ghosts += ghost_[i];
+    return fluid_.size() - ghosts;
+}
+
+void Simulation::drop_ghosts() {
+    FluidState& f = fluid_;
+    const size_t n = f.size();
+    last_cells_.resize(n);
+    size_t kept = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (is_ghost(i)) continue;
+        // Sorted this step and not moved since: inside the domain.
+        grid_.key_of(f.x[i], f.y[i], f.z[i], last_cells_[kept]);
+        for (auto* a :
+             {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
+            (*a)[kept] = (*a)[i];
+        f.id[kept] = f.id[i];
+        f.neighbours[kept] = f.neighbours[i];
+        ++kept;
+    }
+    f.resize(kept);
+    last_cells_.resize(kept);
+    ghost_.assign(kept, 0);
+    ghosts_held_ = false;
+}
+
+MotionStats Simulation::over_all_parts(MotionStats motion) const {
+    if (!exchange_) return motion;
+    motion.max_speed = float(exchange_->max_over_parts(motion.max_speed));
+    motion.max_acceleration = float(exchange_->max_over_parts(motion.max_acceleration));
+    motion.finite = exchange_->all_parts(motion.finite);
+    return motion;
+}
+
 void Simulation::sort_fluid() {
+    if (exchange_) {
+        // A second re-sort without a step between (a refresh after a live change): the
+        // ghosts of the first go before the next exchange.
+        if (ghosts_held_) drop_ghosts();
+        exchange_->exchange(grid_, fluid_, last_cells_, ghost_);
+        last_cells_.clear();
+        ghosts_held_ = true;
+    }
     plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
     const auto& order = plan_.new_to_old;
     gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
@@ -296,6 +357,10 @@ void Simulation::sort_fluid() {
         std::swap(fluid_.id, scratch_.id);
     }
     fluid_.resize(order.size());  // the derived arrays (a, rho, p) are recomputed
+    if (exchange_) {
+        gather(order, gather_pair(ghost_, ghost_scratch_));
+        std::swap(ghost_, ghost_scratch_);
+    }
     if (!carried_density_.empty()) {
         gather(order, gather_pair(carried_density_, scratch_.density));
         std::swap(carried_density_, scratch_.density);
@@ -458,13 +523,19 @@ void Simulation::step_wcsph(double dt_limit) {
         return add_surface_tension(sets) ? measure_motion(fluid_) : forces;
     });
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_, body_adhesion_); });
+    if (exchange_) {
+        // The ghosts' part is done: the step goes on with the owned particles alone, and
+        // every part takes the same step.
+        timed(t.integrate, [&] { drop_ghosts(); });
+        motion = over_all_parts(measure_motion(fluid_));
+    }
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     const float dt =
         float(std::min<double>(choose_time_step(def_.solver, params_, motion), dt_limit));
     // Checked before anything can leave the domain: diverging particles must not simply be
     // counted as lost.
-    throw_if_diverged(timed(t.integrate, [&] { return integrate(dt, fluid_); }));
+    throw_if_diverged(over_all_parts(timed(t.integrate, [&] { return integrate(dt, fluid_); })));
     if (params_.continuity) density_step_ = dt;  // the next refresh advances the density
     finish_step(dt);
 }
@@ -579,6 +650,14 @@ glm::dvec3 Simulation::fluid_momentum() const {
     const FluidState& f = fluid_;
     const size_t n = f.size();
     const double m = f.mass;
+    if (exchange_) {
+        // The owned particles' share, summed over all parts.
+        auto owned = [&](const std::vector<float>& v) {
+            return exchange_->sum_over_parts(
+                deterministic_sum(n, [&](size_t i) { return is_ghost(i) ? 0.0 : double(v[i]); }));
+        };
+        return {m * owned(f.vx), m * owned(f.vy), m * owned(f.vz)};
+    }
     return {m * deterministic_sum(n, [&](size_t i) { return double(f.vx[i]); }),
             m * deterministic_sum(n, [&](size_t i) { return double(f.vy[i]); }),
             m * deterministic_sum(n, [&](size_t i) { return double(f.vz[i]); })};
@@ -596,7 +675,9 @@ void Simulation::start_load_balance() {
 // are not in it. g is the step's (in a shaken tank, the tank frame's g - a).
 void Simulation::add_container_impulse(float dt) {
     if (!def_.output.loads) return;
-    const double mass = double(fluid_.mass) * double(fluid_.size());
+    const double owned = double(fluid_.size());  // the ghosts have gone
+    const double mass =
+        double(fluid_.mass) * (exchange_ ? exchange_->sum_over_parts(owned) : owned);
     glm::dvec3 on_fluid_by_bodies(0.0);
     if (bodies_->method() == CouplingMethod::Pressure)
         for (size_t k = 0; k < bodies_->size(); ++k) on_fluid_by_bodies -= bodies_->fluid_force(k);

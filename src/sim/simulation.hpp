@@ -23,6 +23,8 @@
 
 namespace buoy {
 
+class FluidExchange;
+
 // Memory a Simulation holds per particle: for a fluid particle its state, the re-sort buffers (6
 // floats and the id), the sort plan (key, order and a migrant slot) and, with surface tension,
 // Müller's spare scratch float or CSF's normals; for a wall particle its position, psi, density,
@@ -147,6 +149,18 @@ class Simulation {
     void set_arrays_in_place(bool on);
     bool arrays_in_place() const { return arrays_in_place_; }
 
+    // Runs this world as one part of a world split over processes (sim/fluid_exchange.hpp):
+    // from the next re-sort on, fluid() holds the particles this part owns and, between a
+    // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
+    // before the first step or refresh, on every part alike. WCSPH with summation density only,
+    // for now: throws SceneError naming the scene key of anything else that cannot run split
+    // yet (DFSPH, continuity density, bodies, nozzles, surface tension, probes, loads).
+    void set_exchange(FluidExchange* exchange);
+    // Whether fluid() particle i is a ghost (always false without an exchange).
+    bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }
+    // The particles this part owns (all of them without an exchange).
+    size_t owned_particles() const;
+
     // Live changes (the viewer's controls), in effect from the next step.
     void set_viscosity(float mu) { params_.viscosity = mu; }
     void set_surface_tension(float sigma) { params_.surface_tension = sigma; }
@@ -171,6 +185,11 @@ class Simulation {
 
   private:
     void sort_fluid();
+    // With an exchange: the ghosts leave the fluid's arrays once the forces are summed, and the
+    // owned particles' cells are kept for the next exchange.
+    void drop_ghosts();
+    // The step's motion over all parts (the largest speed and acceleration, finiteness).
+    MotionStats over_all_parts(MotionStats motion) const;
     void step_wcsph(double dt_limit);
     void step_dfsph(double dt_limit);
     void finish_step(float dt);
@@ -232,6 +251,10 @@ class Simulation {
     // that the const neighbour_sets() lends out, as scratch_ is).
     mutable PairVisitLog visit_log_;
     glm::dvec3 momentum_at_step_start_{0.0};
+    FluidExchange* exchange_ = nullptr;
+    std::vector<uint8_t> ghost_, ghost_scratch_;  // with an exchange: 1 per ghost
+    std::vector<uint32_t> last_cells_;            // the owned particles' cells at the last sort
+    bool ghosts_held_ = false;                    // since the last exchange
 };
 
 // Mass that makes a particle on a cubic lattice of the given spacing have the rest density

@@ -1,0 +1,292 @@
+#include "app/commands/distributed_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+#include <omp.h>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.hpp"
+#include "io/csv_writer.hpp"
+#include "io/frame_files.hpp"
+#include "io/progress.hpp"
+#include "io/vtk_writer.hpp"
+#include "scene/scene_loader.hpp"
+#include "sim/advance.hpp"
+#include "sim/simulation.hpp"
+
+#ifdef BUOY_WITH_MPI
+#include "parallel/halo_exchange.hpp"
+#include "parallel/mpi_processes.hpp"
+#endif
+
+namespace buoy {
+
+#ifndef BUOY_WITH_MPI
+
+int distributed_run_command(const RunOptions&, const MpiLaunch& launch, int*, char***) {
+    if (launch.rank == 0)
+        std::fprintf(stderr,
+                     "buoy: launched on %d processes, but this buoy was built without MPI "
+                     "(BUOY_WITH_MPI=OFF): run it without mpirun, or rebuild with MPI\n",
+                     launch.processes);
+    return kExitBadInput;
+}
+
+#else
+
+namespace {
+
+// One particle of a gathered frame.
+struct FrameParticle {
+    float x, y, z, vx, vy, vz, density, pressure;
+    uint32_t id;
+};
+
+// The owned particles of every process on rank 0, in the order of their ids (a frame's
+// order then depends on nothing but the run); an empty state elsewhere.
+FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size) {
+    const FluidState& f = world.fluid();
+    std::vector<FrameParticle> mine;
+    mine.reserve(f.size());
+    for (size_t i = 0; i < f.size(); ++i)
+        if (!world.is_ghost(i))
+            mine.push_back({f.x[i], f.y[i], f.z[i], f.vx[i], f.vy[i], f.vz[i], f.density[i],
+                            f.pressure[i], f.id[i]});
+    const int bytes = int(mine.size() * sizeof(FrameParticle));
+    std::vector<int> counts(static_cast<size_t>(size)), offsets(static_cast<size_t>(size));
+    MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+    std::vector<FrameParticle> all;
+    if (rank == 0) {
+        size_t total = 0;
+        for (int q = 0; q < size; ++q)
+            offsets[size_t(q)] = int(total), total += size_t(counts[size_t(q)]);
+        all.resize(total / sizeof(FrameParticle));
+    }
+    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
+                0, comm);
+    FluidState out;
+    if (rank != 0) return out;
+    std::sort(all.begin(), all.end(),
+              [](const FrameParticle& a, const FrameParticle& b) { return a.id < b.id; });
+    out.mass = f.mass;
+    out.resize(all.size());
+    for (size_t i = 0; i < all.size(); ++i) {
+        const FrameParticle& p = all[i];
+        out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
+        out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
+        out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
+    }
+    return out;
+}
+
+// Rank 0 says it; every process returns the same status.
+int bad_input(int rank, const std::string& message) {
+    if (rank == 0) std::fprintf(stderr, "buoy: %s\n", message.c_str());
+    return kExitBadInput;
+}
+
+long sum_over(MPI_Comm comm, long value) {
+    long total = 0;
+    MPI_Allreduce(&value, &total, 1, MPI_LONG, MPI_SUM, comm);
+    return total;
+}
+
+double sum_over(MPI_Comm comm, double value) {
+    double total = 0.0;
+    MPI_Allreduce(&value, &total, 1, MPI_DOUBLE, MPI_SUM, comm);
+    return total;
+}
+
+void write_summary(const std::string& path, const Simulation& world, const HaloExchange& exchange,
+                   MPI_Comm comm, int rank, int size, const std::string& status,
+                   const std::string& message, double wall_seconds, size_t frames, int threads) {
+    // Collective figures first, on every process.
+    const long owned = long(world.owned_particles());
+    std::vector<long> per_process(static_cast<size_t>(size));
+    MPI_Gather(&owned, 1, MPI_LONG, per_process.data(), 1, MPI_LONG, 0, comm);
+    const RunStatistics& s = world.stats();
+    const ExchangeStatistics& e = exchange.stats();
+    const long lost = sum_over(comm, s.particles_lost);
+    const long corrections = sum_over(comm, s.wall_corrections);
+    const long ghosts = sum_over(comm, e.ghosts);
+    const double ghosts_total = sum_over(comm, double(e.ghosts_total));
+    const double bytes = sum_over(comm, e.bytes_sent);
+    const long migrated = sum_over(comm, e.migrated);
+    double waiting = 0.0;
+    MPI_Reduce(&e.seconds_waiting, &waiting, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
+    if (rank != 0) return;
+    const long particles = std::accumulate(per_process.begin(), per_process.end(), 0L);
+    const double mean = double(particles) / double(size);
+    const long most = *std::max_element(per_process.begin(), per_process.end());
+    const double exchanges = std::max(1.0, double(e.exchanges));
+    nlohmann::ordered_json j;
+    j["status"] = status;
+    if (!message.empty()) j["message"] = message;
+    j["scene"] = world.def().source;
+    j["particles"] = particles;
+    j["initial_particles"] = world.initial_particles();
+    j["particles_lost"] = lost;
+    j["boundary_particles"] = world.boundary().size();
+    j["steps"] = s.steps;
+    j["frames"] = frames;
+    j["simulated_seconds"] = world.time();
+    j["wall_seconds"] = wall_seconds;
+    j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
+    j["threads"] = threads;
+    j["simd"] = world.options().simd.name();
+    j["method"] = world.def().solver.method;
+    j["time_step"] = {{"min", std::isfinite(s.dt_min) ? s.dt_min : 0.0},
+                      {"max", s.dt_max},
+                      {"mean", s.steps ? world.time() / double(s.steps) : 0.0}};
+    j["wall_corrections"] = corrections;
+    j["particle_mass"] = world.params().mass;
+    j["speed_of_sound"] = world.params().speed_of_sound;
+    j["support_radius"] = world.params().kernel.h;
+    j["processes"] = size;
+    j["partition"] = {{"method", "rcb"},
+                      {"particles_per_process", per_process},
+                      {"imbalance", mean > 0.0 ? double(most) / mean : 1.0},
+                      {"halo_particles", ghosts},
+                      {"halo_particles_per_step", ghosts_total / exchanges},
+                      {"bytes_sent_per_step", bytes / exchanges},
+                      {"migrated_particles", migrated},
+                      {"rebalances", e.rebalances},
+                      {"largest_share_waiting", wall_seconds > 0.0 ? waiting / wall_seconds : 0.0}};
+    write_file_atomically(path, j.dump(2) + "\n");
+}
+
+}  // namespace
+
+int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, int* argc,
+                            char*** argv) {
+    std::optional<MpiProcesses> processes;
+    try {
+        processes.emplace(argc, argv);
+    } catch (const std::runtime_error& e) {
+        if (launch.rank == 0) std::fprintf(stderr, "buoy: %s\n", e.what());
+        return kExitFailure;
+    }
+    const MPI_Comm comm = processes->comm();
+    const int rank = processes->rank(), size = processes->size();
+    if (options.resume)
+        return bad_input(rank, "--resume does not run on more than one process yet");
+    if (options.render)
+        return bad_input(rank, "--render does not run on more than one process yet");
+
+    std::optional<WorldDef> loaded;
+    try {
+        loaded = load_scene(options.scene);
+    } catch (const SceneError& e) {
+        return bad_input(rank, e.what());
+    }
+    WorldDef& def = *loaded;
+    if (options.duration) def.duration = *options.duration;
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+    std::optional<Simulation> world;
+    std::optional<HaloExchange> exchange;
+    try {
+        world.emplace(def, command_execution_options(threads, options.simd));
+        exchange.emplace(*processes, world->params().kernel.h);
+        world->set_exchange(&*exchange);
+    } catch (const SceneError& e) {
+        return bad_input(rank, e.what());
+    }
+
+    const std::string out = options.out_dir.empty()
+                                ? "out/" + std::filesystem::path(options.scene).stem().string()
+                                : options.out_dir;
+    int made = 1;
+    if (rank == 0) {
+        std::error_code ec;
+        std::filesystem::create_directories(out, ec);
+        made = !ec && std::filesystem::is_directory(out) ? 1 : 0;
+        if (made) {
+            remove_frame_files(out, "particles_", ".vtu", 0);
+            std::filesystem::remove(out + "/checkpoint.bin", ec);
+        }
+    }
+    MPI_Bcast(&made, 1, MPI_INT, 0, comm);
+    if (!made) return bad_input(rank, "--out " + out + ": cannot create the output folder");
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto wall = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    };
+    std::string status = "completed", message;
+    int code = kExitOk;
+    size_t frames = 0;
+    try {
+        std::optional<PvdSeries> series;
+        std::optional<CsvWriter> loads;  // as a single run's (run_command.cpp)
+        if (rank == 0) {
+            series.emplace(out, "particles");
+            if (def.output.loads)
+                loads.emplace(out + "/loads.csv",
+                              std::vector<std::string>{"time", "fx", "fy", "fz"});
+        }
+        glm::dvec3 impulse_before = world->stats().container_impulse;
+        double time_before = world->time();
+        Progress progress(rank == 0 ? Progress::detect(options.quiet) : Progress::Style::Quiet,
+                          def.duration);
+        long particles = 0;  // over all processes, as of the last frame (for the progress line)
+        auto write_frame = [&] {
+            world->refresh();
+            particles = sum_over(comm, long(world->owned_particles()));
+            if (def.output.particles) {
+                const FluidState all = gather_fluid(*world, comm, rank, size);
+                if (rank == 0) series->add_frame(world->time(), fluid_to_vtu(all));
+            }
+            if (loads && world->time() > time_before) {
+                const glm::dvec3 impulse = world->stats().container_impulse;
+                const glm::dvec3 force = (impulse - impulse_before) / (world->time() - time_before);
+                loads->row(world->time(), {force.x, force.y, force.z});
+                impulse_before = impulse, time_before = world->time();
+            }
+            ++frames;
+        };
+        write_frame();
+        const double frame_dt = 1.0 / def.output.fps;
+        try {
+            while (world->time() < def.duration - kTimeEpsilon) {
+                const double frame_end = std::min(def.duration, double(frames) * frame_dt);
+                advance_to(*world, frame_end, [&] {
+                    progress.update(world->time(), world->stats().steps, size_t(particles));
+                    return true;
+                });
+                write_frame();
+            }
+        } catch (const SimulationError& e) {
+            // Thrown on every process alike: the blow-up check reads the motion over all.
+            status = "blew_up";
+            message = e.what();
+            code = kExitBlewUp;
+        }
+        progress.finish(world->time(), world->stats().steps, size_t(particles));
+        write_summary(out + "/summary.json", *world, *exchange, comm, rank, size, status, message,
+                      wall(), frames, threads);
+    } catch (const std::runtime_error& e) {
+        // A write or a message that failed on this process: the others cannot go on.
+        std::fprintf(stderr, "buoy: process %d: %s\n", rank, e.what());
+        MPI_Abort(comm, kExitFailure);
+        return kExitFailure;
+    }
+    if (rank == 0) {
+        if (code == kExitBlewUp) std::fprintf(stderr, "buoy: error: %s\n", message.c_str());
+        if (!options.quiet || code != kExitOk)
+            std::printf(
+                "buoy: %s: %ld steps, %.3f s simulated in %.1f s on %d processes (%d "
+                "threads each); %zu frames in %s\n",
+                status.c_str(), world->stats().steps, world->time(), wall(), size, threads, frames,
+                out.c_str());
+    }
+    return code;
+}
+
+#endif
+
+}  // namespace buoy

@@ -1,0 +1,215 @@
+#include "parallel/halo_exchange.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace buoy {
+namespace {
+
+void check(int status, const char* call) {
+    if (status != MPI_SUCCESS) throw std::runtime_error(std::string(call) + " failed");
+}
+
+// Seconds spent in `call`, added to `total`.
+template <class Call>
+void timed_wait(double& total, Call&& call) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+HaloExchange::HaloExchange(const MpiProcesses& processes, float support_radius,
+                           const ExchangeOptions& options)
+    : comm_(processes.comm()),
+      rank_(processes.rank()),
+      size_(processes.size()),
+      support_radius_(support_radius),
+      options_(options),
+      partition_(processes.comm()) {
+    outgoing_.resize(size_t(size_));
+    for (auto* v : {&send_bytes_, &receive_bytes_, &send_offsets_, &receive_offsets_})
+        v->assign(size_t(size_), 0);
+}
+
+double HaloExchange::max_over_parts(double value) {
+    double result = value;
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allreduce(&value, &result, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+    });
+    return result;
+}
+
+bool HaloExchange::all_parts(bool value) {
+    int mine = value ? 1 : 0, all = 0;
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
+    });
+    return all != 0;
+}
+
+double HaloExchange::sum_over_parts(double value) {
+    // Gathered and summed in rank order on every process, not MPI_SUM, whose order MPI leaves
+    // to the implementation.
+    std::vector<double>& all = sum_terms_;
+    all.resize(static_cast<size_t>(size_));
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, comm_),
+              "MPI_Allgather");
+    });
+    double sum = 0.0;
+    for (const double v : all) sum += v;
+    return sum;
+}
+
+// The cells of `fluid` and their particle counts: this process's own cells, or at the start
+// (every process holding the whole world) a share of them, every size_-th cell.
+void HaloExchange::balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world) {
+    std::vector<uint32_t> keys;
+    keys.reserve(fluid.size());
+    for (size_t i = 0; i < fluid.size(); ++i) {
+        uint32_t key = 0;
+        if (grid.key_of(fluid.x[i], fluid.y[i], fluid.z[i], key)) keys.push_back(key);
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<uint32_t> cells;
+    std::vector<float> counts;
+    for (size_t i = 0; i < keys.size();) {
+        size_t j = i;
+        while (j < keys.size() && keys[j] == keys[i]) ++j;
+        if (!whole_world || long(keys[i]) % size_ == rank_) {
+            cells.push_back(keys[i]);
+            counts.push_back(float(j - i));
+        }
+        i = j;
+    }
+    timed_wait(stats_.seconds_waiting, [&] { partition_.balance(grid, cells, counts); });
+}
+
+bool HaloExchange::needs_rebalance(size_t owned) {
+    if (++since_check_ < options_.rebalance_interval) return false;
+    since_check_ = 0;
+    const double mine = double(owned);
+    double most = 0.0, total = 0.0;
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allreduce(&mine, &most, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+        check(MPI_Allreduce(&mine, &total, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+    });
+    return most > options_.rebalance_imbalance * total / double(size_);
+}
+
+void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
+                            const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) {
+    const bool first = first_;
+    first_ = false;
+    if (first) {
+        balance(grid, fluid, true);
+    } else if (needs_rebalance(fluid.size())) {
+        balance(grid, fluid, false);
+        ++stats_.rebalances;
+    }
+    ++stats_.exchanges;
+    // Whole cells go as ghosts, so that a ghost cell holds what it holds on a single process
+    // and the SIMD sums see the same runs of candidates: every cell within the neighbour runs
+    // of a cell within the neighbour runs of an owned cell (two cells across x and y, twice
+    // that of the thinner z-cells), its density then summed from all of its own neighbours.
+    // Two cells' points lie up to twice the jitter nearer than their centres.
+    const double widen = 2.0 * CellPartition::kJitterReach + 0.01;  // (and the points' rounding)
+    const glm::dvec3 reach((2.0 + widen) * double(grid.cell), (2.0 + widen) * double(grid.cell),
+                           (2.0 * double(grid.z_split) + widen) * double(grid.cell_z()));
+    for (auto& out : outgoing_) out.clear();
+    const size_t n = fluid.size();
+    for (size_t i = 0; i < n; ++i) {
+        const float x = fluid.x[i], y = fluid.y[i], z = fluid.z[i];
+        uint32_t key = 0;
+        // Outside the grid: kept here, for the re-sort to remove and count.
+        const bool inside = grid.key_of(x, y, z, key);
+        const int owner = inside ? partition_.owner(grid, key) : rank_;
+        const Record r{x,           y,           z,           fluid.vx[i],
+                       fluid.vy[i], fluid.vz[i], fluid.id[i], first ? 0u : last_cells[i],
+                       0u};
+        for (int q = 0; q < size_; ++q) {
+            // At the start every process holds the whole world: it keeps its own share.
+            if (first && q != rank_) continue;
+            if (q == owner) {
+                outgoing_[size_t(q)].push_back(r);
+                if (q != rank_) ++stats_.migrated;
+            } else if (inside && partition_.within_reach(grid, q, key, reach)) {
+                outgoing_[size_t(q)].push_back(r);
+                outgoing_[size_t(q)].back().ghost = 1;
+            }
+        }
+    }
+
+    if (first) {
+        received_.swap(outgoing_[size_t(rank_)]);  // in the order the particles were made
+    } else {
+        send_.clear();
+        for (int q = 0; q < size_; ++q) {
+            send_offsets_[size_t(q)] = int(send_.size() * sizeof(Record));
+            send_bytes_[size_t(q)] = int(outgoing_[size_t(q)].size() * sizeof(Record));
+            send_.insert(send_.end(), outgoing_[size_t(q)].begin(), outgoing_[size_t(q)].end());
+            if (q != rank_) stats_.bytes_sent += double(send_bytes_[size_t(q)]);
+        }
+        timed_wait(stats_.seconds_waiting, [&] {
+            check(MPI_Alltoall(send_bytes_.data(), 1, MPI_INT, receive_bytes_.data(), 1, MPI_INT,
+                               comm_),
+                  "MPI_Alltoall");
+        });
+        size_t total = 0;
+        for (int q = 0; q < size_; ++q) {
+            receive_offsets_[size_t(q)] = int(total);
+            total += size_t(receive_bytes_[size_t(q)]);
+        }
+        std::vector<Record>& incoming = incoming_;
+        incoming.resize(total / sizeof(Record));
+        timed_wait(stats_.seconds_waiting, [&] {
+            check(MPI_Alltoallv(send_.data(), send_bytes_.data(), send_offsets_.data(), MPI_BYTE,
+                                incoming.data(), receive_bytes_.data(), receive_offsets_.data(),
+                                MPI_BYTE, comm_),
+                  "MPI_Alltoallv");
+        });
+        // Each sender's records come in the order of the cells they were last sorted into, and
+        // a cell's particles all come from the one process that owned it: merging the senders
+        // by that cell gives the order a single process's arrays have before its re-sort.
+        received_.clear();
+        std::vector<size_t>& head = heads_;
+        std::vector<size_t>& end = ends_;
+        head.resize(static_cast<size_t>(size_));
+        end.resize(static_cast<size_t>(size_));
+        for (int q = 0; q < size_; ++q) {
+            head[size_t(q)] = size_t(receive_offsets_[size_t(q)]) / sizeof(Record);
+            end[size_t(q)] = head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / sizeof(Record);
+        }
+        for (;;) {
+            int pick = -1;
+            for (int q = 0; q < size_; ++q)
+                if (head[size_t(q)] < end[size_t(q)] &&
+                    (pick < 0 ||
+                     incoming[head[size_t(q)]].last_cell < incoming[head[size_t(pick)]].last_cell))
+                    pick = q;
+            if (pick < 0) break;
+            received_.push_back(incoming[head[size_t(pick)]++]);
+        }
+    }
+
+    const size_t m = received_.size();
+    for (auto* a : {&fluid.x, &fluid.y, &fluid.z, &fluid.vx, &fluid.vy, &fluid.vz}) a->resize(m);
+    fluid.resize(m);
+    ghost.resize(m);
+    long ghosts = 0;
+    for (size_t i = 0; i < m; ++i) {
+        const Record& r = received_[i];
+        fluid.x[i] = r.x, fluid.y[i] = r.y, fluid.z[i] = r.z;
+        fluid.vx[i] = r.vx, fluid.vy[i] = r.vy, fluid.vz[i] = r.vz;
+        fluid.id[i] = r.id;
+        ghost[i] = uint8_t(r.ghost);
+        ghosts += long(r.ghost);
+    }
+    stats_.ghosts = ghosts;
+    stats_.ghosts_total += ghosts;
+}
+
+}  // namespace buoy

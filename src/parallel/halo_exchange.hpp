@@ -1,0 +1,73 @@
+#pragma once
+// The FluidExchange of a world split over MPI processes (sim/fluid_exchange.hpp): each step,
+// particles whose cells another process owns migrate there, and each process receives the
+// ghosts within two support radii of its region, in one all-to-all exchange; the regions are
+// rebalanced (CellPartition) when the most loaded process holds more than a set factor of the
+// mean.
+#include <cstdint>
+#include <vector>
+
+#include "parallel/cell_partition.hpp"
+#include "parallel/mpi_processes.hpp"
+#include "sim/fluid_exchange.hpp"
+
+namespace buoy {
+
+struct ExchangeOptions {
+    // Rebalance when the most particles on one process exceed the mean by this factor...
+    double rebalance_imbalance = 1.1;
+    // ...checked every this many exchanges (one per step).
+    long rebalance_interval = 20;
+};
+
+struct ExchangeStatistics {
+    long exchanges = 0;
+    long rebalances = 0;  // after the first partition
+    long migrated = 0;    // particles this process handed to another, summed over exchanges
+    long ghosts = 0;      // ghosts received at the last exchange
+    long ghosts_total = 0;
+    double bytes_sent = 0.0;       // to other processes, summed over exchanges
+    double seconds_waiting = 0.0;  // in MPI's calls
+};
+
+class HaloExchange final : public FluidExchange {
+  public:
+    HaloExchange(const MpiProcesses& processes, float support_radius,
+                 const ExchangeOptions& options = {});
+
+    void exchange(const GridGeometry& grid, FluidState& fluid,
+                  const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) override;
+    double max_over_parts(double value) override;
+    bool all_parts(bool value) override;
+    double sum_over_parts(double value) override;
+
+    const ExchangeStatistics& stats() const { return stats_; }
+    const CellPartition& partition() const { return partition_; }
+
+  private:
+    // One particle on the wire: what a step carries, the cell it was last sorted into, and
+    // whether it comes as a ghost.
+    struct Record {
+        float x, y, z, vx, vy, vz;
+        uint32_t id, last_cell, ghost;
+    };
+    void balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world);
+    bool needs_rebalance(size_t owned);
+
+    MPI_Comm comm_;
+    int rank_, size_;
+    float support_radius_;
+    ExchangeOptions options_;
+    CellPartition partition_;
+    ExchangeStatistics stats_;
+    bool first_ = true;
+    long since_check_ = 0;
+    // Kept between steps: no allocation once warm.
+    std::vector<std::vector<Record>> outgoing_;
+    std::vector<Record> send_, received_, incoming_;
+    std::vector<double> sum_terms_;
+    std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_
+    std::vector<int> send_bytes_, receive_bytes_, send_offsets_, receive_offsets_;
+};
+
+}  // namespace buoy

@@ -1,0 +1,37 @@
+#pragma once
+// How a Simulation runs as one part of a world split over several processes (src/parallel/
+// implements it over MPI; the core knows nothing of MPI). Each part owns the particles of the
+// grid cells in its region and, for one step, holds copies (ghosts) of the particles of other
+// parts within reach of its own: two support radii, so that every ghost within one support
+// radius of an owned particle has its own neighbours, and so the density and pressure the
+// force pass reads, without a second exchange.
+#include <cstdint>
+#include <vector>
+
+#include "sph/fluid_state.hpp"
+#include "sph/grid.hpp"
+
+namespace buoy {
+
+class FluidExchange {
+  public:
+    virtual ~FluidExchange() = default;
+
+    // Called before each re-sort. `fluid` holds this part's owned particles (positions,
+    // velocities, ids; the other arrays are not read), in the order of the cells they were
+    // sorted into last (`last_cells`, one key each) or, at the first call, every particle of
+    // the world in the order it was made, the same on every part (`last_cells` empty). Leaves
+    // in `fluid` the particles whose cells this part now owns and the ghosts, merged in the
+    // order of the cells they were last sorted into, so that the stable re-sort gives every
+    // cell the order a single process gives it; `ghost` is 1 for each ghost.
+    virtual void exchange(const GridGeometry& grid, FluidState& fluid,
+                          const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) = 0;
+
+    // Reductions over all parts, each called by every part at the same point of the step.
+    virtual double max_over_parts(double value) = 0;
+    virtual bool all_parts(bool value) = 0;
+    // The same on every part, and the same for the same values on the same parts.
+    virtual double sum_over_parts(double value) = 0;
+};
+
+}  // namespace buoy

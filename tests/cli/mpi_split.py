@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""`mpirun -np N buoy run` against the single-process run of the same scene
+(tests/scenes/split_dam.json: 1,800 particles, about 1,000 WCSPH steps over an obstacle).
+
+- The scalar reference path: N = 2, 3 and 4 give every particle (matched by id) the same
+  position, velocity, density and pressure as one process, bit for bit, in every frame.
+- The SIMD path the machine picks: N = 2 within the spread between one process's AVX2 and
+  scalar runs (the SIMD sums' rounding depends on where a process's arrays begin: see
+  docs/parallel.md), and the same N twice writes the same files.
+- Particles crossed between regions and the regions were rebalanced; no particle was lost or
+  doubled (ids, every frame); the frames read back with VTK's reader.
+- Bad input: every process exits 2, one message. A killed process: mpirun exits non-zero
+  within 10 s.
+
+Usage: mpi_split.py BUOY
+"""
+import glob
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+SCENE = "tests/scenes/split_dam.json"
+BODIES_SCENE = "tests/scenes/small_bodies.json"
+TIMEOUT = 300
+failures = []
+
+
+def check(condition, what):
+    print(("ok:   " if condition else "FAIL: ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def environment(simd=None):
+    env = dict(os.environ)
+    # CI runs as root; Open MPI refuses that unless told twice.
+    env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
+    env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    env.pop("BUOY_SIMD", None)
+    if simd:
+        env["BUOY_SIMD"] = simd
+    return env
+
+
+def command(buoy, processes, args, simd=None):
+    cmd = [buoy, "run"] + args + ["--quiet", "--threads", "1"]
+    if processes > 1:
+        launcher = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(processes)]
+        if simd:
+            launcher += ["-x", "BUOY_SIMD"]
+        cmd = launcher + cmd
+    return cmd
+
+
+def run(buoy, processes, out, simd=None, scene=SCENE):
+    p = subprocess.run(command(buoy, processes, [scene, "--out", out], simd),
+                       env=environment(simd), capture_output=True, text=True, timeout=TIMEOUT)
+    if p.returncode != 0:
+        print(p.stdout, p.stderr)
+        raise SystemExit(f"FAIL: {processes} processes ({simd or 'best'} SIMD) exited "
+                         f"{p.returncode}")
+    return out
+
+
+def frame(path):
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    g = r.GetOutput()
+    ids = vtk_to_numpy(g.GetPointData().GetArray("id"))
+    order = np.argsort(ids, kind="stable")
+    fields = {"id": ids[order], "x": vtk_to_numpy(g.GetPoints().GetData())[order]}
+    for name in ("velocity", "density", "pressure"):
+        fields[name] = vtk_to_numpy(g.GetPointData().GetArray(name))[order]
+    return fields
+
+
+def frames(out):
+    return sorted(glob.glob(os.path.join(out, "particles_*.vtu")))
+
+
+def largest_distance(a, b):
+    return float(np.sqrt(((a["x"].astype(np.float64) - b["x"]) ** 2).sum(axis=1)).max())
+
+
+def same_ids(a, b):
+    return len(a["id"]) == len(b["id"]) and bool((a["id"] == b["id"]).all())
+
+
+def bitwise(a, b):
+    return same_ids(a, b) and all(np.array_equal(a[k], b[k]) for k in
+                                  ("x", "velocity", "density", "pressure"))
+
+
+def main():
+    buoy = sys.argv[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        single = run(buoy, 1, f"{tmp}/scalar1", "scalar")
+        reference = [frame(f) for f in frames(single)]
+        particles = len(reference[0]["id"])
+        check(len(reference) >= 10 and particles > 1000,
+              f"one process: {len(reference)} frames of {particles} particles")
+
+        for n in (2, 3, 4):
+            out = run(buoy, n, f"{tmp}/scalar{n}", "scalar")
+            split = [frame(f) for f in frames(out)]
+            unique = all(len(np.unique(f["id"])) == len(f["id"]) == particles for f in split)
+            check(len(split) == len(reference) and unique,
+                  f"{n} processes: {len(split)} frames, each particle once in each")
+            same = sum(bitwise(a, b) for a, b in zip(reference, split))
+            check(same == len(reference),
+                  f"{n} processes, scalar path: {same} of {len(reference)} frames bit for bit")
+            summary = json.load(open(f"{out}/summary.json"))
+            part = summary["partition"]
+            check(summary["processes"] == n and len(part["particles_per_process"]) == n and
+                  sum(part["particles_per_process"]) == particles,
+                  f"{n} processes: the summary counts {part['particles_per_process']}")
+            check(part["migrated_particles"] > 0 and part["rebalances"] > 0,
+                  f"{n} processes: {part['migrated_particles']} particles crossed regions, "
+                  f"{part['rebalances']} rebalances")
+
+        best1 = run(buoy, 1, f"{tmp}/best1")
+        avx2 = run(buoy, 1, f"{tmp}/avx2", "avx2")
+        best2 = run(buoy, 2, f"{tmp}/best2")
+        again = run(buoy, 2, f"{tmp}/best2_again")
+        last = lambda out: frame(frames(out)[-1])
+        spread = largest_distance(last(avx2), last(single))
+        distance = largest_distance(last(best1), last(best2))
+        check(same_ids(last(best1), last(best2)) and distance <= spread,
+              f"2 processes, best SIMD: largest distance by id {distance:.3g} m after the run, "
+              f"within one process's AVX2-to-scalar spread {spread:.3g} m")
+        names = [os.path.basename(f) for f in frames(best2)] + ["particles.pvd"]
+        identical = all(open(f"{best2}/{f}", "rb").read() == open(f"{again}/{f}", "rb").read()
+                        for f in names)
+        check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
+
+        # Bad input: what cannot run split yet is refused by every process, with one message.
+        p = subprocess.run(command(buoy, 2, [BODIES_SCENE, "--out", f"{tmp}/bodies"]),
+                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
+        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
+        check(p.returncode == 2 and len(messages) == 1 and "bodies" in messages[0],
+              f"a scene with bodies on 2 processes: exit {p.returncode}, messages {messages}")
+
+        # A process killed mid-run: mpirun ends the others and exits non-zero.
+        long_run = command(buoy, 2, [SCENE, "--out", f"{tmp}/killed", "--duration", "60"])
+        job = subprocess.Popen(long_run, env=environment(), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL, start_new_session=True)
+        ranks = []
+        deadline = time.time() + 60
+        while len(ranks) < 2 and time.time() < deadline and job.poll() is None:
+            time.sleep(0.5)
+            found = subprocess.run(["pgrep", "-f", "-s", str(job.pid), "buoy run"],
+                                   capture_output=True, text=True).stdout.split()
+            ranks = [int(r) for r in found if int(r) != job.pid]
+        time.sleep(1.0)
+        if len(ranks) >= 2:
+            os.kill(ranks[-1], signal.SIGKILL)
+            start = time.time()
+            try:
+                code = job.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(job.pid, signal.SIGKILL)
+                code = None
+            waited = time.time() - start
+            check(code not in (None, 0) and waited < 10,
+                  f"one of 2 processes killed: mpirun exited {code} after {waited:.1f} s")
+        else:
+            os.killpg(job.pid, signal.SIGKILL)
+            check(False, f"the two processes of the long run were not found ({ranks})")
+
+    if failures:
+        print(f"{len(failures)} checks failed")
+        return 1
+    print("all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
