@@ -12,9 +12,12 @@ std::vector<std::string> probe_columns(const WorldDef& def) {
 }
 
 std::vector<double> probe_row(Simulation& world) {
-    std::vector<double> values = world.probe_values();  // refreshes density
-    if (const std::optional<TankMotionDef>& tank = world.def().container.motion) {
-        const glm::dvec3 d = tank_displacement(*tank, world.time());
+    return probe_row(world.def(), world.time(), world.probe_values());  // refreshes density
+}
+
+std::vector<double> probe_row(const WorldDef& def, double time, std::vector<double> values) {
+    if (const std::optional<TankMotionDef>& tank = def.container.motion) {
+        const glm::dvec3 d = tank_displacement(*tank, time);
         values.insert(values.end(), {d.x, d.y, d.z});
     }
     return values;

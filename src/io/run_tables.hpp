@@ -15,6 +15,8 @@ namespace buoy {
 std::vector<std::string> probe_columns(const WorldDef& def);
 // The values after the time, for the world now (refreshes it).
 std::vector<double> probe_row(Simulation& world);
+// The same from the probes' values at `time` (read_probes, sim/probe_readings.hpp).
+std::vector<double> probe_row(const WorldDef& def, double time, std::vector<double> values);
 
 // bodies.csv: time, name, x, y, z, qw, qx, qy, qz, vx, vy, vz, wx, wy, wz.
 std::vector<std::string> body_columns();

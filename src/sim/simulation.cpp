@@ -12,11 +12,11 @@
 #include "boundary/tank_motion.hpp"
 #include "buoy/scene.hpp"
 #include "sim/fluid_exchange.hpp"
+#include "sim/probe_readings.hpp"
 #include "sim/scene_limits.hpp"
 #include "sim/stage_timer.hpp"
 #include "sim/thread_count_scope.hpp"
 #include "sph/kernel_pairs.hpp"
-#include "sph/probes.hpp"
 #include "sph/reduce.hpp"
 #include "sph/time_step.hpp"
 
@@ -285,7 +285,6 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     if (!def_.bodies.empty()) refuse("bodies", "rigid bodies do");
     if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
-    if (!def_.probes.empty()) refuse("probes", "probes do");
     exchange_ = exchange;
     mark_stale();
 }
@@ -689,41 +688,12 @@ void Simulation::add_container_impulse(float dt) {
 
 std::vector<double> Simulation::probe_values() {
     refresh();
-    std::vector<double> values;
-    for (const ProbeDef& p : def_.probes) {
-        if (p.type == ProbeType::Pressure && p.diameter > 0.0f)
-            values.push_back(face_pressure(grid_, fluid_cells_, fluid_, params_.kernel, p.position,
-                                           p.normal, p.diameter, params_.spacing));
-        else if (p.type == ProbeType::Pressure)
-            values.push_back(interpolate_pressure(grid_, fluid_cells_, fluid_, params_.kernel,
-                                                  p.position.x, p.position.y, p.position.z));
-        else
-            values.push_back(surface_height_at(p.position.x, p.position.z, p.height_mode));
-    }
-    return values;
+    return read_probes(def_, params_, grid_, fluid_cells_, fluid_);
 }
 
 double Simulation::surface_height_at(float x, float z, HeightMode mode) {
     refresh();
-    const Aabb& tank = def_.container.box;
-    const float top = def_.container.open_top ? grid_.upper().y : tank.max.y;
-    if (mode == HeightMode::Highest)
-        return surface_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, top,
-                              params_.spacing);
-    // The ground under the point: the floor, raised by the obstacles stacked on it there.
-    float ground = tank.min.y;
-    for (size_t pass = 0; pass < def_.obstacles.size(); ++pass) {
-        bool raised = false;
-        for (const ObstacleDef& o : def_.obstacles) {
-            const bool under = x >= o.box.min.x && x <= o.box.max.x && z >= o.box.min.z &&
-                               z <= o.box.max.z && o.box.min.y <= ground + params_.spacing &&
-                               o.box.max.y > ground;
-            if (under) ground = o.box.max.y, raised = true;
-        }
-        if (!raised) break;
-    }
-    return column_height(grid_, fluid_cells_, fluid_, params_.kernel, x, z, tank.min.y, ground, top,
-                         params_.spacing);
+    return read_surface_height(def_, params_, grid_, fluid_cells_, fluid_, x, z, mode);
 }
 
 }  // namespace buoy

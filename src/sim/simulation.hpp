@@ -154,7 +154,7 @@ class Simulation {
     // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
     // before the first step or refresh, on every part alike. WCSPH with summation density only,
     // for now: throws SceneError naming the scene key of anything else that cannot run split
-    // yet (DFSPH, continuity density, bodies, nozzles, surface tension, probes, loads).
+    // yet (DFSPH, continuity density, bodies, nozzles, surface tension).
     void set_exchange(FluidExchange* exchange);
     // Whether fluid() particle i is a ghost (always false without an exchange).
     bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }

@@ -2,8 +2,9 @@
 """`mpirun -np N buoy run` against the single-process run of the same scene
 (tests/scenes/split_dam.json: 1,800 particles, about 1,000 WCSPH steps over an obstacle).
 
-- The scalar reference path: N = 2, 3 and 4 give every particle (matched by id) the same
-  position, velocity, density and pressure as one process, bit for bit, in every frame.
+- The scalar reference path: N = 2, 3 and 4 write the same frames, probes and loads as one
+  process, byte for byte (rank 0 gathers the fluid in the order one process holds it), and
+  every particle (matched by id) has the same position, velocity, density and pressure.
 - The SIMD path the machine picks: N = 2 within the spread between one process's AVX2 and
   scalar runs (the SIMD sums' rounding depends on where a process's arrays begin: see
   docs/parallel.md), and the same N twice writes the same files.
@@ -87,6 +88,11 @@ def frames(out):
     return sorted(glob.glob(os.path.join(out, "particles_*.vtu")))
 
 
+def same_bytes(a, b):
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
+
+
 def largest_distance(a, b):
     return float(np.sqrt(((a["x"].astype(np.float64) - b["x"]) ** 2).sum(axis=1)).max())
 
@@ -118,6 +124,11 @@ def main():
             same = sum(bitwise(a, b) for a, b in zip(reference, split))
             check(same == len(reference),
                   f"{n} processes, scalar path: {same} of {len(reference)} frames bit for bit")
+            names = [os.path.basename(f) for f in frames(single)] + [
+                "particles.pvd", "probes.csv", "loads.csv", "container.vtu"]
+            equal = [f for f in names if same_bytes(f"{single}/{f}", f"{out}/{f}")]
+            check(len(equal) == len(names),
+                  f"{n} processes, scalar path: {len(equal)} of {len(names)} files byte for byte")
             summary = json.load(open(f"{out}/summary.json"))
             part = summary["partition"]
             check(summary["processes"] == n and len(part["particles_per_process"]) == n and
@@ -137,9 +148,8 @@ def main():
         check(same_ids(last(best1), last(best2)) and distance <= spread,
               f"2 processes, best SIMD: largest distance by id {distance:.3g} m after the run, "
               f"within one process's AVX2-to-scalar spread {spread:.3g} m")
-        names = [os.path.basename(f) for f in frames(best2)] + ["particles.pvd"]
-        identical = all(open(f"{best2}/{f}", "rb").read() == open(f"{again}/{f}", "rb").read()
-                        for f in names)
+        names = [os.path.basename(f) for f in frames(best2)] + ["particles.pvd", "probes.csv"]
+        identical = all(same_bytes(f"{best2}/{f}", f"{again}/{f}") for f in names)
         check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.

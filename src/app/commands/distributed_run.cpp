@@ -10,13 +10,16 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
 #include "io/progress.hpp"
+#include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/advance.hpp"
+#include "sim/probe_readings.hpp"
 #include "sim/simulation.hpp"
 
 #ifdef BUOY_WITH_MPI
@@ -41,22 +44,27 @@ int distributed_run_command(const RunOptions&, const MpiLaunch& launch, int*, ch
 
 namespace {
 
-// One particle of a gathered frame.
+// One particle of a gathered frame, with the cell it is sorted into.
 struct FrameParticle {
     float x, y, z, vx, vy, vz, density, pressure;
-    uint32_t id;
+    uint32_t id, cell;
 };
 
-// The owned particles of every process on rank 0, in the order of their ids (a frame's
-// order then depends on nothing but the run); an empty state elsewhere.
+// The owned particles of every process on rank 0, in the order a single process holds them
+// after its re-sort (each process's are in that order within its own cells, and the cells'
+// owners are merged by cell), so that probes read the same sums and frames hold the same
+// bytes; an empty state elsewhere.
 FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size) {
     const FluidState& f = world.fluid();
     std::vector<FrameParticle> mine;
     mine.reserve(f.size());
-    for (size_t i = 0; i < f.size(); ++i)
-        if (!world.is_ghost(i))
-            mine.push_back({f.x[i], f.y[i], f.z[i], f.vx[i], f.vy[i], f.vz[i], f.density[i],
-                            f.pressure[i], f.id[i]});
+    for (size_t i = 0; i < f.size(); ++i) {
+        if (world.is_ghost(i)) continue;
+        FrameParticle p{f.x[i],  f.y[i],       f.z[i],        f.vx[i], f.vy[i],
+                        f.vz[i], f.density[i], f.pressure[i], f.id[i], 0};
+        world.grid().key_of(p.x, p.y, p.z, p.cell);  // sorted: inside the grid
+        mine.push_back(p);
+    }
     const int bytes = int(mine.size() * sizeof(FrameParticle));
     std::vector<int> counts(static_cast<size_t>(size)), offsets(static_cast<size_t>(size));
     MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
@@ -71,12 +79,20 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
                 0, comm);
     FluidState out;
     if (rank != 0) return out;
-    std::sort(all.begin(), all.end(),
-              [](const FrameParticle& a, const FrameParticle& b) { return a.id < b.id; });
+    std::vector<size_t> head(static_cast<size_t>(size)), end(static_cast<size_t>(size));
+    for (int q = 0; q < size; ++q) {
+        head[size_t(q)] = size_t(offsets[size_t(q)]) / sizeof(FrameParticle);
+        end[size_t(q)] = head[size_t(q)] + size_t(counts[size_t(q)]) / sizeof(FrameParticle);
+    }
     out.mass = f.mass;
     out.resize(all.size());
     for (size_t i = 0; i < all.size(); ++i) {
-        const FrameParticle& p = all[i];
+        int pick = -1;
+        for (int q = 0; q < size; ++q)
+            if (head[size_t(q)] < end[size_t(q)] &&
+                (pick < 0 || all[head[size_t(q)]].cell < all[head[size_t(pick)]].cell))
+                pick = q;
+        const FrameParticle& p = all[head[size_t(pick)]++];
         out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
         out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
         out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
@@ -186,6 +202,10 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     }
     WorldDef& def = *loaded;
     if (options.duration) def.duration = *options.duration;
+    if (def.output.probe_fps > 0.0)
+        return bad_input(rank, def.source +
+                                   ": output.probe_fps: probes between frames do not yet run "
+                                   "split over processes (run the scene without mpirun)");
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     std::optional<Simulation> world;
     std::optional<HaloExchange> exchange;
@@ -222,9 +242,14 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     size_t frames = 0;
     try {
         std::optional<PvdSeries> series;
-        std::optional<CsvWriter> loads;  // as a single run's (run_command.cpp)
+        std::optional<CsvWriter> probes, loads;  // as a single run's (run_command.cpp)
         if (rank == 0) {
+            // The tank and its obstacles, for ParaView beside the particles.
+            write_file_atomically(
+                out + "/container.vtu",
+                mesh_to_vtu(container_surface(def.container, def.obstacles), "part"));
             series.emplace(out, "particles");
+            probes.emplace(out + "/probes.csv", probe_columns(def));
             if (def.output.loads)
                 loads.emplace(out + "/loads.csv",
                               std::vector<std::string>{"time", "fx", "fy", "fz"});
@@ -237,9 +262,16 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         auto write_frame = [&] {
             world->refresh();
             particles = sum_over(comm, long(world->owned_particles()));
-            if (def.output.particles) {
-                const FluidState all = gather_fluid(*world, comm, rank, size);
-                if (rank == 0) series->add_frame(world->time(), fluid_to_vtu(all));
+            const FluidState all = gather_fluid(*world, comm, rank, size);
+            if (rank == 0) {
+                SortPlan plan;
+                CellRanges cells;
+                plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
+                               world->options().simd);  // (sorted already: the ranges)
+                probes->row(world->time(), probe_row(def, world->time(),
+                                                     read_probes(def, world->params(),
+                                                                 world->grid(), cells, all)));
+                if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
             }
             if (loads && world->time() > time_before) {
                 const glm::dvec3 impulse = world->stats().container_impulse;
