@@ -68,6 +68,7 @@ void RigidBodies::sum_fluid_forces(const NeighbourSets& sets, const FluidParams&
     if (params.akinci_tension() && adhesion.size() == defs_.size())
         add_akinci_adhesion_onto_bodies(sets, params, adhesion, fluid, fx_.data(), fy_.data(),
                                         fz_.data());
+    if (reduce_particle_forces_) reduce_particle_forces_(sorted_.particles, fx_, fy_, fz_);
     // Per body, in the particles' sorted order (fixed by their positions, not by threads).
     std::fill(force_.begin(), force_.end(), glm::dvec3(0.0));
     std::fill(torque_.begin(), torque_.end(), glm::dvec3(0.0));

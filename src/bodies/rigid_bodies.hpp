@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 // The rigid bodies of a world and their coupling to the fluid: Bullet for the bodies'
 // motion, boundary particles on their surfaces (pressure coupling) or particle impulses
 // (impulse coupling), and the per-body force, torque and impulse of each step.
@@ -52,6 +53,16 @@ class RigidBodies {
     // the surface tension model is akinci2013 (beta per body in `adhesion`).
     void sum_fluid_forces(const NeighbourSets& sets, const FluidParams& params,
                           const FluidState& fluid, std::span<const float> adhesion = {});
+    // A world split over processes (sim/fluid_exchange.hpp): called with the fluid's force on
+    // each body particle before they are summed per body, to make it the whole fluid's (each
+    // process keeps the forces on the particles in its own cells and the processes add them
+    // up), so that every process moves the bodies alike.
+    using ParticleForceReduction =
+        std::function<void(const BoundaryParticles& particles, std::vector<float>& fx,
+                           std::vector<float>& fy, std::vector<float>& fz)>;
+    void set_particle_force_reduction(ParticleForceReduction reduce) {
+        reduce_particle_forces_ = std::move(reduce);
+    }
     // Impulse coupling: whether the bodies add their share to the fluid's density, and adding
     // it (call after the density sum, before the pressures; body_density_share.hpp).
     bool shares_density() const { return !density_shares_.empty(); }
@@ -89,6 +100,7 @@ class RigidBodies {
     std::vector<glm::dvec3> force_, torque_;
     ImpulseScratch impulse_scratch_;
     std::vector<BodyDensityShare> density_shares_;  // impulse coupling, one per body
+    ParticleForceReduction reduce_particle_forces_;
 };
 
 }  // namespace buoy

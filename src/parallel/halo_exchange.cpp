@@ -64,6 +64,20 @@ double HaloExchange::sum_over_parts(double value) {
     return sum;
 }
 
+void HaloExchange::sum_over_parts(std::vector<float>& values) {
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_FLOAT, MPI_SUM,
+                            comm_),
+              "MPI_Allreduce");
+    });
+}
+
+bool HaloExchange::owns(const GridGeometry& grid, float x, float y, float z) const {
+    uint32_t key = 0;
+    if (!grid.key_of(x, y, z, key)) return rank_ == 0;
+    return partition_.owner(grid, key) == rank_;
+}
+
 // The cells of `fluid` and their particle counts: this process's own cells, or at the start
 // (every process holding the whole world) a share of them, every size_-th cell.
 void HaloExchange::balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world) {

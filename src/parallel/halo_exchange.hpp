@@ -40,6 +40,8 @@ class HaloExchange final : public FluidExchange {
     double max_over_parts(double value) override;
     bool all_parts(bool value) override;
     double sum_over_parts(double value) override;
+    void sum_over_parts(std::vector<float>& values) override;
+    bool owns(const GridGeometry& grid, float x, float y, float z) const override;
 
     const ExchangeStatistics& stats() const { return stats_; }
     const CellPartition& partition() const { return partition_; }

@@ -32,6 +32,10 @@ class FluidExchange {
     virtual bool all_parts(bool value) = 0;
     // The same on every part, and the same for the same values on the same parts.
     virtual double sum_over_parts(double value) = 0;
+    // Element by element, in place (exact where at most one part has a value other than 0).
+    virtual void sum_over_parts(std::vector<float>& values) = 0;
+    // Whether this part owns the cell of a point (a point outside the grid: part 0 does).
+    virtual bool owns(const GridGeometry& grid, float x, float y, float z) const = 0;
 };
 
 }  // namespace buoy

@@ -282,10 +282,19 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     const SolverDef& sd = def_.solver;
     if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
     if (params_.continuity) refuse("solver.density", "the continuity density does");
-    if (!def_.bodies.empty()) refuse("bodies", "rigid bodies do");
+    if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
+        refuse("coupling.method", "impulse coupling does");
     if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
     exchange_ = exchange;
+    // The bodies' share of the fluid's force from the process that owns each body particle's
+    // cell, where all of its fluid neighbours are (sim/fluid_exchange.hpp).
+    bodies_->set_particle_force_reduction([this](const BoundaryParticles& q, std::vector<float>& fx,
+                                                 std::vector<float>& fy, std::vector<float>& fz) {
+        for (size_t i = 0; i < q.size(); ++i)
+            if (!exchange_->owns(grid_, q.x[i], q.y[i], q.z[i])) fx[i] = fy[i] = fz[i] = 0.0f;
+        for (auto* f : {&fx, &fy, &fz}) exchange_->sum_over_parts(*f);
+    });
     mark_stale();
 }
 

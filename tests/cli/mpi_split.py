@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """`mpirun -np N buoy run` against the single-process run of the same scene
-(tests/scenes/split_dam.json: 1,800 particles, about 1,000 WCSPH steps over an obstacle).
+(tests/scenes/split_dam.json: 1,800 particles, about 1,000 WCSPH steps over an obstacle onto
+a floating ball).
 
-- The scalar reference path: N = 2, 3 and 4 write the same frames, probes and loads as one
-  process, byte for byte (rank 0 gathers the fluid in the order one process holds it), and
+- The scalar reference path: N = 2, 3 and 4 write the same frames, probes, loads and body
+  poses as one process, byte for byte (rank 0 gathers the fluid in the order one process holds it), and
   every particle (matched by id) has the same position, velocity, density and pressure.
 - The SIMD path the machine picks: N = 2 within the spread between one process's AVX2 and
   scalar runs (the SIMD sums' rounding depends on where a process's arrays begin: see
@@ -29,7 +30,6 @@ import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 SCENE = "tests/scenes/split_dam.json"
-BODIES_SCENE = "tests/scenes/small_bodies.json"
 TIMEOUT = 300
 failures = []
 
@@ -125,7 +125,8 @@ def main():
             check(same == len(reference),
                   f"{n} processes, scalar path: {same} of {len(reference)} frames bit for bit")
             names = [os.path.basename(f) for f in frames(single)] + [
-                "particles.pvd", "probes.csv", "loads.csv", "container.vtu"]
+                "particles.pvd", "probes.csv", "loads.csv", "container.vtu", "bodies.csv",
+                "bodies.pvd"]
             equal = [f for f in names if same_bytes(f"{single}/{f}", f"{out}/{f}")]
             check(len(equal) == len(names),
                   f"{n} processes, scalar path: {len(equal)} of {len(names)} files byte for byte")
@@ -148,16 +149,21 @@ def main():
         check(same_ids(last(best1), last(best2)) and distance <= spread,
               f"2 processes, best SIMD: largest distance by id {distance:.3g} m after the run, "
               f"within one process's AVX2-to-scalar spread {spread:.3g} m")
-        names = [os.path.basename(f) for f in frames(best2)] + ["particles.pvd", "probes.csv"]
+        names = [os.path.basename(f) for f in frames(best2)] + [
+            "particles.pvd", "probes.csv", "bodies.csv"]
         identical = all(same_bytes(f"{best2}/{f}", f"{again}/{f}") for f in names)
         check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.
-        p = subprocess.run(command(buoy, 2, [BODIES_SCENE, "--out", f"{tmp}/bodies"]),
+        scene = json.load(open(SCENE))
+        scene["solver"]["method"] = "dfsph"
+        dfsph = f"{tmp}/dfsph.json"
+        json.dump(scene, open(dfsph, "w"))
+        p = subprocess.run(command(buoy, 2, [dfsph, "--out", f"{tmp}/dfsph"]),
                            env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
         messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
-        check(p.returncode == 2 and len(messages) == 1 and "bodies" in messages[0],
-              f"a scene with bodies on 2 processes: exit {p.returncode}, messages {messages}")
+        check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
+              f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
 
         # A process killed mid-run: mpirun ends the others and exits non-zero.
         long_run = command(buoy, 2, [SCENE, "--out", f"{tmp}/killed", "--duration", "60"])

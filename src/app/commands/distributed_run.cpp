@@ -10,6 +10,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
@@ -100,6 +101,23 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
     return out;
 }
 
+// Every process moves the bodies from the same forces: they must agree to the bit. Throws
+// std::runtime_error where they do not.
+void check_bodies_agree(const RigidBodies& bodies, MPI_Comm comm) {
+    std::vector<double> mine;
+    for (size_t k = 0; k < bodies.size(); ++k) {
+        const BodyState& b = bodies.state(k);
+        mine.insert(mine.end(),
+                    {b.position.x, b.position.y, b.position.z, b.orientation.w, b.orientation.x,
+                     b.orientation.y, b.orientation.z, b.velocity.x, b.velocity.y, b.velocity.z});
+    }
+    std::vector<double> first = mine;
+    MPI_Bcast(first.data(), int(first.size()), MPI_DOUBLE, 0, comm);
+    int same = std::equal(mine.begin(), mine.end(), first.begin()) ? 1 : 0, all = 0;
+    MPI_Allreduce(&same, &all, 1, MPI_INT, MPI_MIN, comm);
+    if (!all) throw std::runtime_error("the processes' rigid bodies disagree");
+}
+
 // Rank 0 says it; every process returns the same status.
 int bad_input(int rank, const std::string& message) {
     if (rank == 0) std::fprintf(stderr, "buoy: %s\n", message.c_str());
@@ -163,6 +181,20 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     j["particle_mass"] = world.params().mass;
     j["speed_of_sound"] = world.params().speed_of_sound;
     j["support_radius"] = world.params().kernel.h;
+    const RigidBodies& bodies = world.bodies();
+    if (!bodies.empty()) {
+        nlohmann::ordered_json list = nlohmann::json::array();
+        for (size_t k = 0; k < bodies.size(); ++k) {
+            const BodyState& b = bodies.state(k);
+            const glm::dvec3 f = bodies.fluid_force(k);
+            list.push_back({{"name", bodies.def(k).name},
+                            {"mass", bodies.mass(k)},
+                            {"position", {b.position.x, b.position.y, b.position.z}},
+                            {"velocity", {b.velocity.x, b.velocity.y, b.velocity.z}},
+                            {"fluid_force", {f.x, f.y, f.z}}});
+        }
+        j["bodies"] = list;
+    }
     j["processes"] = size;
     j["partition"] = {{"method", "rcb"},
                       {"particles_per_process", per_process},
@@ -227,6 +259,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         made = !ec && std::filesystem::is_directory(out) ? 1 : 0;
         if (made) {
             remove_frame_files(out, "particles_", ".vtu", 0);
+            remove_frame_files(out, "bodies_", ".vtu", 0);
             std::filesystem::remove(out + "/checkpoint.bin", ec);
         }
     }
@@ -242,7 +275,13 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     size_t frames = 0;
     try {
         std::optional<PvdSeries> series;
-        std::optional<CsvWriter> probes, loads;  // as a single run's (run_command.cpp)
+        std::optional<CsvWriter> probes, loads, body_rows;  // as a single run's (run_command.cpp)
+        std::optional<PvdSeries> body_series;
+        const RigidBodies& bodies = world->bodies();
+        if (rank == 0 && !bodies.empty()) {
+            body_rows.emplace(out + "/bodies.csv", body_columns());
+            body_series.emplace(out, "bodies");
+        }
         if (rank == 0) {
             // The tank and its obstacles, for ParaView beside the particles.
             write_file_atomically(
@@ -272,7 +311,12 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                                      read_probes(def, world->params(),
                                                                  world->grid(), cells, all)));
                 if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
+                if (body_rows) {
+                    add_body_rows(*body_rows, world->time(), bodies);
+                    body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
+                }
             }
+            if (!bodies.empty()) check_bodies_agree(bodies, comm);
             if (loads && world->time() > time_before) {
                 const glm::dvec3 impulse = world->stats().container_impulse;
                 const glm::dvec3 force = (impulse - impulse_before) / (world->time() - time_before);
