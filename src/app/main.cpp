@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands/bench_command.hpp"
+#include "app/commands/distributed_bench.hpp"
 #include "app/commands/distributed_run.hpp"
 #include "app/commands/mpi_launch.hpp"
 #include "app/commands/run_command.hpp"
@@ -198,6 +199,7 @@ int main(int argc, char** argv) {
                 return buoy::kExitBadInput;
             }
         }
+        if (launch.split()) return buoy::distributed_bench_command(bench, launch, &argc, &argv);
         return buoy::bench_command(bench);
     }
     if (*view_cmd) {

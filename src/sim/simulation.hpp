@@ -139,6 +139,11 @@ class Simulation {
     // contact caches are not saved). Throws std::runtime_error on bytes of another scene.
     std::string save_state() const;
     void restore_state(const std::string& bytes);
+    // The same for a world split over processes (set_exchange), from rank 0: the whole fluid,
+    // gathered in the order one process holds it, and the statistics summed over the
+    // processes, with this world's clock, bodies and ids. Any number of processes, or one,
+    // can restore it: each keeps its own share at its first exchange (restore before it).
+    std::string save_state(const FluidState& whole_fluid, const RunStatistics& stats) const;
 
     // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
     // swapping them with scratch buffers, so that views of the arrays taken before a step see

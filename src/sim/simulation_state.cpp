@@ -9,12 +9,16 @@
 namespace buoy {
 
 std::string Simulation::save_state() const {
+    return save_state(fluid_, stats_);
+}
+
+std::string Simulation::save_state(const FluidState& fluid, const RunStatistics& stats) const {
     StateWriter out;
-    out.value(time_), out.value(last_dt_), out.value(stats_),
+    out.value(time_), out.value(last_dt_), out.value(stats),
         out.value(uint64_t(initial_particles_));
-    out.array(fluid_.x), out.array(fluid_.y), out.array(fluid_.z);
-    out.array(fluid_.vx), out.array(fluid_.vy), out.array(fluid_.vz);
-    out.array(fluid_.id), out.value(fluid_.next_id);
+    out.array(fluid.x), out.array(fluid.y), out.array(fluid.z);
+    out.array(fluid.vx), out.array(fluid.vy), out.array(fluid.vz);
+    out.array(fluid.id), out.value(fluid_.next_id);
     out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
     out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
     out.array(carried_density_);  // empty with summation density

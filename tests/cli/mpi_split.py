@@ -11,6 +11,8 @@ a floating ball).
   docs/parallel.md), and the same N twice writes the same files.
 - Particles crossed between regions and the regions were rebalanced; no particle was lost or
   doubled (ids, every frame); the frames read back with VTK's reader.
+- --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
+  one uninterrupted process's (scalar path).
 - Bad input: every process exits 2, one message. A killed process: mpirun exits non-zero
   within 10 s.
 
@@ -61,8 +63,8 @@ def command(buoy, processes, args, simd=None):
     return cmd
 
 
-def run(buoy, processes, out, simd=None, scene=SCENE):
-    p = subprocess.run(command(buoy, processes, [scene, "--out", out], simd),
+def run(buoy, processes, out, simd=None, scene=SCENE, extra=()):
+    p = subprocess.run(command(buoy, processes, [scene, "--out", out] + list(extra), simd),
                        env=environment(simd), capture_output=True, text=True, timeout=TIMEOUT)
     if p.returncode != 0:
         print(p.stdout, p.stderr)
@@ -138,6 +140,16 @@ def main():
             check(part["migrated_particles"] > 0 and part["rebalances"] > 0,
                   f"{n} processes: {part['migrated_particles']} particles crossed regions, "
                   f"{part['rebalances']} rebalances")
+
+            if n == 2:
+                files_of_run = names
+        for first in (2, 3):
+            out = run(buoy, first, f"{tmp}/resumed{first}", "scalar", extra=["--duration", "0.1"])
+            run(buoy, 2, out, "scalar", extra=["--resume"])
+            equal = [f for f in files_of_run if same_bytes(f"{single}/{f}", f"{out}/{f}")]
+            check(len(equal) == len(files_of_run),
+                  f"{first} processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
+                  f"{len(files_of_run)} files byte for byte as one process's whole run")
 
         best1 = run(buoy, 1, f"{tmp}/best1")
         avx2 = run(buoy, 1, f"{tmp}/avx2", "avx2")

@@ -13,6 +13,7 @@
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
 #include "io/progress.hpp"
@@ -208,6 +209,52 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
+// Rank 0's checkpoint of --resume, checked as a single run checks it (run_command.cpp), or
+// nullopt on every process after rank 0 has said why not; its world's bytes and its frames'
+// times go to every process.
+std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const std::string& scene,
+                                                 uint64_t fingerprint, const WorldDef& def,
+                                                 MPI_Comm comm, int rank) {
+    Checkpoint c;
+    std::string problem;
+    if (rank == 0) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) {
+            problem = "--resume: " + path +
+                      ": no checkpoint there (it is written with each frame of a run unless the "
+                      "scene's output.checkpoint is false; --out names the run's folder)";
+        } else {
+            try {
+                c = read_checkpoint_file(path);
+                if (c.scene_fingerprint != fingerprint)
+                    problem = "--resume: " + path + " was written for another version of " + scene +
+                              ": a run continues only with the scene it began with";
+                else if (!c.frame_times.empty() && c.frame_times.back() >= def.duration - 1e-9)
+                    problem = "--resume: " + path +
+                              " is at t = " + std::to_string(c.frame_times.back()) +
+                              " s, and the run ends at " + std::to_string(def.duration) +
+                              " s: give a longer --duration";
+            } catch (const std::runtime_error& e) {
+                problem = "--resume: " + path + ": cannot continue from it: " + e.what();
+            }
+        }
+    }
+    long length = problem.empty() ? long(c.world.size()) : -1;
+    MPI_Bcast(&length, 1, MPI_LONG, 0, comm);
+    if (length < 0) {
+        bad_input(rank, problem);
+        return std::nullopt;
+    }
+    c.world.resize(size_t(length));
+    MPI_Bcast(c.world.data(), int(length), MPI_BYTE, 0, comm);
+    // Every process counts the frames written (the run goes on from the next).
+    long frames = long(c.frame_times.size());
+    MPI_Bcast(&frames, 1, MPI_LONG, 0, comm);
+    c.frame_times.resize(size_t(frames));
+    MPI_Bcast(c.frame_times.data(), int(frames), MPI_DOUBLE, 0, comm);
+    return c;
+}
+
 }  // namespace
 
 int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, int* argc,
@@ -221,14 +268,14 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     }
     const MPI_Comm comm = processes->comm();
     const int rank = processes->rank(), size = processes->size();
-    if (options.resume)
-        return bad_input(rank, "--resume does not run on more than one process yet");
     if (options.render)
         return bad_input(rank, "--render does not run on more than one process yet");
 
+    std::string scene_text;
     std::optional<WorldDef> loaded;
     try {
-        loaded = load_scene(options.scene);
+        scene_text = read_scene_file(options.scene);
+        loaded = parse_scene(scene_text, options.scene);
     } catch (const SceneError& e) {
         return bad_input(rank, e.what());
     }
@@ -252,46 +299,85 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     const std::string out = options.out_dir.empty()
                                 ? "out/" + std::filesystem::path(options.scene).stem().string()
                                 : options.out_dir;
+    const std::string checkpoint_path = out + "/checkpoint.bin";
+    const uint64_t fingerprint = scene_fingerprint(scene_text);
+    std::optional<Checkpoint> resumed;
+    if (options.resume) {
+        resumed =
+            read_shared_checkpoint(checkpoint_path, options.scene, fingerprint, def, comm, rank);
+        if (!resumed) return kExitBadInput;
+        int restored = 1;
+        std::string problem;
+        try {
+            world->restore_state(resumed->world);  // before the first exchange: any count
+        } catch (const std::runtime_error& e) {
+            restored = 0, problem = e.what();
+        }
+        int all = 0;
+        MPI_Allreduce(&restored, &all, 1, MPI_INT, MPI_MIN, comm);
+        if (!all)
+            return bad_input(rank, "--resume: " + checkpoint_path + ": cannot continue from it: " +
+                                       (problem.empty() ? "another process could not" : problem));
+    }
+    const size_t kept = resumed ? resumed->frame_times.size() : 0;
     int made = 1;
     if (rank == 0) {
         std::error_code ec;
-        std::filesystem::create_directories(out, ec);
+        if (!options.resume) std::filesystem::create_directories(out, ec);
         made = !ec && std::filesystem::is_directory(out) ? 1 : 0;
         if (made) {
-            remove_frame_files(out, "particles_", ".vtu", 0);
-            remove_frame_files(out, "bodies_", ".vtu", 0);
-            std::filesystem::remove(out + "/checkpoint.bin", ec);
+            remove_frame_files(out, "particles_", ".vtu", kept);
+            remove_frame_files(out, "bodies_", ".vtu", kept);
+            if (!resumed) std::filesystem::remove(checkpoint_path, ec);
         }
     }
     MPI_Bcast(&made, 1, MPI_INT, 0, comm);
     if (!made) return bad_input(rank, "--out " + out + ": cannot create the output folder");
 
+    const long steps_before = world->stats().steps;
     const auto wall_start = std::chrono::steady_clock::now();
     auto wall = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
+    const double wall_before = resumed ? resumed->wall_seconds : 0.0;
     std::string status = "completed", message;
     int code = kExitOk;
     size_t frames = 0;
     try {
-        std::optional<PvdSeries> series;
-        std::optional<CsvWriter> probes, loads, body_rows;  // as a single run's (run_command.cpp)
-        std::optional<PvdSeries> body_series;
+        // Rank 0's files, as a single run's (run_command.cpp).
+        std::optional<PvdSeries> series, body_series;
+        std::optional<CsvWriter> probes, loads, body_rows;
         const RigidBodies& bodies = world->bodies();
-        if (rank == 0 && !bodies.empty()) {
-            body_rows.emplace(out + "/bodies.csv", body_columns());
-            body_series.emplace(out, "bodies");
-        }
+        std::vector<double> frame_times;
         if (rank == 0) {
             // The tank and its obstacles, for ParaView beside the particles.
             write_file_atomically(
                 out + "/container.vtu",
                 mesh_to_vtu(container_surface(def.container, def.obstacles), "part"));
             series.emplace(out, "particles");
-            probes.emplace(out + "/probes.csv", probe_columns(def));
-            if (def.output.loads)
-                loads.emplace(out + "/loads.csv",
-                              std::vector<std::string>{"time", "fx", "fy", "fz"});
+            if (resumed) {
+                frame_times = resumed->frame_times;
+                probes.emplace(out + "/probes.csv", resumed->probes_bytes);
+                if (def.output.particles) series->continue_after(frame_times);
+            } else {
+                probes.emplace(out + "/probes.csv", probe_columns(def));
+            }
+            if (!bodies.empty()) {
+                body_series.emplace(out, "bodies");
+                if (resumed) {
+                    body_rows.emplace(out + "/bodies.csv", resumed->bodies_bytes);
+                    body_series->continue_after(frame_times);
+                } else {
+                    body_rows.emplace(out + "/bodies.csv", body_columns());
+                }
+            }
+            if (def.output.loads) {
+                if (resumed)
+                    loads.emplace(out + "/loads.csv", resumed->loads_bytes);
+                else
+                    loads.emplace(out + "/loads.csv",
+                                  std::vector<std::string>{"time", "fx", "fy", "fz"});
+            }
         }
         glm::dvec3 impulse_before = world->stats().container_impulse;
         double time_before = world->time();
@@ -302,21 +388,27 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             world->refresh();
             particles = sum_over(comm, long(world->owned_particles()));
             const FluidState all = gather_fluid(*world, comm, rank, size);
-            if (rank == 0) {
-                SortPlan plan;
-                CellRanges cells;
-                plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
-                               world->options().simd);  // (sorted already: the ranges)
-                probes->row(world->time(), probe_row(def, world->time(),
-                                                     read_probes(def, world->params(),
-                                                                 world->grid(), cells, all)));
-                if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
-                if (body_rows) {
-                    add_body_rows(*body_rows, world->time(), bodies);
-                    body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
-                }
-            }
+            // The statistics a single run would have: the counts of every process summed.
+            RunStatistics stats = world->stats();
+            stats.particles_lost = sum_over(comm, stats.particles_lost);
+            stats.wall_corrections = sum_over(comm, stats.wall_corrections);
             if (!bodies.empty()) check_bodies_agree(bodies, comm);
+            if (rank != 0) {
+                ++frames;
+                return;
+            }
+            SortPlan plan;
+            CellRanges cells;
+            plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
+                           world->options().simd);  // (sorted already: the ranges)
+            probes->row(world->time(),
+                        probe_row(def, world->time(),
+                                  read_probes(def, world->params(), world->grid(), cells, all)));
+            if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
+            if (body_rows) {
+                add_body_rows(*body_rows, world->time(), bodies);
+                body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
+            }
             if (loads && world->time() > time_before) {
                 const glm::dvec3 impulse = world->stats().container_impulse;
                 const glm::dvec3 force = (impulse - impulse_before) / (world->time() - time_before);
@@ -324,8 +416,23 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 impulse_before = impulse, time_before = world->time();
             }
             ++frames;
+            // After the frame's files: the checkpoint never runs ahead of them.
+            frame_times.push_back(world->time());
+            if (!def.output.checkpoint) return;
+            Checkpoint c;
+            c.scene_fingerprint = fingerprint;
+            c.frame_times = frame_times;
+            c.probes_bytes = probes->bytes();
+            c.bodies_bytes = body_rows ? body_rows->bytes() : 0;
+            c.loads_bytes = loads ? loads->bytes() : 0;
+            c.wall_seconds = wall_before + wall();
+            c.world = world->save_state(all, stats);
+            write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
-        write_frame();
+        if (resumed)
+            frames = resumed->frame_times.size();
+        else
+            write_frame();
         const double frame_dt = 1.0 / def.output.fps;
         try {
             while (world->time() < def.duration - kTimeEpsilon) {
@@ -344,7 +451,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         }
         progress.finish(world->time(), world->stats().steps, size_t(particles));
         write_summary(out + "/summary.json", *world, *exchange, comm, rank, size, status, message,
-                      wall(), frames, threads);
+                      wall_before + wall(), frames, threads);
     } catch (const std::runtime_error& e) {
         // A write or a message that failed on this process: the others cannot go on.
         std::fprintf(stderr, "buoy: process %d: %s\n", rank, e.what());
@@ -357,8 +464,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             std::printf(
                 "buoy: %s: %ld steps, %.3f s simulated in %.1f s on %d processes (%d "
                 "threads each); %zu frames in %s\n",
-                status.c_str(), world->stats().steps, world->time(), wall(), size, threads, frames,
-                out.c_str());
+                status.c_str(), world->stats().steps - steps_before, world->time(), wall(), size,
+                threads, frames, out.c_str());
     }
     return code;
 }

@@ -1,0 +1,196 @@
+#include "app/commands/distributed_bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <omp.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands/run_command.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/scene_loader.hpp"
+#include "sim/simulation.hpp"
+
+#ifdef BUOY_WITH_MPI
+#include "parallel/halo_exchange.hpp"
+#include "parallel/mpi_processes.hpp"
+#endif
+
+namespace buoy {
+
+#ifndef BUOY_WITH_MPI
+
+int distributed_bench_command(const BenchOptions&, const MpiLaunch& launch, int*, char***) {
+    if (launch.rank == 0)
+        std::fprintf(stderr,
+                     "buoy: launched on %d processes, but this buoy was built without MPI "
+                     "(BUOY_WITH_MPI=OFF): run it without mpirun, or rebuild with MPI\n",
+                     launch.processes);
+    return kExitBadInput;
+}
+
+#else
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+template <class T>
+std::vector<T> gathered(MPI_Comm comm, T value, MPI_Datatype type, int size) {
+    std::vector<T> all(static_cast<size_t>(size));
+    MPI_Allgather(&value, 1, type, all.data(), 1, type, comm);
+    return all;
+}
+
+}  // namespace
+
+int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, int* argc,
+                              char*** argv) {
+    std::optional<MpiProcesses> processes;
+    try {
+        processes.emplace(argc, argv);
+    } catch (const std::runtime_error& e) {
+        if (launch.rank == 0) std::fprintf(stderr, "buoy: %s\n", e.what());
+        return kExitFailure;
+    }
+    const MPI_Comm comm = processes->comm();
+    const int rank = processes->rank(), size = processes->size();
+    auto bad_input = [&](const std::string& message) {
+        if (rank == 0) std::fprintf(stderr, "buoy: %s\n", message.c_str());
+        return int(kExitBadInput);
+    };
+    if (o.baseline || o.scaling || o.render_width > 0)
+        return bad_input("--baseline, --scaling and --render do not yet run split over processes");
+    WorldDef def;
+    try {
+        if (const auto json = builtin_scene_json(o.scene))
+            def = parse_scene(*json, o.scene);
+        else
+            def = load_scene(o.scene);
+        if (o.particles > 0) rescale_to_particles(def, o.particles);
+        switch_solver_method(def, o.method);
+        def.output.loads = false;  // as the single-process bench (bench_command.cpp)
+    } catch (const SceneError& e) {
+        return bad_input(e.what());
+    }
+    const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+    std::optional<Simulation> world;
+    std::optional<HaloExchange> exchange;
+    try {
+        world.emplace(def, command_execution_options(threads, o.simd));
+        exchange.emplace(*processes, world->params().kernel.h);
+        world->set_exchange(&*exchange);
+    } catch (const SceneError& e) {
+        return bad_input(e.what());
+    }
+    try {
+        if (rank == 0 && !o.quiet)
+            std::fprintf(stderr, "buoy bench: %s on %d processes: %d steps (%d of them warm-up)\n",
+                         o.scene.c_str(), size, o.warmup + o.repeats * o.steps, o.warmup);
+        for (int i = 0; i < o.warmup; ++i) world->step();
+        const ExchangeStatistics before = exchange->stats();
+        const long steps_before = world->stats().steps;
+        std::vector<double> rates;
+        for (int r = 0; r < o.repeats; ++r) {
+            MPI_Barrier(comm);
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int i = 0; i < o.steps; ++i) world->step();
+            MPI_Barrier(comm);
+            const double wall =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            rates.push_back(double(o.steps) / wall);
+            if (rank == 0 && !o.quiet)
+                std::fprintf(stderr, "buoy bench: repeat %d of %d: %.1f steps/s\n", r + 1,
+                             o.repeats, rates.back());
+        }
+        const ExchangeStatistics& after = exchange->stats();
+        const double steps = double(world->stats().steps - steps_before);
+        const double exchanges = std::max(1.0, double(after.exchanges - before.exchanges));
+        // Per process: the particles it owns, the ghosts it held at the last step, the bytes
+        // it sent and the seconds it waited in MPI per step.
+        world->refresh();  // the ghosts of the next step are there now
+        const size_t held = world->fluid().size();
+        const long owned = long(world->owned_particles());
+        const auto owned_all = gathered(comm, owned, MPI_LONG, size);
+        const auto ghosts_all = gathered(comm, long(held) - owned, MPI_LONG, size);
+        const auto bytes_all =
+            gathered(comm, (after.bytes_sent - before.bytes_sent) / exchanges, MPI_DOUBLE, size);
+        const auto wait_all = gathered(
+            comm, (after.seconds_waiting - before.seconds_waiting) / steps, MPI_DOUBLE, size);
+        // A process's bytes per owned particle: its fluid arrays (ghosts included), its share
+        // of the walls and the grid (every process holds the whole grid and all walls).
+        const double process_bytes =
+            double(bytes_per_fluid_particle(def.solver)) * double(held) +
+            double(kBytesPerWallParticle) * double(world->boundary().size()) +
+            8.0 * double(world->grid().cell_count());
+        const auto process_bytes_all = gathered(comm, process_bytes, MPI_DOUBLE, size);
+        if (rank != 0) return kExitOk;
+        long particles = 0, ghosts = 0;
+        double bytes = 0.0, memory = 0.0, most_waiting = 0.0;
+        for (int q = 0; q < size; ++q) {
+            particles += owned_all[size_t(q)], ghosts += ghosts_all[size_t(q)];
+            bytes += bytes_all[size_t(q)], memory += process_bytes_all[size_t(q)];
+            most_waiting = std::max(most_waiting, wait_all[size_t(q)]);
+        }
+        const double steps_per_s = median(rates);
+        nlohmann::ordered_json j;
+        j["scene"] = o.scene;
+        j["particles"] = particles;
+        j["processes"] = size;
+        j["threads"] = threads;
+        j["simd"] = o.simd.name();
+        j["method"] = def.solver.method;
+        j["steps_per_repeat"] = o.steps;
+        j["repeats"] = o.repeats;
+        j["steps_per_s"] = steps_per_s;
+        j["steps_per_s_min"] = *std::min_element(rates.begin(), rates.end());
+        j["steps_per_s_max"] = *std::max_element(rates.begin(), rates.end());
+        j["particles_per_process"] = owned_all;
+        j["halo_particles"] = ghosts;
+        j["halo_fraction"] = particles > 0 ? double(ghosts) / double(particles) : 0.0;
+        j["bytes_sent_per_step"] = bytes;
+        j["largest_share_waiting"] = most_waiting * steps_per_s;
+        j["bytes_per_particle"] = particles > 0 ? memory / double(particles) : 0.0;
+        j["rebalances"] = after.rebalances;
+        if (o.json) {
+            std::printf("%s\n", j.dump().c_str());
+            return kExitOk;
+        }
+        std::printf(
+            "buoy bench: %s, %ld fluid particles on %d processes x %d threads, SIMD %s, "
+            "%s\n",
+            o.scene.c_str(), particles, size, threads, o.simd.name().c_str(),
+            def.solver.method.c_str());
+        std::printf("  steps/s: %.1f (median of %d x %d steps; min %.1f, max %.1f)\n", steps_per_s,
+                    o.repeats, o.steps, double(j["steps_per_s_min"]), double(j["steps_per_s_max"]));
+        std::printf(
+            "  halo: %ld ghost particles (%.1f %% of the fluid), %.0f bytes sent per step; "
+            "waiting for messages: up to %.1f %% of a step\n",
+            ghosts, 100.0 * double(j["halo_fraction"]), bytes,
+            100.0 * double(j["largest_share_waiting"]));
+        std::printf(
+            "  memory: %.0f bytes per particle, halos and every process's walls and grid "
+            "included\n",
+            double(j["bytes_per_particle"]));
+        return kExitOk;
+    } catch (const SimulationError& e) {
+        if (rank == 0) std::fprintf(stderr, "buoy: error: %s\n", e.what());
+        return kExitBlewUp;
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "buoy: process %d: %s\n", rank, e.what());
+        MPI_Abort(comm, kExitFailure);
+        return kExitFailure;
+    }
+}
+
+#endif
+
+}  // namespace buoy
