@@ -7,6 +7,8 @@
 namespace buoy {
 namespace {
 
+constexpr uint32_t kNoCell = 0xFFFFFFFFu;  // a particle outside the grid
+
 void check(int status, const char* call) {
     if (status != MPI_SUCCESS) throw std::runtime_error(std::string(call) + " failed");
 }
@@ -135,25 +137,36 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                            (2.0 * double(grid.z_split) + widen) * double(grid.cell_z()));
     for (auto& out : outgoing_) out.clear();
     const size_t n = fluid.size();
+    // Where a cell's particles go, worked out once for each run of particles in one cell (the
+    // particles are sorted by cell, and move less than a cell a step): its owner, then the
+    // parts that take it as a ghost.
+    uint32_t cached_key = kNoCell;
+    std::vector<int>& destinations = destinations_;
     for (size_t i = 0; i < n; ++i) {
         const float x = fluid.x[i], y = fluid.y[i], z = fluid.z[i];
         uint32_t key = 0;
         // Outside the grid: kept here, for the re-sort to remove and count.
-        const bool inside = grid.key_of(x, y, z, key);
-        const int owner = inside ? partition_.owner(grid, key) : rank_;
+        if (!grid.key_of(x, y, z, key)) key = kNoCell;
+        if (key != cached_key || i == 0) {
+            cached_key = key;
+            destinations.clear();
+            const int owner = key == kNoCell ? rank_ : partition_.owner(grid, key);
+            destinations.push_back(owner);
+            if (key != kNoCell)
+                for (int q = 0; q < size_; ++q)
+                    if (q != owner && partition_.within_reach(grid, q, key, reach))
+                        destinations.push_back(q);
+        }
         const Record r{x,           y,           z,           fluid.vx[i],
                        fluid.vy[i], fluid.vz[i], fluid.id[i], first ? 0u : last_cells[i],
                        0u};
-        for (int q = 0; q < size_; ++q) {
+        for (size_t d = 0; d < destinations.size(); ++d) {
+            const int q = destinations[d];
             // At the start every process holds the whole world: it keeps its own share.
             if (first && q != rank_) continue;
-            if (q == owner) {
-                outgoing_[size_t(q)].push_back(r);
-                if (q != rank_) ++stats_.migrated;
-            } else if (inside && partition_.within_reach(grid, q, key, reach)) {
-                outgoing_[size_t(q)].push_back(r);
-                outgoing_[size_t(q)].back().ghost = 1;
-            }
+            outgoing_[size_t(q)].push_back(r);
+            outgoing_[size_t(q)].back().ghost = d > 0 ? 1u : 0u;
+            if (d == 0 && q != rank_) ++stats_.migrated;
         }
     }
 

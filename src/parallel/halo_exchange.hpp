@@ -68,6 +68,7 @@ class HaloExchange final : public FluidExchange {
     std::vector<std::vector<Record>> outgoing_;
     std::vector<Record> send_, received_, incoming_;
     std::vector<double> sum_terms_;
+    std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_
     std::vector<int> send_bytes_, receive_bytes_, send_offsets_, receive_offsets_;
 };

@@ -98,6 +98,7 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
         for (int i = 0; i < o.warmup; ++i) world->step();
         const ExchangeStatistics before = exchange->stats();
         const long steps_before = world->stats().steps;
+        const StageSeconds stages_before = world->stats().stage_seconds;
         std::vector<double> rates;
         for (int r = 0; r < o.repeats; ++r) {
             MPI_Barrier(comm);
@@ -160,6 +161,15 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
         j["largest_share_waiting"] = most_waiting * steps_per_s;
         j["bytes_per_particle"] = particles > 0 ? memory / double(particles) : 0.0;
         j["rebalances"] = after.rebalances;
+        // Rank 0's stages (the exchange is in the grid's, the re-sort's).
+        const StageSeconds& t = world->stats().stage_seconds;
+        auto ms = [&](double StageSeconds::*stage) {
+            return 1e3 * (t.*stage - stages_before.*stage) / steps;
+        };
+        j["ms_per_stage"] = {
+            {"grid", ms(&StageSeconds::grid)},         {"density", ms(&StageSeconds::density)},
+            {"pressure", ms(&StageSeconds::pressure)}, {"forces", ms(&StageSeconds::forces)},
+            {"coupling", ms(&StageSeconds::coupling)}, {"integrate", ms(&StageSeconds::integrate)}};
         if (o.json) {
             std::printf("%s\n", j.dump().c_str());
             return kExitOk;
@@ -180,6 +190,11 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
             "  memory: %.0f bytes per particle, halos and every process's walls and grid "
             "included\n",
             double(j["bytes_per_particle"]));
+        std::printf(
+            "  rank 0's ms per step: grid and exchange %.2f, density %.2f, forces %.2f, "
+            "coupling %.2f, integrate %.2f\n",
+            ms(&StageSeconds::grid), ms(&StageSeconds::density), ms(&StageSeconds::forces),
+            ms(&StageSeconds::coupling), ms(&StageSeconds::integrate));
         return kExitOk;
     } catch (const SimulationError& e) {
         if (rank == 0) std::fprintf(stderr, "buoy: error: %s\n", e.what());
