@@ -139,4 +139,24 @@ bool CellPartition::within_reach(const GridGeometry& grid, int part, uint32_t ce
            c.y <= b.hi.y + reach.y && c.z >= b.lo.z - reach.z && c.z <= b.hi.z + reach.z;
 }
 
+void CellPartition::destinations(const GridGeometry& grid, uint32_t cell, glm::dvec3 reach,
+                                 std::vector<int>& parts) const {
+    const glm::dvec3 c = cell_point(grid, cell);
+    parts.clear();
+    parts.push_back(0);
+    for (size_t p = 0; p < boxes_.size(); ++p) {
+        const PartBox& b = boxes_[p];
+        if (c.x >= b.lo.x && c.x < b.hi.x && c.y >= b.lo.y && c.y < b.hi.y && c.z >= b.lo.z &&
+            c.z < b.hi.z)
+            parts[0] = int(p);
+    }
+    for (size_t p = 0; p < boxes_.size(); ++p) {
+        const PartBox& b = boxes_[p];
+        if (int(p) != parts[0] && c.x >= b.lo.x - reach.x && c.x <= b.hi.x + reach.x &&
+            c.y >= b.lo.y - reach.y && c.y <= b.hi.y + reach.y && c.z >= b.lo.z - reach.z &&
+            c.z <= b.hi.z + reach.z)
+            parts.push_back(int(p));
+    }
+}
+
 }  // namespace buoy

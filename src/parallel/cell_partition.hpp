@@ -39,6 +39,9 @@ class CellPartition {
     int owner(const GridGeometry& grid, uint32_t cell) const;
     // Whether a cell's point lies within `reach` (per axis) of part's box.
     bool within_reach(const GridGeometry& grid, int part, uint32_t cell, glm::dvec3 reach) const;
+    // The cell's owner first, then every other part within `reach` of it, into `parts`.
+    void destinations(const GridGeometry& grid, uint32_t cell, glm::dvec3 reach,
+                      std::vector<int>& parts) const;
     const std::vector<PartBox>& boxes() const { return boxes_; }
 
     // How far a cell's point lies from its centre, at most, along each axis: this fraction of

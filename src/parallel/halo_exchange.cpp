@@ -139,7 +139,8 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     const size_t n = fluid.size();
     // Where a cell's particles go, worked out once for each run of particles in one cell (the
     // particles are sorted by cell, and move less than a cell a step): its owner, then the
-    // parts that take it as a ghost.
+    // parts that take it as a ghost. What stays here is only marked (keep_: 1 owned, 2 ghost).
+    keep_.assign(n, 0);
     uint32_t cached_key = kNoCell;
     std::vector<int>& destinations = destinations_;
     for (size_t i = 0; i < n; ++i) {
@@ -149,92 +150,110 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         if (!grid.key_of(x, y, z, key)) key = kNoCell;
         if (key != cached_key || i == 0) {
             cached_key = key;
-            destinations.clear();
-            const int owner = key == kNoCell ? rank_ : partition_.owner(grid, key);
-            destinations.push_back(owner);
-            if (key != kNoCell)
-                for (int q = 0; q < size_; ++q)
-                    if (q != owner && partition_.within_reach(grid, q, key, reach))
-                        destinations.push_back(q);
+            if (key == kNoCell)
+                destinations.assign(1, rank_);
+            else
+                partition_.destinations(grid, key, reach, destinations);
         }
-        const Record r{x,           y,           z,           fluid.vx[i],
-                       fluid.vy[i], fluid.vz[i], fluid.id[i], first ? 0u : last_cells[i],
-                       0u};
         for (size_t d = 0; d < destinations.size(); ++d) {
             const int q = destinations[d];
+            if (q == rank_) {
+                keep_[i] = d == 0 ? 1 : 2;
+                continue;
+            }
             // At the start every process holds the whole world: it keeps its own share.
-            if (first && q != rank_) continue;
-            outgoing_[size_t(q)].push_back(r);
-            outgoing_[size_t(q)].back().ghost = d > 0 ? 1u : 0u;
-            if (d == 0 && q != rank_) ++stats_.migrated;
+            if (first) continue;
+            outgoing_[size_t(q)].push_back({x, y, z, fluid.vx[i], fluid.vy[i], fluid.vz[i],
+                                            fluid.id[i], last_cells[i], d > 0 ? 1u : 0u});
+            if (d == 0) ++stats_.migrated;
         }
     }
 
-    if (first) {
-        received_.swap(outgoing_[size_t(rank_)]);  // in the order the particles were made
-    } else {
+    size_t total = 0;  // records received
+    if (!first) {
         send_.clear();
         for (int q = 0; q < size_; ++q) {
             send_offsets_[size_t(q)] = int(send_.size() * sizeof(Record));
             send_bytes_[size_t(q)] = int(outgoing_[size_t(q)].size() * sizeof(Record));
             send_.insert(send_.end(), outgoing_[size_t(q)].begin(), outgoing_[size_t(q)].end());
-            if (q != rank_) stats_.bytes_sent += double(send_bytes_[size_t(q)]);
+            stats_.bytes_sent += double(send_bytes_[size_t(q)]);
         }
         timed_wait(stats_.seconds_waiting, [&] {
             check(MPI_Alltoall(send_bytes_.data(), 1, MPI_INT, receive_bytes_.data(), 1, MPI_INT,
                                comm_),
                   "MPI_Alltoall");
         });
-        size_t total = 0;
         for (int q = 0; q < size_; ++q) {
             receive_offsets_[size_t(q)] = int(total);
             total += size_t(receive_bytes_[size_t(q)]);
         }
-        std::vector<Record>& incoming = incoming_;
-        incoming.resize(total / sizeof(Record));
+        incoming_.resize(total / sizeof(Record));
         timed_wait(stats_.seconds_waiting, [&] {
             check(MPI_Alltoallv(send_.data(), send_bytes_.data(), send_offsets_.data(), MPI_BYTE,
-                                incoming.data(), receive_bytes_.data(), receive_offsets_.data(),
+                                incoming_.data(), receive_bytes_.data(), receive_offsets_.data(),
                                 MPI_BYTE, comm_),
                   "MPI_Alltoallv");
         });
-        // Each sender's records come in the order of the cells they were last sorted into, and
-        // a cell's particles all come from the one process that owned it: merging the senders
-        // by that cell gives the order a single process's arrays have before its re-sort.
-        received_.clear();
-        std::vector<size_t>& head = heads_;
-        std::vector<size_t>& end = ends_;
-        head.resize(static_cast<size_t>(size_));
-        end.resize(static_cast<size_t>(size_));
-        for (int q = 0; q < size_; ++q) {
-            head[size_t(q)] = size_t(receive_offsets_[size_t(q)]) / sizeof(Record);
-            end[size_t(q)] = head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / sizeof(Record);
-        }
-        for (;;) {
-            int pick = -1;
-            for (int q = 0; q < size_; ++q)
-                if (head[size_t(q)] < end[size_t(q)] &&
-                    (pick < 0 ||
-                     incoming[head[size_t(q)]].last_cell < incoming[head[size_t(pick)]].last_cell))
-                    pick = q;
-            if (pick < 0) break;
-            received_.push_back(incoming[head[size_t(pick)]++]);
-        }
+        total /= sizeof(Record);
     }
 
-    const size_t m = received_.size();
-    for (auto* a : {&fluid.x, &fluid.y, &fluid.z, &fluid.vx, &fluid.vy, &fluid.vz}) a->resize(m);
-    fluid.resize(m);
+    // The particles kept here and those received, merged. Each sender's records come in the
+    // order of the cells they were last sorted into, as do this process's own, and a cell's
+    // particles all come from the one process that owned it: merging by that cell gives the
+    // order a single process's arrays have before its re-sort. (At the start: the order the
+    // particles were made in.)
+    std::vector<size_t>& head = heads_;
+    std::vector<size_t>& end = ends_;
+    head.resize(static_cast<size_t>(size_));
+    end.resize(static_cast<size_t>(size_));
+    for (int q = 0; q < size_; ++q) {
+        head[size_t(q)] = first ? 0 : size_t(receive_offsets_[size_t(q)]) / sizeof(Record);
+        end[size_t(q)] =
+            first ? 0 : head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / sizeof(Record);
+    }
+    FluidState& out = staged_;
+    const size_t kept = n - size_t(std::count(keep_.begin(), keep_.end(), uint8_t(0)));
+    const size_t m = kept + total;
+    for (auto* a : {&out.x, &out.y, &out.z, &out.vx, &out.vy, &out.vz}) a->resize(m);
+    out.id.resize(m);
     ghost.resize(m);
     long ghosts = 0;
-    for (size_t i = 0; i < m; ++i) {
-        const Record& r = received_[i];
-        fluid.x[i] = r.x, fluid.y[i] = r.y, fluid.z[i] = r.z;
-        fluid.vx[i] = r.vx, fluid.vy[i] = r.vy, fluid.vz[i] = r.vz;
-        fluid.id[i] = r.id;
-        ghost[i] = uint8_t(r.ghost);
-        ghosts += long(r.ghost);
+    size_t local = 0;
+    size_t o = 0;
+    while (o < m) {
+        int pick = -1;
+        for (int q = 0; q < size_; ++q)
+            if (head[size_t(q)] < end[size_t(q)] &&
+                (pick < 0 ||
+                 incoming_[head[size_t(q)]].last_cell < incoming_[head[size_t(pick)]].last_cell))
+                pick = q;
+        // This process's own particles up to the next received one's cell, in one run.
+        const uint32_t next = pick < 0 ? kNoCell : incoming_[head[size_t(pick)]].last_cell;
+        while (local < n && (first || pick < 0 || last_cells[local] < next)) {
+            if (keep_[local] != 0) {
+                out.x[o] = fluid.x[local], out.y[o] = fluid.y[local], out.z[o] = fluid.z[local];
+                out.vx[o] = fluid.vx[local], out.vy[o] = fluid.vy[local],
+                out.vz[o] = fluid.vz[local];
+                out.id[o] = fluid.id[local];
+                ghost[o] = keep_[local] == 2 ? 1 : 0;
+                ghosts += ghost[o];
+                ++o;
+            }
+            ++local;
+        }
+        if (pick < 0) break;
+        const Record& r = incoming_[head[size_t(pick)]++];
+        out.x[o] = r.x, out.y[o] = r.y, out.z[o] = r.z;
+        out.vx[o] = r.vx, out.vy[o] = r.vy, out.vz[o] = r.vz;
+        out.id[o] = r.id;
+        ghost[o] = uint8_t(r.ghost);
+        ghosts += ghost[o];
+        ++o;
     }
+    std::swap(fluid.x, out.x), std::swap(fluid.y, out.y), std::swap(fluid.z, out.z);
+    std::swap(fluid.vx, out.vx), std::swap(fluid.vy, out.vy), std::swap(fluid.vz, out.vz);
+    std::swap(fluid.id, out.id);
+    fluid.resize(m);  // the derived arrays
     stats_.ghosts = ghosts;
     stats_.ghosts_total += ghosts;
 }

@@ -66,7 +66,9 @@ class HaloExchange final : public FluidExchange {
     long since_check_ = 0;
     // Kept between steps: no allocation once warm.
     std::vector<std::vector<Record>> outgoing_;
-    std::vector<Record> send_, received_, incoming_;
+    std::vector<Record> send_, incoming_;
+    std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
+    FluidState staged_;          // the merged arrays, swapped into the fluid's
     std::vector<double> sum_terms_;
     std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_
