@@ -13,8 +13,10 @@ a floating ball).
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
-- Bad input: every process exits 2, one message. A killed process: mpirun exits non-zero
-  within 10 s.
+- Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
+  mpirun: the processes stop after the same step, the summary says "interrupted", the
+  frames read back, and --resume on 3 processes finishes the run. A killed process: mpirun
+  exits non-zero within 10 s.
 
 Usage: mpi_split.py BUOY
 """
@@ -176,6 +178,53 @@ def main():
         messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
         check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
               f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
+
+        # A blow-up (a fixed step 50 times the stable one): found by every process at once.
+        unstable = dict(scene)
+        unstable["solver"] = dict(scene["solver"], method="wcsph",
+                                  time_step={"mode": "fixed", "fixed": 0.01, "max": 0.01})
+        unstable.pop("bodies", None)
+        path = f"{tmp}/unstable.json"
+        json.dump(unstable, open(path, "w"))
+        p = subprocess.run(command(buoy, 2, [path, "--out", f"{tmp}/unstable"]),
+                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
+        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
+        summary = json.load(open(f"{tmp}/unstable/summary.json"))
+        check(p.returncode == 3 and len(messages) == 1 and "blew up" in messages[0] and
+              summary["status"] == "blew_up",
+              f"a blow-up on 2 processes: exit {p.returncode}, messages {messages}")
+
+        # Ctrl-C to mpirun: it passes SIGTERM on, and every process stops after the same step.
+        job = subprocess.Popen(command(buoy, 2, [SCENE, "--out", f"{tmp}/stopped",
+                                                 "--duration", "60"]),
+                               env=environment(), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 60
+        while time.time() < deadline and job.poll() is None and \
+                len(frames(f"{tmp}/stopped")) < 5:
+            time.sleep(0.2)
+        job.send_signal(signal.SIGINT)
+        try:
+            _, err = job.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            job.kill()
+            err = ""
+        summary = json.load(open(f"{tmp}/stopped/summary.json"))
+        written = frames(f"{tmp}/stopped")
+        last_frame = frame(written[-1])
+        check(job.returncode not in (None, 0) and summary["status"] == "interrupted" and
+              len(last_frame["id"]) == particles,
+              f"Ctrl-C to mpirun: exit {job.returncode}, status {summary['status']}, "
+              f"{len(written)} frames, the last of {len(last_frame['id'])} particles")
+        stop_time = summary["simulated_seconds"]
+        p = subprocess.run(command(buoy, 3, [SCENE, "--out", f"{tmp}/stopped", "--resume",
+                                             "--duration", f"{stop_time + 0.1:.3f}"]),
+                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
+        summary = json.load(open(f"{tmp}/stopped/summary.json"))
+        check(p.returncode == 0 and summary["status"] == "completed" and
+              summary["particles"] == particles,
+              f"--resume on 3 processes after it: exit {p.returncode}, {summary['status']} at "
+              f"t = {summary['simulated_seconds']:.3f} s")
 
         # A process killed mid-run: mpirun ends the others and exits non-zero.
         long_run = command(buoy, 2, [SCENE, "--out", f"{tmp}/killed", "--duration", "60"])

@@ -188,8 +188,8 @@ int bench_command(const BenchOptions& o) {
         // WCSPH's record of the pair walk, from the density pass to the force pass.
         const double log_bytes = double(world->visit_log().bytes_held()) / double(fluid);
         const double bytes_per_particle =
-            double(bytes_per_fluid_particle(def.solver)) + dfsph_bytes +
-            log_bytes + (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
+            double(bytes_per_fluid_particle(def.solver)) + dfsph_bytes + log_bytes +
+            (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
 
         nlohmann::ordered_json j;
         j["scene"] = o.scene;

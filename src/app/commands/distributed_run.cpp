@@ -10,6 +10,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/interrupts.hpp"
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
@@ -335,6 +336,15 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     if (!made) return bad_input(rank, "--out " + out + ": cannot create the output folder");
 
     const long steps_before = world->stats().steps;
+    install_interrupt_handler();
+    // The signals any process has had (mpirun passes a Ctrl-C on to every process as
+    // SIGTERM), agreed each step, so that all stop after the same step.
+    int stop = 0;
+    auto agree_on_stop = [&] {
+        const int mine = interrupts();
+        MPI_Allreduce(&mine, &stop, 1, MPI_INT, MPI_MAX, comm);
+        return stop;
+    };
     const auto wall_start = std::chrono::steady_clock::now();
     auto wall = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -439,9 +449,10 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 const double frame_end = std::min(def.duration, double(frames) * frame_dt);
                 advance_to(*world, frame_end, [&] {
                     progress.update(world->time(), world->stats().steps, size_t(particles));
-                    return true;
+                    return agree_on_stop() < 2;  // a second Ctrl-C, or SIGTERM: stop now
                 });
                 write_frame();
+                if (agree_on_stop() >= 1) break;  // a first Ctrl-C: this frame was the last
             }
         } catch (const SimulationError& e) {
             // Thrown on every process alike: the blow-up check reads the motion over all.
@@ -450,6 +461,11 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             code = kExitBlewUp;
         }
         progress.finish(world->time(), world->stats().steps, size_t(particles));
+        if (code == kExitOk && stop > 0) {
+            status = "interrupted";
+            message = "stopped by a signal at t = " + std::to_string(world->time()) + " s";
+            code = kExitInterrupted;
+        }
         write_summary(out + "/summary.json", *world, *exchange, comm, rank, size, status, message,
                       wall_before + wall(), frames, threads);
     } catch (const std::runtime_error& e) {
@@ -460,6 +476,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     }
     if (rank == 0) {
         if (code == kExitBlewUp) std::fprintf(stderr, "buoy: error: %s\n", message.c_str());
+        if (code == kExitInterrupted)
+            std::fprintf(stderr, "buoy: interrupted: %s\n", message.c_str());
         if (!options.quiet || code != kExitOk)
             std::printf(
                 "buoy: %s: %ld steps, %.3f s simulated in %.1f s on %d processes (%d "

@@ -1,9 +1,7 @@
 #include "app/commands/run_command.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -11,6 +9,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/interrupts.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
 #include "boundary/tank_motion.hpp"
@@ -36,24 +35,6 @@
 
 namespace buoy {
 namespace {
-
-std::atomic<int> g_interrupts{0};
-
-// SIGINT (Ctrl-C) counts once: the run finishes its frame, and a second one stops it at
-// once. SIGTERM (kill, timeout, a batch system's end of time) counts as both: a frame can
-// take minutes, and whoever sends it will not wait that long before SIGKILL.
-extern "C" void on_interrupt(int signal) {
-    g_interrupts.fetch_add(signal == SIGTERM ? 2 : 1);
-}
-
-void install_interrupt_handler() {
-    struct sigaction sa {};
-    sa.sa_handler = on_interrupt;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-}
 
 std::string default_out_dir(const std::string& scene) {
     return "out/" + std::filesystem::path(scene).stem().string();
@@ -270,7 +251,6 @@ int run_command(const RunOptions& options) {
     }
 
     const long steps_before = world->stats().steps;
-    g_interrupts = 0;
     install_interrupt_handler();
     const auto wall_start = std::chrono::steady_clock::now();
     auto wall = [&] {
@@ -386,12 +366,12 @@ int run_command(const RunOptions& options) {
                 const double frame_end = std::min(def.duration, double(frames) * frame_dt);
                 advance_to(*world, frame_end, [&] {
                     progress.update(world->time(), world->stats().steps, world->fluid().size());
-                    return g_interrupts.load() < 2;  // a second Ctrl-C: stop now
+                    return interrupts() < 2;  // a second Ctrl-C: stop now
                 });
                 // The frame's end, or, stopped within it, the time it stopped: the files then
                 // end where the run did (the summary's state is the last frame's).
                 write_frame();
-                if (g_interrupts.load() >= 1) break;  // a first Ctrl-C: this frame was the last
+                if (interrupts() >= 1) break;  // a first Ctrl-C: this frame was the last
             }
         } catch (const SimulationError& e) {
             status = "blew_up";
@@ -405,7 +385,7 @@ int run_command(const RunOptions& options) {
         world->set_step_start_observer(nullptr);
         progress.finish(world->time(), world->stats().steps, world->fluid().size());
         if (recorder) recorder->finish();
-        if (code == kExitOk && g_interrupts.load() > 0) {
+        if (code == kExitOk && interrupts() > 0) {
             status = "interrupted";
             message = "stopped by a signal at t = " + std::to_string(world->time()) + " s";
             code = kExitInterrupted;
