@@ -143,6 +143,13 @@ if(BUOY_BUILD_APP)
                                         $<TARGET_FILE:buoy_cli>)
     set_tests_properties(cli.mpi_split PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+    # The hydrostatic tank and the Archimedes ball on 2 processes (about 20 s).
+    add_test(NAME validation.mpi_physics
+             COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_physics.py
+                     $<TARGET_FILE:buoy_cli>)
+    set_tests_properties(validation.mpi_physics PROPERTIES LABELS "validation;mpi"
+                         ENVIRONMENT ${BUOY_TEST_ENV} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TIMEOUT 900)
   endif()
   # SIGKILL at ten moments, then --resume: Release only (its moments are wall-clock times,
   # and it needs a run of some seconds).
