@@ -82,7 +82,7 @@ struct TimedRun {
 
 }  // namespace
 
-int bench_command(const BenchOptions& o) {
+WorldDef load_bench_scene(const BenchOptions& o) {
     WorldDef def;
     try {
         if (const auto json = builtin_scene_json(o.scene))
@@ -97,9 +97,19 @@ int bench_command(const BenchOptions& o) {
     } catch (const SceneError& e) {
         // A name that is no file may have meant a built-in scene: say which there are.
         const bool missing = std::string_view(e.what()).ends_with(": cannot open scene file");
-        const std::string hint =
-            missing ? " (nor a built-in scene: " + builtin_scene_names() + ")" : "";
-        std::fprintf(stderr, "buoy: %s%s\n", e.what(), hint.c_str());
+        if (!missing) throw;
+        throw SceneError(std::string(e.what()) +
+                         " (nor a built-in scene: " + builtin_scene_names() + ")");
+    }
+    return def;
+}
+
+int bench_command(const BenchOptions& o) {
+    WorldDef def;
+    try {
+        def = load_bench_scene(o);
+    } catch (const SceneError& e) {
+        std::fprintf(stderr, "buoy: %s\n", e.what());
         return kExitBadInput;
     }
     const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();

@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 
+#include "buoy/scene.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -24,6 +25,10 @@ struct BenchOptions {
     // --render WxH: also time the renderer offscreen on the last state (0: not).
     int render_width = 0, render_height = 0;
 };
+
+// The bench's scene: a built-in one by name or a file, at --particles, with --method, without
+// the loads' sums. Throws SceneError (naming the built-in scenes where no file is there).
+WorldDef load_bench_scene(const BenchOptions& options);
 
 // Runs the scene for warm-up steps, then `repeats` timed runs of `steps` steps; prints the
 // median steps/s, ms per stage, neighbours, density error and the machine. Exit 2 on bad input.

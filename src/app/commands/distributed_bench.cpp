@@ -10,14 +10,12 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/mpi_start.hpp"
 #include "app/commands/run_command.hpp"
-#include "scene/builtin_scenes.hpp"
-#include "scene/scene_loader.hpp"
 #include "sim/simulation.hpp"
 
 #ifdef BUOY_WITH_MPI
 #include "parallel/halo_exchange.hpp"
-#include "parallel/mpi_processes.hpp"
 #endif
 
 namespace buoy {
@@ -25,12 +23,7 @@ namespace buoy {
 #ifndef BUOY_WITH_MPI
 
 int distributed_bench_command(const BenchOptions&, const MpiLaunch& launch, int*, char***) {
-    if (launch.rank == 0)
-        std::fprintf(stderr,
-                     "buoy: launched on %d processes, but this buoy was built without MPI "
-                     "(BUOY_WITH_MPI=OFF): run it without mpirun, or rebuild with MPI\n",
-                     launch.processes);
-    return kExitBadInput;
+    return report_built_without_mpi(launch);
 }
 
 #else
@@ -55,12 +48,7 @@ std::vector<T> gathered(MPI_Comm comm, T value, MPI_Datatype type, int size) {
 int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, int* argc,
                               char*** argv) {
     std::optional<MpiProcesses> processes;
-    try {
-        processes.emplace(argc, argv);
-    } catch (const std::runtime_error& e) {
-        if (launch.rank == 0) std::fprintf(stderr, "buoy: %s\n", e.what());
-        return kExitFailure;
-    }
+    if (!start_mpi_or_report(launch, argc, argv, processes)) return kExitFailure;
     const MPI_Comm comm = processes->comm();
     const int rank = processes->rank(), size = processes->size();
     auto bad_input = [&](const std::string& message) {
@@ -71,13 +59,7 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
         return bad_input("--baseline, --scaling and --render do not yet run split over processes");
     WorldDef def;
     try {
-        if (const auto json = builtin_scene_json(o.scene))
-            def = parse_scene(*json, o.scene);
-        else
-            def = load_scene(o.scene);
-        if (o.particles > 0) rescale_to_particles(def, o.particles);
-        switch_solver_method(def, o.method);
-        def.output.loads = false;  // as the single-process bench (bench_command.cpp)
+        def = load_bench_scene(o);
     } catch (const SceneError& e) {
         return bad_input(e.what());
     }

@@ -10,7 +10,9 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/frame_records.hpp"
 #include "app/commands/interrupts.hpp"
+#include "app/commands/mpi_start.hpp"
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
@@ -27,7 +29,6 @@
 
 #ifdef BUOY_WITH_MPI
 #include "parallel/halo_exchange.hpp"
-#include "parallel/mpi_processes.hpp"
 #endif
 
 namespace buoy {
@@ -35,12 +36,7 @@ namespace buoy {
 #ifndef BUOY_WITH_MPI
 
 int distributed_run_command(const RunOptions&, const MpiLaunch& launch, int*, char***) {
-    if (launch.rank == 0)
-        std::fprintf(stderr,
-                     "buoy: launched on %d processes, but this buoy was built without MPI "
-                     "(BUOY_WITH_MPI=OFF): run it without mpirun, or rebuild with MPI\n",
-                     launch.processes);
-    return kExitBadInput;
+    return report_built_without_mpi(launch);
 }
 
 #else
@@ -261,12 +257,7 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
 int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, int* argc,
                             char*** argv) {
     std::optional<MpiProcesses> processes;
-    try {
-        processes.emplace(argc, argv);
-    } catch (const std::runtime_error& e) {
-        if (launch.rank == 0) std::fprintf(stderr, "buoy: %s\n", e.what());
-        return kExitFailure;
-    }
+    if (!start_mpi_or_report(launch, argc, argv, processes)) return kExitFailure;
     const MPI_Comm comm = processes->comm();
     const int rank = processes->rank(), size = processes->size();
     if (options.render)
@@ -389,8 +380,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                   std::vector<std::string>{"time", "fx", "fy", "fz"});
             }
         }
-        glm::dvec3 impulse_before = world->stats().container_impulse;
-        double time_before = world->time();
+        LoadRows load_rows(world->time(), world->stats().container_impulse);
         Progress progress(rank == 0 ? Progress::detect(options.quiet) : Progress::Style::Quiet,
                           def.duration);
         long particles = 0;  // over all processes, as of the last frame (for the progress line)
@@ -419,23 +409,14 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 add_body_rows(*body_rows, world->time(), bodies);
                 body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
             }
-            if (loads && world->time() > time_before) {
-                const glm::dvec3 impulse = world->stats().container_impulse;
-                const glm::dvec3 force = (impulse - impulse_before) / (world->time() - time_before);
-                loads->row(world->time(), {force.x, force.y, force.z});
-                impulse_before = impulse, time_before = world->time();
-            }
+            if (loads) load_rows.add(*loads, world->time(), world->stats().container_impulse);
             ++frames;
             // After the frame's files: the checkpoint never runs ahead of them.
             frame_times.push_back(world->time());
             if (!def.output.checkpoint) return;
-            Checkpoint c;
-            c.scene_fingerprint = fingerprint;
-            c.frame_times = frame_times;
-            c.probes_bytes = probes->bytes();
-            c.bodies_bytes = body_rows ? body_rows->bytes() : 0;
-            c.loads_bytes = loads ? loads->bytes() : 0;
-            c.wall_seconds = wall_before + wall();
+            Checkpoint c = frame_checkpoint(fingerprint, frame_times, *probes,
+                                            body_rows ? &*body_rows : nullptr,
+                                            loads ? &*loads : nullptr, wall_before + wall());
             c.world = world->save_state(all, stats);
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };

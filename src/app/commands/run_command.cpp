@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include "app/commands/frame_records.hpp"
 #include "app/commands/interrupts.hpp"
 #include "bodies/equilibrium.hpp"
 #include "boundary/container_surface.hpp"
@@ -291,8 +292,7 @@ int run_command(const RunOptions& options) {
                 loads.emplace(out + "/loads.csv",
                               std::vector<std::string>{"time", "fx", "fy", "fz"});
         }
-        glm::dvec3 impulse_before = world->stats().container_impulse;
-        double time_before = world->time();
+        LoadRows load_rows(world->time(), world->stats().container_impulse);
         std::vector<double> frame_times;
         if (resumed) {
             frame_times = resumed->frame_times;
@@ -333,24 +333,15 @@ int run_command(const RunOptions& options) {
                 disk_checked = true;
                 warn_if_the_disk_is_short(out, def, *world, fluid_bytes, body_bytes);
             }
-            if (loads && world->time() > time_before) {
-                const glm::dvec3 impulse = world->stats().container_impulse;
-                const glm::dvec3 force = (impulse - impulse_before) / (world->time() - time_before);
-                loads->row(world->time(), {force.x, force.y, force.z});
-                impulse_before = impulse, time_before = world->time();
-            }
+            if (loads) load_rows.add(*loads, world->time(), world->stats().container_impulse);
             if (recorder) recorder->record(*world);
             ++frames;
             // After the frame's files: the checkpoint never runs ahead of them.
             frame_times.push_back(world->time());
             if (!def.output.checkpoint) return;
-            Checkpoint c;
-            c.scene_fingerprint = fingerprint;
-            c.frame_times = frame_times;
-            c.probes_bytes = probes->bytes();
-            c.bodies_bytes = body_rows ? body_rows->bytes() : 0;
-            c.loads_bytes = loads ? loads->bytes() : 0;
-            c.wall_seconds = wall_before + wall();
+            Checkpoint c = frame_checkpoint(fingerprint, frame_times, *probes,
+                                            body_rows ? &*body_rows : nullptr,
+                                            loads ? &*loads : nullptr, wall_before + wall());
             if (probe_means) c.probe_means = probe_means->save();
             c.world = world->save_state();
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
