@@ -245,6 +245,13 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
                       "\"emitters\": [{\"position\": [0.5, 0.5, 0.2], \"speed\": -1}], \"fluid\""),
          "emitters[0].speed: must be > 0 (got -1)"},
         {"[1, 2]", "bad.json: (top level): must be an object"},
+        {minimal_with("\"container\"", "\"parallel\": {\"partition\": \"hsfc\"}, \"container\""),
+         "bad.json: parallel.partition: must be \"rcb\""},
+        {minimal_with("\"container\"",
+                      "\"parallel\": {\"rebalance_imbalance\": 0.9}, \"container\""),
+         "bad.json: parallel.rebalance_imbalance: must be between 1 and 100 (got 0.9)"},
+        {minimal_with("\"container\"", "\"parallel\": {\"rebalance_interval\": 0}, \"container\""),
+         "bad.json: parallel.rebalance_interval: must be a whole number of steps"},
         // A frame per picosecond: frames with no step between them, without end.
         {minimal_with("\"container\"", "\"output\": {\"fps\": 1e12}, \"container\""),
          "bad.json: output.fps: must be at most 10000 frames per simulated second (got "

@@ -268,6 +268,17 @@ struct OutputDef {
     bool loads = true;       // loads.csv: the fluid's force on the container per frame
 };
 
+// How a run split over processes (mpirun, docs/parallel.md) shares the grid out; a single
+// run reads none of it.
+struct ParallelDef {
+    // "rcb": Zoltan's recursive coordinate bisection (the only partition for now).
+    std::string partition = "rcb";
+    // A new partition when the most particles on one process exceed the mean by this factor,
+    double rebalance_imbalance = 1.1;
+    // checked every this many steps.
+    long rebalance_interval = 20;
+};
+
 // A whole scene. Its parts' defaults are the scene format's.
 struct WorldDef {
     std::string source;  // file the scene came from (for messages)
@@ -281,6 +292,7 @@ struct WorldDef {
     std::vector<BodyDef> bodies;
     CouplingDef coupling;
     OutputDef output;
+    ParallelDef parallel;
 };
 
 // The JSON text of a scene compiled into the library, or nothing when `name` is not one:

@@ -500,7 +500,8 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     }
     const JsonReader top(root, file);
     top.expect_object({"name", "description", "duration", "solver", "container", "fluid",
-                       "emitters", "obstacles", "probes", "bodies", "coupling", "output"});
+                       "emitters", "obstacles", "probes", "bodies", "coupling", "output",
+                       "parallel"});
     WorldDef w;
     w.source = file;
     w.duration = top.number("duration", w.duration);
@@ -706,6 +707,22 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             o.fail("particles", "must be \"vtk\" or \"none\"");
         w.output.checkpoint = o.boolean("checkpoint", w.output.checkpoint);
         w.output.loads = o.boolean("loads", w.output.loads);
+    }
+    if (top.has("parallel")) {
+        const JsonReader p = top.child("parallel");
+        p.expect_object({"partition", "rebalance_imbalance", "rebalance_interval"});
+        w.parallel.partition = p.string("partition", w.parallel.partition);
+        if (w.parallel.partition != "rcb")
+            p.fail("partition",
+                   "must be \"rcb\" (Zoltan's recursive coordinate bisection, the only one yet)");
+        w.parallel.rebalance_imbalance =
+            p.number("rebalance_imbalance", w.parallel.rebalance_imbalance);
+        if (!(w.parallel.rebalance_imbalance >= 1.0 && w.parallel.rebalance_imbalance <= 100.0))
+            p.fail("rebalance_imbalance", "must be between 1 and 100");
+        w.parallel.rebalance_interval =
+            p.integer("rebalance_interval", w.parallel.rebalance_interval);
+        if (w.parallel.rebalance_interval < 1 || w.parallel.rebalance_interval > 1000000000)
+            p.fail("rebalance_interval", "must be a whole number of steps from 1 to 1e9");
     }
     // The density last: its default and its checks depend on the coupling and the bodies.
     const bool impulse_bodies = w.coupling.method == CouplingMethod::Impulse && !w.bodies.empty();

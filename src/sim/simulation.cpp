@@ -287,6 +287,8 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
     exchange_ = exchange;
+    mark_stale();
+    if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);
     // The bodies' share of the fluid's force from the process that owns each body particle's
     // cell, where all of its fluid neighbours are (sim/fluid_exchange.hpp).
     bodies_->set_particle_force_reduction([this](const BoundaryParticles& q, std::vector<float>& fx,
@@ -295,7 +297,6 @@ void Simulation::set_exchange(FluidExchange* exchange) {
             if (!exchange_->owns(grid_, q.x[i], q.y[i], q.z[i])) fx[i] = fy[i] = fz[i] = 0.0f;
         for (auto* f : {&fx, &fy, &fz}) exchange_->sum_over_parts(*f);
     });
-    mark_stale();
 }
 
 size_t Simulation::owned_particles() const {

@@ -157,9 +157,11 @@ class Simulation {
     // Runs this world as one part of a world split over processes (sim/fluid_exchange.hpp):
     // from the next re-sort on, fluid() holds the particles this part owns and, between a
     // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
-    // before the first step or refresh, on every part alike. WCSPH with summation density only,
-    // for now: throws SceneError naming the scene key of anything else that cannot run split
-    // yet (DFSPH, continuity density, bodies, nozzles, surface tension).
+    // before the first step or refresh, on every part alike. WCSPH with summation density, and
+    // bodies under pressure coupling, for now: throws SceneError naming the scene key of
+    // anything else that cannot run split yet (DFSPH, continuity density, impulse coupling,
+    // nozzles, surface tension). Of the live changes, pour() does not split yet (its new
+    // particles would come on every part).
     void set_exchange(FluidExchange* exchange);
     // Whether fluid() particle i is a ghost (always false without an exchange).
     bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }

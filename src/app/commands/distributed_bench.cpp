@@ -68,7 +68,9 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
     std::optional<HaloExchange> exchange;
     try {
         world.emplace(def, command_execution_options(threads, o.simd));
-        exchange.emplace(*processes, world->params().kernel.h);
+        exchange.emplace(
+            *processes, world->params().kernel.h,
+            ExchangeOptions{def.parallel.rebalance_imbalance, def.parallel.rebalance_interval});
         world->set_exchange(&*exchange);
     } catch (const SceneError& e) {
         return bad_input(e.what());

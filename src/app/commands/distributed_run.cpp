@@ -282,7 +282,9 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     std::optional<HaloExchange> exchange;
     try {
         world.emplace(def, command_execution_options(threads, options.simd));
-        exchange.emplace(*processes, world->params().kernel.h);
+        exchange.emplace(
+            *processes, world->params().kernel.h,
+            ExchangeOptions{def.parallel.rebalance_imbalance, def.parallel.rebalance_interval});
         world->set_exchange(&*exchange);
     } catch (const SceneError& e) {
         return bad_input(rank, e.what());
