@@ -33,7 +33,10 @@ def check(condition, what):
 
 
 def run_split(buoy, scene, out, processes=2):
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    # (Root in CI; and a process waiting for a message gives its core away, as the suite's
+    # other tests run beside it.)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_mpi_yield_when_idle="1")
     path = f"{out}.json"
     with open(path, "w") as f:
         json.dump(scene, f)

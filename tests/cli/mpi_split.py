@@ -49,6 +49,9 @@ def environment(simd=None):
     # CI runs as root; Open MPI refuses that unless told twice.
     env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
     env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    # More processes than cores (and the suite's other tests beside them): a process waiting
+    # for a message gives its core away instead of spinning.
+    env["OMPI_MCA_mpi_yield_when_idle"] = "1"
     env.pop("BUOY_SIMD", None)
     if simd:
         env["BUOY_SIMD"] = simd
