@@ -141,8 +141,10 @@ if(BUOY_BUILD_APP)
   if(BUOY_WITH_MPI AND NOT BUOY_INSTRUMENTED)
     add_test(NAME cli.mpi_split COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_split.py
                                         $<TARGET_FILE:buoy_cli>)
+    # (About 35 s alone; 3 minutes beside the Buchner test, whose core its 2 to 4 processes
+    # share: the timeout leaves room for a VM twice as slow.)
     set_tests_properties(cli.mpi_split PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
-                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 1200)
     # The hydrostatic tank and the Archimedes ball on 2 processes (about 20 s).
     add_test(NAME validation.mpi_physics
              COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_physics.py
