@@ -422,10 +422,12 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             c.world = world->save_state(all, stats);
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
-        if (resumed)
+        if (resumed) {
             frames = resumed->frame_times.size();
-        else
+            particles = sum_over(comm, long(world->owned_particles()));  // (restored, refreshed)
+        } else {
             write_frame();
+        }
         const double frame_dt = 1.0 / def.output.fps;
         try {
             while (world->time() < def.duration - kTimeEpsilon) {
