@@ -164,21 +164,8 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     j["initial_particles"] = world.initial_particles();
     j["particles_lost"] = lost;
     j["boundary_particles"] = world.boundary().size();
-    j["steps"] = s.steps;
-    j["frames"] = frames;
-    j["simulated_seconds"] = world.time();
-    j["wall_seconds"] = wall_seconds;
-    j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
-    j["threads"] = threads;
-    j["simd"] = world.options().simd.name();
-    j["method"] = world.def().solver.method;
-    j["time_step"] = {{"min", std::isfinite(s.dt_min) ? s.dt_min : 0.0},
-                      {"max", s.dt_max},
-                      {"mean", s.steps ? world.time() / double(s.steps) : 0.0}};
-    j["wall_corrections"] = corrections;
-    j["particle_mass"] = world.params().mass;
-    j["speed_of_sound"] = world.params().speed_of_sound;
-    j["support_radius"] = world.params().kernel.h;
+    add_run_figures(j, world, frames, wall_seconds, threads);
+    add_step_figures(j, world, corrections);
     const RigidBodies& bodies = world.bodies();
     if (!bodies.empty()) {
         nlohmann::ordered_json list = nlohmann::json::array();
@@ -290,9 +277,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         return bad_input(rank, e.what());
     }
 
-    const std::string out = options.out_dir.empty()
-                                ? "out/" + std::filesystem::path(options.scene).stem().string()
-                                : options.out_dir;
+    const std::string out =
+        options.out_dir.empty() ? default_out_dir(options.scene) : options.out_dir;
     const std::string checkpoint_path = out + "/checkpoint.bin";
     const uint64_t fingerprint = scene_fingerprint(scene_text);
     std::optional<Checkpoint> resumed;

@@ -35,11 +35,37 @@
 #include "sph/time_step.hpp"
 
 namespace buoy {
-namespace {
+namespace {}  // namespace
 
 std::string default_out_dir(const std::string& scene) {
     return "out/" + std::filesystem::path(scene).stem().string();
 }
+
+void add_run_figures(nlohmann::ordered_json& j, const Simulation& world, size_t frames,
+                     double wall_seconds, int threads) {
+    const RunStatistics& s = world.stats();
+    j["steps"] = s.steps;
+    j["frames"] = frames;
+    j["simulated_seconds"] = world.time();
+    j["wall_seconds"] = wall_seconds;
+    j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
+    j["threads"] = threads;
+    j["simd"] = world.options().simd.name();
+    j["method"] = world.def().solver.method;
+}
+
+void add_step_figures(nlohmann::ordered_json& j, const Simulation& world, long wall_corrections) {
+    const RunStatistics& s = world.stats();
+    j["time_step"] = {{"min", std::isfinite(s.dt_min) ? s.dt_min : 0.0},
+                      {"max", s.dt_max},
+                      {"mean", s.steps ? world.time() / double(s.steps) : 0.0}};
+    j["wall_corrections"] = wall_corrections;
+    j["particle_mass"] = world.params().mass;
+    j["speed_of_sound"] = world.params().speed_of_sound;
+    j["support_radius"] = world.params().kernel.h;
+}
+
+namespace {
 
 void write_summary(const std::string& path, Simulation& world, const std::string& status,
                    const std::string& message, double wall_seconds, size_t frames, int threads,
@@ -56,14 +82,7 @@ void write_summary(const std::string& path, Simulation& world, const std::string
     j["emitted_particles"] = world.emitted_particles();
     j["particles_lost"] = s.particles_lost;
     j["boundary_particles"] = world.boundary().size();
-    j["steps"] = s.steps;
-    j["frames"] = frames;
-    j["simulated_seconds"] = world.time();
-    j["wall_seconds"] = wall_seconds;
-    j["steps_per_second"] = wall_seconds > 0.0 ? double(s.steps) / wall_seconds : 0.0;
-    j["threads"] = threads;
-    j["simd"] = world.options().simd.name();
-    j["method"] = world.def().solver.method;
+    add_run_figures(j, world, frames, wall_seconds, threads);
     if (world.def().solver.is_dfsph() && s.steps > 0)
         j["dfsph"] = {
             {"density_iterations_per_step", double(s.density_iterations) / double(s.steps)},
@@ -74,13 +93,7 @@ void write_summary(const std::string& path, Simulation& world, const std::string
     j["mean_density_error"] = s.sum_mean_density_error / evals;
     j["final_max_density_error"] = s.last_density.max_density_error;
     j["final_mean_density_error"] = s.last_density.mean_density_error;
-    j["time_step"] = {{"min", std::isfinite(s.dt_min) ? s.dt_min : 0.0},
-                      {"max", s.dt_max},
-                      {"mean", s.steps ? world.time() / double(s.steps) : 0.0}};
-    j["wall_corrections"] = s.wall_corrections;
-    j["particle_mass"] = world.params().mass;
-    j["speed_of_sound"] = world.params().speed_of_sound;
-    j["support_radius"] = world.params().kernel.h;
+    add_step_figures(j, world, s.wall_corrections);
     const RigidBodies& bodies = world.bodies();
     if (!bodies.empty()) {
         j["coupling"] = bodies.method() == CouplingMethod::Pressure ? "pressure" : "impulse";

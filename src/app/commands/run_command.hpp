@@ -2,6 +2,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "buoy/scene.hpp"
 #include "render/offscreen_recorder.hpp"
 #include "sim/simulation.hpp"
@@ -32,6 +34,17 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+
+// The output folder of a run without --out: out/<the scene file's stem>.
+std::string default_out_dir(const std::string& scene);
+// summary.json's figures alike for one process and several: steps, frames, simulated and
+// wall seconds, steps per second, threads, SIMD path and method;
+void add_run_figures(nlohmann::ordered_json& summary, const Simulation& world, size_t frames,
+                     double wall_seconds, int threads);
+// and the time steps, the safety net's corrections (summed over the processes of a split run),
+// particle mass, speed of sound and support radius.
+void add_step_figures(nlohmann::ordered_json& summary, const Simulation& world,
+                      long wall_corrections);
 
 // The command's worlds: `threads` threads, the SIMD path `simd`, and nine tenths of the memory
 // available as they start (the rest for the process's other needs and the system).
