@@ -9,18 +9,41 @@ and docs/notes/2026-12-24-artificial-viscosity.md.
 
     python3 bench/buchner_dam_break.py --buoy build/buoy --out /tmp/buchner [--levels 40 60]
 """
-import argparse, csv, json, math, os, subprocess
+import argparse, csv, json, math, os, re, subprocess
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 H, G = 0.6, 9.81
 SUMMED = {"density": "summation"}
 DIFFUSED = {"density": "continuity", "density_diffusion": 0.1}
+
+
+def SWITCH(alpha_max, decay=0.2):  # Morris & Monaghan's switch
+    return {"model": "morris_monaghan1997", "alpha_min": 0.0, "alpha_max": alpha_max,
+            "decay": decay}
+
+
 VARIANTS = {"summed": {**SUMMED, "artificial_viscosity": 0.0},
             "summed_alpha0.01": {**SUMMED, "artificial_viscosity": 0.01},
             "summed_alpha0.02": {**SUMMED, "artificial_viscosity": 0.02},
             "summed_alpha0.05": {**SUMMED, "artificial_viscosity": 0.05},
+            "summed_switch0.05": {**SUMMED, "artificial_viscosity": SWITCH(0.05)},
+            "summed_switch0.1": {**SUMMED, "artificial_viscosity": SWITCH(0.1)},
+            "summed_switch0.2": {**SUMMED, "artificial_viscosity": SWITCH(0.2)},
             "diffused": {**DIFFUSED, "artificial_viscosity": 0.0},
             "diffused_alpha0.02": {**DIFFUSED, "artificial_viscosity": 0.02}}
+
+
+def variant(name):
+    """VARIANTS[name], or for summed_switchA_decayL (and the same with alpha_minM after
+    "summed_switchA"): the switch with alpha_max A, decay L (and alpha_min M)."""
+    if name in VARIANTS:
+        return VARIANTS[name]
+    m = re.fullmatch(r"summed_switch([0-9.]+)(?:_min([0-9.]+))?_decay([0-9.]+)", name)
+    if not m:
+        raise SystemExit(f"unknown variant {name}")
+    keys = SWITCH(float(m[1]), float(m[3]))
+    keys["alpha_min"] = float(m[2] or 0.0)
+    return {**SUMMED, "artificial_viscosity": keys}
 
 
 def experiment():
@@ -66,7 +89,7 @@ def main():
     for level in args.levels:
         for name in args.variants:
             path = os.path.join(args.out, f"{name}_H{level}.json")
-            json.dump(scene_at(level, VARIANTS[name]), open(path, "w"))
+            json.dump(scene_at(level, variant(name)), open(path, "w"))
             run = path[:-5]
             subprocess.run([args.buoy, "run", path, "--out", run, "--quiet"], check=True)
             rows = list(csv.DictReader(open(os.path.join(run, "probes.csv"))))

@@ -51,7 +51,7 @@ add_executable(buoy_unit_tests kernels_test.cpp grid_test.cpp scene_test.cpp con
                reproducibility_test.cpp io_test.cpp world_test.cpp
                bodies_test.cpp simd_test.cpp dfsph_unit_test.cpp fuzz_replay_test.cpp
                tank_motion_test.cpp loads_test.cpp execution_options_test.cpp api_test.cpp
-               resource_limits_test.cpp probes_test.cpp)
+               resource_limits_test.cpp probes_test.cpp viscosity_switch_test.cpp)
 target_link_libraries(buoy_unit_tests PRIVATE Buoy::io GTest::gtest_main)
 target_include_directories(buoy_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(buoy_unit_tests PRIVATE BUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -45,6 +45,10 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
             def.solver.time_step_max = 0.003f;
         }
     }
+    if (coupling == "switch") {  // Morris & Monaghan's artificial viscosity switch
+        def.solver.viscosity_switch = ViscositySwitchDef{0.0f, 0.2f, 0.2f};
+        def.solver.density = DensityMethod::Summation;
+    }
     if (coupling == "diffusion") {  // WCSPH with the diffused continuity density
         def.solver.density = DensityMethod::Continuity;
         def.solver.density_diffusion.delta = 0.1f;
@@ -121,6 +125,20 @@ TEST(Reproducibility, ContinuityDensityAnyThreadCount) {
         expect_identical(one, run(3, steps, scene, "diffusion"));
         // It is another density from the summed one.
         EXPECT_FALSE(bitwise_equal(run(1, steps, scene).density, one.density));
+    }
+}
+
+// Morris & Monaghan's switch: each particle's alpha is advanced from its own density rate,
+// summed like the continuity density's, and travels with it through the re-sort; with a
+// nozzle (small_dam.json: new particles start at alpha_min) and with bodies.
+TEST(Reproducibility, ViscositySwitchAnyThreadCount) {
+    for (const std::string scene : {"small_dam.json", "small_bodies.json"}) {
+        SCOPED_TRACE(scene);
+        const int steps = 200;
+        const Snapshot one = run(1, steps, scene, "switch");
+        expect_identical(one, run(2, steps, scene, "switch"));
+        expect_identical(one, run(3, steps, scene, "switch"));
+        EXPECT_FALSE(bitwise_equal(run(1, steps, scene).x, one.x));  // the switch acted
     }
 }
 

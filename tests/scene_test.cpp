@@ -82,6 +82,32 @@ TEST(Scene, DensityDiffusionKeys) {
     EXPECT_FALSE(undiffused.solver.density_diffusion.on());
 }
 
+TEST(Scene, ArtificialViscosityKeys) {
+    const WorldDef number = parse_scene(with_solver("\"artificial_viscosity\": 0.03"), "ok.json");
+    EXPECT_FLOAT_EQ(number.solver.artificial_viscosity, 0.03f);
+    EXPECT_FALSE(number.solver.viscosity_switch);
+    const WorldDef constant = parse_scene(
+        with_solver("\"artificial_viscosity\": {\"model\": \"constant\", \"alpha\": 0.04}"),
+        "ok.json");
+    EXPECT_FLOAT_EQ(constant.solver.artificial_viscosity, 0.04f);
+    EXPECT_FALSE(constant.solver.viscosity_switch);
+    const WorldDef defaults = parse_scene(
+        with_solver("\"artificial_viscosity\": {\"model\": \"morris_monaghan1997\"}"), "ok.json");
+    ASSERT_TRUE(defaults.solver.viscosity_switch);
+    // docs/scene-format.md's defaults.
+    EXPECT_FLOAT_EQ(defaults.solver.viscosity_switch->alpha_max, 0.1f);
+    EXPECT_FLOAT_EQ(defaults.solver.viscosity_switch->alpha_min, 0.0f);
+    EXPECT_FLOAT_EQ(defaults.solver.viscosity_switch->decay, 0.02f);
+    const WorldDef set = parse_scene(
+        with_solver("\"artificial_viscosity\": {\"alpha_min\": 0.01, \"alpha_max\": 0.3, "
+                    "\"decay\": 0.1}"),
+        "ok.json");
+    ASSERT_TRUE(set.solver.viscosity_switch);  // the object's default model is the switch
+    EXPECT_FLOAT_EQ(set.solver.viscosity_switch->alpha_min, 0.01f);
+    EXPECT_FLOAT_EQ(set.solver.viscosity_switch->alpha_max, 0.3f);
+    EXPECT_FLOAT_EQ(set.solver.viscosity_switch->decay, 0.1f);
+}
+
 TEST(Scene, SurfaceTensionKeys) {
     const WorldDef number = parse_scene(with_solver("\"surface_tension\": 0.07"), "ok.json");
     EXPECT_EQ(number.solver.surface_tension_model, SurfaceTensionModel::Muller2003);
@@ -227,6 +253,30 @@ TEST(Scene, BadInputNamesFileKeyAndValue) {
          "bodies[0].adhesion: body \"body0\": must be >= 0"},
         {with_solver("\"surface_tension\": {\"sigma\": 0.07, \"gamma\": 1}"),
          "solver.surface_tension.gamma: is Akinci's (model \"akinci2013\") only"},
+        {with_solver("\"artificial_viscosity\": 1.5"),
+         "solver.artificial_viscosity: must be between 0 and 1 (got 1.5)"},
+        {with_solver("\"artificial_viscosity\": {\"model\": \"balsara\"}"),
+         "solver.artificial_viscosity.model: must be \"morris_monaghan1997\" or \"constant\" "
+         "(got \"balsara\")"},
+        {with_solver("\"artificial_viscosity\": {\"model\": \"constant\"}"),
+         "solver.artificial_viscosity.alpha: is required"},
+        {with_solver("\"artificial_viscosity\": {\"model\": \"constant\", \"alpha\": 0.1, "
+                     "\"decay\": 0.1}"),
+         "solver.artificial_viscosity.decay: is the switch's (model \"morris_monaghan1997\") only"},
+        {with_solver("\"artificial_viscosity\": {\"alpha\": 0.1}"),
+         "solver.artificial_viscosity.alpha: is the constant model's; the switch takes alpha_min "
+         "and alpha_max"},
+        {with_solver("\"artificial_viscosity\": {\"alpha_min\": 0.2, \"alpha_max\": 0.1}"),
+         "solver.artificial_viscosity.alpha_min: must be between 0 and alpha_max (got 0.2)"},
+        {with_solver("\"artificial_viscosity\": {\"alpha_max\": -1}"),
+         "solver.artificial_viscosity.alpha_max: must be between 0 and 1 (got -1)"},
+        {with_solver("\"artificial_viscosity\": {\"decay\": 0}"),
+         "solver.artificial_viscosity.decay: must be between 0.01 and 10 (got 0)"},
+        {with_solver("\"method\": \"dfsph\", \"artificial_viscosity\": {}"),
+         "solver.artificial_viscosity: model \"morris_monaghan1997\" is WCSPH's (not yet DFSPH's)"},
+        {with_solver("\"density\": \"continuity\", \"artificial_viscosity\": {}"),
+         "solver.artificial_viscosity: model \"morris_monaghan1997\" works with solver.density "
+         "\"summation\""},
         {with_solver("\"density\": \"sph\""),
          "solver.density: must be \"summation\" or \"continuity\" (got \"sph\")"},
         {with_solver("\"density_diffusion\": 2"),

@@ -31,8 +31,9 @@ ExecutionOptions scalar_options() {
 // viscosity, no-slip walls and bodies, a ball and a box; stepped with the scalar reference.
 Simulation moving_world(KernelPair pair, const std::string& scene = "small_bodies.json",
                         int steps = 60, float surface_tension = 0.0728f,
-                        float density_diffusion = -1.0f) {
+                        float density_diffusion = -1.0f, bool viscosity_switch = false) {
     WorldDef def = load_scene(BUOY_SOURCE_DIR "/tests/scenes/" + scene);
+    if (viscosity_switch) def.solver.viscosity_switch = ViscositySwitchDef{0.0f, 0.3f, 0.2f};
     if (density_diffusion >= 0.0f) {
         def.solver.density = DensityMethod::Continuity;
         def.solver.density_diffusion.delta = density_diffusion;
@@ -186,6 +187,23 @@ TEST(Simd, ContinuityDensityRatesAgreeWithScalar) {
     ASSERT_EQ(plain.params().diffusion, 0.0f);
     ASSERT_TRUE(plain.neighbour_sets().continuity.on());
     expect_every_target_agrees(plain);
+}
+
+// Morris & Monaghan's switch: the density pass's rate without a carried density (the velocity
+// terms alone) and the force pass's per-pair alpha_ij, with and without surface tension.
+TEST(Simd, ViscositySwitchAgreesWithScalar) {
+    for (float sigma : {0.0f, 0.0728f}) {
+        SCOPED_TRACE(sigma);
+        const Simulation world =
+            moving_world(KernelPair::Cubic, "small_bodies.json", 60, sigma, -1.0f, true);
+        const NeighbourSets sets = world.neighbour_sets();
+        ASSERT_TRUE(sets.continuity.on());
+        ASSERT_EQ(sets.continuity.density, nullptr);
+        ASSERT_NE(sets.artificial_alpha, nullptr);
+        const std::vector<float>& alpha = world.switch_alpha();
+        ASSERT_GT(*std::max_element(alpha.begin(), alpha.end()), 0.01f);  // alpha varies
+        expect_every_target_agrees(world);
+    }
 }
 
 // Fewer fluid particles than one vector holds: the one-lane path.

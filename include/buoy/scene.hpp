@@ -81,6 +81,19 @@ struct DfsphDef {
     bool pressure_walls = true;
 };
 
+// Morris & Monaghan 1997's switch for the artificial viscosity: each particle carries its own
+// alpha, raised where the flow compresses and decaying to alpha_min over tau = h_s / (decay c)
+// elsewhere (sph/viscosity_switch.hpp gives the law), so that an impact is damped and a
+// smooth wave much less.
+struct ViscositySwitchDef {
+    float alpha_min = 0.0f;
+    float alpha_max = 0.1f;
+    // l in tau = h_s / (l c): 0.1 to 0.2 in Morris & Monaghan's paper, made for shocks; a
+    // water impact compresses far less than a shock, and at 0.2 alpha hardly builds up in one
+    // (docs/validation.md, "Artificial viscosity").
+    float decay = 0.02f;
+};
+
 struct SolverDef {
     std::string method = "wcsph";  // "wcsph" or "dfsph"
     float particle_spacing = 0.02f;
@@ -90,7 +103,9 @@ struct SolverDef {
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
     float viscosity = 0.01f;            // dynamic viscosity mu [Pa s]
     float artificial_viscosity = 0.0f;  // Monaghan's alpha (smoothing-length form)
-    float surface_tension = 0.0f;       // sigma [N/m]; Akinci's gamma for akinci2013; 0: none
+    // Set: alpha per particle by Morris & Monaghan's switch (artificial_viscosity then unused).
+    std::optional<ViscositySwitchDef> viscosity_switch;
+    float surface_tension = 0.0f;  // sigma [N/m]; Akinci's gamma for akinci2013; 0: none
     SurfaceTensionModel surface_tension_model = SurfaceTensionModel::Muller2003;
     float adhesion = 0.0f;  // Akinci's beta, the walls' pull on the fluid (akinci2013 only)
     float surface_threshold = 0.0f;  // Müller's: |grad c| [1/m] above which it acts; 0 = default

@@ -15,7 +15,8 @@ namespace {
 // 02: loads.csv's length, and the container's impulse in the run's statistics.
 // 03: the probe means of output.probe_fps.
 // 04: the continuity density in the world's state.
-constexpr char kMagic[9] = "BUOYCK04";
+// 05: the viscosity switch's alphas in the world's state.
+constexpr char kMagic[9] = "BUOYCK05";
 
 }  // namespace
 

@@ -92,6 +92,14 @@ void read_density(const JsonReader& r, SolverDef& s, bool impulse_bodies) {
         r.fail("density_diffusion",
                "diffuses the continuity density: set solver.density to \"continuity\" (or "
                "leave it out)");
+    // The switch reads the flow's compression from the density pass's rate, which with the
+    // continuity density carries the diffusive term as well; DFSPH's viscosity pass has no
+    // per-particle alpha yet.
+    if (s.viscosity_switch && (s.is_dfsph() || s.carries_density()))
+        r.fail("artificial_viscosity",
+               s.is_dfsph() ? "model \"morris_monaghan1997\" is WCSPH's (not yet DFSPH's)"
+                            : "model \"morris_monaghan1997\" works with solver.density "
+                              "\"summation\" (not yet \"continuity\")");
     if (s.carries_density() && impulse_bodies)
         r.fail(r.has("density") ? "density" : "density_diffusion",
                "\"continuity\" works with coupling.method \"pressure\": impulse coupling "
@@ -135,6 +143,42 @@ void read_surface_tension(const JsonReader& r, SolverDef& s) {
     non_negative(r, "surface_tension", s.surface_tension);
     s.surface_threshold = float(r.number("surface_threshold", s.surface_threshold));
     non_negative(r, "surface_threshold", s.surface_threshold);
+}
+
+// solver.artificial_viscosity: a number (a constant alpha), or {"model": "constant", "alpha"}
+// or {"model": "morris_monaghan1997", "alpha_min", "alpha_max", "decay"}.
+void read_artificial_viscosity(const JsonReader& r, SolverDef& s) {
+    if (!(r.has("artificial_viscosity") && r.child("artificial_viscosity").value().is_object())) {
+        s.artificial_viscosity = float(r.number("artificial_viscosity", s.artificial_viscosity));
+        if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
+            r.fail("artificial_viscosity", "must be between 0 and 1");
+        return;
+    }
+    const JsonReader a = r.child("artificial_viscosity");
+    a.expect_object({"model", "alpha", "alpha_min", "alpha_max", "decay"});
+    const std::string model = a.string("model", "morris_monaghan1997");
+    if (model == "constant") {
+        for (const char* key : {"alpha_min", "alpha_max", "decay"})
+            if (a.has(key)) a.fail(key, "is the switch's (model \"morris_monaghan1997\") only");
+        s.artificial_viscosity = float(a.required_number("alpha"));
+        if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
+            a.fail("alpha", "must be between 0 and 1");
+        return;
+    }
+    if (model != "morris_monaghan1997")
+        a.fail("model", "must be \"morris_monaghan1997\" or \"constant\"");
+    if (a.has("alpha"))
+        a.fail("alpha", "is the constant model's; the switch takes alpha_min and alpha_max");
+    ViscositySwitchDef v;
+    v.alpha_max = float(a.number("alpha_max", v.alpha_max));
+    if (!(v.alpha_max >= 0.0f && v.alpha_max <= 1.0f))
+        a.fail("alpha_max", "must be between 0 and 1");
+    v.alpha_min = float(a.number("alpha_min", v.alpha_min));
+    if (!(v.alpha_min >= 0.0f && v.alpha_min <= v.alpha_max))
+        a.fail("alpha_min", "must be between 0 and alpha_max");
+    v.decay = float(a.number("decay", v.decay));
+    if (!(v.decay >= 0.01f && v.decay <= 10.0f)) a.fail("decay", "must be between 0.01 and 10");
+    s.viscosity_switch = v;
 }
 
 SolverDef read_solver(const JsonReader& r) {
@@ -191,9 +235,7 @@ SolverDef read_solver(const JsonReader& r) {
     s.gravity = r.vec3("gravity", s.gravity);
     s.viscosity = float(r.number("viscosity", s.viscosity));
     non_negative(r, "viscosity", s.viscosity);
-    s.artificial_viscosity = float(r.number("artificial_viscosity", s.artificial_viscosity));
-    if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
-        r.fail("artificial_viscosity", "must be between 0 and 1");
+    read_artificial_viscosity(r, s);
     read_surface_tension(r, s);
     if (r.has("speed_of_sound")) {
         s.speed_of_sound = float(r.required_number("speed_of_sound"));

@@ -19,6 +19,7 @@
 #include "sph/kernel_pairs.hpp"
 #include "sph/reduce.hpp"
 #include "sph/time_step.hpp"
+#include "sph/viscosity_switch.hpp"
 
 namespace buoy {
 namespace {
@@ -89,6 +90,12 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     params_.speed_of_sound = sd.speed_of_sound.value_or(default_speed_of_sound(def));
     params_.viscosity = sd.viscosity;
     params_.artificial_viscosity = sd.artificial_viscosity;
+    if (sd.viscosity_switch) {
+        params_.viscosity_switch = true;
+        params_.switch_alpha_min = sd.viscosity_switch->alpha_min;
+        params_.switch_alpha_max = sd.viscosity_switch->alpha_max;
+        params_.switch_decay = sd.viscosity_switch->decay;
+    }
     params_.surface_tension = sd.surface_tension;
     params_.tension_model = sd.surface_tension_model;
     set_adhesion(sd.adhesion);
@@ -181,11 +188,12 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     if (params_.muller_tension()) scratch_.spare.reserve(capacity);
     if (params_.csf_tension() || params_.akinci_tension())
         normals_.reserve(capacity, params_.csf_tension());
-    if (params_.continuity) {
-        carried_density_.reserve(capacity);
+    if (params_.continuity || params_.viscosity_switch) {
         scratch_.density.reserve(capacity);
         scratch_.density_rate.reserve(capacity);
     }
+    if (params_.continuity) carried_density_.reserve(capacity);
+    if (params_.viscosity_switch) switch_alpha_.reserve(capacity);
     for (size_t i = 0; i < def.emitters.size(); ++i) {
         emitters_.emplace_back(def.emitters[i], s, def.obstacles);
         const Emitter& e = emitters_.back();
@@ -271,6 +279,13 @@ NeighbourSets Simulation::neighbour_sets() const {
         scratch_.density_rate.resize(fluid_.size());
         sets.continuity = {carried_density_.data(), scratch_.density_rate.data()};
     }
+    // Morris & Monaghan's switch: the velocity terms of the same rate (no carried density),
+    // and, once the refresh has advanced them, the particles' alphas.
+    if (params_.viscosity_switch && fluid_.size() > 0) {
+        scratch_.density_rate.resize(fluid_.size());
+        sets.continuity = {nullptr, scratch_.density_rate.data()};
+        if (switch_alpha_.size() == fluid_.size()) sets.artificial_alpha = switch_alpha_.data();
+    }
     return sets;
 }
 
@@ -286,6 +301,8 @@ void Simulation::set_exchange(FluidExchange* exchange) {
         refuse("coupling.method", "impulse coupling does");
     if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
+    if (params_.viscosity_switch)
+        refuse("solver.artificial_viscosity", "Morris & Monaghan's switch does");
     exchange_ = exchange;
     mark_stale();
     if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);
@@ -374,6 +391,10 @@ void Simulation::sort_fluid() {
         gather(order, gather_pair(carried_density_, scratch_.density));
         std::swap(carried_density_, scratch_.density);
     }
+    if (!switch_alpha_.empty()) {
+        gather(order, gather_pair(switch_alpha_, scratch_.density));
+        std::swap(switch_alpha_, scratch_.density);
+    }
     if (def_.solver.is_dfsph()) {
         // The solvers' kappa travel with their particles (warm start); alpha is recomputed.
         dfsph_.resize(plan_.keys.size());
@@ -421,6 +442,8 @@ void Simulation::update_density_and_pressure() {
             timed(t.pressure, [&] { compute_pressure(params_, fluid_.density, fluid_.pressure); });
         if (params_.continuity)
             d = timed(t.pressure, [&] { return use_carried_density(sets.continuity); });
+        if (params_.viscosity_switch)
+            timed(t.pressure, [&] { advance_switch_alpha(sets.continuity); });
     }
     stats_.last_density = d;
     ++stats_.density_evaluations;
@@ -453,6 +476,19 @@ DensityStats Simulation::use_carried_density(const ContinuityRate& continuity) {
     std::copy(carried_density_.begin(), carried_density_.end(), fluid_.density.begin());
     compute_pressure(params_, fluid_.density, fluid_.pressure);
     return density_stats(params_, fluid_);
+}
+
+// Morris & Monaghan's alphas advanced over the last step by the compression the density pass
+// just measured (sph/viscosity_switch.hpp); the first time (and for a fluid that lost or
+// gained particles without a step) they start at alpha_min.
+void Simulation::advance_switch_alpha(const ContinuityRate& rate) {
+    const size_t n = fluid_.size();
+    if (switch_alpha_.size() != n)
+        switch_alpha_.assign(n, params_.switch_alpha_min);
+    else if (rate.on() && switch_step_ > 0.0f)
+        advance_viscosity_switch(params_, switch_step_, rate.rate, fluid_.density.data(),
+                                 switch_alpha_.data(), n);
+    switch_step_ = 0.0f;
 }
 
 // Impulse coupling: the bodies' share of the density next to them (body_density_share.hpp).
@@ -545,7 +581,8 @@ void Simulation::step_wcsph(double dt_limit) {
     // Checked before anything can leave the domain: diverging particles must not simply be
     // counted as lost.
     throw_if_diverged(over_all_parts(timed(t.integrate, [&] { return integrate(dt, fluid_); })));
-    if (params_.continuity) density_step_ = dt;  // the next refresh advances the density
+    if (params_.continuity) density_step_ = dt;       // the next refresh advances the density
+    if (params_.viscosity_switch) switch_step_ = dt;  // and the switch's alphas
     finish_step(dt);
 }
 
@@ -645,6 +682,7 @@ void Simulation::finish_step(float dt) {
         // New particles come in at rest density: a jet's particle, with no neighbours, is at
         // zero pressure.
         if (params_.continuity) carried_density_.resize(fluid_.size(), params_.rest_density);
+        if (params_.viscosity_switch) switch_alpha_.resize(fluid_.size(), params_.switch_alpha_min);
     });
     timed(t.coupling, [&] { bodies_->advance(time_, dt, fluid_, params_.spacing); });
     time_ += dt;

@@ -130,6 +130,9 @@ class Simulation {
     // The particle sets the neighbour sums run over, as of the last refresh().
     NeighbourSets neighbour_sets() const;
     const std::vector<float>& wall_share() const { return wall_share_; }
+    // Morris & Monaghan's alpha of each fluid particle, in the fluid's order (after a refresh);
+    // empty without the switch (solver.artificial_viscosity's model "morris_monaghan1997").
+    const std::vector<float>& switch_alpha() const { return switch_alpha_; }
 
     // Everything that carries from one step to the next (io/checkpoint.hpp): the fluid's
     // positions, velocities and identities in their order, the solvers' warm starts, the
@@ -211,6 +214,7 @@ class Simulation {
     void mark_stale();
     DensityStats add_body_density_share(const DensityStats& fluid_and_walls);
     DensityStats use_carried_density(const ContinuityRate& continuity);
+    void advance_switch_alpha(const ContinuityRate& rate);
     // CSF's or Akinci's surface tension added to the accelerations (sph/surface_tension.hpp);
     // false where there is none to add.
     bool add_surface_tension(const NeighbourSets& sets);
@@ -228,8 +232,9 @@ class Simulation {
         std::vector<uint32_t> id;
         std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only
         std::vector<float> spare;    // with surface tension: the force sums' 7th array
-        std::vector<float> density;  // continuity density only
-        // Continuity density: its rate, from the density pass (lent through neighbour_sets()).
+        std::vector<float> density;  // continuity density and the viscosity switch only
+        // Continuity density and the viscosity switch: the density rate, from the density pass
+        // (lent through neighbour_sets()).
         std::vector<float> density_rate;
     } scratch_;
     // The continuity density (solver.density "continuity"), in the fluid's order: the state
@@ -237,8 +242,12 @@ class Simulation {
     // densities, and the fluid's in passing). Empty with summation density.
     std::vector<float> carried_density_;
     float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
-    DfsphState dfsph_;           // DFSPH only
-    SurfaceNormals normals_;     // CSF's and Akinci's surface tension only
+    // Morris & Monaghan's alpha of each particle (solver.artificial_viscosity's switch), in the
+    // fluid's order, and the step it is still to be advanced over. Empty without the switch.
+    std::vector<float> switch_alpha_;
+    float switch_step_ = 0.0f;
+    DfsphState dfsph_;                  // DFSPH only
+    SurfaceNormals normals_;            // CSF's and Akinci's surface tension only
     std::vector<float> body_adhesion_;  // Akinci's beta per body (akinci2013 only)
     BoundaryParticles boundary_;
     std::vector<float> wall_share_;  // the walls' own share of their density (constant)

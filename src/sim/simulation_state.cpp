@@ -22,6 +22,7 @@ std::string Simulation::save_state(const FluidState& fluid, const RunStatistics&
     out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
     out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
     out.array(carried_density_);  // empty with summation density
+    out.array(switch_alpha_);     // empty without the viscosity switch
     out.value(uint64_t(emitters_.size()));
     for (const Emitter& e : emitters_) e.save(out);
     bodies_->save(out);
@@ -55,6 +56,10 @@ void Simulation::restore_state(const std::string& bytes) {
     if (carried_density_.size() != (params_.continuity ? n : 0))
         throw std::runtime_error("the carried density differs from the fluid's in length");
     density_step_ = 0.0f;  // saved after a refresh: the density is the positions' own
+    in.array(switch_alpha_);
+    if (switch_alpha_.size() != (params_.viscosity_switch ? n : 0))
+        throw std::runtime_error("the viscosity switch's alphas differ from the fluid's in length");
+    switch_step_ = 0.0f;  // (likewise advanced before it was saved)
     if (in.value<uint64_t>() != emitters_.size())
         throw std::runtime_error("another number of nozzles");
     for (Emitter& e : emitters_) e.restore(in);

@@ -17,7 +17,11 @@ struct FluidParams {
     float speed_of_sound = 20.0f;
     float viscosity = 0.0f;             // mu [Pa s]
     float artificial_viscosity = 0.0f;  // Monaghan's alpha
-    float surface_tension = 0.0f;       // sigma [N/m]; for Akinci's model its gamma
+    // Morris & Monaghan 1997's switch (sph/viscosity_switch.hpp): alpha per particle, carried
+    // by the world, between these bounds; `switch_decay` is their l of tau = h_s / (l c).
+    bool viscosity_switch = false;
+    float switch_alpha_min = 0.0f, switch_alpha_max = 0.0f, switch_decay = 0.2f;
+    float surface_tension = 0.0f;  // sigma [N/m]; for Akinci's model its gamma
     SurfaceTensionModel tension_model = SurfaceTensionModel::Muller2003;
     float adhesion = 0.0f;           // Akinci's beta
     float surface_threshold = 0.0f;  // Müller's [1/m]

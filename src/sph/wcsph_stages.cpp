@@ -29,7 +29,7 @@ float density_rate(const NeighbourSets& sets, const FluidParams& params, const F
     const glm::vec3 hydrostatic = params.diffusion_hydrostatic * params.gravity;
     const float xi = fluid.x[i], yi = fluid.y[i], zi = fluid.z[i];
     const float vxi = fluid.vx[i], vyi = fluid.vy[i], vzi = fluid.vz[i];
-    const float rhoi = rho[i];
+    const float rhoi = rho ? rho[i] : 0.0f;
     float rate = 0.0f;
     for_each_neighbour(
         sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(), xi, yi, zi,
@@ -39,7 +39,9 @@ float density_rate(const NeighbourSets& sets, const FluidParams& params, const F
             const float approach =
                 (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy + (vzi - fluid.vz[j]) * dz;
             const float hydro = hydrostatic.x * dx + hydrostatic.y * dy + hydrostatic.z * dz;
-            rate += (m * approach + two_diffusion * (m / rho[j]) * (rhoi - rho[j] - hydro)) * grad;
+            const float diffusion =
+                rho ? two_diffusion * (m / rho[j]) * (rhoi - rho[j] - hydro) : 0.0f;
+            rate += (m * approach + diffusion) * grad;
         });
     auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells, const float* ux,
                             const float* uy, const float* uz) {
@@ -317,8 +319,12 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
     // with the smoothing length h_s = h / 2 (so alpha means what it does in those papers). It
     // acts only between approaching particles, so a fluid at rest does not feel it; it damps
     // the particle-scale noise that impacts excite in a weakly compressible fluid.
-    const float alpha_hc2 = params.artificial_viscosity * k.h * params.speed_of_sound;
-    const bool artificial = alpha_hc2 > 0.0f;
+    // With Morris & Monaghan's switch alpha is each pair's alpha_ij = (alpha_i + alpha_j) / 2
+    // (their eq. for the pair's coefficient; sph/viscosity_switch.hpp).
+    const float* alpha = sets.artificial_alpha;
+    const float alpha_hc2 =
+        (alpha ? 1.0f : params.artificial_viscosity) * k.h * params.speed_of_sound;
+    const bool artificial = alpha || alpha_hc2 > 0.0f;
     const float eps_h2 = 0.01f * k.h2;
     // Tiny separation below which a pair has no defined direction (coincident particles).
     const float r2_min = 1e-12f * k.h2;
@@ -348,41 +354,43 @@ void accelerate(const NeighbourSets& sets, const FluidParams& params, FluidState
         float nx = 0.0f, ny = 0.0f, nz = 0.0f;     // colour-field gradient
         float colour_laplacian = tension ? (m / rhoi) * k.poly6_laplacian(0.0f) : 0.0f;
 
-        for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
-                           [&](uint32_t j, float dx, float dy, float dz, float r2) {
-                               if (r2 < r2_min) return;
-                               const float r = std::sqrt(r2);
-                               const float d = k.h - r;
-                               const float rhoj = rho[j];
-                               const float grad = Kernels::grad_over_r(k, r);  // once per pair
-                               // Pressure, the symmetric (momentum- and energy-conserving) form
-                               // (Monaghan 1992; Becker & Teschner 2007, eq. 6):  a_i -= m
-                               // (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij. (Why not the design's (p_i
-                               // + p_j)/(2 rho_i rho_j): docs/validation.md.)
-                               const float fp = -m * (pi_over_rho2 + p[j] / (rhoj * rhoj)) * grad;
-                               apx += fp * dx, apy += fp * dy, apz += fp * dz;
-                               // Viscosity, Müller et al. 2003 eq. 14 with the Laplacian of eq. 22:
-                               //   a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
-                               const float fv = m * mu / (rhoi * rhoj) * k.visc_lap * d;
-                               const float dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
-                               avx -= fv * dvx, avy -= fv * dvy, avz -= fv * dvz;
-                               if (artificial) {
-                                   const float approach = dvx * dx + dvy * dy + dvz * dz;
-                                   if (approach < 0.0f) {
-                                       // a_i -= m Pi_ij grad W_ij
-                                       const float pi_ij =
-                                           -alpha_hc2 / (rhoi + rhoj) * approach / (r2 + eps_h2);
-                                       const float fa = -m * pi_ij * grad;
-                                       avx += fa * dx, avy += fa * dy, avz += fa * dz;
-                                   }
-                               }
-                               if (tension) {
-                                   const float vj = m / rhoj;
-                                   const float g = vj * k.poly6_grad_factor(r2);
-                                   nx += g * dx, ny += g * dy, nz += g * dz;
-                                   colour_laplacian += vj * k.poly6_laplacian(r2);
-                               }
-                           });
+        for_each_neighbour(
+            sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
+            [&](uint32_t j, float dx, float dy, float dz, float r2) {
+                if (r2 < r2_min) return;
+                const float r = std::sqrt(r2);
+                const float d = k.h - r;
+                const float rhoj = rho[j];
+                const float grad = Kernels::grad_over_r(k, r);  // once per pair
+                // Pressure, the symmetric (momentum- and energy-conserving) form
+                // (Monaghan 1992; Becker & Teschner 2007, eq. 6):  a_i -= m
+                // (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij. (Why not the design's (p_i
+                // + p_j)/(2 rho_i rho_j): docs/validation.md.)
+                const float fp = -m * (pi_over_rho2 + p[j] / (rhoj * rhoj)) * grad;
+                apx += fp * dx, apy += fp * dy, apz += fp * dz;
+                // Viscosity, Müller et al. 2003 eq. 14 with the Laplacian of eq. 22:
+                //   a_i += m mu / (rho_i rho_j) (u_j - u_i) lap W_ij.
+                const float fv = m * mu / (rhoi * rhoj) * k.visc_lap * d;
+                const float dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
+                avx -= fv * dvx, avy -= fv * dvy, avz -= fv * dvz;
+                if (artificial) {
+                    const float approach = dvx * dx + dvy * dy + dvz * dz;
+                    if (approach < 0.0f) {
+                        // a_i -= m Pi_ij grad W_ij
+                        const float nu =
+                            alpha ? 0.5f * (alpha[i] + alpha[j]) * alpha_hc2 : alpha_hc2;
+                        const float pi_ij = -nu / (rhoi + rhoj) * approach / (r2 + eps_h2);
+                        const float fa = -m * pi_ij * grad;
+                        avx += fa * dx, avy += fa * dy, avz += fa * dz;
+                    }
+                }
+                if (tension) {
+                    const float vj = m / rhoj;
+                    const float g = vj * k.poly6_grad_factor(r2);
+                    nx += g * dx, ny += g * dy, nz += g * dz;
+                    colour_laplacian += vj * k.poly6_laplacian(r2);
+                }
+            });
 
         // Boundary particles enter like fluid particles of mass psi_b (Akinci et al. 2012,
         // eq. 5), with their own summed density and pressure (Crespo et al. 2007):

@@ -27,8 +27,11 @@ namespace buoy {
 // The rate is taken at the step's end, from the positions and velocities after it, so that
 // the density and velocity updates form a symplectic Euler pair: from the step's start
 // (forward Euler for both) the acoustic modes grow every step, and a still tank blows up.
+// With no carried density (null: summation density, where Morris & Monaghan's switch reads
+// the rate as the flow's compression, sph/viscosity_switch.hpp) the rate is the velocity
+// terms alone.
 struct ContinuityRate {
-    const float* density = nullptr;  // the carried rho_i, in the fluid's order
+    const float* density = nullptr;  // the carried rho_i, in the fluid's order, or null
     float* rate = nullptr;           // d rho_i / dt, out
     bool on() const { return rate != nullptr; }
 };
@@ -53,6 +56,9 @@ struct NeighbourSets {
     // With the continuity density the density passes also give its rate (ContinuityRate);
     // they need the walls and, where there are bodies, the bodies' particles in the pass.
     ContinuityRate continuity{};
+    // With Morris & Monaghan's switch, each fluid particle's alpha of the artificial viscosity
+    // (the force pass takes alpha_ij = (alpha_i + alpha_j) / 2); null: FluidParams' constant.
+    const float* artificial_alpha = nullptr;
 
     bool has_bodies() const { return bodies != nullptr && bodies->size() > 0; }
 };

@@ -182,6 +182,18 @@ def main():
         check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
               f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
 
+        switched = dict(scene)
+        switched["solver"] = dict(scene["solver"], method="wcsph",
+                                  artificial_viscosity={"model": "morris_monaghan1997"})
+        path = f"{tmp}/switch.json"
+        json.dump(switched, open(path, "w"))
+        p = subprocess.run(command(buoy, 2, [path, "--out", f"{tmp}/switch"]),
+                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
+        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
+        check(p.returncode == 2 and len(messages) == 1 and
+              "solver.artificial_viscosity" in messages[0],
+              f"the viscosity switch on 2 processes: exit {p.returncode}, messages {messages}")
+
         # A blow-up (a fixed step 50 times the stable one): found by every process at once.
         unstable = dict(scene)
         unstable["solver"] = dict(scene["solver"], method="wcsph",

@@ -128,14 +128,18 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                     rate_acc[q] = hn::Zero(d);
                     vxi[q] = hn::Set(d, vx[i]), vyi[q] = hn::Set(d, vy[i]);
                     vzi[q] = hn::Set(d, vz[i]);
-                    rhoi[q] = hn::Set(d, carried[i]), volume_i[q] = hn::Set(d, m / carried[i]);
+                    // (Without a carried density, Morris & Monaghan's switch's rate: the
+                    // velocity terms alone.)
+                    rhoi[q] = hn::Set(d, carried ? carried[i] : 0.0f);
+                    volume_i[q] = hn::Set(d, carried ? m / carried[i] : 0.0f);
                 }
             // The rate's terms of one candidate vector's pairs (pair_visit: no coincident ones).
             auto rate_terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                                   const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                 const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
-                const V vzj = hn::LoadU(d, vz + j), rhoj = hn::LoadU(d, carried + j);
-                const V volume_j = hn::Mul(vm, reciprocal(d, rhoj));
+                const V vzj = hn::LoadU(d, vz + j);
+                const V rhoj = carried ? hn::LoadU(d, carried + j) : hn::Zero(d);
+                const V volume_j = carried ? hn::Mul(vm, reciprocal(d, rhoj)) : hn::Zero(d);
                 V rate_j = hn::Zero(d);
                 M any = pair[0];
                 for (int q = 0; q < G; ++q) {
@@ -146,6 +150,11 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                                                   hn::MulAdd(hn::Sub(vyi[q], vyj), dy[q],
                                                              hn::Mul(hn::Sub(vzi[q], vzj), dz[q])));
                     const V velocity = hn::Mul(vm, approach);
+                    if (!carried) {
+                        rate_acc[q] = hn::MulAdd(g, velocity, rate_acc[q]);
+                        rate_j = hn::MulAdd(g, velocity, rate_j);
+                        continue;
+                    }
                     const V hydro = hn::MulAdd(hydro_x, dx[q],
                                                hn::MulAdd(hydro_y, dy[q], hn::Mul(hydro_z, dz[q])));
                     const V diffusion =

@@ -55,14 +55,16 @@ struct ForceParticle {
     float x, y, z, vx, vy, vz;
     float rho;
     float p_over_rho2;
+    float alpha;  // Morris & Monaghan's alpha_i (0 without the switch)
 };
 
 // Per-pair constants of the force sums (see accelerate() in wcsph_stages.cpp for each term).
 struct ForceConstants {
     float m, mu, rho0;
-    float alpha_hc2;  // artificial viscosity 2 alpha h_s c, with h_s = h / 2
-    float eps_h2;     // 0.01 h^2
-    float r2_min;     // pairs closer than this have no direction and are skipped
+    float alpha_hc2;     // artificial viscosity 2 alpha h_s c, with h_s = h / 2; h_s c with `alpha`
+    const float* alpha;  // Morris & Monaghan's alpha per particle, or null (a constant alpha)
+    float eps_h2;        // 0.01 h^2
+    float r2_min;        // pairs closer than this have no direction and are skipped
     bool artificial, tension, wall_no_slip, body_no_slip;
 };
 
@@ -89,8 +91,11 @@ ForceConstants force_constants(const NeighbourSets& sets, const FluidParams& par
     c.m = fluid.mass;
     c.mu = params.viscosity;
     c.rho0 = params.rest_density;
-    c.alpha_hc2 = params.artificial_viscosity * k.h * params.speed_of_sound;
-    c.artificial = c.alpha_hc2 > 0.0f;
+    // With the switch, each pair's 2 alpha_ij h_s c = (alpha_i + alpha_j) h_s c
+    // (sph/viscosity_switch.hpp).
+    c.alpha = sets.artificial_alpha;
+    c.alpha_hc2 = (c.alpha ? 0.5f : params.artificial_viscosity) * k.h * params.speed_of_sound;
+    c.artificial = c.alpha || c.alpha_hc2 > 0.0f;
     c.eps_h2 = 0.01f * k.h2;
     c.r2_min = 1e-12f * k.h2;
     c.tension = params.muller_tension();
@@ -107,7 +112,7 @@ constexpr size_t force_group_limit(bool tension) {
 
 // A group of G particles of one query cell from `first`, as the force sums take it.
 template <int G>
-ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
+ForceGroup<G> force_group(const FluidState& fluid, const float* alpha, size_t first) {
     ForceGroup<G> group;
     for (int q = 0; q < G; ++q) {
         const size_t i = first + size_t(q);
@@ -117,6 +122,7 @@ ForceGroup<G> force_group(const FluidState& fluid, size_t first) {
         pi.vx = fluid.vx[i], pi.vy = fluid.vy[i], pi.vz = fluid.vz[i];
         pi.rho = fluid.density[i];
         pi.p_over_rho2 = fluid.pressure[i] / (pi.rho * pi.rho);
+        pi.alpha = alpha ? alpha[i] : 0.0f;
     }
     return group;
 }
@@ -145,7 +151,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         using V = hn::Vec<decltype(d)>;
         using M = hn::Mask<decltype(d)>;
         const KernelVectors<decltype(d)> k(d, kc);
-        V vxi[G], vyi[G], vzi[G], rhoi[G], pi_over_rho2[G], visc_i[G], volume_i[G];
+        V vxi[G], vyi[G], vzi[G], rhoi[G], pi_over_rho2[G], visc_i[G], volume_i[G], alphai[G];
         for (int q = 0; q < G; ++q) {
             const ForceParticle& pi = group.p[q];
             vxi[q] = hn::Set(d, pi.vx), vyi[q] = hn::Set(d, pi.vy), vzi[q] = hn::Set(d, pi.vz);
@@ -153,6 +159,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             pi_over_rho2[q] = hn::Set(d, pi.p_over_rho2);
             visc_i[q] = hn::Set(d, c.m * c.mu * kc.visc_lap / pi.rho);  // times (h - r)/rho_j
             volume_i[q] = hn::Set(d, c.m / pi.rho);
+            alphai[q] = hn::Set(d, pi.alpha);
         }
         const V minus_m = hn::Set(d, -c.m);
         const V m_alpha_hc2 = hn::Set(d, c.m * c.alpha_hc2);
@@ -165,7 +172,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         // What the pairs of one candidate vector need of its particles j, loaded once for the
         // group.
         struct Neighbours {
-            V rhoj, inv_rhoj, pj_over_rho2, vxj, vyj, vzj;
+            V rhoj, inv_rhoj, pj_over_rho2, vxj, vyj, vzj, alphaj;
         };
         auto load_neighbours = [&](size_t j) BUOY_LAMBDA_INLINE {
             Neighbours nj;
@@ -174,6 +181,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             nj.pj_over_rho2 = hn::Mul(hn::LoadU(d, p + j), hn::Mul(nj.inv_rhoj, nj.inv_rhoj));
             nj.vxj = hn::LoadU(d, vx + j), nj.vyj = hn::LoadU(d, vy + j);
             nj.vzj = hn::LoadU(d, vz + j);
+            nj.alphaj = c.alpha ? hn::LoadU(d, c.alpha + j) : hn::Zero(d);
             return nj;
         };
         // Particle q's pairs in the vector at j (the lanes of `pair`; (dxq, dyq, dzq) = x_q -
@@ -192,8 +200,10 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             // Artificial viscosity between approaching particles: a_i -= m Pi_ij grad W_ij.
             if (c.artificial) {
                 const V approach = hn::MulAdd(dvx, dxq, hn::MulAdd(dvy, dyq, hn::Mul(dvz, dzq)));
+                const V coefficient =
+                    c.alpha ? hn::Mul(m_alpha_hc2, hn::Add(alphai[q], nj.alphaj)) : m_alpha_hc2;
                 const V fa = hn::Mul(
-                    hn::Mul(hn::Mul(m_alpha_hc2, approach), grad),
+                    hn::Mul(hn::Mul(coefficient, approach), grad),
                     reciprocal(d, hn::Mul(hn::Add(rhoi[q], nj.rhoj), hn::Add(r2q, eps_h2))));
                 f = hn::Add(f, hn::IfThenElseZero(hn::Lt(approach, k.zero), fa));
             }
@@ -313,7 +323,7 @@ void pair_forces_column(const NeighbourSets& sets, const FluidParams& params,
                                           constexpr int G = decltype(size)::value;
                                           add_fluid_pair_forces<Kernels, G, Tension>(
                                               sets, params.kernel, c, fluid, first,
-                                              force_group<G>(fluid, first), out, replay);
+                                              force_group<G>(fluid, c.alpha, first), out, replay);
                                       });
         // The walk replayed every byte the density pass wrote for this column, no more.
         assert(!replay || size_t(cursor - log->bytes.data()) == log->used);
@@ -505,7 +515,7 @@ void accelerate_block(const NeighbourSets& sets, const FluidParams& params, Flui
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     for_each_cell_group(sets.grid, x, y, z, begin, end, max_group, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;
-        const ForceGroup<G> group = force_group<G>(fluid, first);
+        const ForceGroup<G> group = force_group<G>(fluid, c.alpha, first);
         // ax, ay, az, colour gradient nx, ny, nz, colour Laplacian (with i's own term).
         float s[G][7];
         for (int q = 0; q < G; ++q) {
