@@ -9,7 +9,10 @@
 namespace buoy {
 
 void capture_snapshot(const Simulation& world, FrameSnapshot& out) {
-    const FluidState& f = world.fluid();
+    capture_snapshot(world, world.fluid(), out);
+}
+
+void capture_snapshot(const Simulation& world, const FluidState& f, FrameSnapshot& out) {
     const size_t n = f.size();
     out.particles.resize(n * FrameSnapshot::kFloatsPerParticle);
     for (size_t i = 0; i < n; ++i) {

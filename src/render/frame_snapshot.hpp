@@ -11,6 +11,7 @@
 namespace buoy {
 
 class Simulation;
+struct FluidState;
 
 struct FrameSnapshot {
     // Per particle, interleaved for the vertex buffer: x, y, z, speed, density, pressure.
@@ -37,5 +38,8 @@ struct FrameSnapshot {
 
 // Copies the world's current state into `out`, reusing its memory.
 void capture_snapshot(const Simulation& world, FrameSnapshot& out);
+// The same with the particles of `fluid` in place of the world's own (a run split over
+// processes: the whole fluid, gathered).
+void capture_snapshot(const Simulation& world, const FluidState& fluid, FrameSnapshot& out);
 
 }  // namespace buoy

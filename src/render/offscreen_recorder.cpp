@@ -8,6 +8,7 @@
 #include "io/frame_files.hpp"
 #include "render/image_size.hpp"
 #include "render/png_image.hpp"
+#include "sim/simulation.hpp"
 
 namespace buoy {
 
@@ -37,8 +38,12 @@ OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb
 }
 
 void OffscreenRecorder::record(const Simulation& world) {
+    record(world, world.fluid());
+}
+
+void OffscreenRecorder::record(const Simulation& world, const FluidState& fluid) {
     const auto start = std::chrono::steady_clock::now();
-    capture_snapshot(world, snapshot_);
+    capture_snapshot(world, fluid, snapshot_);
     renderer_.upload(snapshot_);
     renderer_.render(camera_, options_.view, options_.width, options_.height,
                      output_.framebuffer());

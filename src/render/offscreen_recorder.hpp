@@ -35,6 +35,8 @@ class OffscreenRecorder {
     OffscreenRecorder(const RecordingOptions& options, const Aabb& container, double fps);
     // Renders the world's current state as the next frame.
     void record(const Simulation& world);
+    // The same with the particles of `fluid` (capture_snapshot's second form).
+    void record(const Simulation& world, const FluidState& fluid);
     // Finishes the video (PNG frames are complete as they are written).
     void finish();
     int frames() const { return frames_; }

@@ -13,6 +13,7 @@ a floating ball).
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
+- --render on 2 processes draws the same PNG frames as one process (scalar path).
 - Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
   mpirun: the processes stop after the same step, the summary says "interrupted", the
   frames read back, and --resume on 3 processes finishes the run. A killed process: mpirun
@@ -155,6 +156,18 @@ def main():
             check(len(equal) == len(files_of_run),
                   f"{first} processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
                   f"{len(files_of_run)} files byte for byte as one process's whole run")
+
+        # --render: rank 0 draws the gathered fluid, the same picture as one process draws.
+        render = ["--duration", "0.1", "--render-size", "96x64"]
+        one = run(buoy, 1, f"{tmp}/render1", "scalar", extra=render + ["--render", f"{tmp}/png1"])
+        two = run(buoy, 2, f"{tmp}/render2", "scalar", extra=render + ["--render", f"{tmp}/png2"])
+        pictures = sorted(os.path.basename(f) for f in glob.glob(f"{tmp}/png1/frame_*.png"))
+        drawn = [f for f in pictures if os.path.exists(f"{tmp}/png2/{f}") and
+                 same_bytes(f"{tmp}/png1/{f}", f"{tmp}/png2/{f}")]
+        count = len(glob.glob(f"{tmp}/png2/frame_*.png"))
+        check(len(pictures) >= 3 and len(drawn) == len(pictures) == count,
+              f"--render on 2 processes: {count} frames, {len(drawn)} of {len(pictures)} the "
+              f"same bytes as one process's")
 
         best1 = run(buoy, 1, f"{tmp}/best1")
         avx2 = run(buoy, 1, f"{tmp}/avx2", "avx2")

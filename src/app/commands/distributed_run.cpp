@@ -22,6 +22,7 @@
 #include "io/progress.hpp"
 #include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
+#include "render/offscreen_recorder.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/advance.hpp"
 #include "sim/probe_readings.hpp"
@@ -247,9 +248,6 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     if (!start_mpi_or_report(launch, argc, argv, processes)) return kExitFailure;
     const MPI_Comm comm = processes->comm();
     const int rank = processes->rank(), size = processes->size();
-    if (options.render)
-        return bad_input(rank, "--render does not run on more than one process yet");
-
     std::string scene_text;
     std::optional<WorldDef> loaded;
     try {
@@ -313,6 +311,21 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     }
     MPI_Bcast(&made, 1, MPI_INT, 0, comm);
     if (!made) return bad_input(rank, "--out " + out + ": cannot create the output folder");
+    // The renderer, on rank 0, which gathers each frame's fluid: as in a single run, a missing
+    // ffmpeg or OpenGL fails before any simulation time.
+    std::optional<OffscreenRecorder> recorder;
+    int rendering = 1;
+    if (options.render && rank == 0) {
+        try {
+            recorder.emplace(*options.render, def.container.box, def.output.fps);
+        } catch (const std::runtime_error& e) {
+            std::fprintf(stderr, "buoy: --render %s: %s\n", options.render->target.c_str(),
+                         e.what());
+            rendering = 0;
+        }
+    }
+    MPI_Bcast(&rendering, 1, MPI_INT, 0, comm);
+    if (!rendering) return kExitFailure;
 
     const long steps_before = world->stats().steps;
     install_interrupt_handler();
@@ -398,6 +411,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
             }
             if (loads) load_rows.add(*loads, world->time(), world->stats().container_impulse);
+            if (recorder) recorder->record(*world, all);
             ++frames;
             // After the frame's files: the checkpoint never runs ahead of them.
             frame_times.push_back(world->time());
@@ -432,6 +446,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             code = kExitBlewUp;
         }
         progress.finish(world->time(), world->stats().steps, size_t(particles));
+        if (recorder) recorder->finish();
         if (code == kExitOk && stop > 0) {
             status = "interrupted";
             message = "stopped by a signal at t = " + std::to_string(world->time()) + " s";
@@ -455,6 +470,11 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 "threads each); %zu frames in %s\n",
                 status.c_str(), world->stats().steps - steps_before, world->time(), wall(), size,
                 threads, frames, out.c_str());
+        if (recorder && (!options.quiet || code != kExitOk))
+            std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
+                        recorder->frames(), options.render->width, options.render->height,
+                        render_view_name(options.render->view), recorder->mean_ms_per_frame(),
+                        recorder->target().c_str());
     }
     return code;
 }
