@@ -13,7 +13,8 @@ a floating ball).
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
-- --render on 2 processes draws the same PNG frames as one process (scalar path).
+- --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
+  writes the same probes.csv, resumed or not (scalar path).
 - Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
   mpirun: the processes stop after the same step, the summary says "interrupted", the
   frames read back, and --resume on 3 processes finishes the run. A killed process: mpirun
@@ -156,6 +157,24 @@ def main():
             check(len(equal) == len(files_of_run),
                   f"{first} processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
                   f"{len(files_of_run)} files byte for byte as one process's whole run")
+
+        # output.probe_fps: rows from every step's values, gathered from near the probes.
+        scene = json.load(open(SCENE))
+        scene["output"]["probe_fps"] = 400
+        often = f"{tmp}/probe_fps.json"
+        json.dump(scene, open(often, "w"))
+        one = run(buoy, 1, f"{tmp}/often1", "scalar", scene=often)
+        two = run(buoy, 2, f"{tmp}/often2", "scalar", scene=often)
+        rows = sum(1 for _ in open(f"{one}/probes.csv")) - 1
+        check(rows > 100 and same_bytes(f"{one}/probes.csv", f"{two}/probes.csv"),
+              f"output.probe_fps on 2 processes: probes.csv ({rows} rows) byte for byte as one "
+              f"process's")
+        resumed = run(buoy, 2, f"{tmp}/often_resumed", "scalar", scene=often,
+                      extra=["--duration", "0.1"])
+        run(buoy, 2, resumed, "scalar", scene=often, extra=["--resume"])
+        check(same_bytes(f"{one}/probes.csv", f"{resumed}/probes.csv"),
+              "output.probe_fps, 2 processes to t = 0.1 s, then --resume on 2: probes.csv byte "
+              "for byte as one process's whole run")
 
         # --render: rank 0 draws the gathered fluid, the same picture as one process draws.
         render = ["--duration", "0.1", "--render-size", "96x64"]

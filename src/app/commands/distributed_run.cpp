@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 
 #include <omp.h>
@@ -19,6 +20,7 @@
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
 #include "io/frame_files.hpp"
+#include "io/probe_means.hpp"
 #include "io/progress.hpp"
 #include "io/run_tables.hpp"
 #include "io/vtk_writer.hpp"
@@ -53,13 +55,18 @@ struct FrameParticle {
 // The owned particles of every process on rank 0, in the order a single process holds them
 // after its re-sort (each process's are in that order within its own cells, and the cells'
 // owners are merged by cell), so that probes read the same sums and frames hold the same
-// bytes; an empty state elsewhere.
-FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size) {
+// bytes; an empty state elsewhere. With `within`, only those inside one of its boxes.
+FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
+                        const std::vector<Aabb>* within = nullptr) {
     const FluidState& f = world.fluid();
     std::vector<FrameParticle> mine;
-    mine.reserve(f.size());
+    mine.reserve(within ? 0 : f.size());
     for (size_t i = 0; i < f.size(); ++i) {
         if (world.is_ghost(i)) continue;
+        if (within && std::none_of(within->begin(), within->end(), [&](const Aabb& box) {
+                return box.contains({f.x[i], f.y[i], f.z[i]});
+            }))
+            continue;
         FrameParticle p{f.x[i],  f.y[i],       f.z[i],        f.vx[i], f.vy[i],
                         f.vz[i], f.density[i], f.pressure[i], f.id[i], 0};
         world.grid().key_of(p.x, p.y, p.z, p.cell);  // sorted: inside the grid
@@ -98,6 +105,38 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
         out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
     }
     return out;
+}
+
+// Where the probes read particles (sph/probes.cpp): within the support radius of a pressure
+// probe's point or face, or of a height probe's vertical line; a spacing wider for safety.
+std::vector<Aabb> probe_reach(const WorldDef& def, const FluidParams& params) {
+    const float reach = params.kernel.h + params.spacing;
+    const float tall = std::numeric_limits<float>::max();
+    std::vector<Aabb> boxes;
+    for (const ProbeDef& p : def.probes) {
+        if (p.type == ProbeType::Pressure) {
+            const glm::vec3 r(reach + 0.5f * p.diameter);
+            boxes.push_back({p.position - r, p.position + r});
+        } else {
+            boxes.push_back({{p.position.x - reach, -tall, p.position.z - reach},
+                             {p.position.x + reach, tall, p.position.z + reach}});
+        }
+    }
+    return boxes;
+}
+
+// The probes' values on rank 0 (empty elsewhere) from the particles they read: each process's
+// owned particles within their reach, gathered, read as one process reads its whole fluid.
+std::vector<double> split_probe_values(const Simulation& world, const std::vector<Aabb>& reach,
+                                       MPI_Comm comm, int rank, int size) {
+    const FluidState near = gather_fluid(world, comm, rank, size, &reach);
+    if (rank != 0) return {};
+    SortPlan plan;
+    CellRanges cells;
+    plan_cell_sort(world.grid(), near.x, near.y, near.z, plan, cells,
+                   world.options().simd);  // (in cell order already: the ranges)
+    return probe_row(world.def(), world.time(),
+                     read_probes(world.def(), world.params(), world.grid(), cells, near));
 }
 
 // Every process moves the bodies from the same forces: they must agree to the bit. Throws
@@ -258,10 +297,6 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     }
     WorldDef& def = *loaded;
     if (options.duration) def.duration = *options.duration;
-    if (def.output.probe_fps > 0.0)
-        return bad_input(rank, def.source +
-                                   ": output.probe_fps: probes between frames do not yet run "
-                                   "split over processes (run the scene without mpirun)");
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     std::optional<Simulation> world;
     std::optional<HaloExchange> exchange;
@@ -384,6 +419,22 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         LoadRows load_rows(world->time(), world->stats().container_impulse);
         Progress progress(rank == 0 ? Progress::detect(options.quiet) : Progress::Style::Quiet,
                           def.duration);
+        // output.probe_fps: every step's values from the particles near the probes, gathered,
+        // and rank 0's rows of their means (run_command.cpp).
+        const bool probe_rows = def.output.probe_fps > 0.0;
+        const std::vector<Aabb> reach = probe_reach(def, world->params());
+        std::optional<ProbeMeans> probe_means;
+        if (probe_rows) {
+            if (rank == 0) {
+                probe_means.emplace(def.output.probe_fps, probe_columns(def).size() - 1);
+                if (resumed) probe_means->restore(resumed->probe_means);
+            }
+            world->set_step_start_observer([&] {
+                const std::vector<double> values =
+                    split_probe_values(*world, reach, comm, rank, size);
+                if (probe_means) probe_means->add(world->time(), values, *probes);
+            });
+        }
         long particles = 0;  // over all processes, as of the last frame (for the progress line)
         auto write_frame = [&] {
             world->refresh();
@@ -402,9 +453,10 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             CellRanges cells;
             plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
                            world->options().simd);  // (sorted already: the ranges)
-            probes->row(world->time(),
-                        probe_row(def, world->time(),
-                                  read_probes(def, world->params(), world->grid(), cells, all)));
+            if (!probe_rows)
+                probes->row(world->time(), probe_row(def, world->time(),
+                                                     read_probes(def, world->params(),
+                                                                 world->grid(), cells, all)));
             if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
             if (body_rows) {
                 add_body_rows(*body_rows, world->time(), bodies);
@@ -419,6 +471,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             Checkpoint c = frame_checkpoint(fingerprint, frame_times, *probes,
                                             body_rows ? &*body_rows : nullptr,
                                             loads ? &*loads : nullptr, wall_before + wall());
+            if (probe_means) c.probe_means = probe_means->save();
             c.world = world->save_state(all, stats);
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
@@ -445,6 +498,12 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             message = e.what();
             code = kExitBlewUp;
         }
+        // The last interval's row, at the time the run ended (not after a blow-up).
+        if (probe_rows && code == kExitOk) {
+            const std::vector<double> values = split_probe_values(*world, reach, comm, rank, size);
+            if (probe_means) probe_means->finish(world->time(), values, *probes);
+        }
+        world->set_step_start_observer(nullptr);
         progress.finish(world->time(), world->stats().steps, size_t(particles));
         if (recorder) recorder->finish();
         if (code == kExitOk && stop > 0) {
@@ -455,6 +514,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         write_summary(out + "/summary.json", *world, *exchange, comm, rank, size, status, message,
                       wall_before + wall(), frames, threads);
     } catch (const std::runtime_error& e) {
+        world->set_step_start_observer(nullptr);  // it refers to what the try block held
         // A write or a message that failed on this process: the others cannot go on.
         std::fprintf(stderr, "buoy: process %d: %s\n", rank, e.what());
         MPI_Abort(comm, kExitFailure);
