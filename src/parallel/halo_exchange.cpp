@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
 
 namespace buoy {
@@ -117,8 +118,26 @@ bool HaloExchange::needs_rebalance(size_t owned) {
 }
 
 void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
-                            const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) {
+                            const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
+                            const std::vector<std::vector<float>*>& carried) {
+    if (carried.size() > kMaxCarried)
+        throw std::logic_error("HaloExchange: more carried arrays than a record holds");
     const bool first = first_;
+    // The arrays that travel: those of the fluid's length. At the first call one may not be
+    // made yet (nothing is sent then); after it every process has made each, so that all
+    // agree on a record's length.
+    std::vector<std::vector<float>*> travels;
+    for (std::vector<float>* a : carried) {
+        if (a->size() == fluid.size())
+            travels.push_back(a);
+        else if (!first)
+            throw std::logic_error(
+                "HaloExchange: a carried array of another length than the "
+                "fluid's");
+    }
+    const size_t k_travel = travels.size();
+    if (!first) stride_ = sizeof(Record) + k_travel * sizeof(float);
+    const size_t stride = stride_;
     first_ = false;
     if (first) {
         balance(grid, fluid, true);
@@ -163,8 +182,22 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
             }
             // At the start every process holds the whole world: it keeps its own share.
             if (first) continue;
-            outgoing_[size_t(q)].push_back({x, y, z, fluid.vx[i], fluid.vy[i], fluid.vz[i],
-                                            fluid.id[i], last_cells[i], d > 0 ? 1u : 0u});
+            const Record r{x,
+                           y,
+                           z,
+                           fluid.vx[i],
+                           fluid.vy[i],
+                           fluid.vz[i],
+                           fluid.id[i],
+                           last_cells[i],
+                           d > 0 ? 1u : 0u};
+            std::vector<unsigned char>& wire = outgoing_[size_t(q)];
+            const size_t at = wire.size();
+            wire.resize(at + stride);
+            std::memcpy(&wire[at], &r, sizeof r);
+            for (size_t k = 0; k < k_travel; ++k)
+                std::memcpy(&wire[at + sizeof r + k * sizeof(float)], &(*travels[k])[i],
+                            sizeof(float));
             if (d == 0) ++stats_.migrated;
         }
     }
@@ -173,8 +206,8 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     if (!first) {
         send_.clear();
         for (int q = 0; q < size_; ++q) {
-            send_offsets_[size_t(q)] = int(send_.size() * sizeof(Record));
-            send_bytes_[size_t(q)] = int(outgoing_[size_t(q)].size() * sizeof(Record));
+            send_offsets_[size_t(q)] = int(send_.size());
+            send_bytes_[size_t(q)] = int(outgoing_[size_t(q)].size());
             send_.insert(send_.end(), outgoing_[size_t(q)].begin(), outgoing_[size_t(q)].end());
             stats_.bytes_sent += double(send_bytes_[size_t(q)]);
         }
@@ -187,14 +220,14 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
             receive_offsets_[size_t(q)] = int(total);
             total += size_t(receive_bytes_[size_t(q)]);
         }
-        incoming_.resize(total / sizeof(Record));
+        incoming_.resize(total);
         timed_wait(stats_.seconds_waiting, [&] {
             check(MPI_Alltoallv(send_.data(), send_bytes_.data(), send_offsets_.data(), MPI_BYTE,
                                 incoming_.data(), receive_bytes_.data(), receive_offsets_.data(),
                                 MPI_BYTE, comm_),
                   "MPI_Alltoallv");
         });
-        total /= sizeof(Record);
+        total /= stride;
     }
 
     // The particles kept here and those received, merged. Each sender's records come in the
@@ -207,15 +240,26 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     head.resize(static_cast<size_t>(size_));
     end.resize(static_cast<size_t>(size_));
     for (int q = 0; q < size_; ++q) {
-        head[size_t(q)] = first ? 0 : size_t(receive_offsets_[size_t(q)]) / sizeof(Record);
-        end[size_t(q)] =
-            first ? 0 : head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / sizeof(Record);
+        head[size_t(q)] = first ? 0 : size_t(receive_offsets_[size_t(q)]) / stride;
+        end[size_t(q)] = first ? 0 : head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / stride;
     }
     FluidState& out = staged_;
     const size_t kept = n - size_t(std::count(keep_.begin(), keep_.end(), uint8_t(0)));
     const size_t m = kept + total;
     for (auto* a : {&out.x, &out.y, &out.z, &out.vx, &out.vy, &out.vz}) a->resize(m);
     out.id.resize(m);
+    // Received record i, and its carried value k.
+    auto record = [&](size_t i) {
+        Record r;
+        std::memcpy(&r, &incoming_[i * stride], sizeof r);
+        return r;
+    };
+    auto carried_value = [&](size_t i, size_t k) {
+        float v;
+        std::memcpy(&v, &incoming_[i * stride + sizeof(Record) + k * sizeof(float)], sizeof v);
+        return v;
+    };
+    for (size_t k = 0; k < k_travel; ++k) staged_carried_[k].resize(m);
     ghost.resize(m);
     long ghosts = 0;
     size_t local = 0;
@@ -225,16 +269,17 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         for (int q = 0; q < size_; ++q)
             if (head[size_t(q)] < end[size_t(q)] &&
                 (pick < 0 ||
-                 incoming_[head[size_t(q)]].last_cell < incoming_[head[size_t(pick)]].last_cell))
+                 record(head[size_t(q)]).last_cell < record(head[size_t(pick)]).last_cell))
                 pick = q;
         // This process's own particles up to the next received one's cell, in one run.
-        const uint32_t next = pick < 0 ? kNoCell : incoming_[head[size_t(pick)]].last_cell;
+        const uint32_t next = pick < 0 ? kNoCell : record(head[size_t(pick)]).last_cell;
         while (local < n && (first || pick < 0 || last_cells[local] < next)) {
             if (keep_[local] != 0) {
                 out.x[o] = fluid.x[local], out.y[o] = fluid.y[local], out.z[o] = fluid.z[local];
                 out.vx[o] = fluid.vx[local], out.vy[o] = fluid.vy[local],
                 out.vz[o] = fluid.vz[local];
                 out.id[o] = fluid.id[local];
+                for (size_t k = 0; k < k_travel; ++k) staged_carried_[k][o] = (*travels[k])[local];
                 ghost[o] = keep_[local] == 2 ? 1 : 0;
                 ghosts += ghost[o];
                 ++o;
@@ -242,10 +287,12 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
             ++local;
         }
         if (pick < 0) break;
-        const Record& r = incoming_[head[size_t(pick)]++];
+        const size_t received = head[size_t(pick)]++;
+        const Record r = record(received);
         out.x[o] = r.x, out.y[o] = r.y, out.z[o] = r.z;
         out.vx[o] = r.vx, out.vy[o] = r.vy, out.vz[o] = r.vz;
         out.id[o] = r.id;
+        for (size_t k = 0; k < k_travel; ++k) staged_carried_[k][o] = carried_value(received, k);
         ghost[o] = uint8_t(r.ghost);
         ghosts += ghost[o];
         ++o;
@@ -253,6 +300,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     std::swap(fluid.x, out.x), std::swap(fluid.y, out.y), std::swap(fluid.z, out.z);
     std::swap(fluid.vx, out.vx), std::swap(fluid.vy, out.vy), std::swap(fluid.vz, out.vz);
     std::swap(fluid.id, out.id);
+    for (size_t k = 0; k < k_travel; ++k) std::swap(*travels[k], staged_carried_[k]);
     fluid.resize(m);  // the derived arrays
     stats_.ghosts = ghosts;
     stats_.ghosts_total += ghosts;

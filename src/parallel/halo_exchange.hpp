@@ -36,7 +36,8 @@ class HaloExchange final : public FluidExchange {
                  const ExchangeOptions& options = {});
 
     void exchange(const GridGeometry& grid, FluidState& fluid,
-                  const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) override;
+                  const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
+                  const std::vector<std::vector<float>*>& carried) override;
     double max_over_parts(double value) override;
     bool all_parts(bool value) override;
     double sum_over_parts(double value) override;
@@ -52,7 +53,7 @@ class HaloExchange final : public FluidExchange {
     struct Record {
         float x, y, z, vx, vy, vz;
         uint32_t id, last_cell, ghost;
-    };
+    };  // followed on the wire by one float of each carried array that travels (stride_)
     void balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world);
     bool needs_rebalance(size_t owned);
 
@@ -65,10 +66,12 @@ class HaloExchange final : public FluidExchange {
     bool first_ = true;
     long since_check_ = 0;
     // Kept between steps: no allocation once warm.
-    std::vector<std::vector<Record>> outgoing_;
-    std::vector<Record> send_, incoming_;
+    std::vector<std::vector<unsigned char>> outgoing_;  // records of stride_ bytes
+    std::vector<unsigned char> send_, incoming_;
+    size_t stride_ = sizeof(Record);
     std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
     FluidState staged_;          // the merged arrays, swapped into the fluid's
+    std::vector<float> staged_carried_[kMaxCarried];  // likewise, the carried arrays
     std::vector<double> sum_terms_;
     std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_

@@ -24,8 +24,14 @@ class FluidExchange {
     // in `fluid` the particles whose cells this part now owns and the ghosts, merged in the
     // order of the cells they were last sorted into, so that the stable re-sort gives every
     // cell the order a single process gives it; `ghost` is 1 for each ghost.
+    // `carried`: per-particle arrays the world carries from step to step beside `fluid` (the
+    // continuity density, the viscosity switch's alphas), at most kMaxCarried; each of the
+    // fluid's length travels with its particles and is left of the new length, and each of
+    // another length (one not yet made) is left as it is.
+    static constexpr size_t kMaxCarried = 2;
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
-                          const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost) = 0;
+                          const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
+                          const std::vector<std::vector<float>*>& carried) = 0;
 
     // Reductions over all parts, each called by every part at the same point of the step.
     virtual double max_over_parts(double value) = 0;

@@ -296,13 +296,10 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     };
     const SolverDef& sd = def_.solver;
     if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
-    if (params_.continuity) refuse("solver.density", "the continuity density does");
     if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
         refuse("coupling.method", "impulse coupling does");
     if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
-    if (params_.viscosity_switch)
-        refuse("solver.artificial_viscosity", "Morris & Monaghan's switch does");
     exchange_ = exchange;
     mark_stale();
     if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);
@@ -326,6 +323,10 @@ void Simulation::drop_ghosts() {
     FluidState& f = fluid_;
     const size_t n = f.size();
     last_cells_.resize(n);
+    // The carried arrays with the particles (those made: of the fluid's length).
+    std::vector<float>* carried[2] = {};
+    if (carried_density_.size() == n) carried[0] = &carried_density_;
+    if (switch_alpha_.size() == n) carried[1] = &switch_alpha_;
     size_t kept = 0;
     for (size_t i = 0; i < n; ++i) {
         if (is_ghost(i)) continue;
@@ -334,11 +335,15 @@ void Simulation::drop_ghosts() {
         for (auto* a :
              {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
             (*a)[kept] = (*a)[i];
+        for (std::vector<float>* a : carried)
+            if (a) (*a)[kept] = (*a)[i];
         f.id[kept] = f.id[i];
         f.neighbours[kept] = f.neighbours[i];
         ++kept;
     }
     f.resize(kept);
+    for (std::vector<float>* a : carried)
+        if (a) a->resize(kept);
     last_cells_.resize(kept);
     ghost_.assign(kept, 0);
     ghosts_held_ = false;
@@ -357,7 +362,11 @@ void Simulation::sort_fluid() {
         // A second re-sort without a step between (a refresh after a live change): the
         // ghosts of the first go before the next exchange.
         if (ghosts_held_) drop_ghosts();
-        exchange_->exchange(grid_, fluid_, last_cells_, ghost_);
+        std::vector<std::vector<float>*>& carried = carried_arrays_;
+        carried.clear();
+        if (params_.continuity) carried.push_back(&carried_density_);
+        if (params_.viscosity_switch) carried.push_back(&switch_alpha_);
+        exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried);
         last_cells_.clear();
         ghosts_held_ = true;
     }

@@ -133,6 +133,8 @@ class Simulation {
     // Morris & Monaghan's alpha of each fluid particle, in the fluid's order (after a refresh);
     // empty without the switch (solver.artificial_viscosity's model "morris_monaghan1997").
     const std::vector<float>& switch_alpha() const { return switch_alpha_; }
+    // The continuity density of each fluid particle, likewise; empty with summation density.
+    const std::vector<float>& carried_density() const { return carried_density_; }
 
     // Everything that carries from one step to the next (io/checkpoint.hpp): the fluid's
     // positions, velocities and identities in their order, the solvers' warm starts, the
@@ -146,7 +148,12 @@ class Simulation {
     // gathered in the order one process holds it, and the statistics summed over the
     // processes, with this world's clock, bodies and ids. Any number of processes, or one,
     // can restore it: each keeps its own share at its first exchange (restore before it).
-    std::string save_state(const FluidState& whole_fluid, const RunStatistics& stats) const;
+    // The carried arrays (carried_density(), switch_alpha()) gathered likewise, each empty
+    // where this world has none.
+    std::string save_state(const FluidState& whole_fluid,
+                           const std::vector<float>& whole_carried_density,
+                           const std::vector<float>& whole_switch_alpha,
+                           const RunStatistics& stats) const;
 
     // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
     // swapping them with scratch buffers, so that views of the arrays taken before a step see
@@ -160,11 +167,10 @@ class Simulation {
     // Runs this world as one part of a world split over processes (sim/fluid_exchange.hpp):
     // from the next re-sort on, fluid() holds the particles this part owns and, between a
     // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
-    // before the first step or refresh, on every part alike. WCSPH with summation density, and
-    // bodies under pressure coupling, for now: throws SceneError naming the scene key of
-    // anything else that cannot run split yet (DFSPH, continuity density, impulse coupling,
-    // nozzles, surface tension). Of the live changes, pour() does not split yet (its new
-    // particles would come on every part).
+    // before the first step or refresh, on every part alike. WCSPH, and bodies under pressure
+    // coupling, for now: throws SceneError naming the scene key of anything else that cannot
+    // run split yet (DFSPH, impulse coupling, nozzles, surface tension). Of the live changes,
+    // pour() does not split yet (its new particles would come on every part).
     void set_exchange(FluidExchange* exchange);
     // Whether fluid() particle i is a ghost (always false without an exchange).
     bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }
@@ -268,9 +274,10 @@ class Simulation {
     mutable PairVisitLog visit_log_;
     glm::dvec3 momentum_at_step_start_{0.0};
     FluidExchange* exchange_ = nullptr;
-    std::vector<uint8_t> ghost_, ghost_scratch_;  // with an exchange: 1 per ghost
-    std::vector<uint32_t> last_cells_;            // the owned particles' cells at the last sort
-    bool ghosts_held_ = false;                    // since the last exchange
+    std::vector<uint8_t> ghost_, ghost_scratch_;       // with an exchange: 1 per ghost
+    std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries (scratch)
+    std::vector<uint32_t> last_cells_;  // the owned particles' cells at the last sort
+    bool ghosts_held_ = false;          // since the last exchange
 };
 
 // Mass that makes a particle on a cubic lattice of the given spacing have the rest density

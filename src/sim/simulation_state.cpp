@@ -9,10 +9,13 @@
 namespace buoy {
 
 std::string Simulation::save_state() const {
-    return save_state(fluid_, stats_);
+    return save_state(fluid_, carried_density_, switch_alpha_, stats_);
 }
 
-std::string Simulation::save_state(const FluidState& fluid, const RunStatistics& stats) const {
+std::string Simulation::save_state(const FluidState& fluid,
+                                   const std::vector<float>& carried_density,
+                                   const std::vector<float>& switch_alpha,
+                                   const RunStatistics& stats) const {
     StateWriter out;
     out.value(time_), out.value(last_dt_), out.value(stats),
         out.value(uint64_t(initial_particles_));
@@ -21,8 +24,8 @@ std::string Simulation::save_state(const FluidState& fluid, const RunStatistics&
     out.array(fluid.id), out.value(fluid_.next_id);
     out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
     out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
-    out.array(carried_density_);  // empty with summation density
-    out.array(switch_alpha_);     // empty without the viscosity switch
+    out.array(carried_density);  // empty with summation density
+    out.array(switch_alpha);     // empty without the viscosity switch
     out.value(uint64_t(emitters_.size()));
     for (const Emitter& e : emitters_) e.save(out);
     bodies_->save(out);

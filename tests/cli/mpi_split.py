@@ -13,6 +13,8 @@ a floating ball).
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
+- The diffused continuity density and the viscosity switch (their per-particle state travels
+  with the particles): N = 2 and 3, and a resume 3 -> 2, byte for byte as one process.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
 - Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
@@ -158,6 +160,29 @@ def main():
                   f"{first} processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
                   f"{len(files_of_run)} files byte for byte as one process's whole run")
 
+        # What the world carries beside the particles travels with them, ghosts included: the
+        # diffused continuity density, the viscosity switch's alphas.
+        for name, keys in (("diffused", {"density": "continuity", "density_diffusion": 0.1}),
+                           ("switch", {"artificial_viscosity": {"model": "morris_monaghan1997"}})):
+            scene = json.load(open(SCENE))
+            scene["solver"].update(keys)
+            path = f"{tmp}/{name}.json"
+            json.dump(scene, open(path, "w"))
+            one = run(buoy, 1, f"{tmp}/{name}1", "scalar", scene=path)
+            for n in (2, 3):
+                out = run(buoy, n, f"{tmp}/{name}{n}", "scalar", scene=path)
+                equal = [f for f in files_of_run if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+                check(len(equal) == len(files_of_run),
+                      f"{name}: {n} processes, scalar path: {len(equal)} of {len(files_of_run)} "
+                      f"files byte for byte as one process's")
+            out = run(buoy, 3, f"{tmp}/{name}_resumed", "scalar", scene=path,
+                      extra=["--duration", "0.1"])
+            run(buoy, 2, out, "scalar", scene=path, extra=["--resume"])
+            equal = [f for f in files_of_run if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+            check(len(equal) == len(files_of_run),
+                  f"{name}: 3 processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
+                  f"{len(files_of_run)} files byte for byte as one process's whole run")
+
         # output.probe_fps: rows from every step's values, gathered from near the probes.
         scene = json.load(open(SCENE))
         scene["output"]["probe_fps"] = 400
@@ -213,18 +238,6 @@ def main():
         messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
         check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
               f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
-
-        switched = dict(scene)
-        switched["solver"] = dict(scene["solver"], method="wcsph",
-                                  artificial_viscosity={"model": "morris_monaghan1997"})
-        path = f"{tmp}/switch.json"
-        json.dump(switched, open(path, "w"))
-        p = subprocess.run(command(buoy, 2, [path, "--out", f"{tmp}/switch"]),
-                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
-        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
-        check(p.returncode == 2 and len(messages) == 1 and
-              "solver.artificial_viscosity" in messages[0],
-              f"the viscosity switch on 2 processes: exit {p.returncode}, messages {messages}")
 
         # A blow-up (a fixed step 50 times the stable one): found by every process at once.
         unstable = dict(scene)

@@ -49,16 +49,27 @@ namespace {
 // One particle of a gathered frame, with the cell it is sorted into.
 struct FrameParticle {
     float x, y, z, vx, vy, vz, density, pressure;
+    float carried_density, switch_alpha;  // 0 where the world carries none
     uint32_t id, cell;
+};
+
+// The whole fluid on rank 0, and the arrays the world carries beside it (each empty where
+// the world has none).
+struct GatheredFluid {
+    FluidState fluid;
+    std::vector<float> carried_density, switch_alpha;
 };
 
 // The owned particles of every process on rank 0, in the order a single process holds them
 // after its re-sort (each process's are in that order within its own cells, and the cells'
 // owners are merged by cell), so that probes read the same sums and frames hold the same
 // bytes; an empty state elsewhere. With `within`, only those inside one of its boxes.
-FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
-                        const std::vector<Aabb>* within = nullptr) {
+GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
+                           const std::vector<Aabb>* within = nullptr) {
     const FluidState& f = world.fluid();
+    const std::vector<float>& rho = world.carried_density();
+    const std::vector<float>& alpha = world.switch_alpha();
+    const bool carries_density = rho.size() == f.size(), carries_alpha = alpha.size() == f.size();
     std::vector<FrameParticle> mine;
     mine.reserve(within ? 0 : f.size());
     for (size_t i = 0; i < f.size(); ++i) {
@@ -67,8 +78,18 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
                 return box.contains({f.x[i], f.y[i], f.z[i]});
             }))
             continue;
-        FrameParticle p{f.x[i],  f.y[i],       f.z[i],        f.vx[i], f.vy[i],
-                        f.vz[i], f.density[i], f.pressure[i], f.id[i], 0};
+        FrameParticle p{f.x[i],
+                        f.y[i],
+                        f.z[i],
+                        f.vx[i],
+                        f.vy[i],
+                        f.vz[i],
+                        f.density[i],
+                        f.pressure[i],
+                        carries_density ? rho[i] : 0.0f,
+                        carries_alpha ? alpha[i] : 0.0f,
+                        f.id[i],
+                        0};
         world.grid().key_of(p.x, p.y, p.z, p.cell);  // sorted: inside the grid
         mine.push_back(p);
     }
@@ -84,8 +105,9 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
     }
     MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
                 0, comm);
-    FluidState out;
-    if (rank != 0) return out;
+    GatheredFluid gathered;
+    if (rank != 0) return gathered;
+    FluidState& out = gathered.fluid;
     std::vector<size_t> head(static_cast<size_t>(size)), end(static_cast<size_t>(size));
     for (int q = 0; q < size; ++q) {
         head[size_t(q)] = size_t(offsets[size_t(q)]) / sizeof(FrameParticle);
@@ -93,6 +115,8 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
     }
     out.mass = f.mass;
     out.resize(all.size());
+    if (carries_density) gathered.carried_density.resize(all.size());
+    if (carries_alpha) gathered.switch_alpha.resize(all.size());
     for (size_t i = 0; i < all.size(); ++i) {
         int pick = -1;
         for (int q = 0; q < size; ++q)
@@ -103,8 +127,10 @@ FluidState gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int si
         out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
         out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
         out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
+        if (carries_density) gathered.carried_density[i] = p.carried_density;
+        if (carries_alpha) gathered.switch_alpha[i] = p.switch_alpha;
     }
-    return out;
+    return gathered;
 }
 
 // Where the probes read particles (sph/probes.cpp): within the support radius of a pressure
@@ -129,7 +155,7 @@ std::vector<Aabb> probe_reach(const WorldDef& def, const FluidParams& params) {
 // owned particles within their reach, gathered, read as one process reads its whole fluid.
 std::vector<double> split_probe_values(const Simulation& world, const std::vector<Aabb>& reach,
                                        MPI_Comm comm, int rank, int size) {
-    const FluidState near = gather_fluid(world, comm, rank, size, &reach);
+    const FluidState near = gather_fluid(world, comm, rank, size, &reach).fluid;
     if (rank != 0) return {};
     SortPlan plan;
     CellRanges cells;
@@ -439,7 +465,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         auto write_frame = [&] {
             world->refresh();
             particles = sum_over(comm, long(world->owned_particles()));
-            const FluidState all = gather_fluid(*world, comm, rank, size);
+            const GatheredFluid gathered = gather_fluid(*world, comm, rank, size);
+            const FluidState& all = gathered.fluid;
             // The statistics a single run would have: the counts of every process summed.
             RunStatistics stats = world->stats();
             stats.particles_lost = sum_over(comm, stats.particles_lost);
@@ -472,7 +499,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                             body_rows ? &*body_rows : nullptr,
                                             loads ? &*loads : nullptr, wall_before + wall());
             if (probe_means) c.probe_means = probe_means->save();
-            c.world = world->save_state(all, stats);
+            c.world =
+                world->save_state(all, gathered.carried_density, gathered.switch_alpha, stats);
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
         if (resumed) {
