@@ -264,16 +264,26 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     long ghosts = 0;
     size_t local = 0;
     size_t o = 0;
+    // The merge's order: by the cell a particle was last sorted into; a nozzle's particles,
+    // not sorted yet, after all of those and in the order they were made (by id), as a single
+    // process's arrays hold them.
+    auto merge_key = [](uint32_t last_cell, uint32_t id) {
+        return uint64_t(last_cell) << 32 | (last_cell == kNotSorted ? id : 0u);
+    };
+    auto received_key = [&](size_t i) {
+        const Record r = record(i);
+        return merge_key(r.last_cell, r.id);
+    };
     while (o < m) {
         int pick = -1;
         for (int q = 0; q < size_; ++q)
             if (head[size_t(q)] < end[size_t(q)] &&
-                (pick < 0 ||
-                 record(head[size_t(q)]).last_cell < record(head[size_t(pick)]).last_cell))
+                (pick < 0 || received_key(head[size_t(q)]) < received_key(head[size_t(pick)])))
                 pick = q;
-        // This process's own particles up to the next received one's cell, in one run.
-        const uint32_t next = pick < 0 ? kNoCell : record(head[size_t(pick)]).last_cell;
-        while (local < n && (first || pick < 0 || last_cells[local] < next)) {
+        // This process's own particles up to the next received one, in one run.
+        const uint64_t next = pick < 0 ? 0 : received_key(head[size_t(pick)]);
+        while (local < n &&
+               (first || pick < 0 || merge_key(last_cells[local], fluid.id[local]) < next)) {
             if (keep_[local] != 0) {
                 out.x[o] = fluid.x[local], out.y[o] = fluid.y[local], out.z[o] = fluid.z[local];
                 out.vx[o] = fluid.vx[local], out.vy[o] = fluid.vy[local],

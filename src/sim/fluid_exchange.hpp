@@ -20,7 +20,8 @@ class FluidExchange {
     // Called before each re-sort. `fluid` holds this part's owned particles (positions,
     // velocities, ids; the other arrays are not read), in the order of the cells they were
     // sorted into last (`last_cells`, one key each) or, at the first call, every particle of
-    // the world in the order it was made, the same on every part (`last_cells` empty). Leaves
+    // the world in the order it was made, the same on every part (`last_cells` empty); a
+    // nozzle's new particles, which only the part owning their cells keeps, come last. Leaves
     // in `fluid` the particles whose cells this part now owns and the ghosts, merged in the
     // order of the cells they were last sorted into, so that the stable re-sort gives every
     // cell the order a single process gives it; `ghost` is 1 for each ghost.
@@ -29,6 +30,9 @@ class FluidExchange {
     // fluid's length travels with its particles and is left of the new length, and each of
     // another length (one not yet made) is left as it is.
     static constexpr size_t kMaxCarried = 2;
+    // The `last_cells` entry of a particle made since the last re-sort (a nozzle's): it is
+    // merged after all the sorted ones, in the order of the ids.
+    static constexpr uint32_t kNotSorted = 0xFFFFFFFFu;
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
                           const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
                           const std::vector<std::vector<float>*>& carried) = 0;

@@ -298,7 +298,6 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
     if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
         refuse("coupling.method", "impulse coupling does");
-    if (!def_.emitters.empty()) refuse("emitters", "nozzles do");
     if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
     exchange_ = exchange;
     mark_stale();
@@ -311,6 +310,26 @@ void Simulation::set_exchange(FluidExchange* exchange) {
             if (!exchange_->owns(grid_, q.x[i], q.y[i], q.z[i])) fx[i] = fy[i] = fz[i] = 0.0f;
         for (auto* f : {&fx, &fy, &fz}) exchange_->sum_over_parts(*f);
     });
+}
+
+// A nozzle's new particles, made alike by every part (the nozzles' state and the ids are the
+// same everywhere): each part keeps those in the cells it owns, so each is held once, with
+// the id a single process gives it, and marks them unsorted for the next exchange.
+void Simulation::keep_own_new_particles(size_t first_new) {
+    FluidState& f = fluid_;
+    size_t kept = first_new;
+    for (size_t i = first_new; i < f.size(); ++i) {
+        if (!exchange_->owns(grid_, f.x[i], f.y[i], f.z[i])) continue;
+        for (auto* a :
+             {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
+            (*a)[kept] = (*a)[i];
+        f.id[kept] = f.id[i];
+        f.neighbours[kept] = f.neighbours[i];
+        ++kept;
+    }
+    f.resize(kept);
+    last_cells_.resize(kept, FluidExchange::kNotSorted);
+    ghost_.resize(kept, 0);
 }
 
 size_t Simulation::owned_particles() const {
@@ -686,7 +705,9 @@ void Simulation::finish_step(float dt) {
         stats_.wall_corrections +=
             keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
         add_container_impulse(dt);
+        const size_t before = fluid_.size();
         for (auto& e : emitters_) e.emit(time_, dt, fluid_);
+        if (exchange_) keep_own_new_particles(before);
         if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0
         // New particles come in at rest density: a jet's particle, with no neighbours, is at
         // zero pressure.

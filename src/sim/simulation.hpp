@@ -169,8 +169,8 @@ class Simulation {
     // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
     // before the first step or refresh, on every part alike. WCSPH, and bodies under pressure
     // coupling, for now: throws SceneError naming the scene key of anything else that cannot
-    // run split yet (DFSPH, impulse coupling, nozzles, surface tension). Of the live changes,
-    // pour() does not split yet (its new particles would come on every part).
+    // run split yet (DFSPH, impulse coupling, surface tension). Of the live changes, pour()
+    // does not split yet (its new particles would come on every part).
     void set_exchange(FluidExchange* exchange);
     // Whether fluid() particle i is a ghost (always false without an exchange).
     bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }
@@ -209,6 +209,7 @@ class Simulation {
     void step_wcsph(double dt_limit);
     void step_dfsph(double dt_limit);
     void finish_step(float dt);
+    void keep_own_new_particles(size_t first_new);
     // The fluid's load on the container (output.loads): its momentum after the step's
     // re-sort, then the balance once it has moved (before the nozzles add to it).
     void start_load_balance();

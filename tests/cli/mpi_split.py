@@ -14,7 +14,8 @@ a floating ball).
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
 - The diffused continuity density and the viscosity switch (their per-particle state travels
-  with the particles): N = 2 and 3, and a resume 3 -> 2, byte for byte as one process.
+  with the particles), and a nozzle's new particles: N = 2 and 3, and a resume 3 -> 2, byte
+  for byte as one process.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
 - Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
@@ -182,6 +183,28 @@ def main():
             check(len(equal) == len(files_of_run),
                   f"{name}: 3 processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
                   f"{len(files_of_run)} files byte for byte as one process's whole run")
+
+        # A nozzle (tests/scenes/small_dam.json, 300 particles poured over an obstacle): every
+        # process makes its particles alike and keeps those in its own cells.
+        nozzle = "tests/scenes/small_dam.json"
+        one = run(buoy, 1, f"{tmp}/nozzle1", "scalar", scene=nozzle)
+        names = [os.path.basename(f) for f in frames(one)] + [
+            "particles.pvd", "probes.csv", "container.vtu"]
+        poured = len(frame(frames(one)[-1])["id"]) - len(frame(frames(one)[0])["id"])
+        check(poured > 0, f"a nozzle, one process: {poured} particles poured")
+        for n in (2, 3):
+            out = run(buoy, n, f"{tmp}/nozzle{n}", "scalar", scene=nozzle)
+            equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+            check(len(equal) == len(names),
+                  f"a nozzle: {n} processes, scalar path: {len(equal)} of {len(names)} files byte "
+                  f"for byte as one process's")
+        out = run(buoy, 3, f"{tmp}/nozzle_resumed", "scalar", scene=nozzle,
+                  extra=["--duration", "0.15"])
+        run(buoy, 2, out, "scalar", scene=nozzle, extra=["--resume"])
+        equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+        check(len(equal) == len(names),
+              f"a nozzle: 3 processes to t = 0.15 s, then --resume on 2: {len(equal)} of "
+              f"{len(names)} files byte for byte as one process's whole run")
 
         # output.probe_fps: rows from every step's values, gathered from near the probes.
         scene = json.load(open(SCENE))
