@@ -298,7 +298,11 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
     if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
         refuse("coupling.method", "impulse coupling does");
-    if (sd.surface_tension > 0.0f) refuse("solver.surface_tension", "surface tension does");
+    // Müller's force is summed in the force pass from the neighbours' densities, right within
+    // the halo; CSF's normals and Akinci's take the neighbours' neighbours' densities, a
+    // support radius beyond what the halo gets right.
+    if (params_.csf_tension() || params_.akinci_tension())
+        refuse("solver.surface_tension.model", "\"csf\" and \"akinci2013\" do");
     exchange_ = exchange;
     mark_stale();
     if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);

@@ -169,8 +169,8 @@ class Simulation {
     // re-sort and the step's force pass, the ghosts of its neighbours too (is_ghost). Set it
     // before the first step or refresh, on every part alike. WCSPH, and bodies under pressure
     // coupling, for now: throws SceneError naming the scene key of anything else that cannot
-    // run split yet (DFSPH, impulse coupling, surface tension). Of the live changes, pour()
-    // does not split yet (its new particles would come on every part).
+    // run split yet (DFSPH, impulse coupling, CSF's and Akinci's surface tension). Of the live
+    // changes, pour() does not split yet (its new particles would come on every part).
     void set_exchange(FluidExchange* exchange);
     // Whether fluid() particle i is a ghost (always false without an exchange).
     bool is_ghost(size_t i) const { return i < ghost_.size() && ghost_[i] != 0; }

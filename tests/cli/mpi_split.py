@@ -14,7 +14,7 @@ a floating ball).
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
 - The diffused continuity density and the viscosity switch (their per-particle state travels
-  with the particles), and a nozzle's new particles: N = 2 and 3, and a resume 3 -> 2, byte
+  with the particles), Müller's surface tension, and a nozzle's new particles: N = 2 and 3, and a resume 3 -> 2, byte
   for byte as one process.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
@@ -164,7 +164,8 @@ def main():
         # What the world carries beside the particles travels with them, ghosts included: the
         # diffused continuity density, the viscosity switch's alphas.
         for name, keys in (("diffused", {"density": "continuity", "density_diffusion": 0.1}),
-                           ("switch", {"artificial_viscosity": {"model": "morris_monaghan1997"}})):
+                           ("switch", {"artificial_viscosity": {"model": "morris_monaghan1997"}}),
+                           ("muller", {"surface_tension": 0.0728})):
             scene = json.load(open(SCENE))
             scene["solver"].update(keys)
             path = f"{tmp}/{name}.json"
@@ -261,6 +262,16 @@ def main():
         messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
         check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
               f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
+        tension = json.load(open(SCENE))
+        tension["solver"]["surface_tension"] = {"model": "csf", "sigma": 0.0728}
+        csf = f"{tmp}/csf.json"
+        json.dump(tension, open(csf, "w"))
+        p = subprocess.run(command(buoy, 2, [csf, "--out", f"{tmp}/csf"]),
+                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
+        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
+        check(p.returncode == 2 and len(messages) == 1 and
+              "solver.surface_tension.model" in messages[0],
+              f"CSF surface tension on 2 processes: exit {p.returncode}, messages {messages}")
 
         # A blow-up (a fixed step 50 times the stable one): found by every process at once.
         unstable = dict(scene)
