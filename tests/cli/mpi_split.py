@@ -118,6 +118,25 @@ def bitwise(a, b):
                                   ("x", "velocity", "density", "pressure"))
 
 
+def expect_split_as_one(buoy, tmp, name, scene, files_of, resume_at):
+    """The scene on 2 and 3 processes, and on 3 to resume_at then resumed on 2, writes the
+    files files_of(one process's run folder) names byte for byte as one process (scalar)."""
+    tag = name.replace(" ", "_")
+    one = run(buoy, 1, f"{tmp}/{tag}1", "scalar", scene=scene)
+    names = files_of(one)
+    for n in (2, 3):
+        out = run(buoy, n, f"{tmp}/{tag}{n}", "scalar", scene=scene)
+        equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+        check(len(equal) == len(names), f"{name}: {n} processes, scalar path: {len(equal)} of "
+              f"{len(names)} files byte for byte as one process's")
+    out = run(buoy, 3, f"{tmp}/{tag}_resumed", "scalar", scene=scene,
+              extra=["--duration", str(resume_at)])
+    run(buoy, 2, out, "scalar", scene=scene, extra=["--resume"])
+    equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
+    check(len(equal) == len(names), f"{name}: 3 processes to t = {resume_at} s, then --resume "
+          f"on 2: {len(equal)} of {len(names)} files byte for byte as one process's whole run")
+
+
 def main():
     buoy = sys.argv[1]
     with tempfile.TemporaryDirectory() as tmp:
@@ -170,42 +189,17 @@ def main():
             scene["solver"].update(keys)
             path = f"{tmp}/{name}.json"
             json.dump(scene, open(path, "w"))
-            one = run(buoy, 1, f"{tmp}/{name}1", "scalar", scene=path)
-            for n in (2, 3):
-                out = run(buoy, n, f"{tmp}/{name}{n}", "scalar", scene=path)
-                equal = [f for f in files_of_run if same_bytes(f"{one}/{f}", f"{out}/{f}")]
-                check(len(equal) == len(files_of_run),
-                      f"{name}: {n} processes, scalar path: {len(equal)} of {len(files_of_run)} "
-                      f"files byte for byte as one process's")
-            out = run(buoy, 3, f"{tmp}/{name}_resumed", "scalar", scene=path,
-                      extra=["--duration", "0.1"])
-            run(buoy, 2, out, "scalar", scene=path, extra=["--resume"])
-            equal = [f for f in files_of_run if same_bytes(f"{one}/{f}", f"{out}/{f}")]
-            check(len(equal) == len(files_of_run),
-                  f"{name}: 3 processes to t = 0.1 s, then --resume on 2: {len(equal)} of "
-                  f"{len(files_of_run)} files byte for byte as one process's whole run")
+            expect_split_as_one(buoy, tmp, name, path, lambda one: files_of_run, 0.1)
 
         # A nozzle (tests/scenes/small_dam.json, 300 particles poured over an obstacle): every
         # process makes its particles alike and keeps those in its own cells.
-        nozzle = "tests/scenes/small_dam.json"
-        one = run(buoy, 1, f"{tmp}/nozzle1", "scalar", scene=nozzle)
-        names = [os.path.basename(f) for f in frames(one)] + [
-            "particles.pvd", "probes.csv", "container.vtu"]
-        poured = len(frame(frames(one)[-1])["id"]) - len(frame(frames(one)[0])["id"])
-        check(poured > 0, f"a nozzle, one process: {poured} particles poured")
-        for n in (2, 3):
-            out = run(buoy, n, f"{tmp}/nozzle{n}", "scalar", scene=nozzle)
-            equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
-            check(len(equal) == len(names),
-                  f"a nozzle: {n} processes, scalar path: {len(equal)} of {len(names)} files byte "
-                  f"for byte as one process's")
-        out = run(buoy, 3, f"{tmp}/nozzle_resumed", "scalar", scene=nozzle,
-                  extra=["--duration", "0.15"])
-        run(buoy, 2, out, "scalar", scene=nozzle, extra=["--resume"])
-        equal = [f for f in names if same_bytes(f"{one}/{f}", f"{out}/{f}")]
-        check(len(equal) == len(names),
-              f"a nozzle: 3 processes to t = 0.15 s, then --resume on 2: {len(equal)} of "
-              f"{len(names)} files byte for byte as one process's whole run")
+        def nozzle_files(one):
+            poured = len(frame(frames(one)[-1])["id"]) - len(frame(frames(one)[0])["id"])
+            check(poured > 0, f"a nozzle, one process: {poured} particles poured")
+            return [os.path.basename(f) for f in frames(one)] + [
+                "particles.pvd", "probes.csv", "container.vtu"]
+        expect_split_as_one(buoy, tmp, "a nozzle", "tests/scenes/small_dam.json", nozzle_files,
+                            0.15)
 
         # output.probe_fps: rows from every step's values, gathered from near the probes.
         scene = json.load(open(SCENE))
