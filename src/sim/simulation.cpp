@@ -322,18 +322,24 @@ void Simulation::set_exchange(FluidExchange* exchange) {
 void Simulation::keep_own_new_particles(size_t first_new) {
     FluidState& f = fluid_;
     size_t kept = first_new;
-    for (size_t i = first_new; i < f.size(); ++i) {
-        if (!exchange_->owns(grid_, f.x[i], f.y[i], f.z[i])) continue;
-        for (auto* a :
-             {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
-            (*a)[kept] = (*a)[i];
-        f.id[kept] = f.id[i];
-        f.neighbours[kept] = f.neighbours[i];
-        ++kept;
-    }
+    for (size_t i = first_new; i < f.size(); ++i)
+        if (exchange_->owns(grid_, f.x[i], f.y[i], f.z[i])) move_particle(i, kept++);
     f.resize(kept);
     last_cells_.resize(kept, FluidExchange::kNotSorted);
     ghost_.resize(kept, 0);
+}
+
+// Fluid particle `from` into slot `to` (to <= from) of every per-particle array, the carried
+// ones included where they hold it (the nozzles' new particles are not in them yet).
+void Simulation::move_particle(size_t from, size_t to) {
+    FluidState& f = fluid_;
+    for (auto* a :
+         {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
+        (*a)[to] = (*a)[from];
+    f.id[to] = f.id[from];
+    f.neighbours[to] = f.neighbours[from];
+    for (std::vector<float>* a : {&carried_density_, &switch_alpha_})
+        if (from < a->size()) (*a)[to] = (*a)[from];
 }
 
 size_t Simulation::owned_particles() const {
@@ -346,27 +352,16 @@ void Simulation::drop_ghosts() {
     FluidState& f = fluid_;
     const size_t n = f.size();
     last_cells_.resize(n);
-    // The carried arrays with the particles (those made: of the fluid's length).
-    std::vector<float>* carried[2] = {};
-    if (carried_density_.size() == n) carried[0] = &carried_density_;
-    if (switch_alpha_.size() == n) carried[1] = &switch_alpha_;
     size_t kept = 0;
     for (size_t i = 0; i < n; ++i) {
         if (is_ghost(i)) continue;
         // Sorted this step and not moved since: inside the domain.
         grid_.key_of(f.x[i], f.y[i], f.z[i], last_cells_[kept]);
-        for (auto* a :
-             {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
-            (*a)[kept] = (*a)[i];
-        for (std::vector<float>* a : carried)
-            if (a) (*a)[kept] = (*a)[i];
-        f.id[kept] = f.id[i];
-        f.neighbours[kept] = f.neighbours[i];
-        ++kept;
+        move_particle(i, kept++);
     }
     f.resize(kept);
-    for (std::vector<float>* a : carried)
-        if (a) a->resize(kept);
+    for (std::vector<float>* a : {&carried_density_, &switch_alpha_})
+        if (a->size() == n) a->resize(kept);  // (those made)
     last_cells_.resize(kept);
     ghost_.assign(kept, 0);
     ghosts_held_ = false;
