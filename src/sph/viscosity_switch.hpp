@@ -10,9 +10,8 @@
 // (ContinuityRate in sph/wcsph_stages.hpp), at the positions and velocities the step ended
 // with. A pair feels alpha_ij = (alpha_i + alpha_j) / 2.
 //
-// Why: a constant alpha that damps a dam break's impact (0.05) also slows a sloshing wave by
-// more than 3 %, and one that spares the wave (below 0.02) lets the impact's noise grow as the
-// resolution is refined (docs/validation.md, "Artificial viscosity").
+// Why: no constant alpha both damps a dam break's impact and spares a sloshing wave's period
+// (docs/validation.md, "Artificial viscosity", has the figures, the switch's among them).
 #include <algorithm>
 #include <cstddef>
 
