@@ -126,7 +126,8 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     // The arrays that travel: those of the fluid's length. At the first call one may not be
     // made yet (nothing is sent then); after it every process has made each, so that all
     // agree on a record's length.
-    std::vector<std::vector<float>*> travels;
+    std::vector<std::vector<float>*>& travels = travels_;
+    travels.clear();
     for (std::vector<float>* a : carried) {
         if (a->size() == fluid.size())
             travels.push_back(a);

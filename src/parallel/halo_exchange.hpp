@@ -72,6 +72,7 @@ class HaloExchange final : public FluidExchange {
     std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
     FluidState staged_;          // the merged arrays, swapped into the fluid's
     std::vector<float> staged_carried_[kMaxCarried];  // likewise, the carried arrays
+    std::vector<std::vector<float>*> travels_;        // the carried arrays that travel
     std::vector<double> sum_terms_;
     std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_

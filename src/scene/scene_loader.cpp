@@ -148,10 +148,14 @@ void read_surface_tension(const JsonReader& r, SolverDef& s) {
 // solver.artificial_viscosity: a number (a constant alpha), or {"model": "constant", "alpha"}
 // or {"model": "morris_monaghan1997", "alpha_min", "alpha_max", "decay"}.
 void read_artificial_viscosity(const JsonReader& r, SolverDef& s) {
+    // A constant alpha, read under `key` of `j`.
+    auto constant_alpha = [](const JsonReader& j, const char* key, double alpha) {
+        if (!(alpha >= 0.0 && alpha <= 1.0)) j.fail(key, "must be between 0 and 1");
+        return float(alpha);
+    };
     if (!(r.has("artificial_viscosity") && r.child("artificial_viscosity").value().is_object())) {
-        s.artificial_viscosity = float(r.number("artificial_viscosity", s.artificial_viscosity));
-        if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
-            r.fail("artificial_viscosity", "must be between 0 and 1");
+        s.artificial_viscosity = constant_alpha(
+            r, "artificial_viscosity", r.number("artificial_viscosity", s.artificial_viscosity));
         return;
     }
     const JsonReader a = r.child("artificial_viscosity");
@@ -160,9 +164,7 @@ void read_artificial_viscosity(const JsonReader& r, SolverDef& s) {
     if (model == "constant") {
         for (const char* key : {"alpha_min", "alpha_max", "decay"})
             if (a.has(key)) a.fail(key, "is the switch's (model \"morris_monaghan1997\") only");
-        s.artificial_viscosity = float(a.required_number("alpha"));
-        if (!(s.artificial_viscosity >= 0.0f && s.artificial_viscosity <= 1.0f))
-            a.fail("alpha", "must be between 0 and 1");
+        s.artificial_viscosity = constant_alpha(a, "alpha", a.required_number("alpha"));
         return;
     }
     if (model != "morris_monaghan1997")

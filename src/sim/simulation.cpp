@@ -414,13 +414,10 @@ void Simulation::sort_fluid() {
         gather(order, gather_pair(ghost_, ghost_scratch_));
         std::swap(ghost_, ghost_scratch_);
     }
-    if (!carried_density_.empty()) {
-        gather(order, gather_pair(carried_density_, scratch_.density));
-        std::swap(carried_density_, scratch_.density);
-    }
-    if (!switch_alpha_.empty()) {
-        gather(order, gather_pair(switch_alpha_, scratch_.density));
-        std::swap(switch_alpha_, scratch_.density);
+    for (std::vector<float>* carried : {&carried_density_, &switch_alpha_}) {
+        if (carried->empty()) continue;  // (not used, or not made yet)
+        gather(order, gather_pair(*carried, scratch_.density));
+        std::swap(*carried, scratch_.density);
     }
     if (def_.solver.is_dfsph()) {
         // The solvers' kappa travel with their particles (warm start); alpha is recomputed.

@@ -375,16 +375,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     // The renderer, on rank 0, which gathers each frame's fluid: as in a single run, a missing
     // ffmpeg or OpenGL fails before any simulation time.
     std::optional<OffscreenRecorder> recorder;
-    int rendering = 1;
-    if (options.render && rank == 0) {
-        try {
-            recorder.emplace(*options.render, def.container.box, def.output.fps);
-        } catch (const std::runtime_error& e) {
-            std::fprintf(stderr, "buoy: --render %s: %s\n", options.render->target.c_str(),
-                         e.what());
-            rendering = 0;
-        }
-    }
+    int rendering = rank == 0 ? int(start_recorder_or_report(options, def, recorder)) : 1;
     MPI_Bcast(&rendering, 1, MPI_INT, 0, comm);
     if (!rendering) return kExitFailure;
 
@@ -558,11 +549,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 "threads each); %zu frames in %s\n",
                 status.c_str(), world->stats().steps - steps_before, world->time(), wall(), size,
                 threads, frames, out.c_str());
-        if (recorder && (!options.quiet || code != kExitOk))
-            std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
-                        recorder->frames(), options.render->width, options.render->height,
-                        render_view_name(options.render->view), recorder->mean_ms_per_frame(),
-                        recorder->target().c_str());
+        if (recorder) report_rendering(options, *recorder, code);
     }
     return code;
 }

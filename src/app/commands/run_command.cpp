@@ -35,10 +35,29 @@
 #include "sph/time_step.hpp"
 
 namespace buoy {
-namespace {}  // namespace
 
 std::string default_out_dir(const std::string& scene) {
     return "out/" + std::filesystem::path(scene).stem().string();
+}
+
+bool start_recorder_or_report(const RunOptions& options, const WorldDef& def,
+                              std::optional<OffscreenRecorder>& recorder) {
+    if (!options.render) return true;
+    try {
+        recorder.emplace(*options.render, def.container.box, def.output.fps);
+        return true;
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "buoy: --render %s: %s\n", options.render->target.c_str(), e.what());
+        return false;
+    }
+}
+
+void report_rendering(const RunOptions& options, const OffscreenRecorder& recorder, int code) {
+    if (options.quiet && code == kExitOk) return;
+    std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
+                recorder.frames(), options.render->width, options.render->height,
+                render_view_name(options.render->view), recorder.mean_ms_per_frame(),
+                recorder.target().c_str());
 }
 
 void add_run_figures(nlohmann::ordered_json& j, const Simulation& world, size_t frames,
@@ -252,17 +271,8 @@ int run_command(const RunOptions& options) {
     remove_frame_files(out, "bodies_", ".vtu", kept);
     if (!resumed) std::filesystem::remove(checkpoint_path, ec);
 
-    // The renderer first: a missing ffmpeg or OpenGL fails before any simulation time.
     std::optional<OffscreenRecorder> recorder;
-    if (options.render) {
-        try {
-            recorder.emplace(*options.render, def.container.box, def.output.fps);
-        } catch (const std::runtime_error& e) {
-            std::fprintf(stderr, "buoy: --render %s: %s\n", options.render->target.c_str(),
-                         e.what());
-            return kExitFailure;
-        }
-    }
+    if (!start_recorder_or_report(options, def, recorder)) return kExitFailure;
 
     const long steps_before = world->stats().steps;
     install_interrupt_handler();
@@ -428,11 +438,7 @@ int run_command(const RunOptions& options) {
             "buoy: %ld particles left the domain above the open top and were removed "
             "(particles_lost in summary.json)\n",
             s.particles_lost);
-    if (recorder && (!options.quiet || code != kExitOk))
-        std::printf("buoy: rendered %d frames (%dx%d, %s view, %.1f ms each) into %s\n",
-                    recorder->frames(), options.render->width, options.render->height,
-                    render_view_name(options.render->view), recorder->mean_ms_per_frame(),
-                    recorder->target().c_str());
+    if (recorder) report_rendering(options, *recorder, code);
     return code;
 }
 

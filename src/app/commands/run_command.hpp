@@ -46,6 +46,13 @@ void add_run_figures(nlohmann::ordered_json& summary, const Simulation& world, s
 void add_step_figures(nlohmann::ordered_json& summary, const Simulation& world,
                       long wall_corrections);
 
+// --render's recorder, made before any simulation time (a missing ffmpeg or OpenGL fails
+// first); false after printing why it cannot be made. Nothing is made without --render.
+bool start_recorder_or_report(const RunOptions& options, const WorldDef& def,
+                              std::optional<OffscreenRecorder>& recorder);
+// The line saying what --render drew (unless quiet and the run ended well).
+void report_rendering(const RunOptions& options, const OffscreenRecorder& recorder, int code);
+
 // The command's worlds: `threads` threads, the SIMD path `simd`, and nine tenths of the memory
 // available as they start (the rest for the process's other needs and the system).
 ExecutionOptions command_execution_options(int threads, const SimdChoice& simd);
