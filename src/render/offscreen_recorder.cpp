@@ -31,8 +31,7 @@ OffscreenRecorder::OffscreenRecorder(const RecordingOptions& options, const Aabb
     std::error_code ec;
     std::filesystem::create_directories(options.target, ec);
     if (ec || !std::filesystem::is_directory(options.target))
-        throw std::runtime_error("--render " + options.target +
-                                 ": cannot create the folder: " + ec.message());
+        throw std::runtime_error("cannot create the folder: " + ec.message());
     // Frames of an earlier, longer run would look like part of this one.
     remove_frame_files(options.target, "frame_", ".png");
 }
