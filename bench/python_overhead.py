@@ -13,6 +13,7 @@ Prints one JSON object.
 import argparse
 import json
 import os
+import random
 import statistics
 import subprocess
 import tempfile
@@ -59,34 +60,42 @@ def main():
         w.advance(args.steps * dt)
         return (w.stats["steps"] - s0) / (time.perf_counter() - t0)
 
-    def python_views_round(block=25):
-        # Blocks of steps with and without the views and sums take turns, so that both see the
-        # same stretch of the run (a dam break's steps cost more as it spreads), and what the
-        # views and sums leave behind for the next step (the caches) counts as theirs.
+    def python_views_round():
+        # Steps with and without the views and sums after them are drawn at random (the same
+        # draw every round), so that both see the same stretch of the run (a dam break's steps
+        # cost more as it spreads) and the VM's neighbours alike. What the sums leave behind
+        # for the next step (the caches) counts as theirs: a step's time goes to what came
+        # after the step before it.
         w = python_world()
-        times = {False: 0.0, True: 0.0}
-        steps = {False: 0, True: 0}
+        draw = random.Random(1)
+        step_after = {False: [], True: []}
+        sums = []
         total = 0.0
-        for b in range(2 * max(1, args.steps // block)):
-            views = b % 2 == 1
+        viewed_before = False
+        for _ in range(2 * args.steps):
             t0 = time.perf_counter()
-            for _ in range(block):
-                w.step()
-                if views:
-                    for name in ARRAYS:
-                        total += float(np.sum(getattr(w, name)))
-            times[views] += time.perf_counter() - t0
-            steps[views] += block
-        return times[False] / steps[False], times[True] / steps[True]
+            w.step()
+            t1 = time.perf_counter()
+            step_after[viewed_before].append(t1 - t0)
+            viewed_before = draw.random() < 0.5
+            if viewed_before:
+                for name in ARRAYS:
+                    total += float(np.sum(getattr(w, name)))
+                sums.append(time.perf_counter() - t1)
+        # Medians: a VM's hiccup lands on one step.
+        return (statistics.median(step_after[False]), statistics.median(step_after[True]),
+                statistics.median(sums))
 
-    cpp, py, alone, viewed = [], [], [], []
+    cpp, py, alone, after_sums, sums = [], [], [], [], []
     for _ in range(args.rounds):
         cpp.append(cpp_round())
         py.append(python_advance_round())
-        a, v = python_views_round()
+        a, v, sm = python_views_round()
         alone.append(a)
-        viewed.append(v)
+        after_sums.append(v)
+        sums.append(sm)
     os.unlink(scene_file)
+    viewed = [v + sm for v, sm in zip(after_sums, sums)]
     result = {
         "scene": "seed20k", "threads": args.threads, "rounds": args.rounds, "steps": args.steps,
         "cpp_bench_steps_per_s": statistics.median(cpp),
@@ -94,6 +103,8 @@ def main():
         "python_over_cpp": statistics.median(py) / statistics.median(cpp),
         "paired_ratios": [p_ / c for p_, c in zip(py, cpp)],
         "step_ms": 1e3 * statistics.median(alone),
+        "step_after_views_and_sums_ms": 1e3 * statistics.median(after_sums),
+        "views_and_sums_ms": 1e3 * statistics.median(sums),
         "step_with_views_and_sums_ms": 1e3 * statistics.median(viewed),
         "views_and_sums_share_of_a_step": statistics.median(viewed) / statistics.median(alone) - 1,
         "cpp_rounds": cpp, "python_rounds": py,
