@@ -105,6 +105,93 @@ void HaloExchange::balance(const GridGeometry& grid, const FluidState& fluid, bo
     timed_wait(stats_.seconds_waiting, [&] { partition_.balance(grid, cells, counts); });
 }
 
+// Whole cells go as ghosts, so that a ghost cell holds what it holds on a single process and
+// the SIMD sums see the same runs of candidates: every cell within the neighbour runs of a
+// cell within the neighbour runs of an owned cell (two cells across x and y, twice that of the
+// thinner z-cells), its density then summed from all of its own neighbours. Two cells' points
+// lie up to twice the jitter nearer than their centres.
+glm::dvec3 HaloExchange::ghost_reach(const GridGeometry& grid) {
+    const double widen = 2.0 * CellPartition::kJitterReach + 0.01;  // (and the points' rounding)
+    return {(2.0 + widen) * double(grid.cell), (2.0 + widen) * double(grid.cell),
+            (2.0 * double(grid.z_split) + widen) * double(grid.cell_z())};
+}
+
+void HaloExchange::plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
+                                      const std::vector<uint8_t>& ghost) {
+    ghosts_sent_.resize(size_t(size_));
+    ghosts_received_.resize(size_t(size_));
+    for (int q = 0; q < size_; ++q)
+        ghosts_sent_[size_t(q)].clear(), ghosts_received_[size_t(q)].clear();
+    const glm::dvec3 reach = ghost_reach(grid);
+    std::vector<int>& destinations = destinations_;
+    uint32_t cached_key = kNoCell;
+    for (size_t i = 0; i < fluid.size(); ++i) {
+        uint32_t key = 0;
+        // Sorted: inside the grid (the re-sort removed the others).
+        if (!grid.key_of(fluid.x[i], fluid.y[i], fluid.z[i], key))
+            throw std::logic_error("HaloExchange: a sorted particle outside the grid");
+        if (key != cached_key || i == 0) {
+            cached_key = key;
+            partition_.destinations(grid, key, reach, destinations);
+        }
+        if (i < ghost.size() && ghost[i]) {
+            ghosts_received_[size_t(destinations[0])].push_back(uint32_t(i));
+            continue;
+        }
+        // Owned here: to every other process that takes its cell as a ghost cell.
+        for (size_t d = 1; d < destinations.size(); ++d)
+            if (destinations[d] != rank_)
+                ghosts_sent_[size_t(destinations[d])].push_back(uint32_t(i));
+    }
+    // Both sides must agree on every count, or the updates would mix particles up.
+    update_send_counts_.assign(size_t(size_), 0);
+    update_receive_counts_.assign(size_t(size_), 0);
+    for (int q = 0; q < size_; ++q)
+        update_send_counts_[size_t(q)] = int(ghosts_sent_[size_t(q)].size());
+    std::vector<int>& told = update_send_offsets_;  // (scratch here)
+    told.assign(size_t(size_), 0);
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Alltoall(update_send_counts_.data(), 1, MPI_INT, told.data(), 1, MPI_INT, comm_),
+              "MPI_Alltoall");
+    });
+    for (int q = 0; q < size_; ++q)
+        if (told[size_t(q)] != int(ghosts_received_[size_t(q)].size()))
+            throw std::logic_error("HaloExchange: the ghosts here and their owner's list differ");
+}
+
+void HaloExchange::update_ghosts(std::initializer_list<float*> arrays) {
+    const size_t k = arrays.size();
+    for (auto* v : {&update_send_counts_, &update_receive_counts_, &update_send_offsets_,
+                    &update_receive_offsets_})
+        v->resize(size_t(size_));
+    int sent = 0, received = 0;
+    for (int q = 0; q < size_; ++q) {
+        const size_t out = ghosts_sent_[size_t(q)].size(), in = ghosts_received_[size_t(q)].size();
+        update_send_offsets_[size_t(q)] = sent, update_receive_offsets_[size_t(q)] = received;
+        update_send_counts_[size_t(q)] = int(k * out),
+        update_receive_counts_[size_t(q)] = int(k * in);
+        sent += int(k * out), received += int(k * in);
+    }
+    update_send_.resize(size_t(sent));
+    update_receive_.resize(size_t(received));
+    size_t o = 0;
+    for (int q = 0; q < size_; ++q)
+        for (const uint32_t i : ghosts_sent_[size_t(q)])
+            for (float* a : arrays) update_send_[o++] = a[i];
+    stats_.bytes_sent += double(sent) * sizeof(float);
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Alltoallv(update_send_.data(), update_send_counts_.data(),
+                            update_send_offsets_.data(), MPI_FLOAT, update_receive_.data(),
+                            update_receive_counts_.data(), update_receive_offsets_.data(),
+                            MPI_FLOAT, comm_),
+              "MPI_Alltoallv");
+    });
+    o = 0;
+    for (int q = 0; q < size_; ++q)
+        for (const uint32_t i : ghosts_received_[size_t(q)])
+            for (float* a : arrays) a[i] = update_receive_[o++];
+}
+
 bool HaloExchange::needs_rebalance(size_t owned) {
     if (++since_check_ < options_.rebalance_interval) return false;
     since_check_ = 0;
@@ -147,14 +234,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         ++stats_.rebalances;
     }
     ++stats_.exchanges;
-    // Whole cells go as ghosts, so that a ghost cell holds what it holds on a single process
-    // and the SIMD sums see the same runs of candidates: every cell within the neighbour runs
-    // of a cell within the neighbour runs of an owned cell (two cells across x and y, twice
-    // that of the thinner z-cells), its density then summed from all of its own neighbours.
-    // Two cells' points lie up to twice the jitter nearer than their centres.
-    const double widen = 2.0 * CellPartition::kJitterReach + 0.01;  // (and the points' rounding)
-    const glm::dvec3 reach((2.0 + widen) * double(grid.cell), (2.0 + widen) * double(grid.cell),
-                           (2.0 * double(grid.z_split) + widen) * double(grid.cell_z()));
+    const glm::dvec3 reach = ghost_reach(grid);
     for (auto& out : outgoing_) out.clear();
     const size_t n = fluid.size();
     // Where a cell's particles go, worked out once for each run of particles in one cell (the

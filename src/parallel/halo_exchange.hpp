@@ -38,6 +38,9 @@ class HaloExchange final : public FluidExchange {
     void exchange(const GridGeometry& grid, FluidState& fluid,
                   const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
                   const std::vector<std::vector<float>*>& carried) override;
+    void plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
+                            const std::vector<uint8_t>& ghost) override;
+    void update_ghosts(std::initializer_list<float*> arrays) override;
     double max_over_parts(double value) override;
     bool all_parts(bool value) override;
     double sum_over_parts(double value) override;
@@ -55,6 +58,8 @@ class HaloExchange final : public FluidExchange {
         uint32_t id, last_cell, ghost;
     };  // followed on the wire by one float of each carried array that travels (stride_)
     void balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world);
+    // How far from its region a process takes ghosts, per axis.
+    static glm::dvec3 ghost_reach(const GridGeometry& grid);
     bool needs_rebalance(size_t owned);
 
     MPI_Comm comm_;
@@ -77,6 +82,13 @@ class HaloExchange final : public FluidExchange {
     std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_
     std::vector<int> send_bytes_, receive_bytes_, send_offsets_, receive_offsets_;
+    // plan_ghost_updates's: the owned particles each process holds as ghosts, and the ghosts
+    // here that each process owns, in the sorted order (the same relative order on both
+    // sides: a cell's particles are in the order a single process gives them everywhere).
+    std::vector<std::vector<uint32_t>> ghosts_sent_, ghosts_received_;
+    std::vector<float> update_send_, update_receive_;
+    std::vector<int> update_send_counts_, update_receive_counts_, update_send_offsets_,
+        update_receive_offsets_;
 };
 
 }  // namespace buoy

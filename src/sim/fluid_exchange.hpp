@@ -6,6 +6,7 @@
 // radius of an owned particle has its own neighbours, and so the density and pressure the
 // force pass reads, without a second exchange.
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "sph/fluid_state.hpp"
@@ -26,16 +27,27 @@ class FluidExchange {
     // order of the cells they were last sorted into, so that the stable re-sort gives every
     // cell the order a single process gives it; `ghost` is 1 for each ghost.
     // `carried`: per-particle arrays the world carries from step to step beside `fluid` (the
-    // continuity density, the viscosity switch's alphas), at most kMaxCarried; each of the
+    // continuity density, the viscosity switch's alphas, DFSPH's warm starts and pressures),
+    // at most kMaxCarried; each of the
     // fluid's length travels with its particles and is left of the new length, and each of
     // another length (one not yet made) is left as it is.
-    static constexpr size_t kMaxCarried = 2;
+    static constexpr size_t kMaxCarried = 3;
     // The `last_cells` entry of a particle made since the last re-sort (a nozzle's): it is
     // merged after all the sorted ones, in the order of the ids.
     static constexpr uint32_t kNotSorted = 0xFFFFFFFFu;
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
                           const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
                           const std::vector<std::vector<float>*>& carried) = 0;
+
+    // Between exchanges, for solvers that iterate within a step (DFSPH): plan_ghost_updates,
+    // after the re-sort that follows exchange(), learns from the particles' cells (`fluid` and
+    // `ghost` in their sorted order) which owned particles other parts hold as ghosts and
+    // which part owns each ghost here; update_ghosts then sets every ghost's values of the
+    // given arrays (each of the fluid's length) to its owner's. Both are called by every part
+    // at the same point of the step.
+    virtual void plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
+                                    const std::vector<uint8_t>& ghost) = 0;
+    virtual void update_ghosts(std::initializer_list<float*> arrays) = 0;
 
     // Reductions over all parts, each called by every part at the same point of the step.
     virtual double max_over_parts(double value) = 0;

@@ -294,8 +294,6 @@ void Simulation::set_exchange(FluidExchange* exchange) {
         throw SceneError(def_.source + ": " + key + ": " + what +
                          " not yet run split over processes (run the scene without mpirun)");
     };
-    const SolverDef& sd = def_.solver;
-    if (sd.is_dfsph()) refuse("solver.method", "DFSPH does");
     if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
         refuse("coupling.method", "impulse coupling does");
     // Müller's force is summed in the force pass from the neighbours' densities, right within
@@ -305,7 +303,23 @@ void Simulation::set_exchange(FluidExchange* exchange) {
         refuse("solver.surface_tension.model", "\"csf\" and \"akinci2013\" do");
     exchange_ = exchange;
     mark_stale();
+    dfsph_.split = nullptr;
     if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);
+    carried_arrays_ = carried_arrays();
+    if (def_.solver.is_dfsph()) {
+        dfsph_split_.ghost = &ghost_;
+        dfsph_split_.update_ghost_velocities = [this](FluidState& f) {
+            exchange_->update_ghosts({f.vx.data(), f.vy.data(), f.vz.data()});
+        };
+        dfsph_split_.sum_over_parts = [this](double v) { return exchange_->sum_over_parts(v); };
+        dfsph_split_.walls_from_owners = [this](std::vector<float>& values) {
+            const BoundaryParticles& walls = boundary_;
+            for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
+                if (!exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b])) values[b] = 0.0f;
+            exchange_->sum_over_parts(values);
+        };
+        dfsph_.split = &dfsph_split_;
+    }
     // The bodies' share of the fluid's force from the process that owns each body particle's
     // cell, where all of its fluid neighbours are (sim/fluid_exchange.hpp).
     bodies_->set_particle_force_reduction([this](const BoundaryParticles& q, std::vector<float>& fx,
@@ -338,8 +352,26 @@ void Simulation::move_particle(size_t from, size_t to) {
         (*a)[to] = (*a)[from];
     f.id[to] = f.id[from];
     f.neighbours[to] = f.neighbours[from];
-    for (std::vector<float>* a : {&carried_density_, &switch_alpha_})
+    for (std::vector<float>* a : {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
+                                  &dfsph_.kappa_divergence, &dfsph_.applied})
         if (from < a->size()) (*a)[to] = (*a)[from];
+}
+
+std::vector<std::vector<float>*> Simulation::carried_arrays() {
+    std::vector<std::vector<float>*> carried;
+    if (params_.continuity) carried.push_back(&carried_density_);
+    if (params_.viscosity_switch) carried.push_back(&switch_alpha_);
+    if (def_.solver.is_dfsph())
+        for (auto* a : {&dfsph_.kappa_density, &dfsph_.kappa_divergence, &dfsph_.applied})
+            carried.push_back(a);
+    return carried;
+}
+
+std::vector<const std::vector<float>*> Simulation::carried_arrays() const {
+    std::vector<const std::vector<float>*> carried;
+    for (std::vector<float>* a : const_cast<Simulation*>(this)->carried_arrays())
+        carried.push_back(a);
+    return carried;
 }
 
 size_t Simulation::owned_particles() const {
@@ -362,6 +394,7 @@ void Simulation::drop_ghosts() {
     f.resize(kept);
     for (std::vector<float>* a : {&carried_density_, &switch_alpha_})
         if (a->size() == n) a->resize(kept);  // (those made)
+    if (def_.solver.is_dfsph()) dfsph_.resize(kept);
     last_cells_.resize(kept);
     ghost_.assign(kept, 0);
     ghosts_held_ = false;
@@ -380,11 +413,7 @@ void Simulation::sort_fluid() {
         // A second re-sort without a step between (a refresh after a live change): the
         // ghosts of the first go before the next exchange.
         if (ghosts_held_) drop_ghosts();
-        std::vector<std::vector<float>*>& carried = carried_arrays_;
-        carried.clear();
-        if (params_.continuity) carried.push_back(&carried_density_);
-        if (params_.viscosity_switch) carried.push_back(&switch_alpha_);
-        exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried);
+        exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_);
         last_cells_.clear();
         ghosts_held_ = true;
     }
@@ -413,6 +442,8 @@ void Simulation::sort_fluid() {
     if (exchange_) {
         gather(order, gather_pair(ghost_, ghost_scratch_));
         std::swap(ghost_, ghost_scratch_);
+        // DFSPH's iterations set the ghosts' velocities again and again within the step.
+        if (def_.solver.is_dfsph()) exchange_->plan_ghost_updates(grid_, fluid_, ghost_);
     }
     for (std::vector<float>* carried : {&carried_density_, &switch_alpha_}) {
         if (carried->empty()) continue;  // (not used, or not made yet)
@@ -636,7 +667,13 @@ void Simulation::step_dfsph(double dt_limit) {
         compute_non_pressure_accelerations(sets, params_, fluid_, dfsph_);
         add_surface_tension(sets);
     });
-    MotionStats motion = measure_motion(fluid_);
+    if (exchange_) {
+        // A ghost's acceleration lacks what lies beyond the halo, and only its owner's counts:
+        // the density solve sets its velocity from the owner's anyway.
+        for (size_t i = 0; i < fluid_.size(); ++i)
+            if (is_ghost(i)) fluid_.ax[i] = fluid_.ay[i] = fluid_.az[i] = 0.0f;
+    }
+    MotionStats motion = over_all_parts(measure_motion(fluid_));
     throw_if_diverged(motion);
     motion.max_speed = std::max(motion.max_speed, bodies_->max_surface_speed());
     // Equal steps up to the limit (the next frame), never a sliver: a step of almost nothing
@@ -654,7 +691,9 @@ void Simulation::step_dfsph(double dt_limit) {
     stats_.density_iterations += density.iterations;
     stats_.max_solver_density_error = std::max(stats_.max_solver_density_error, density.mean_error);
     timed(t.coupling, [&] { bodies_->sum_fluid_forces(sets, params_, fluid_, body_adhesion_); });
-    throw_if_diverged(timed(t.integrate, [&] { return advance_positions(dt, fluid_); }));
+    if (exchange_) timed(t.integrate, [&] { drop_ghosts(); });  // as in step_wcsph
+    throw_if_diverged(
+        over_all_parts(timed(t.integrate, [&] { return advance_positions(dt, fluid_); })));
     finish_step(dt);
 }
 

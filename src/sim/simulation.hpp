@@ -135,6 +135,10 @@ class Simulation {
     const std::vector<float>& switch_alpha() const { return switch_alpha_; }
     // The continuity density of each fluid particle, likewise; empty with summation density.
     const std::vector<float>& carried_density() const { return carried_density_; }
+    // The per-particle arrays this world carries from step to step beside the fluid's, in a
+    // fixed order: the continuity density, the switch's alphas, DFSPH's warm starts
+    // (kappa_density, kappa_divergence) and pressures (applied), those the scene uses.
+    std::vector<const std::vector<float>*> carried_arrays() const;
 
     // Everything that carries from one step to the next (io/checkpoint.hpp): the fluid's
     // positions, velocities and identities in their order, the solvers' warm starts, the
@@ -148,11 +152,9 @@ class Simulation {
     // gathered in the order one process holds it, and the statistics summed over the
     // processes, with this world's clock, bodies and ids. Any number of processes, or one,
     // can restore it: each keeps its own share at its first exchange (restore before it).
-    // The carried arrays (carried_density(), switch_alpha()) gathered likewise, each empty
-    // where this world has none.
+    // The carried arrays (carried_arrays(), in its order) gathered likewise.
     std::string save_state(const FluidState& whole_fluid,
-                           const std::vector<float>& whole_carried_density,
-                           const std::vector<float>& whole_switch_alpha,
+                           const std::vector<std::vector<float>>& whole_carried,
                            const RunStatistics& stats) const;
 
     // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
@@ -255,6 +257,7 @@ class Simulation {
     std::vector<float> switch_alpha_;
     float switch_step_ = 0.0f;
     DfsphState dfsph_;                  // DFSPH only
+    DfsphSplit dfsph_split_;            // DFSPH split over processes (set_exchange)
     SurfaceNormals normals_;            // CSF's and Akinci's surface tension only
     std::vector<float> body_adhesion_;  // Akinci's beta per body (akinci2013 only)
     BoundaryParticles boundary_;
@@ -276,8 +279,14 @@ class Simulation {
     mutable PairVisitLog visit_log_;
     glm::dvec3 momentum_at_step_start_{0.0};
     FluidExchange* exchange_ = nullptr;
-    std::vector<uint8_t> ghost_, ghost_scratch_;       // with an exchange: 1 per ghost
-    std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries (scratch)
+    std::vector<uint8_t> ghost_, ghost_scratch_;  // with an exchange: 1 per ghost
+    std::vector<std::vector<float>*> carried_arrays();
+    std::string save_state(const FluidState& fluid, const std::vector<float>& carried_density,
+                           const std::vector<float>& switch_alpha,
+                           const std::vector<float>& kappa_density,
+                           const std::vector<float>& kappa_divergence,
+                           const std::vector<float>& applied, const RunStatistics& stats) const;
+    std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries
     std::vector<uint32_t> last_cells_;  // the owned particles' cells at the last sort
     bool ghosts_held_ = false;          // since the last exchange
 };

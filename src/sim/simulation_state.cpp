@@ -9,12 +9,34 @@
 namespace buoy {
 
 std::string Simulation::save_state() const {
-    return save_state(fluid_, carried_density_, switch_alpha_, stats_);
+    return save_state(fluid_, carried_density_, switch_alpha_, dfsph_.kappa_density,
+                      dfsph_.kappa_divergence, dfsph_.applied, stats_);
+}
+
+std::string Simulation::save_state(const FluidState& whole_fluid,
+                                   const std::vector<std::vector<float>>& whole_carried,
+                                   const RunStatistics& stats) const {
+    // Back in the places of carried_arrays()'s order; those the scene does not use are empty.
+    const std::vector<float> none;
+    const std::vector<float>* arrays[] = {&none, &none, &none, &none, &none};
+    const std::vector<const std::vector<float>*> own = carried_arrays();
+    if (own.size() != whole_carried.size())
+        throw std::logic_error("save_state: another number of carried arrays than the world's");
+    const std::vector<float>* places[] = {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
+                                          &dfsph_.kappa_divergence, &dfsph_.applied};
+    for (size_t k = 0; k < own.size(); ++k)
+        for (size_t p = 0; p < 5; ++p)
+            if (own[k] == places[p]) arrays[p] = &whole_carried[k];
+    return save_state(whole_fluid, *arrays[0], *arrays[1], *arrays[2], *arrays[3], *arrays[4],
+                      stats);
 }
 
 std::string Simulation::save_state(const FluidState& fluid,
                                    const std::vector<float>& carried_density,
                                    const std::vector<float>& switch_alpha,
+                                   const std::vector<float>& kappa_density,
+                                   const std::vector<float>& kappa_divergence,
+                                   const std::vector<float>& applied,
                                    const RunStatistics& stats) const {
     StateWriter out;
     out.value(time_), out.value(last_dt_), out.value(stats),
@@ -22,7 +44,7 @@ std::string Simulation::save_state(const FluidState& fluid,
     out.array(fluid.x), out.array(fluid.y), out.array(fluid.z);
     out.array(fluid.vx), out.array(fluid.vy), out.array(fluid.vz);
     out.array(fluid.id), out.value(fluid_.next_id);
-    out.array(dfsph_.kappa_density), out.array(dfsph_.kappa_divergence), out.array(dfsph_.applied);
+    out.array(kappa_density), out.array(kappa_divergence), out.array(applied);
     out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
     out.array(carried_density);  // empty with summation density
     out.array(switch_alpha);     // empty without the viscosity switch

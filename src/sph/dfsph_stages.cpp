@@ -319,12 +319,29 @@ SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min
     const long nw = long(w.active.size());
     const double rho0 = params.rest_density;
     SolveStats stats;
-    if (n == 0) return stats;
+    const DfsphSplit* split = state.split;
+    // Split: the owned particles of every part (an empty part still takes part in each
+    // exchange and sum, as every other part does).
+    const double count =
+        split ? split->sum_over_parts(
+                    double(n - std::count(split->ghost->begin(), split->ghost->begin() + n, 1)))
+              : double(n);
+    if (count == 0.0) return stats;
     // measure(packed): the sources from the present velocities; `packed` as density_rates.
+    // Split, the ghosts' velocities come from their owners first (the rate pass then packs them
+    // itself).
     auto error = [&](bool packed) {
-        measure(packed);
-        return deterministic_sum(size_t(n), [&](size_t i) { return double(state.source[i]); }) /
-               (double(n) * rho0);
+        if (!split) {
+            measure(packed);
+            return deterministic_sum(size_t(n), [&](size_t i) { return double(state.source[i]); }) /
+                   (count * rho0);
+        }
+        split->update_ghost_velocities(fluid);
+        measure(false);
+        const uint8_t* ghost = split->ghost->data();
+        return split->sum_over_parts(deterministic_sum(size_t(n), [&](size_t i) {
+            return ghost[i] ? 0.0 : double(state.source[i]);
+        })) / (count * rho0);
     };
     stats.mean_error = error(false);
     const float inv_dt2 = 1.0f / (dt * dt);
@@ -524,8 +541,13 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
                 }
             });
     };
-    return iterate(params, dt, settings.density_tolerance, settings.min_iterations,
-                   settings.max_iterations, total, total_wall, fluid, state, measure);
+    const SolveStats stats =
+        iterate(params, dt, settings.density_tolerance, settings.min_iterations,
+                settings.max_iterations, total, total_wall, fluid, state, measure);
+    // The next step's warm start of a wall: what its owner found, the one part where all of the
+    // wall's fluid neighbours are.
+    if (state.split) state.split->walls_from_owners(total_wall);
+    return stats;
 }
 
 }  // namespace buoy

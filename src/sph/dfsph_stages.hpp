@@ -9,6 +9,8 @@
 // update of an iteration is the symmetric pressure acceleration times dt,
 //   v_i -= dt [sum_j m (kappa_i + kappa_j) grad W_ij + sum_b psi_b kappa_i grad W_ib],
 // and kappa_i rho_i^2 is a pressure in pascal (the one the output and the bodies see).
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sph/fluid_params.hpp"
@@ -17,6 +19,20 @@
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
+
+// A world split over processes (sim/fluid_exchange.hpp): the fluid's arrays hold ghosts
+// beside the owned particles, two support radii deep. A ghost within one support radius of an
+// owned particle then has all its own neighbours, so its rate and kappa come out as its
+// owner's as long as the ghosts' velocities are its owners': the solvers have them set so
+// before each rate pass, sum their error over the owned particles of every part, and take each
+// wall's warm start from the part owning it; the iterations are then the single process's.
+struct DfsphSplit {
+    const std::vector<uint8_t>* ghost = nullptr;  // 1 for a ghost
+    std::function<void(FluidState&)> update_ghost_velocities;
+    std::function<double(double)> sum_over_parts;
+    // Each value, a wall particle's, set to the one of the part that owns the wall's cell.
+    std::function<void(std::vector<float>&)> walls_from_owners;
+};
 
 // Per-particle arrays of the solvers, kept in the fluid's (cell-sorted) order.
 struct DfsphState {
@@ -40,6 +56,8 @@ struct DfsphState {
     float alpha_cap = 0.0f;
     // The step's pairs and their m grad W_ij, gathered with alpha (sph/pair_gradients.hpp).
     PairGradients pairs;
+    // Set while the world runs split over processes.
+    const DfsphSplit* split = nullptr;
 
     // Pressure boundaries (when `pressure_walls`): the wall particles (walls and obstacles,
     // sampled like fluid on its lattice with the fluid's mass) are unknowns of the solvers

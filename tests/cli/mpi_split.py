@@ -14,8 +14,8 @@ a floating ball).
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
 - The diffused continuity density and the viscosity switch (their per-particle state travels
-  with the particles), Müller's surface tension, and a nozzle's new particles: N = 2 and 3, and a resume 3 -> 2, byte
-  for byte as one process.
+  with the particles), Müller's surface tension, DFSPH (the same iterations), and a nozzle's
+  new particles: N = 2 and 3, and a resume 3 -> 2, byte for byte as one process.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
 - Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
@@ -191,6 +191,20 @@ def main():
             json.dump(scene, open(path, "w"))
             expect_split_as_one(buoy, tmp, name, path, lambda one: files_of_run, 0.1)
 
+        # DFSPH (its walls solving for their own pressure, the default): the ghosts' velocities
+        # are set from their owners' before every rate pass of the solvers, and the warm starts
+        # travel with the particles; the iterations are the single process's.
+        scene = json.load(open(SCENE))
+        scene["solver"]["method"] = "dfsph"
+        dfsph = f"{tmp}/dfsph.json"
+        json.dump(scene, open(dfsph, "w"))
+        expect_split_as_one(buoy, tmp, "DFSPH", dfsph, lambda one: files_of_run, 0.1)
+        one = json.load(open(f"{tmp}/DFSPH1/summary.json"))["dfsph"]
+        three = json.load(open(f"{tmp}/DFSPH3/summary.json"))["dfsph"]
+        check(one == three and one["density_iterations_per_step"] > 1,
+              f"DFSPH on 3 processes: the solvers' iterations per step and worst error as one "
+              f"process's ({three} against {one})")
+
         # A nozzle (tests/scenes/small_dam.json, 300 particles poured over an obstacle): every
         # process makes its particles alike and keeps those in its own cells.
         def nozzle_files(one):
@@ -247,15 +261,6 @@ def main():
         check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.
-        scene = json.load(open(SCENE))
-        scene["solver"]["method"] = "dfsph"
-        dfsph = f"{tmp}/dfsph.json"
-        json.dump(scene, open(dfsph, "w"))
-        p = subprocess.run(command(buoy, 2, [dfsph, "--out", f"{tmp}/dfsph"]),
-                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
-        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
-        check(p.returncode == 2 and len(messages) == 1 and "solver.method" in messages[0],
-              f"a DFSPH scene on 2 processes: exit {p.returncode}, messages {messages}")
         tension = json.load(open(SCENE))
         tension["solver"]["surface_tension"] = {"model": "csf", "sigma": 0.0728}
         csf = f"{tmp}/csf.json"

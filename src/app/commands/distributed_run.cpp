@@ -27,6 +27,7 @@
 #include "render/offscreen_recorder.hpp"
 #include "scene/scene_loader.hpp"
 #include "sim/advance.hpp"
+#include "sim/fluid_exchange.hpp"
 #include "sim/probe_readings.hpp"
 #include "sim/simulation.hpp"
 
@@ -49,7 +50,7 @@ namespace {
 // One particle of a gathered frame, with the cell it is sorted into.
 struct FrameParticle {
     float x, y, z, vx, vy, vz, density, pressure;
-    float carried_density, switch_alpha;  // 0 where the world carries none
+    float carried[FluidExchange::kMaxCarried];  // Simulation::carried_arrays(), in its order
     uint32_t id, cell;
 };
 
@@ -57,7 +58,7 @@ struct FrameParticle {
 // the world has none).
 struct GatheredFluid {
     FluidState fluid;
-    std::vector<float> carried_density, switch_alpha;
+    std::vector<std::vector<float> > carried;  // Simulation::carried_arrays(), in its order
 };
 
 // The owned particles of every process on rank 0, in the order a single process holds them
@@ -67,9 +68,12 @@ struct GatheredFluid {
 GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
                            const std::vector<Aabb>* within = nullptr) {
     const FluidState& f = world.fluid();
-    const std::vector<float>& rho = world.carried_density();
-    const std::vector<float>& alpha = world.switch_alpha();
-    const bool carries_density = rho.size() == f.size(), carries_alpha = alpha.size() == f.size();
+    // Each gathered where it is made (every one is, after the first step), else left empty.
+    const std::vector<const std::vector<float>*> carried = world.carried_arrays();
+    std::vector<bool> made;
+    for (const std::vector<float>* a : carried) made.push_back(a->size() == f.size());
+    if (carried.size() > FluidExchange::kMaxCarried)
+        throw std::logic_error("gather_fluid: more carried arrays than a particle holds");
     std::vector<FrameParticle> mine;
     mine.reserve(within ? 0 : f.size());
     for (size_t i = 0; i < f.size(); ++i) {
@@ -78,18 +82,10 @@ GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int
                 return box.contains({f.x[i], f.y[i], f.z[i]});
             }))
             continue;
-        FrameParticle p{f.x[i],
-                        f.y[i],
-                        f.z[i],
-                        f.vx[i],
-                        f.vy[i],
-                        f.vz[i],
-                        f.density[i],
-                        f.pressure[i],
-                        carries_density ? rho[i] : 0.0f,
-                        carries_alpha ? alpha[i] : 0.0f,
-                        f.id[i],
-                        0};
+        FrameParticle p{f.x[i],       f.y[i],        f.z[i], f.vx[i], f.vy[i], f.vz[i],
+                        f.density[i], f.pressure[i], {},     f.id[i], 0};
+        for (size_t k = 0; k < carried.size(); ++k)
+            p.carried[k] = made[k] ? (*carried[k])[i] : 0.0f;
         world.grid().key_of(p.x, p.y, p.z, p.cell);  // sorted: inside the grid
         mine.push_back(p);
     }
@@ -115,8 +111,9 @@ GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int
     }
     out.mass = f.mass;
     out.resize(all.size());
-    if (carries_density) gathered.carried_density.resize(all.size());
-    if (carries_alpha) gathered.switch_alpha.resize(all.size());
+    gathered.carried.resize(carried.size());
+    for (size_t k = 0; k < carried.size(); ++k)
+        if (made[k]) gathered.carried[k].resize(all.size());
     for (size_t i = 0; i < all.size(); ++i) {
         int pick = -1;
         for (int q = 0; q < size; ++q)
@@ -127,8 +124,8 @@ GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int
         out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
         out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
         out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
-        if (carries_density) gathered.carried_density[i] = p.carried_density;
-        if (carries_alpha) gathered.switch_alpha[i] = p.switch_alpha;
+        for (size_t k = 0; k < carried.size(); ++k)
+            if (made[k]) gathered.carried[k][i] = p.carried[k];
     }
     return gathered;
 }
@@ -228,9 +225,11 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     j["scene"] = world.def().source;
     j["particles"] = particles;
     j["initial_particles"] = world.initial_particles();
+    j["emitted_particles"] = world.emitted_particles();  // (the nozzles run alike everywhere)
     j["particles_lost"] = lost;
     j["boundary_particles"] = world.boundary().size();
     add_run_figures(j, world, frames, wall_seconds, threads);
+    add_solver_figures(j, world);
     add_step_figures(j, world, corrections);
     const RigidBodies& bodies = world.bodies();
     if (!bodies.empty()) {
@@ -490,8 +489,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                             body_rows ? &*body_rows : nullptr,
                                             loads ? &*loads : nullptr, wall_before + wall());
             if (probe_means) c.probe_means = probe_means->save();
-            c.world =
-                world->save_state(all, gathered.carried_density, gathered.switch_alpha, stats);
+            c.world = world->save_state(all, gathered.carried, stats);
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
         if (resumed) {

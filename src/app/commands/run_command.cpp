@@ -73,6 +73,15 @@ void add_run_figures(nlohmann::ordered_json& j, const Simulation& world, size_t 
     j["method"] = world.def().solver.method;
 }
 
+void add_solver_figures(nlohmann::ordered_json& j, const Simulation& world) {
+    const RunStatistics& s = world.stats();
+    if (world.def().solver.is_dfsph() && s.steps > 0)
+        j["dfsph"] = {
+            {"density_iterations_per_step", double(s.density_iterations) / double(s.steps)},
+            {"divergence_iterations_per_step", double(s.divergence_iterations) / double(s.steps)},
+            {"worst_solve_mean_density_error", s.max_solver_density_error}};
+}
+
 void add_step_figures(nlohmann::ordered_json& j, const Simulation& world, long wall_corrections) {
     const RunStatistics& s = world.stats();
     j["time_step"] = {{"min", std::isfinite(s.dt_min) ? s.dt_min : 0.0},
@@ -102,11 +111,7 @@ void write_summary(const std::string& path, Simulation& world, const std::string
     j["particles_lost"] = s.particles_lost;
     j["boundary_particles"] = world.boundary().size();
     add_run_figures(j, world, frames, wall_seconds, threads);
-    if (world.def().solver.is_dfsph() && s.steps > 0)
-        j["dfsph"] = {
-            {"density_iterations_per_step", double(s.density_iterations) / double(s.steps)},
-            {"divergence_iterations_per_step", double(s.divergence_iterations) / double(s.steps)},
-            {"worst_solve_mean_density_error", s.max_solver_density_error}};
+    add_solver_figures(j, world);
     j["mean_neighbours"] = s.sum_mean_neighbours / evals;
     j["max_density_error"] = s.max_density_error;
     j["mean_density_error"] = s.sum_mean_density_error / evals;

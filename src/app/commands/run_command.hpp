@@ -45,6 +45,8 @@ void add_run_figures(nlohmann::ordered_json& summary, const Simulation& world, s
 // particle mass, speed of sound and support radius.
 void add_step_figures(nlohmann::ordered_json& summary, const Simulation& world,
                       long wall_corrections);
+// DFSPH's iterations per step and its worst solve (the same on every process of a split run).
+void add_solver_figures(nlohmann::ordered_json& summary, const Simulation& world);
 
 // --render's recorder, made before any simulation time (a missing ffmpeg or OpenGL fails
 // first); false after printing why it cannot be made. Nothing is made without --render.
