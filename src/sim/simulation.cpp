@@ -296,11 +296,6 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     };
     if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
         refuse("coupling.method", "impulse coupling does");
-    // Müller's force is summed in the force pass from the neighbours' densities, right within
-    // the halo; CSF's normals and Akinci's take the neighbours' neighbours' densities, a
-    // support radius beyond what the halo gets right.
-    if (params_.csf_tension() || params_.akinci_tension())
-        refuse("solver.surface_tension.model", "\"csf\" and \"akinci2013\" do");
     exchange_ = exchange;
     mark_stale();
     dfsph_.split = nullptr;
@@ -442,8 +437,10 @@ void Simulation::sort_fluid() {
     if (exchange_) {
         gather(order, gather_pair(ghost_, ghost_scratch_));
         std::swap(ghost_, ghost_scratch_);
-        // DFSPH's iterations set the ghosts' velocities again and again within the step.
-        if (def_.solver.is_dfsph()) exchange_->plan_ghost_updates(grid_, fluid_, ghost_);
+        // DFSPH's iterations set the ghosts' velocities again and again within the step, and
+        // CSF's and Akinci's surface tension the ghosts' densities and normals.
+        if (def_.solver.is_dfsph() || params_.csf_tension() || params_.akinci_tension())
+            exchange_->plan_ghost_updates(grid_, fluid_, ghost_);
     }
     for (std::vector<float>* carried : {&carried_density_, &switch_alpha_}) {
         if (carried->empty()) continue;  // (not used, or not made yet)
@@ -705,8 +702,16 @@ void Simulation::set_adhesion(float beta) {
 }
 
 bool Simulation::add_surface_tension(const NeighbourSets& sets) {
+    // Split over processes: a ghost's density lacks what lies beyond the halo unless it is
+    // within a support radius of an owned particle; CSF's and Akinci's passes read the
+    // densities of the neighbours' neighbours, so every ghost takes its owner's first.
+    const bool split = exchange_ && (params_.csf_tension() || params_.akinci_tension());
+    if (split) exchange_->update_ghosts({fluid_.density.data()});
     if (params_.csf_tension()) {
-        compute_surface_normals(sets, params_, fluid_, normals_);
+        const GhostUpdate update = [this](std::initializer_list<float*> arrays) {
+            exchange_->update_ghosts(arrays);
+        };
+        compute_surface_normals(sets, params_, fluid_, normals_, split ? &update : nullptr);
         add_csf_accelerations(sets, params_, normals_, fluid_);
         return true;
     }

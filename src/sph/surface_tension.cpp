@@ -314,19 +314,33 @@ void compute_colour_gradients(const NeighbourSets& sets, const FluidParams& para
 }
 
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
-                             const FluidState& fluid, SurfaceNormals& normals) {
+                             const FluidState& fluid, SurfaceNormals& normals,
+                             const GhostUpdate* update_ghosts) {
     normals.resize(fluid.size(), true);
+    auto gradients_found = [&] {
+        if (update_ghosts)
+            (*update_ghosts)({normals.gx.data(), normals.gy.data(), normals.gz.data(),
+                              normals.colour_gradient.data()});
+    };
+    auto normals_found = [&] {
+        if (update_ghosts)
+            (*update_ghosts)({normals.nx.data(), normals.ny.data(), normals.nz.data()});
+    };
     if (params.simd.scalar) {
         with_kernel_pair(params.kernel_pair, [&](auto kernels) {
             colour_gradients_of<decltype(kernels)>(sets, params, fluid, true, normals);
+            gradients_found();
             find_surface_band(sets, params.kernel, fluid, normals);
             band_normals_of<decltype(kernels)>(sets, params, fluid, normals);
+            normals_found();
         });
         return;
     }
     simd_colour_gradients(sets, params, fluid, true, normals);
+    gradients_found();
     find_surface_band(sets, params.kernel, fluid, normals);
     simd_band_normals(sets, params, fluid, normals);
+    normals_found();
 }
 
 void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,

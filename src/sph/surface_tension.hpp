@@ -35,6 +35,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <span>
 #include <vector>
 
@@ -114,9 +116,17 @@ struct AkinciKernels {
 void find_surface_band(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
                        SurfaceNormals& normals);
 
-// g_i and n_i for every fluid particle (the fluid's densities must be current).
+// A world split over processes (sim/fluid_exchange.hpp): sets every ghost's values of the
+// given arrays (each of the fluid's length) to its owner's.
+using GhostUpdate = std::function<void(std::initializer_list<float*>)>;
+
+// g_i and n_i for every fluid particle (the fluid's densities must be current). Split over
+// processes, with every ghost's density its owner's: the ghosts' g and n are then set to their
+// owners' as each is found, so that those within a support radius of an owned particle have
+// the curvature their owners find.
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
-                             const FluidState& fluid, SurfaceNormals& normals);
+                             const FluidState& fluid, SurfaceNormals& normals,
+                             const GhostUpdate* update_ghosts = nullptr);
 
 // kappa_i from the normals, and a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i.
 void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,

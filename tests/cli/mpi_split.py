@@ -14,7 +14,8 @@ a floating ball).
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
   one uninterrupted process's (scalar path).
 - The diffused continuity density and the viscosity switch (their per-particle state travels
-  with the particles), Müller's surface tension, DFSPH (the same iterations), and a nozzle's
+  with the particles), Müller's, CSF and Akinci's surface tension (the ghosts' densities,
+  gradients and normals set from their owners'), DFSPH (the same iterations), and a nozzle's
   new particles: N = 2 and 3, and a resume 3 -> 2, byte for byte as one process.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
@@ -184,7 +185,10 @@ def main():
         # diffused continuity density, the viscosity switch's alphas.
         for name, keys in (("diffused", {"density": "continuity", "density_diffusion": 0.1}),
                            ("switch", {"artificial_viscosity": {"model": "morris_monaghan1997"}}),
-                           ("muller", {"surface_tension": 0.0728})):
+                           ("muller", {"surface_tension": 0.0728}),
+                           ("csf", {"surface_tension": {"model": "csf", "sigma": 0.0728}}),
+                           ("akinci", {"surface_tension": {"model": "akinci2013", "gamma": 1,
+                                                           "adhesion": 1}})):
             scene = json.load(open(SCENE))
             scene["solver"].update(keys)
             path = f"{tmp}/{name}.json"
@@ -261,16 +265,15 @@ def main():
         check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.
-        tension = json.load(open(SCENE))
-        tension["solver"]["surface_tension"] = {"model": "csf", "sigma": 0.0728}
-        csf = f"{tmp}/csf.json"
-        json.dump(tension, open(csf, "w"))
-        p = subprocess.run(command(buoy, 2, [csf, "--out", f"{tmp}/csf"]),
+        impulse = json.load(open(SCENE))
+        impulse["coupling"] = {"method": "impulse"}
+        refused = f"{tmp}/impulse.json"
+        json.dump(impulse, open(refused, "w"))
+        p = subprocess.run(command(buoy, 2, [refused, "--out", f"{tmp}/impulse"]),
                            env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
         messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
-        check(p.returncode == 2 and len(messages) == 1 and
-              "solver.surface_tension.model" in messages[0],
-              f"CSF surface tension on 2 processes: exit {p.returncode}, messages {messages}")
+        check(p.returncode == 2 and len(messages) == 1 and "coupling.method" in messages[0],
+              f"impulse coupling on 2 processes: exit {p.returncode}, messages {messages}")
 
         # A blow-up (a fixed step 50 times the stable one): found by every process at once.
         unstable = dict(scene)
