@@ -46,7 +46,8 @@ float signed_distance(const BodyDef& shape, const BodyState& state, glm::vec3 p,
 void resolve_particle_contacts(const BodyDef& shape, const BodyState& state, float inverse_mass,
                                const glm::mat3& inverse_inertia, float contact_distance,
                                float restitution, FluidState& fluid, ImpulseScratch& scratch,
-                               glm::dvec3& linear, glm::dvec3& angular) {
+                               glm::dvec3& linear, glm::dvec3& angular,
+                               const ContactSums* split_sums) {
     const size_t n = fluid.size();
     for (auto* a : {&scratch.jx, &scratch.jy, &scratch.jz, &scratch.lx, &scratch.ly, &scratch.lz})
         a->assign(n, 0.0f);
@@ -79,6 +80,13 @@ void resolve_particle_contacts(const BodyDef& shape, const BodyState& state, flo
         }
         const glm::vec3 moved = p + (contact_distance - dist) * normal;
         fluid.x[i] = moved.x, fluid.y[i] = moved.y, fluid.z[i] = moved.z;
+    }
+    if (split_sums) {
+        glm::dvec3 j_sum, l_sum;
+        (*split_sums)(scratch, j_sum, l_sum);
+        linear = -j_sum;
+        angular = l_sum;
+        return;
     }
     linear = -glm::dvec3(deterministic_sum(n, [&](size_t i) { return double(scratch.jx[i]); }),
                          deterministic_sum(n, [&](size_t i) { return double(scratch.jy[i]); }),

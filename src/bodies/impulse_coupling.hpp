@@ -5,6 +5,7 @@
 // contact point, so linear and angular momentum are conserved. The particle is then moved
 // out to the contact distance (a position change, no momentum). The fluid's density next to
 // the body counts the body's share (body_density_share.hpp), but only these impulses push.
+#include <functional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -23,12 +24,18 @@ struct ImpulseScratch {
     std::vector<float> lx, ly, lz;  // its angular impulse on the body, r x (-j)
 };
 
+// A world split over processes (sim/fluid_exchange.hpp): the sums of the scratch's j and l
+// over the whole fluid, the same on every process and as one process sums them.
+using ContactSums =
+    std::function<void(const ImpulseScratch& scratch, glm::dvec3& j_sum, glm::dvec3& l_sum)>;
+
 // Resolves the contacts of every fluid particle with one body; returns the linear and angular
-// impulse the body receives (summed in a fixed order). `inverse_mass` and `inverse_inertia`
-// are zero for a body that does not move.
+// impulse the body receives (summed in a fixed order, or by `split_sums`). `inverse_mass` and
+// `inverse_inertia` are zero for a body that does not move.
 void resolve_particle_contacts(const BodyDef& shape, const BodyState& state, float inverse_mass,
                                const glm::mat3& inverse_inertia, float contact_distance,
                                float restitution, FluidState& fluid, ImpulseScratch& scratch,
-                               glm::dvec3& linear, glm::dvec3& angular);
+                               glm::dvec3& linear, glm::dvec3& angular,
+                               const ContactSums* split_sums = nullptr);
 
 }  // namespace buoy

@@ -120,7 +120,8 @@ void RigidBodies::resolve_contacts(double time, float dt, FluidState& fluid, flo
         glm::dvec3 linear, angular;
         resolve_particle_contacts(defs_[k], rigid_.state(k), inverse_mass,
                                   rigid_.inverse_inertia(k, time), contact, coupling_.restitution,
-                                  fluid, impulse_scratch_, linear, angular);
+                                  fluid, impulse_scratch_, linear, angular,
+                                  contact_sums_ ? &contact_sums_ : nullptr);
         rigid_.add_impulse(k, linear, angular, time);
         force_[k] = linear / double(dt);
         torque_[k] = angular / double(dt);

@@ -63,6 +63,8 @@ class RigidBodies {
     void set_particle_force_reduction(ParticleForceReduction reduce) {
         reduce_particle_forces_ = std::move(reduce);
     }
+    // Impulse coupling, split over processes: the contacts' sums over the whole fluid.
+    void set_contact_sums(ContactSums sums) { contact_sums_ = std::move(sums); }
     // Impulse coupling: whether the bodies add their share to the fluid's density, and adding
     // it (call after the density sum, before the pressures; body_density_share.hpp).
     bool shares_density() const { return !density_shares_.empty(); }
@@ -101,6 +103,7 @@ class RigidBodies {
     ImpulseScratch impulse_scratch_;
     std::vector<BodyDensityShare> density_shares_;  // impulse coupling, one per body
     ParticleForceReduction reduce_particle_forces_;
+    ContactSums contact_sums_;
 };
 
 }  // namespace buoy

@@ -75,6 +75,22 @@ void HaloExchange::sum_over_parts(std::vector<float>& values) {
     });
 }
 
+void HaloExchange::gather_all(const std::vector<double>& mine, std::vector<double>& all) {
+    const int count = int(mine.size());
+    std::vector<int> counts(static_cast<size_t>(size_)), offsets(static_cast<size_t>(size_));
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "MPI_Allgather");
+    });
+    int total = 0;
+    for (int q = 0; q < size_; ++q) offsets[size_t(q)] = total, total += counts[size_t(q)];
+    all.resize(size_t(total));
+    timed_wait(stats_.seconds_waiting, [&] {
+        check(MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(),
+                             offsets.data(), MPI_DOUBLE, comm_),
+              "MPI_Allgatherv");
+    });
+}
+
 bool HaloExchange::owns(const GridGeometry& grid, float x, float y, float z) const {
     uint32_t key = 0;
     if (!grid.key_of(x, y, z, key)) return rank_ == 0;

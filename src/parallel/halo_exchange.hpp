@@ -45,6 +45,7 @@ class HaloExchange final : public FluidExchange {
     bool all_parts(bool value) override;
     double sum_over_parts(double value) override;
     void sum_over_parts(std::vector<float>& values) override;
+    void gather_all(const std::vector<double>& mine, std::vector<double>& all) override;
     bool owns(const GridGeometry& grid, float x, float y, float z) const override;
 
     const ExchangeStatistics& stats() const { return stats_; }

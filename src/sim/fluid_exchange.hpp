@@ -56,6 +56,8 @@ class FluidExchange {
     virtual double sum_over_parts(double value) = 0;
     // Element by element, in place (exact where at most one part has a value other than 0).
     virtual void sum_over_parts(std::vector<float>& values) = 0;
+    // Every part's values, one after the other in the order of the parts, on every part.
+    virtual void gather_all(const std::vector<double>& mine, std::vector<double>& all) = 0;
     // Whether this part owns the cell of a point (a point outside the grid: part 0 does).
     virtual bool owns(const GridGeometry& grid, float x, float y, float z) const = 0;
 };

@@ -290,17 +290,18 @@ NeighbourSets Simulation::neighbour_sets() const {
 }
 
 void Simulation::set_exchange(FluidExchange* exchange) {
-    auto refuse = [&](const std::string& key, const std::string& what) {
-        throw SceneError(def_.source + ": " + key + ": " + what +
-                         " not yet run split over processes (run the scene without mpirun)");
-    };
-    if (!def_.bodies.empty() && def_.coupling.method != CouplingMethod::Pressure)
-        refuse("coupling.method", "impulse coupling does");
     exchange_ = exchange;
     mark_stale();
     dfsph_.split = nullptr;
-    if (!exchange_) return bodies_->set_particle_force_reduction(nullptr);
+    if (!exchange_) {
+        bodies_->set_contact_sums(nullptr);
+        return bodies_->set_particle_force_reduction(nullptr);
+    }
     carried_arrays_ = carried_arrays();
+    bodies_->set_contact_sums(
+        [this](const ImpulseScratch& scratch, glm::dvec3& j_sum, glm::dvec3& l_sum) {
+            split_contact_sums(scratch, j_sum, l_sum);
+        });
     if (def_.solver.is_dfsph()) {
         dfsph_split_.ghost = &ghost_;
         dfsph_split_.update_ghost_velocities = [this](FluidState& f) {
@@ -746,6 +747,7 @@ void Simulation::finish_step(float dt) {
             keep_inside(def_.container, def_.obstacles, 0.1f * params_.spacing, fluid_);
         add_container_impulse(dt);
         const size_t before = fluid_.size();
+        first_new_id_ = fluid_.next_id;
         for (auto& e : emitters_) e.emit(time_, dt, fluid_);
         if (exchange_) keep_own_new_particles(before);
         if (def_.solver.is_dfsph()) dfsph_.resize(fluid_.size());  // new particles: kappa 0

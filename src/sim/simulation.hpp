@@ -287,6 +287,11 @@ class Simulation {
                            const std::vector<float>& kappa_divergence,
                            const std::vector<float>& applied, const RunStatistics& stats) const;
     std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries
+    // Impulse coupling split over processes (sim/split_contact_sums.cpp): the contacts' sums as
+    // one process's deterministic_sum gives them; the first id a nozzle gave this step.
+    void split_contact_sums(const ImpulseScratch& scratch, glm::dvec3& j_sum,
+                            glm::dvec3& l_sum) const;
+    uint32_t first_new_id_ = 0;
     std::vector<uint32_t> last_cells_;  // the owned particles' cells at the last sort
     bool ghosts_held_ = false;          // since the last exchange
 };

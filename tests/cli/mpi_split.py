@@ -15,11 +15,13 @@ a floating ball).
   one uninterrupted process's (scalar path).
 - The diffused continuity density and the viscosity switch (their per-particle state travels
   with the particles), Müller's, CSF and Akinci's surface tension (the ghosts' densities,
-  gradients and normals set from their owners'), DFSPH (the same iterations), and a nozzle's
-  new particles: N = 2 and 3, and a resume 3 -> 2, byte for byte as one process.
+  gradients and normals set from their owners'), DFSPH (the same iterations), impulse
+  coupling, and a nozzle's new particles: N = 2 and 3, and a resume 3 -> 2, byte for byte as
+  one process; the sinking ball (impulse coupling, 3,026 particles) on 2.
 - --render on 2 processes draws the same PNG frames as one process, and output.probe_fps
   writes the same probes.csv, resumed or not (scalar path).
-- Bad input: every process exits 2, one message; a blow-up: exit 3, one message. Ctrl-C to
+- Bad input, or what cannot run split (`buoy bench --scaling`): every process exits 2, one
+  message; a blow-up: exit 3, one message. Ctrl-C to
   mpirun: the processes stop after the same step, the summary says "interrupted", the
   frames read back, and --resume on 3 processes finishes the run. A killed process: mpirun
   exits non-zero within 10 s.
@@ -188,9 +190,12 @@ def main():
                            ("muller", {"surface_tension": 0.0728}),
                            ("csf", {"surface_tension": {"model": "csf", "sigma": 0.0728}}),
                            ("akinci", {"surface_tension": {"model": "akinci2013", "gamma": 1,
-                                                           "adhesion": 1}})):
+                                                           "adhesion": 1}}),
+                           ("impulse", {})):
             scene = json.load(open(SCENE))
             scene["solver"].update(keys)
+            if name == "impulse":
+                scene["coupling"] = {"method": "impulse"}
             path = f"{tmp}/{name}.json"
             json.dump(scene, open(path, "w"))
             expect_split_as_one(buoy, tmp, name, path, lambda one: files_of_run, 0.1)
@@ -208,6 +213,24 @@ def main():
         check(one == three and one["density_iterations_per_step"] > 1,
               f"DFSPH on 3 processes: the solvers' iterations per step and worst error as one "
               f"process's ({three} against {one})")
+
+        # Impulse coupling's contact sums over more than one of deterministic_sum's chunks of
+        # particles: the sinking ball (scenes/sinking_ball.json) at a coarser spacing.
+        scene = json.load(open("scenes/sinking_ball.json"))
+        scene["solver"]["particle_spacing"] = 0.03
+        scene["duration"] = 0.45
+        scene["bodies"][0]["hold_until"] = 0.1
+        sinking = f"{tmp}/sinking.json"
+        json.dump(scene, open(sinking, "w"))
+        one = run(buoy, 1, f"{tmp}/sinking1", "scalar", scene=sinking)
+        two = run(buoy, 2, f"{tmp}/sinking2", "scalar", scene=sinking)
+        names = [os.path.basename(f) for f in frames(one)] + ["particles.pvd", "bodies.csv"]
+        equal = [f for f in names if same_bytes(f"{one}/{f}", f"{two}/{f}")]
+        fallen = 0.25 - float(open(f"{one}/bodies.csv").read().splitlines()[-1].split(",")[3])
+        check(len(frame(frames(one)[0])["id"]) > 2048 and fallen > 0.05 and
+              len(equal) == len(names),
+              f"the sinking ball (impulse coupling) on 2 processes: fell {fallen:.3f} m, "
+              f"{len(equal)} of {len(names)} files byte for byte as one process's")
 
         # A nozzle (tests/scenes/small_dam.json, 300 particles poured over an obstacle): every
         # process makes its particles alike and keeps those in its own cells.
@@ -265,15 +288,14 @@ def main():
         check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.
-        impulse = json.load(open(SCENE))
-        impulse["coupling"] = {"method": "impulse"}
-        refused = f"{tmp}/impulse.json"
-        json.dump(impulse, open(refused, "w"))
-        p = subprocess.run(command(buoy, 2, [refused, "--out", f"{tmp}/impulse"]),
-                           env=environment(), capture_output=True, text=True, timeout=TIMEOUT)
-        messages = [l for l in p.stderr.splitlines() if l.startswith("buoy:")]
-        check(p.returncode == 2 and len(messages) == 1 and "coupling.method" in messages[0],
-              f"impulse coupling on 2 processes: exit {p.returncode}, messages {messages}")
+        bench = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", "2", buoy, "bench",
+                 "--scaling", "--particles", "1000", "--steps", "2", "--warmup", "0",
+                 "--repeats", "1", "--quiet"]
+        p = subprocess.run(bench, env=environment(), capture_output=True, text=True,
+                           timeout=TIMEOUT)
+        messages = [l for l in (p.stdout + p.stderr).splitlines() if l.startswith("buoy:")]
+        check(p.returncode == 2 and len(messages) == 1 and "--scaling" in messages[0],
+              f"buoy bench --scaling on 2 processes: exit {p.returncode}, messages {messages}")
 
         # A blow-up (a fixed step 50 times the stable one): found by every process at once.
         unstable = dict(scene)
