@@ -35,13 +35,13 @@ asan: deps
 	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target buoy_unit_tests buoy_cli \
 		$(foreach f,$(FUZZERS),buoy_$(f)_fuzzer)
 
-# The core and io alone (no render layer, viewer, app, Python module or bench), as a library user builds them:
+# The core, io and parallel alone (no render layer, viewer, app, Python module or bench), as a library user builds them:
 # their unit tests, the layer checks and the check that nothing of GL or windows is linked.
 core: deps
 	@cmake -S . -B $(CORE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBUOY_BUILD_RENDER=OFF \
 		-DBUOY_BUILD_VIEWER=OFF -DBUOY_BUILD_APP=OFF -DBUOY_BUILD_PYTHON=OFF -DBUOY_BUILD_BENCH=OFF \
 		> /dev/null
-	@cmake --build $(CORE_BUILD) -j $(JOBS) --target buoy_unit_tests
+	@cmake --build $(CORE_BUILD) -j $(JOBS) --target buoy_unit_tests buoy_parallel
 
 # With a display: the real-time viewer. Without one: the headless run, with a video of it.
 run: build

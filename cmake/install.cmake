@@ -1,12 +1,23 @@
-# cmake --install: the public headers, Buoy::core and Buoy::io with a CMake package
-# (find_package(Buoy)) and a pkg-config file (buoy.pc), and the buoy command when it is built.
+# cmake --install: the public headers, Buoy::core and Buoy::io (and Buoy::parallel with MPI)
+# with a CMake package (find_package(Buoy)) and a pkg-config file (buoy.pc, core and io), and
+# the buoy command when it is built.
 include(CMakePackageConfigHelpers)
 
-install(TARGETS buoy_core buoy_io EXPORT BuoyTargets
+set(BUOY_INSTALLED_LIBRARIES buoy_core buoy_io)
+if(BUOY_WITH_MPI)
+  list(APPEND BUOY_INSTALLED_LIBRARIES buoy_parallel)
+endif()
+install(TARGETS ${BUOY_INSTALLED_LIBRARIES} EXPORT BuoyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# buoy/parallel.hpp only with Buoy::parallel.
+if(BUOY_WITH_MPI)
+  set(BUOY_LEFT_OUT_HEADER "no header left out")
+else()
+  set(BUOY_LEFT_OUT_HEADER "parallel.hpp")
+endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/buoy DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp")
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "${BUOY_LEFT_OUT_HEADER}" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/include/buoy/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/buoy)
 

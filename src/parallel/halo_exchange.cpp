@@ -26,12 +26,12 @@ void timed_wait(double& total, Call&& call) {
 
 HaloExchange::HaloExchange(const MpiProcesses& processes, float support_radius,
                            const ExchangeOptions& options)
-    : comm_(processes.comm()),
-      rank_(processes.rank()),
-      size_(processes.size()),
-      support_radius_(support_radius),
-      options_(options),
-      partition_(processes.comm()) {
+    : HaloExchange(processes.comm(), support_radius, options) {}
+
+HaloExchange::HaloExchange(MPI_Comm comm, float support_radius, const ExchangeOptions& options)
+    : comm_(comm), support_radius_(support_radius), options_(options), partition_(comm) {
+    check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+    check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
     outgoing_.resize(size_t(size_));
     for (auto* v : {&send_bytes_, &receive_bytes_, &send_offsets_, &receive_offsets_})
         v->assign(size_t(size_), 0);

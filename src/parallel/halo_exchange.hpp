@@ -34,6 +34,8 @@ class HaloExchange final : public FluidExchange {
   public:
     HaloExchange(const MpiProcesses& processes, float support_radius,
                  const ExchangeOptions& options = {});
+    // Over the processes of `comm` (MPI started by the caller).
+    HaloExchange(MPI_Comm comm, float support_radius, const ExchangeOptions& options = {});
 
     void exchange(const GridGeometry& grid, FluidState& fluid,
                   const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
@@ -64,7 +66,7 @@ class HaloExchange final : public FluidExchange {
     bool needs_rebalance(size_t owned);
 
     MPI_Comm comm_;
-    int rank_, size_;
+    int rank_ = 0, size_ = 1;
     float support_radius_;
     ExchangeOptions options_;
     CellPartition partition_;

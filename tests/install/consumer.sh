@@ -3,7 +3,8 @@
 # public headers (and no internal one), Buoy::core and Buoy::io, the CMake package, buoy.pc
 # and, when the tree has it, the buoy command in place; examples/embed, configured and built
 # out of tree against it with find_package(Buoy) and again with pkg-config, runs and gives
-# the same figures both ways, and links nothing of GL, EGL, X11, GLFW, epoxy or ImGui.
+# the same figures both ways, and links nothing of GL, EGL, X11, GLFW, epoxy or ImGui; with MPI,
+# Buoy::parallel and examples/embed_split on 1 and 2 processes.
 # Usage: consumer.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -64,4 +65,30 @@ code=$?
 set -e
 [ "$code" = 2 ] || fail "bad scene: exit $code, not 2"
 echo "$err" | grep -q 'solver.particle_spacing' || fail "bad scene: '$err' names no key"
-echo "consumer: installed, built with find_package and pkg-config, run: 2 passed, 0 failed"
+passed=2
+
+# Buoy::parallel, where the tree is built with MPI: installed with its header, and
+# examples/embed_split, built against it, gives on 2 processes what it gives on 1.
+if grep -qs '^BUOY_WITH_MPI:BOOL=ON' "$build/CMakeCache.txt"; then
+    for f in include/buoy/parallel.hpp lib/libbuoy_parallel.a; do
+        [ -f "$prefix/$f" ] || fail "not installed: $f"
+    done
+    cmake -S "$src/examples/embed_split" -B "$tmp/split" -DCMAKE_PREFIX_PATH="$prefix" \
+          -DCMAKE_BUILD_TYPE=Release > "$tmp/split-configure.log" ||
+        { cat "$tmp/split-configure.log"; fail "configure embed_split"; }
+    cmake --build "$tmp/split" > "$tmp/split-build.log" ||
+        { cat "$tmp/split-build.log"; fail "build embed_split"; }
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
+    scene="$src/tests/scenes/split_dam.json"
+    one=$(mpirun -np 1 "$tmp/split/embed_split" "$scene" 0.1)
+    two=$(mpirun --oversubscribe -np 2 "$tmp/split/embed_split" "$scene" 0.1)
+    echo "$one"
+    echo "$two"
+    echo "$two" | grep -q '^2 processes: .*1800 particles' || fail "embed_split: '$two'"
+    [ "$(echo "$one" | tail -n +2)" = "$(echo "$two" | tail -n +2)" ] ||
+        fail "embed_split: 2 processes differ from 1"
+    passed=3
+else
+    [ ! -f "$prefix/include/buoy/parallel.hpp" ] || fail "buoy/parallel.hpp installed without MPI"
+fi
+echo "consumer: installed, built with find_package and pkg-config, run: $passed passed, 0 failed"

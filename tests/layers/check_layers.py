@@ -33,6 +33,7 @@ UNITS = [
     ("io", 8, "io"),
     ("buoy/output.hpp", 8, "io"),  # the public writers, implemented in src/io
     ("parallel", 8, "parallel"),  # a world split over MPI processes, over the core
+    ("buoy/parallel.hpp", 8, "parallel"),  # the public split World, implemented in src/parallel
     ("buoy/buoy.hpp", 9, "io"),  # everything public
     ("python", 10, "python"),  # the Python module, over the public API and io
     ("render", 10, "render"),
