@@ -88,11 +88,13 @@ if(NOT BUOY_INSTRUMENTED)
   # barriers (results are the same for any thread count, tests/reproducibility_test.cpp).
   # A test whose name ends in KnownGap holds an unmet tolerance's figure within a band (the
   # target named in the test and in docs/validation.md): label known-gap, not validation.
+  # These run for minutes: a COST above the unit tests' makes ctest start them first on a fresh
+  # tree (one with no timing record), so that the last of them does not run alone at the end.
   gtest_discover_tests(buoy_validation_tests TEST_FILTER "-*KnownGap"
-                       PROPERTIES LABELS validation TIMEOUT 1800
+                       PROPERTIES LABELS validation TIMEOUT 1800 COST 100
                        ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(buoy_validation_tests TEST_FILTER "*KnownGap"
-                       PROPERTIES LABELS known-gap TIMEOUT 1800
+                       PROPERTIES LABELS known-gap TIMEOUT 1800 COST 100
                        ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -141,10 +143,12 @@ if(BUOY_BUILD_APP)
   if(BUOY_WITH_MPI AND NOT BUOY_INSTRUMENTED)
     add_test(NAME cli.mpi_split COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_split.py
                                         $<TARGET_FILE:buoy_cli>)
-    # (About 35 s alone; 3 minutes beside the Buchner test, whose core its 2 to 4 processes
-    # share: the timeout leaves room for a VM twice as slow.)
+    # One of the longest tests (its 2 to 4 processes share the cores with whatever runs beside
+    # it): a high COST makes ctest start it first on a fresh tree, which has no timing record
+    # yet, so that it does not run alone at the end. The timeout leaves room for a VM twice as
+    # slow.
     set_tests_properties(cli.mpi_split PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
-                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 1200)
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 1200 COST 1000)
     # The hydrostatic tank and the Archimedes ball on 2 processes (about 20 s).
     add_test(NAME validation.mpi_physics
              COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_physics.py
