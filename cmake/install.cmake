@@ -1,6 +1,6 @@
 # cmake --install: the public headers, Buoy::core and Buoy::io (and Buoy::parallel with MPI)
-# with a CMake package (find_package(Buoy)) and a pkg-config file (buoy.pc, core and io), and
-# the buoy command when it is built.
+# with a CMake package (find_package(Buoy)) and pkg-config files (buoy.pc, core and io;
+# buoy-parallel.pc with MPI), and the buoy command when it is built.
 include(CMakePackageConfigHelpers)
 
 set(BUOY_INSTALLED_LIBRARIES buoy_core buoy_io)
@@ -33,6 +33,15 @@ install(FILES ${PROJECT_BINARY_DIR}/BuoyConfig.cmake ${PROJECT_BINARY_DIR}/BuoyC
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/buoy.pc.in ${PROJECT_BINARY_DIR}/buoy.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/buoy.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(BUOY_WITH_MPI)
+  # Zoltan has no pkg-config file of its own: its library by the path the build found.
+  get_filename_component(BUOY_ZOLTAN_DIR ${ZOLTAN_LIBRARY} DIRECTORY)
+  set(BUOY_ZOLTAN_LINK "-L${BUOY_ZOLTAN_DIR} -ltrilinos_zoltan")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/buoy-parallel.pc.in
+                 ${PROJECT_BINARY_DIR}/buoy-parallel.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/buoy-parallel.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
 
 if(BUOY_BUILD_APP)
   install(TARGETS buoy_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,7 +4,8 @@
 # and, when the tree has it, the buoy command in place; examples/embed, configured and built
 # out of tree against it with find_package(Buoy) and again with pkg-config, runs and gives
 # the same figures both ways, and links nothing of GL, EGL, X11, GLFW, epoxy or ImGui; with MPI,
-# Buoy::parallel and examples/embed_split on 1 and 2 processes.
+# Buoy::parallel and examples/embed_split (find_package and buoy-parallel.pc) on 1 and 2
+# processes.
 # Usage: consumer.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -78,16 +79,21 @@ if grep -qs '^BUOY_WITH_MPI:BOOL=ON' "$build/CMakeCache.txt"; then
         { cat "$tmp/split-configure.log"; fail "configure embed_split"; }
     cmake --build "$tmp/split" > "$tmp/split-build.log" ||
         { cat "$tmp/split-build.log"; fail "build embed_split"; }
+    [ -f "$prefix/lib/pkgconfig/buoy-parallel.pc" ] || fail "not installed: buoy-parallel.pc"
+    flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs buoy-parallel)
+    g++ -std=c++20 -O2 "$src/examples/embed_split/main.cpp" $flags -o "$tmp/split-pkg-config"
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
     scene="$src/tests/scenes/split_dam.json"
     one=$(mpirun -np 1 "$tmp/split/embed_split" "$scene" 0.1)
     two=$(mpirun --oversubscribe -np 2 "$tmp/split/embed_split" "$scene" 0.1)
+    two_pc=$(mpirun --oversubscribe -np 2 "$tmp/split-pkg-config" "$scene" 0.1)
     echo "$one"
     echo "$two"
     echo "$two" | grep -q '^2 processes: .*1800 particles' || fail "embed_split: '$two'"
     [ "$(echo "$one" | tail -n +2)" = "$(echo "$two" | tail -n +2)" ] ||
         fail "embed_split: 2 processes differ from 1"
-    passed=3
+    [ "$two" = "$two_pc" ] || { echo "$two_pc"; fail "embed_split: the pkg-config build differs"; }
+    passed=4
 else
     [ ! -f "$prefix/include/buoy/parallel.hpp" ] || fail "buoy/parallel.hpp installed without MPI"
 fi
