@@ -149,6 +149,11 @@ if(BUOY_BUILD_APP)
     # slow.
     set_tests_properties(cli.mpi_split PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 1200 COST 1000)
+    # parallel.output "per_process": .pvtu frames and checkpoints in pieces.
+    add_test(NAME cli.mpi_pieces COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_pieces.py
+                                         $<TARGET_FILE:buoy_cli>)
+    set_tests_properties(cli.mpi_pieces PROPERTIES LABELS "cli;mpi" ENVIRONMENT ${BUOY_TEST_ENV}
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900 COST 500)
     # The hydrostatic tank and the Archimedes ball on 2 processes (about 20 s).
     add_test(NAME validation.mpi_physics
              COMMAND ${SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_physics.py

@@ -292,6 +292,10 @@ struct ParallelDef {
     double rebalance_imbalance = 1.1;
     // checked every this many steps.
     long rebalance_interval = 20;
+    // What a split run's processes write for the particle frames and the checkpoints: rank 0
+    // gathers the fluid and writes one file of each (Gathered), or every process writes its
+    // own piece, listed by rank 0 (PerProcess: `.pvtu` frames, checkpoint pieces).
+    enum class Output { Gathered, PerProcess } output = Output::Gathered;
 };
 
 // A whole scene. Its parts' defaults are the scene format's.

@@ -67,6 +67,8 @@ class StateReader {
         at_ += size_t(n);
     }
     bool at_end() const { return at_ == bytes_.size(); }
+    // The bytes not read yet.
+    std::string_view rest() const { return bytes_.substr(at_); }
 
   private:
     void take(void* out, size_t n) {

@@ -90,7 +90,7 @@ void write_checkpoint(World& world, const std::string& path) {
 
 void read_checkpoint(World& world, const std::string& path) {
     try {
-        world.restore_state(read_checkpoint_file(path).world);
+        world.restore_state(read_whole_checkpoint_file(path).world);
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(path + ": " + e.what());
     }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "io/atomic_file.hpp"
 
@@ -109,22 +110,57 @@ std::string fluid_to_vtu(const FluidState& fluid) {
     return xml + vtu_footer(data);
 }
 
-PvdSeries::PvdSeries(std::string dir, std::string stem)
-    : dir_(std::move(dir)), stem_(std::move(stem)) {}
+std::string fluid_pieces_to_pvtu(const std::vector<std::string>& piece_files) {
+    // The arrays as fluid_to_vtu writes them (VTK's XML formats, "Parallel File Formats").
+    std::string xml =
+        "<?xml version=\"1.0\"?>\n"
+        "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+        "header_type=\"UInt64\">\n"
+        "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+        "    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n"
+        "      <PDataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\"/>\n"
+        "      <PDataArray type=\"Float32\" Name=\"density\" NumberOfComponents=\"1\"/>\n"
+        "      <PDataArray type=\"Float32\" Name=\"pressure\" NumberOfComponents=\"1\"/>\n"
+        "      <PDataArray type=\"UInt32\" Name=\"id\" NumberOfComponents=\"1\"/>\n"
+        "    </PPointData>\n"
+        "    <PPoints>\n"
+        "      <PDataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\"/>\n"
+        "    </PPoints>\n";
+    for (const std::string& file : piece_files) xml += "    <Piece Source=\"" + file + "\"/>\n";
+    return xml + "  </PUnstructuredGrid>\n</VTKFile>\n";
+}
 
-std::string PvdSeries::frame_name(size_t frame) const {
-    char name[64];
-    std::snprintf(name, sizeof name, "%s_%05zu.vtu", stem_.c_str(), frame);
+std::string frame_piece_name(const std::string& stem, size_t frame, int piece) {
+    char name[96];
+    std::snprintf(name, sizeof name, "%s_%05zu_p%d.vtu", stem.c_str(), frame, piece);
     return name;
+}
+
+PvdSeries::PvdSeries(std::string dir, std::string stem, std::string extension)
+    : dir_(std::move(dir)), stem_(std::move(stem)), extension_(std::move(extension)) {}
+
+std::string PvdSeries::frame_name(size_t frame, const std::string& extension) const {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%05zu", stem_.c_str(), frame);
+    return name + extension;
 }
 
 void PvdSeries::continue_after(const std::vector<double>& times) {
     entries_.clear();
-    for (double t : times) entries_.emplace_back(t, frame_name(entries_.size()));
+    for (double t : times) {
+        std::string name = frame_name(entries_.size(), extension_);
+        std::error_code ec;
+        if (!std::filesystem::exists(dir_ + "/" + name, ec))
+            for (const char* other : {".vtu", ".pvtu"}) {
+                const std::string candidate = frame_name(entries_.size(), other);
+                if (std::filesystem::exists(dir_ + "/" + candidate, ec)) name = candidate;
+            }
+        entries_.emplace_back(t, name);
+    }
 }
 
 void PvdSeries::add_frame(double time, const std::string& vtu_document) {
-    const std::string name = frame_name(entries_.size());
+    const std::string name = frame_name(entries_.size(), extension_);
     write_file_atomically(dir_ + "/" + name, vtu_document);
     entries_.emplace_back(time, name);
     std::string pvd =

@@ -754,7 +754,7 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
     }
     if (top.has("parallel")) {
         const JsonReader p = top.child("parallel");
-        p.expect_object({"partition", "rebalance_imbalance", "rebalance_interval"});
+        p.expect_object({"partition", "rebalance_imbalance", "rebalance_interval", "output"});
         w.parallel.partition = p.string("partition", w.parallel.partition);
         if (w.parallel.partition != "rcb")
             p.fail("partition",
@@ -767,6 +767,13 @@ WorldDef parse_scene(const std::string& text, const std::string& file) {
             p.integer("rebalance_interval", w.parallel.rebalance_interval);
         if (w.parallel.rebalance_interval < 1 || w.parallel.rebalance_interval > 1000000000)
             p.fail("rebalance_interval", "must be a whole number of steps from 1 to 1e9");
+        const std::string output = p.string("output", "gathered");
+        if (output == "gathered")
+            w.parallel.output = ParallelDef::Output::Gathered;
+        else if (output == "per_process")
+            w.parallel.output = ParallelDef::Output::PerProcess;
+        else
+            p.fail("output", "must be \"gathered\" or \"per_process\"");
     }
     // The density last: its default and its checks depend on the coupling and the bodies.
     const bool impulse_bodies = w.coupling.method == CouplingMethod::Impulse && !w.bodies.empty();

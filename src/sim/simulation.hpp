@@ -156,6 +156,11 @@ class Simulation {
     std::string save_state(const FluidState& whole_fluid,
                            const std::vector<std::vector<float>>& whole_carried,
                            const RunStatistics& stats) const;
+    // A saved state (save_state) with its fluid and carried arrays replaced by these, the
+    // rest as saved: a checkpoint written in pieces, its particles gathered again. Throws
+    // std::runtime_error on bytes that are not a state.
+    std::string state_with_fluid(const std::string& state, const FluidState& whole_fluid,
+                                 const std::vector<std::vector<float>>& whole_carried) const;
 
     // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
     // swapping them with scratch buffers, so that views of the arrays taken before a step see
@@ -286,6 +291,10 @@ class Simulation {
                            const std::vector<float>& kappa_density,
                            const std::vector<float>& kappa_divergence,
                            const std::vector<float>& applied, const RunStatistics& stats) const;
+    // The five places of carried arrays in the state (carried density, alphas, kappas,
+    // applied), filled from whole_carried (carried_arrays()'s order), `none` elsewhere.
+    void place_carried(const std::vector<std::vector<float>>& whole_carried,
+                       const std::vector<float>& none, const std::vector<float>* places[5]) const;
     std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries
     // Impulse coupling split over processes (sim/split_contact_sums.cpp): the contacts' sums as
     // one process's deterministic_sum gives them; the first id a nozzle gave this step.

@@ -13,23 +13,59 @@ std::string Simulation::save_state() const {
                       dfsph_.kappa_divergence, dfsph_.applied, stats_);
 }
 
-std::string Simulation::save_state(const FluidState& whole_fluid,
-                                   const std::vector<std::vector<float>>& whole_carried,
-                                   const RunStatistics& stats) const {
+void Simulation::place_carried(const std::vector<std::vector<float>>& whole_carried,
+                               const std::vector<float>& none,
+                               const std::vector<float>* places[5]) const {
     // Back in the places of carried_arrays()'s order; those the scene does not use are empty.
-    const std::vector<float> none;
-    const std::vector<float>* arrays[] = {&none, &none, &none, &none, &none};
     const std::vector<const std::vector<float>*> own = carried_arrays();
     if (own.size() != whole_carried.size())
         throw std::logic_error("save_state: another number of carried arrays than the world's");
-    const std::vector<float>* places[] = {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
-                                          &dfsph_.kappa_divergence, &dfsph_.applied};
+    const std::vector<float>* const mine[] = {&carried_density_, &switch_alpha_,
+                                              &dfsph_.kappa_density, &dfsph_.kappa_divergence,
+                                              &dfsph_.applied};
+    for (size_t p = 0; p < 5; ++p) places[p] = &none;
     for (size_t k = 0; k < own.size(); ++k)
         for (size_t p = 0; p < 5; ++p)
-            if (own[k] == places[p]) arrays[p] = &whole_carried[k];
-    return save_state(whole_fluid, *arrays[0], *arrays[1], *arrays[2], *arrays[3], *arrays[4],
+            if (own[k] == mine[p]) places[p] = &whole_carried[k];
+}
+
+std::string Simulation::save_state(const FluidState& whole_fluid,
+                                   const std::vector<std::vector<float>>& whole_carried,
+                                   const RunStatistics& stats) const {
+    const std::vector<float> none;
+    const std::vector<float>* places[5];
+    place_carried(whole_carried, none, places);
+    return save_state(whole_fluid, *places[0], *places[1], *places[2], *places[3], *places[4],
                       stats);
 }
+
+namespace {
+
+// The order of the state's fields (save_state), once for the writer and the splice.
+struct StateFields {
+    double time = 0.0;
+    float last_dt = 0.0f;
+    RunStatistics stats;
+    uint64_t initial_particles = 0;
+    uint32_t next_id = 0;
+    std::vector<float> walls_kappa_density, walls_kappa_divergence;
+};
+
+void write_state(StateWriter& out, const StateFields& f, const FluidState& fluid,
+                 const std::vector<float>& carried_density, const std::vector<float>& switch_alpha,
+                 const std::vector<float>& kappa_density,
+                 const std::vector<float>& kappa_divergence, const std::vector<float>& applied) {
+    out.value(f.time), out.value(f.last_dt), out.value(f.stats), out.value(f.initial_particles);
+    out.array(fluid.x), out.array(fluid.y), out.array(fluid.z);
+    out.array(fluid.vx), out.array(fluid.vy), out.array(fluid.vz);
+    out.array(fluid.id), out.value(f.next_id);
+    out.array(kappa_density), out.array(kappa_divergence), out.array(applied);
+    out.array(f.walls_kappa_density), out.array(f.walls_kappa_divergence);
+    out.array(carried_density);  // empty with summation density
+    out.array(switch_alpha);     // empty without the viscosity switch
+}
+
+}  // namespace
 
 std::string Simulation::save_state(const FluidState& fluid,
                                    const std::vector<float>& carried_density,
@@ -38,20 +74,41 @@ std::string Simulation::save_state(const FluidState& fluid,
                                    const std::vector<float>& kappa_divergence,
                                    const std::vector<float>& applied,
                                    const RunStatistics& stats) const {
+    StateFields fields{time_,
+                       last_dt_,
+                       stats,
+                       uint64_t(initial_particles_),
+                       fluid_.next_id,
+                       dfsph_.walls.kappa_density,
+                       dfsph_.walls.kappa_divergence};
     StateWriter out;
-    out.value(time_), out.value(last_dt_), out.value(stats),
-        out.value(uint64_t(initial_particles_));
-    out.array(fluid.x), out.array(fluid.y), out.array(fluid.z);
-    out.array(fluid.vx), out.array(fluid.vy), out.array(fluid.vz);
-    out.array(fluid.id), out.value(fluid_.next_id);
-    out.array(kappa_density), out.array(kappa_divergence), out.array(applied);
-    out.array(dfsph_.walls.kappa_density), out.array(dfsph_.walls.kappa_divergence);
-    out.array(carried_density);  // empty with summation density
-    out.array(switch_alpha);     // empty without the viscosity switch
+    write_state(out, fields, fluid, carried_density, switch_alpha, kappa_density, kappa_divergence,
+                applied);
     out.value(uint64_t(emitters_.size()));
     for (const Emitter& e : emitters_) e.save(out);
     bodies_->save(out);
     return out.bytes();
+}
+
+std::string Simulation::state_with_fluid(
+    const std::string& state, const FluidState& whole_fluid,
+    const std::vector<std::vector<float>>& whole_carried) const {
+    StateReader in(state);
+    StateFields f;
+    in.value(f.time), in.value(f.last_dt), in.value(f.stats), in.value(f.initial_particles);
+    std::vector<float> skipped;
+    std::vector<uint32_t> skipped_ids;
+    for (int a = 0; a < 6; ++a) in.array(skipped);  // x, y, z, vx, vy, vz
+    in.array(skipped_ids), in.value(f.next_id);
+    for (int a = 0; a < 3; ++a) in.array(skipped);  // kappa_density, kappa_divergence, applied
+    in.array(f.walls_kappa_density), in.array(f.walls_kappa_divergence);
+    in.array(skipped), in.array(skipped);  // carried density, switch alphas
+    const std::vector<float> none;
+    const std::vector<float>* places[5];
+    place_carried(whole_carried, none, places);
+    StateWriter out;
+    write_state(out, f, whole_fluid, *places[0], *places[1], *places[2], *places[3], *places[4]);
+    return out.bytes() + std::string(in.rest());  // the nozzles and the bodies, as saved
 }
 
 void Simulation::restore_state(const std::string& bytes) {

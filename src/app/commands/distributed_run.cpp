@@ -14,6 +14,7 @@
 #include "app/commands/frame_records.hpp"
 #include "app/commands/interrupts.hpp"
 #include "app/commands/mpi_start.hpp"
+#include "base/state_stream.hpp"
 #include "bodies/body_surface.hpp"
 #include "boundary/container_surface.hpp"
 #include "io/atomic_file.hpp"
@@ -61,19 +62,18 @@ struct GatheredFluid {
     std::vector<std::vector<float> > carried;  // Simulation::carried_arrays(), in its order
 };
 
-// The owned particles of every process on rank 0, in the order a single process holds them
-// after its re-sort (each process's are in that order within its own cells, and the cells'
-// owners are merged by cell), so that probes read the same sums and frames hold the same
-// bytes; an empty state elsewhere. With `within`, only those inside one of its boxes.
-GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
-                           const std::vector<Aabb>* within = nullptr) {
+// This process's owned particles, in its order (that of its cells), each with its cell; with
+// `within`, only those inside one of its boxes. `made`: a bit for each carried array that
+// the world has made (every one is, after the first step; the others are gathered as 0).
+std::vector<FrameParticle> owned_frame_particles(const Simulation& world, uint32_t& made,
+                                                 const std::vector<Aabb>* within = nullptr) {
     const FluidState& f = world.fluid();
-    // Each gathered where it is made (every one is, after the first step), else left empty.
     const std::vector<const std::vector<float>*> carried = world.carried_arrays();
-    std::vector<bool> made;
-    for (const std::vector<float>* a : carried) made.push_back(a->size() == f.size());
     if (carried.size() > FluidExchange::kMaxCarried)
-        throw std::logic_error("gather_fluid: more carried arrays than a particle holds");
+        throw std::logic_error("owned_frame_particles: more carried arrays than a particle holds");
+    made = 0;
+    for (size_t k = 0; k < carried.size(); ++k)
+        if (carried[k]->size() == f.size()) made |= 1u << k;
     std::vector<FrameParticle> mine;
     mine.reserve(within ? 0 : f.size());
     for (size_t i = 0; i < f.size(); ++i) {
@@ -85,10 +85,51 @@ GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int
         FrameParticle p{f.x[i],       f.y[i],        f.z[i], f.vx[i], f.vy[i], f.vz[i],
                         f.density[i], f.pressure[i], {},     f.id[i], 0};
         for (size_t k = 0; k < carried.size(); ++k)
-            p.carried[k] = made[k] ? (*carried[k])[i] : 0.0f;
+            p.carried[k] = made >> k & 1u ? (*carried[k])[i] : 0.0f;
         world.grid().key_of(p.x, p.y, p.z, p.cell);  // sorted: inside the grid
         mine.push_back(p);
     }
+    return mine;
+}
+
+// The processes' particles, all[begins[q], begins[q + 1]) process q's in its order, merged
+// by cell into the order a single process holds them in after its re-sort (each process's
+// are in that order within its own cells, and a cell has one owner).
+GatheredFluid merge_by_cell(const std::vector<FrameParticle>& all,
+                            const std::vector<size_t>& begins, float mass, size_t carried,
+                            uint32_t made) {
+    const size_t parts = begins.size() - 1;
+    std::vector<size_t> head(begins.begin(), begins.end() - 1);
+    GatheredFluid gathered;
+    FluidState& out = gathered.fluid;
+    out.mass = mass;
+    out.resize(all.size());
+    gathered.carried.resize(carried);
+    for (size_t k = 0; k < carried; ++k)
+        if (made >> k & 1u) gathered.carried[k].resize(all.size());
+    for (size_t i = 0; i < all.size(); ++i) {
+        size_t pick = parts;
+        for (size_t q = 0; q < parts; ++q)
+            if (head[q] < begins[q + 1] &&
+                (pick == parts || all[head[q]].cell < all[head[pick]].cell))
+                pick = q;
+        const FrameParticle& p = all[head[pick]++];
+        out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
+        out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
+        out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
+        for (size_t k = 0; k < carried; ++k)
+            if (made >> k & 1u) gathered.carried[k][i] = p.carried[k];
+    }
+    return gathered;
+}
+
+// The owned particles of every process on rank 0, in the order a single process holds them
+// after its re-sort, so that probes read the same sums and frames hold the same bytes; an
+// empty state elsewhere. With `within`, only those inside one of its boxes.
+GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int size,
+                           const std::vector<Aabb>* within = nullptr) {
+    uint32_t made = 0;  // rank 0's (the same everywhere: the processes step alike)
+    const std::vector<FrameParticle> mine = owned_frame_particles(world, made, within);
     const int bytes = int(mine.size() * sizeof(FrameParticle));
     std::vector<int> counts(static_cast<size_t>(size)), offsets(static_cast<size_t>(size));
     MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
@@ -101,33 +142,56 @@ GatheredFluid gather_fluid(const Simulation& world, MPI_Comm comm, int rank, int
     }
     MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
                 0, comm);
-    GatheredFluid gathered;
-    if (rank != 0) return gathered;
-    FluidState& out = gathered.fluid;
-    std::vector<size_t> head(static_cast<size_t>(size)), end(static_cast<size_t>(size));
-    for (int q = 0; q < size; ++q) {
-        head[size_t(q)] = size_t(offsets[size_t(q)]) / sizeof(FrameParticle);
-        end[size_t(q)] = head[size_t(q)] + size_t(counts[size_t(q)]) / sizeof(FrameParticle);
+    if (rank != 0) return {};
+    std::vector<size_t> begins{0};
+    for (int q = 0; q < size; ++q)
+        begins.push_back(begins.back() + size_t(counts[size_t(q)]) / sizeof(FrameParticle));
+    return merge_by_cell(all, begins, world.fluid().mass, world.carried_arrays().size(), made);
+}
+
+// parallel.output "per_process": this process's piece of a frame (its owned particles, as a
+// single process writes its fluid) and of the checkpoint (what gather_fluid would send).
+FluidState owned_fluid(const Simulation& world, const std::vector<FrameParticle>& mine) {
+    return merge_by_cell(mine, {0, mine.size()}, world.fluid().mass, 0, 0).fluid;
+}
+
+std::string piece_particles(const std::vector<FrameParticle>& mine, uint32_t made) {
+    StateWriter out;
+    out.value(made), out.array(mine);
+    return out.bytes();
+}
+
+// The pieces of the checkpoint `c` (parallel.output "per_process") gathered again: its world
+// with the particles of every piece, merged by cell as gather_fluid merges them. Throws
+// std::runtime_error (what is wrong, with the piece's path) where a piece is missing, damaged
+// or of another checkpoint.
+std::string world_from_pieces(const Checkpoint& c, const std::string& folder, uint64_t fingerprint,
+                              const Simulation& world) {
+    std::vector<FrameParticle> all;
+    std::vector<size_t> begins{0};
+    uint32_t made = ~0u;  // where a piece has particles, it knows which arrays are made
+    for (uint32_t k = 0; k < c.pieces; ++k) {
+        const std::string path = folder + "/" + checkpoint_piece_name(k, c.piece_set);
+        std::vector<FrameParticle> part;
+        uint32_t made_here = 0;
+        try {
+            const CheckpointPiece piece = read_checkpoint_piece_file(path);
+            if (piece.scene_fingerprint != fingerprint || piece.frames != c.frame_times.size() ||
+                piece.piece != k || piece.pieces != c.pieces)
+                throw std::runtime_error("a piece of another checkpoint (its frame or its run)");
+            StateReader in(piece.particles);
+            in.value(made_here), in.array(part);
+            if (!in.at_end()) throw std::runtime_error("bytes after its particles");
+        } catch (const std::runtime_error& e) {
+            throw std::runtime_error(path + ": " + e.what());
+        }
+        if (!part.empty()) made &= made_here;
+        all.insert(all.end(), part.begin(), part.end());
+        begins.push_back(all.size());
     }
-    out.mass = f.mass;
-    out.resize(all.size());
-    gathered.carried.resize(carried.size());
-    for (size_t k = 0; k < carried.size(); ++k)
-        if (made[k]) gathered.carried[k].resize(all.size());
-    for (size_t i = 0; i < all.size(); ++i) {
-        int pick = -1;
-        for (int q = 0; q < size; ++q)
-            if (head[size_t(q)] < end[size_t(q)] &&
-                (pick < 0 || all[head[size_t(q)]].cell < all[head[size_t(pick)]].cell))
-                pick = q;
-        const FrameParticle& p = all[head[size_t(pick)]++];
-        out.x[i] = p.x, out.y[i] = p.y, out.z[i] = p.z;
-        out.vx[i] = p.vx, out.vy[i] = p.vy, out.vz[i] = p.vz;
-        out.density[i] = p.density, out.pressure[i] = p.pressure, out.id[i] = p.id;
-        for (size_t k = 0; k < carried.size(); ++k)
-            if (made[k]) gathered.carried[k][i] = p.carried[k];
-    }
-    return gathered;
+    const GatheredFluid gathered =
+        merge_by_cell(all, begins, world.fluid().mass, world.carried_arrays().size(), made);
+    return world.state_with_fluid(c.world, gathered.fluid, gathered.carried);
 }
 
 // Where the probes read particles (sph/probes.cpp): within the support radius of a pressure
@@ -246,24 +310,27 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
         j["bodies"] = list;
     }
     j["processes"] = size;
-    j["partition"] = {{"method", "rcb"},
-                      {"particles_per_process", per_process},
-                      {"imbalance", mean > 0.0 ? double(most) / mean : 1.0},
-                      {"halo_particles", ghosts},
-                      {"halo_particles_per_step", ghosts_total / exchanges},
-                      {"bytes_sent_per_step", bytes / exchanges},
-                      {"migrated_particles", migrated},
-                      {"rebalances", e.rebalances},
-                      {"largest_share_waiting", wall_seconds > 0.0 ? waiting / wall_seconds : 0.0}};
+    j["partition"] = {
+        {"method", "rcb"},
+        {"output", world.def().parallel.output == ParallelDef::Output::PerProcess ? "per_process"
+                                                                                  : "gathered"},
+        {"particles_per_process", per_process},
+        {"imbalance", mean > 0.0 ? double(most) / mean : 1.0},
+        {"halo_particles", ghosts},
+        {"halo_particles_per_step", ghosts_total / exchanges},
+        {"bytes_sent_per_step", bytes / exchanges},
+        {"migrated_particles", migrated},
+        {"rebalances", e.rebalances},
+        {"largest_share_waiting", wall_seconds > 0.0 ? waiting / wall_seconds : 0.0}};
     write_file_atomically(path, j.dump(2) + "\n");
 }
 
 // Rank 0's checkpoint of --resume, checked as a single run checks it (run_command.cpp), or
-// nullopt on every process after rank 0 has said why not; its world's bytes and its frames'
-// times go to every process.
+// nullopt on every process after rank 0 has said why not; its world's bytes (with the
+// particles of its pieces, where it is in pieces) and its frames' times go to every process.
 std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const std::string& scene,
                                                  uint64_t fingerprint, const WorldDef& def,
-                                                 MPI_Comm comm, int rank) {
+                                                 const Simulation& world, MPI_Comm comm, int rank) {
     Checkpoint c;
     std::string problem;
     if (rank == 0) {
@@ -283,6 +350,9 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
                               " is at t = " + std::to_string(c.frame_times.back()) +
                               " s, and the run ends at " + std::to_string(def.duration) +
                               " s: give a longer --duration";
+                else if (c.pieces > 0)  // parallel.output "per_process": the pieces' particles
+                    c.world = world_from_pieces(
+                        c, std::filesystem::path(path).parent_path().string(), fingerprint, world);
             } catch (const std::runtime_error& e) {
                 problem = "--resume: " + path + ": cannot continue from it: " + e.what();
             }
@@ -302,6 +372,16 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
     c.frame_times.resize(size_t(frames));
     MPI_Bcast(c.frame_times.data(), int(frames), MPI_DOUBLE, 0, comm);
     return c;
+}
+
+// The checkpoint pieces (checkpoint_piece_name) an earlier run left in `folder`.
+void remove_checkpoint_pieces(const std::string& folder) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("checkpoint_p", 0) == 0 && entry.path().extension() == ".bin")
+            std::filesystem::remove(entry.path(), ec);
+    }
 }
 
 }  // namespace
@@ -341,8 +421,8 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     const uint64_t fingerprint = scene_fingerprint(scene_text);
     std::optional<Checkpoint> resumed;
     if (options.resume) {
-        resumed =
-            read_shared_checkpoint(checkpoint_path, options.scene, fingerprint, def, comm, rank);
+        resumed = read_shared_checkpoint(checkpoint_path, options.scene, fingerprint, def, *world,
+                                         comm, rank);
         if (!resumed) return kExitBadInput;
         int restored = 1;
         std::string problem;
@@ -358,6 +438,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                        (problem.empty() ? "another process could not" : problem));
     }
     const size_t kept = resumed ? resumed->frame_times.size() : 0;
+    const bool per_process = def.parallel.output == ParallelDef::Output::PerProcess;
     int made = 1;
     if (rank == 0) {
         std::error_code ec;
@@ -365,8 +446,12 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         made = !ec && std::filesystem::is_directory(out) ? 1 : 0;
         if (made) {
             remove_frame_files(out, "particles_", ".vtu", kept);
+            remove_frame_files(out, "particles_", ".pvtu", kept);
             remove_frame_files(out, "bodies_", ".vtu", kept);
-            if (!resumed) std::filesystem::remove(checkpoint_path, ec);
+            if (!resumed) {
+                std::filesystem::remove(checkpoint_path, ec);
+                remove_checkpoint_pieces(out);
+            }
         }
     }
     MPI_Bcast(&made, 1, MPI_INT, 0, comm);
@@ -407,7 +492,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             write_file_atomically(
                 out + "/container.vtu",
                 mesh_to_vtu(container_surface(def.container, def.obstacles), "part"));
-            series.emplace(out, "particles");
+            series.emplace(out, "particles", per_process ? ".pvtu" : ".vtu");
             if (resumed) {
                 frame_times = resumed->frame_times;
                 probes.emplace(out + "/probes.csv", resumed->probes_bytes);
@@ -455,26 +540,57 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         auto write_frame = [&] {
             world->refresh();
             particles = sum_over(comm, long(world->owned_particles()));
-            const GatheredFluid gathered = gather_fluid(*world, comm, rank, size);
-            const FluidState& all = gathered.fluid;
             // The statistics a single run would have: the counts of every process summed.
             RunStatistics stats = world->stats();
             stats.particles_lost = sum_over(comm, stats.particles_lost);
             stats.wall_corrections = sum_over(comm, stats.wall_corrections);
             if (!bodies.empty()) check_bodies_agree(bodies, comm);
+            const size_t frame = frames;  // this frame's number
+            GatheredFluid gathered;       // rank 0's whole fluid, where it is gathered
+            std::vector<double> probe_values;
+            if (per_process) {
+                // Every process writes its pieces, and rank 0 lists them once all are written.
+                uint32_t carried_made = 0;
+                const std::vector<FrameParticle> mine = owned_frame_particles(*world, carried_made);
+                if (def.output.particles)
+                    write_file_atomically(out + "/" + frame_piece_name("particles", frame, rank),
+                                          fluid_to_vtu(owned_fluid(*world, mine)));
+                if (def.output.checkpoint)
+                    write_file_atomically(
+                        out + "/" + checkpoint_piece_name(uint32_t(rank), (frame + 1) % 2),
+                        encode_checkpoint_piece({fingerprint, frame + 1, uint32_t(rank),
+                                                 uint32_t(size),
+                                                 piece_particles(mine, carried_made)}));
+                if (!probe_rows) probe_values = split_probe_values(*world, reach, comm, rank, size);
+                if (options.render) gathered = gather_fluid(*world, comm, rank, size);
+                MPI_Barrier(comm);
+            } else {
+                gathered = gather_fluid(*world, comm, rank, size);
+            }
             if (rank != 0) {
                 ++frames;
                 return;
             }
-            SortPlan plan;
-            CellRanges cells;
-            plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
-                           world->options().simd);  // (sorted already: the ranges)
-            if (!probe_rows)
+            const FluidState& all = gathered.fluid;
+            if (!probe_rows && per_process) {
+                probes->row(world->time(), probe_values);
+            } else if (!probe_rows) {
+                SortPlan plan;
+                CellRanges cells;
+                plan_cell_sort(world->grid(), all.x, all.y, all.z, plan, cells,
+                               world->options().simd);  // (sorted already: the ranges)
                 probes->row(world->time(), probe_row(def, world->time(),
                                                      read_probes(def, world->params(),
                                                                  world->grid(), cells, all)));
-            if (def.output.particles) series->add_frame(world->time(), fluid_to_vtu(all));
+            }
+            if (def.output.particles && per_process) {
+                std::vector<std::string> pieces;
+                for (int q = 0; q < size; ++q)
+                    pieces.push_back(frame_piece_name("particles", frame, q));
+                series->add_frame(world->time(), fluid_pieces_to_pvtu(pieces));
+            } else if (def.output.particles) {
+                series->add_frame(world->time(), fluid_to_vtu(all));
+            }
             if (body_rows) {
                 add_body_rows(*body_rows, world->time(), bodies);
                 body_series->add_frame(world->time(), mesh_to_vtu(body_surfaces(bodies)));
@@ -489,7 +605,17 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                             body_rows ? &*body_rows : nullptr,
                                             loads ? &*loads : nullptr, wall_before + wall());
             if (probe_means) c.probe_means = probe_means->save();
-            c.world = world->save_state(all, gathered.carried, stats);
+            if (per_process) {
+                // The world without its particles: they are in the pieces just written.
+                FluidState none;
+                none.mass = world->fluid().mass;
+                const Simulation& sim = *world;
+                c.world = world->save_state(
+                    none, std::vector<std::vector<float> >(sim.carried_arrays().size()), stats);
+                c.pieces = uint32_t(size), c.piece_set = uint32_t(frame_times.size() % 2);
+            } else {
+                c.world = world->save_state(all, gathered.carried, stats);
+            }
             write_file_atomically(checkpoint_path, encode_checkpoint(c));
         };
         if (resumed) {

@@ -162,7 +162,7 @@ std::optional<Checkpoint> read_checkpoint_or_report(const std::string& path,
         return std::nullopt;
     }
     try {
-        Checkpoint c = read_checkpoint_file(path);
+        Checkpoint c = read_whole_checkpoint_file(path);
         if (c.scene_fingerprint != fingerprint) {
             std::fprintf(stderr,
                          "buoy: --resume: %s was written for another version of %s: a run "
