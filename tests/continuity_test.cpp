@@ -18,8 +18,8 @@ namespace {
 
 // The summed density of `fluid` at its positions (the world's walls as they are), and with
 // `rate` the continuity density's rate there.
-std::vector<float> summed_density(const Simulation& world, FluidState fluid,
-                                  std::vector<float>* rate = nullptr) {
+ParticleFloats summed_density(const Simulation& world, FluidState fluid,
+                              ParticleFloats* rate = nullptr) {
     NeighbourSets sets = world.neighbour_sets();
     sets.continuity = {};
     if (rate) {
@@ -41,7 +41,7 @@ TEST(Continuity, RateIsTheTimeDerivativeOfTheSummedDensity) {
     Simulation world(def, testing::test_options());
     for (int i = 0; i < 150; ++i) world.step();  // the front is on the floor, fast
     world.refresh();
-    std::vector<float> rate;
+    ParticleFloats rate;
     summed_density(world, world.fluid(), &rate);
 
     // Long enough that the float sums' rounding, which the difference divides by 2 dt, is small
@@ -54,8 +54,8 @@ TEST(Continuity, RateIsTheTimeDerivativeOfTheSummedDensity) {
         behind.x[i] -= dt * behind.vx[i], behind.y[i] -= dt * behind.vy[i];
         behind.z[i] -= dt * behind.vz[i];
     }
-    const std::vector<float> plus = summed_density(world, ahead);
-    const std::vector<float> minus = summed_density(world, behind);
+    const ParticleFloats plus = summed_density(world, ahead);
+    const ParticleFloats minus = summed_density(world, behind);
     double worst = 0.0, scale = 0.0;
     for (size_t i = 0; i < rate.size(); ++i) {
         const double difference = (double(plus[i]) - double(minus[i])) / (2.0 * dt);

@@ -33,7 +33,7 @@ ExecutionOptions options(int threads, const SimdChoice& simd) {
 }
 
 struct Result {
-    std::vector<float> x, y, z, vx, vy, vz;
+    ParticleFloats x, y, z, vx, vy, vz;
     double time = 0.0;
     bool operator==(const Result&) const = default;
 };

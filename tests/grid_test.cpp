@@ -24,7 +24,7 @@ namespace buoy {
 namespace {
 
 struct Cloud {
-    std::vector<float> x, y, z;
+    ParticleFloats x, y, z;
     void add(float a, float b, float c) { x.push_back(a), y.push_back(b), z.push_back(c); }
 };
 
@@ -41,7 +41,7 @@ void expect_same_as_brute_force(const Cloud& c, const GridGeometry& g, float h,
     CellRanges cells;
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     EXPECT_EQ(plan.removed, expected_removed);
-    std::vector<float> sx, sy, sz;
+    ParticleFloats sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     ASSERT_EQ(cells.start.back(), sx.size());
 
@@ -318,7 +318,7 @@ TEST(Grid, QueriesAroundASmallSetMatchBruteForce) {
     CellRanges cells;
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
     ASSERT_TRUE(cells.window);  // the small-set sort
-    std::vector<float> sx, sy, sz;
+    ParticleFloats sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     size_t queries_with_neighbours = 0;
     for (float qx = 0.01f; qx < 1.0f; qx += 0.023f)
@@ -403,7 +403,7 @@ TEST(Grid, SameCellGroupsShareTheirNeighbourRuns) {
     SortPlan plan;
     CellRanges cells;
     plan_cell_sort(g, c.x, c.y, c.z, plan, cells, SimdChoice::best());
-    std::vector<float> sx, sy, sz;
+    ParticleFloats sx, sy, sz;
     gather(plan.new_to_old, gather_pair(c.x, sx), gather_pair(c.y, sy), gather_pair(c.z, sz));
     auto runs_equal = [](const NeighbourRuns& a, const NeighbourRuns& b) {
         if (a.count != b.count) return false;

@@ -15,10 +15,10 @@ namespace buoy {
 namespace {
 
 struct Snapshot {
-    std::vector<float> x, y, z, vx, vy, vz, density;
+    ParticleFloats x, y, z, vx, vy, vz, density;
     std::vector<uint32_t> id;
     double time = 0.0;
-    std::vector<float> bodies;  // position, orientation, velocities of each body
+    ParticleFloats bodies;  // position, orientation, velocities of each body
 };
 
 Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json",
@@ -68,8 +68,8 @@ Snapshot run(int threads, int steps, const std::string& scene = "small_dam.json"
     return s;
 }
 
-template <class T>
-bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T, class A>
+bool bitwise_equal(const std::vector<T, A>& a, const std::vector<T, A>& b) {
     return a.size() == b.size() &&
            (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }

@@ -404,7 +404,7 @@ TEST(Scene, AnEllipsoidOfFluidFillsItsVolume) {
     const double volume = 4.0 / 3.0 * 3.14159265358979 * 0.3 * 0.2 * 0.15 / (s * s * s);
     EXPECT_NEAR(double(f.size()), volume, 0.02 * volume);
     const double radii[3] = {0.3, 0.2, 0.15}, centre[3] = {0.5, 0.5, 0.25};
-    const std::vector<float>* axes[3] = {&f.x, &f.y, &f.z};
+    const ParticleFloats* axes[3] = {&f.x, &f.y, &f.z};
     for (int a = 0; a < 3; ++a) {
         const auto [lo, hi] = std::minmax_element(axes[a]->begin(), axes[a]->end());
         EXPECT_NEAR(*hi - centre[a], radii[a], s) << "axis " << a;

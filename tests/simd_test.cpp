@@ -50,7 +50,7 @@ Simulation moving_world(KernelPair pair, const std::string& scene = "small_bodie
 }
 
 // max_i |a_i - b_i| / |b_i| over the array (b_i is never near zero for densities).
-double max_relative(const std::vector<float>& a, const std::vector<float>& b) {
+double max_relative(const ParticleFloats& a, const ParticleFloats& b) {
     double worst = 0.0;
     for (size_t i = 0; i < b.size(); ++i)
         worst = std::max(worst, std::abs(double(a[i]) - double(b[i])) / std::abs(double(b[i])));
@@ -74,7 +74,7 @@ double max_relative_vector(const FluidState& a, const FluidState& b) {
 }
 
 // The same for the continuity density's rates, a sum of terms that cancel as much.
-double max_relative_field(const std::vector<float>& a, const std::vector<float>& b) {
+double max_relative_field(const ParticleFloats& a, const ParticleFloats& b) {
     double worst = 0.0, scale = 0.0;
     for (size_t i = 0; i < b.size(); ++i) {
         worst = std::max(worst, std::abs(double(a[i]) - double(b[i])));
@@ -86,7 +86,7 @@ double max_relative_field(const std::vector<float>& a, const std::vector<float>&
 struct Outputs {
     FluidState fluid;
     BoundaryParticles walls, bodies;
-    std::vector<float> density_rate;  // with continuity density
+    ParticleFloats density_rate;  // with continuity density
 };
 
 // Density, boundary densities and accelerations of the world's current state; the
@@ -200,7 +200,7 @@ TEST(Simd, ViscositySwitchAgreesWithScalar) {
         ASSERT_TRUE(sets.continuity.on());
         ASSERT_EQ(sets.continuity.density, nullptr);
         ASSERT_NE(sets.artificial_alpha, nullptr);
-        const std::vector<float>& alpha = world.switch_alpha();
+        const ParticleFloats& alpha = world.switch_alpha();
         ASSERT_GT(*std::max_element(alpha.begin(), alpha.end()), 0.01f);  // alpha varies
         expect_every_target_agrees(world);
     }
@@ -230,12 +230,12 @@ TEST(Simd, DfsphPassesAgreeWithScalarOnEveryTarget) {
     one_iteration.warm_start = false;
     const float dt = 0.002f;
     struct Result {
-        std::vector<float> alpha, dvx, dvy, dvz, wall_density;
+        ParticleFloats alpha, dvx, dvy, dvz, wall_density;
         // Each particle's fluid neighbours, then its walls, in the order the pairs were stored.
         std::vector<std::vector<int32_t>> pair_lists;
         double error = 0.0;
     };
-    std::vector<float> wall_density;  // the scalar path's, the same input for every path
+    ParticleFloats wall_density;  // the scalar path's, the same input for every path
     auto evaluate = [&] {
         FluidState fluid = world.fluid();
         DfsphState state;
@@ -448,7 +448,7 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
         SCOPED_TRACE(tension);
         const Simulation world = moving_world(KernelPair::Cubic, "small_bodies.json", 60, tension);
         const NeighbourSets sets = world.neighbour_sets();
-        std::vector<float> fx, fy, fz;
+        ParticleFloats fx, fy, fz;
         body_particle_forces(sets, world.params(), world.fluid(), fx, fy, fz);
         const size_t n = fx.size();
         ASSERT_GT(n, 40u);
@@ -461,7 +461,7 @@ TEST(Simd, BodyParticleForcesFromTheForcePassAreTheScalarSums) {
             pushed += f > 0.0;
         }
         ASSERT_GT(pushed, n / 10) << "the bodies are in the water";
-        std::vector<float> gx(n, 7.0f), gy(n, 7.0f), gz(n, 7.0f);
+        ParticleFloats gx(n, 7.0f), gy(n, 7.0f), gz(n, 7.0f);
         BodyParticleForces onto{gx.data(), gy.data(), gz.data(), true};
         FluidState fluid = world.fluid();
         FluidParams params = world.params();
@@ -505,7 +505,7 @@ TEST(Simd, SurfaceTensionPassesAgreeWithScalarOnEveryTarget) {
         for (int i = 0; i < 60; ++i) world.step();
         world.refresh();
         const NeighbourSets sets = world.neighbour_sets();
-        std::vector<float> body_adhesion;
+        ParticleFloats body_adhesion;
         for (const BodyDef& body : def.bodies)
             body_adhesion.push_back(body.adhesion.value_or(def.solver.adhesion));
         auto surface_forces = [&](const SimdChoice& simd, SurfaceNormals& normals) {

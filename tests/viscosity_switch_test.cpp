@@ -78,10 +78,10 @@ const char* kSwitch = R"("artificial_viscosity": {"model": "morris_monaghan1997"
                           "alpha_min": 0.0, "alpha_max": 0.2, "decay": 0.02})";
 const ViscositySwitchDef kSwitchDef{0.0f, 0.2f, 0.02f};
 
-float max_of(const std::vector<float>& a) {
+float max_of(const ParticleFloats& a) {
     return *std::max_element(a.begin(), a.end());
 }
-double mean_of(const std::vector<float>& a) {
+double mean_of(const ParticleFloats& a) {
     return std::accumulate(a.begin(), a.end(), 0.0) / double(a.size());
 }
 
@@ -96,7 +96,7 @@ TEST(ViscositySwitch, StaysLowInAStillTank) {
   "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.1]}}]})");
     testing::run_until(world, 0.5);
     world.refresh();
-    const std::vector<float>& alpha = world.switch_alpha();
+    const ParticleFloats& alpha = world.switch_alpha();
     ASSERT_EQ(alpha.size(), world.fluid().size());
     std::printf("still tank at 0.5 s: alpha mean %.2e, max %.2e (alpha_max 0.2)\n", mean_of(alpha),
                 max_of(alpha));
@@ -122,7 +122,7 @@ TEST(ViscositySwitch, RisesWhereTheFrontHitsTheWall) {
         world.step();
         world.refresh();
         const FluidState& f = world.fluid();
-        const std::vector<float>& alpha = world.switch_alpha();
+        const ParticleFloats& alpha = world.switch_alpha();
         double sum = 0.0;
         size_t count = 0;
         for (size_t i = 0; i < f.size(); ++i) {

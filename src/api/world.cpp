@@ -38,8 +38,8 @@ void check_body_index(const Simulation& simulation, size_t index) {
                                 std::to_string(simulation.bodies().size()));
 }
 
-template <class T>
-std::span<const T> view(const std::vector<T>& v) {
+template <class T, class A>
+std::span<const T> view(const std::vector<T, A>& v) {
     return {v.data(), v.size()};
 }
 
@@ -134,7 +134,7 @@ void World::keep_arrays_in_place(bool on) {
 size_t World::particle_capacity() const {
     const FluidState& f = simulation_->fluid();
     size_t capacity = f.x.capacity();
-    for (const std::vector<float>* a : {&f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.density, &f.pressure})
+    for (const ParticleFloats* a : {&f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.density, &f.pressure})
         capacity = std::min(capacity, a->capacity());
     return std::min(capacity, f.id.capacity());
 }

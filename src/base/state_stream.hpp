@@ -19,8 +19,8 @@ class StateWriter {
         static_assert(std::is_trivially_copyable_v<T>);
         bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
     }
-    template <class T>
-    void array(const std::vector<T>& v) {
+    template <class T, class A>
+    void array(const std::vector<T, A>& v) {
         static_assert(std::is_trivially_copyable_v<T>);
         value(uint64_t(v.size()));
         if (!v.empty())  // an empty vector's data() may be null
@@ -52,8 +52,8 @@ class StateReader {
     void value(T& v) {
         v = value<T>();
     }
-    template <class T>
-    void array(std::vector<T>& v) {
+    template <class T, class A>
+    void array(std::vector<T, A>& v) {
         static_assert(std::is_trivially_copyable_v<T>);
         const uint64_t n = value<uint64_t>();
         if (n > (bytes_.size() - at_) / sizeof(T)) throw std::runtime_error("truncated");

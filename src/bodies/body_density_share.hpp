@@ -18,6 +18,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "base/padded_vector.hpp"
 #include "bodies/rigid_world.hpp"
 #include "buoy/scene.hpp"
 #include "sph/fluid_params.hpp"
@@ -41,7 +42,7 @@ class BodyDensityShare {
 
   private:
     // Samples sorted by cell; cell c holds [cell_start_[c], cell_start_[c + 1]).
-    std::vector<float> x_, y_, z_, psi_;
+    ParticleFloats x_, y_, z_, psi_;
     std::vector<uint32_t> cell_start_;
     glm::vec3 origin_{0.0f};  // the lower corner of cell (0, 0, 0), body frame
     int cells_[3] = {1, 1, 1};

@@ -9,13 +9,14 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "buoy/scene.hpp"
 
 namespace buoy {
 
 struct BodySamples {
     std::vector<glm::vec3> local;  // positions relative to the centre of mass, body frame
-    std::vector<float> psi;        // rho0 V_b [kg]
+    ParticleFloats psi;            // rho0 V_b [kg]
 };
 
 // Sphere: concentric shells at R - (l + 1/2) s, each evenly covered by a Fibonacci lattice of

@@ -10,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "base/padded_vector.hpp"
 #include "bodies/rigid_world.hpp"
 #include "buoy/scene.hpp"
 #include "sph/fluid_state.hpp"
@@ -20,8 +21,8 @@ namespace buoy {
 float signed_distance(const BodyDef& shape, const BodyState& state, glm::vec3 p, glm::vec3& normal);
 
 struct ImpulseScratch {
-    std::vector<float> jx, jy, jz;  // impulse given to each fluid particle
-    std::vector<float> lx, ly, lz;  // its angular impulse on the body, r x (-j)
+    ParticleFloats jx, jy, jz;  // impulse given to each fluid particle
+    ParticleFloats lx, ly, lz;  // its angular impulse on the body, r x (-j)
 };
 
 // A world split over processes (sim/fluid_exchange.hpp): the sums of the scratch's j and l

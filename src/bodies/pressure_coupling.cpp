@@ -60,8 +60,8 @@ void sum_forces(const NeighbourSets& sets, const FluidParams& params, const Flui
 }  // namespace
 
 void body_particle_forces(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, std::vector<float>& fx, std::vector<float>& fy,
-                          std::vector<float>& fz) {
+                          const FluidState& fluid, ParticleFloats& fx, ParticleFloats& fy,
+                          ParticleFloats& fz) {
     const size_t n = sets.bodies ? sets.bodies->size() : 0;
     fx.resize(n), fy.resize(n), fz.resize(n);
     if (n == 0) return;

@@ -5,6 +5,7 @@
 // exchanged, not made.
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/wcsph_stages.hpp"
@@ -14,7 +15,7 @@ namespace buoy {
 // f_b = sum_i m (psi_b (p_i/rho_i^2 + p_b/rho_b^2) grad W_ib ... ) with the sign that makes
 // f_b = -(force on i from b), summed over the fluid neighbours i of every body particle b.
 void body_particle_forces(const NeighbourSets& sets, const FluidParams& params,
-                          const FluidState& fluid, std::vector<float>& fx, std::vector<float>& fy,
-                          std::vector<float>& fz);
+                          const FluidState& fluid, ParticleFloats& fx, ParticleFloats& fy,
+                          ParticleFloats& fz);
 
 }  // namespace buoy

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "bodies/body_density_share.hpp"
 #include "bodies/body_sampling.hpp"
 #include "bodies/impulse_coupling.hpp"
@@ -58,8 +59,8 @@ class RigidBodies {
     // process keeps the forces on the particles in its own cells and the processes add them
     // up), so that every process moves the bodies alike.
     using ParticleForceReduction =
-        std::function<void(const BoundaryParticles& particles, std::vector<float>& fx,
-                           std::vector<float>& fy, std::vector<float>& fz)>;
+        std::function<void(const BoundaryParticles& particles, ParticleFloats& fx,
+                           ParticleFloats& fy, ParticleFloats& fz)>;
     void set_particle_force_reduction(ParticleForceReduction reduce) {
         reduce_particle_forces_ = std::move(reduce);
     }
@@ -90,14 +91,14 @@ class RigidBodies {
     RigidWorld rigid_;
     // Samples in body order: body-frame offset, psi and owner.
     std::vector<glm::vec3> local_;
-    std::vector<float> local_psi_;
+    ParticleFloats local_psi_;
     std::vector<uint32_t> owner_;
     // World positions and velocities in body order (the sort's input), then sorted by cell.
-    std::vector<float> wx_, wy_, wz_;
+    ParticleFloats wx_, wy_, wz_;
     BodyBoundary sorted_;
     CellRanges cells_;
     SortPlan plan_;
-    std::vector<float> fx_, fy_, fz_;     // fluid force on each sorted particle
+    ParticleFloats fx_, fy_, fz_;         // fluid force on each sorted particle
     BodyParticleForces particle_forces_;  // fx_, fy_, fz_ lent to the force stage
     std::vector<glm::dvec3> force_, torque_;
     ImpulseScratch impulse_scratch_;

@@ -91,7 +91,7 @@ CellPartition::~CellPartition() {
 }
 
 void CellPartition::balance(const GridGeometry& grid, const std::vector<uint32_t>& keys,
-                            const std::vector<float>& counts) {
+                            const ParticleFloats& counts) {
     grid_ = &grid, keys_ = &keys, counts_ = &counts;
     int changes = 0, gid_entries = 0, lid_entries = 0, imports = 0, exports = 0;
     ZOLTAN_ID_PTR import_gids = nullptr, import_lids = nullptr, export_gids = nullptr,

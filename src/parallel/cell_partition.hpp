@@ -13,6 +13,7 @@
 #include <mpi.h>
 #include <glm/vec3.hpp>
 
+#include "base/padded_vector.hpp"
 #include "sph/grid.hpp"
 
 struct Zoltan_Struct;
@@ -33,7 +34,7 @@ class CellPartition {
     // New regions from the cells this process holds (`keys`, each once) and their particle
     // counts; every process calls it together. Throws std::runtime_error when Zoltan fails.
     void balance(const GridGeometry& grid, const std::vector<uint32_t>& keys,
-                 const std::vector<float>& counts);
+                 const ParticleFloats& counts);
 
     // The part that owns a cell (its key).
     int owner(const GridGeometry& grid, uint32_t cell) const;
@@ -57,7 +58,7 @@ class CellPartition {
     // What Zoltan's query functions read during balance().
     const GridGeometry* grid_ = nullptr;
     const std::vector<uint32_t>* keys_ = nullptr;
-    const std::vector<float>* counts_ = nullptr;
+    const ParticleFloats* counts_ = nullptr;
     friend struct ZoltanQueries;
 };
 

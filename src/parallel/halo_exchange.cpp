@@ -67,7 +67,7 @@ double HaloExchange::sum_over_parts(double value) {
     return sum;
 }
 
-void HaloExchange::sum_over_parts(std::vector<float>& values) {
+void HaloExchange::sum_over_parts(ParticleFloats& values) {
     timed_wait(stats_.seconds_waiting, [&] {
         check(MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_FLOAT, MPI_SUM,
                             comm_),
@@ -108,7 +108,7 @@ void HaloExchange::balance(const GridGeometry& grid, const FluidState& fluid, bo
     }
     std::sort(keys.begin(), keys.end());
     std::vector<uint32_t> cells;
-    std::vector<float> counts;
+    ParticleFloats counts;
     for (size_t i = 0; i < keys.size();) {
         size_t j = i;
         while (j < keys.size() && keys[j] == keys[i]) ++j;
@@ -222,16 +222,16 @@ bool HaloExchange::needs_rebalance(size_t owned) {
 
 void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                             const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                            const std::vector<std::vector<float>*>& carried) {
+                            const std::vector<ParticleFloats*>& carried) {
     if (carried.size() > kMaxCarried)
         throw std::logic_error("HaloExchange: more carried arrays than a record holds");
     const bool first = first_;
     // The arrays that travel: those of the fluid's length. At the first call one may not be
     // made yet (nothing is sent then); after it every process has made each, so that all
     // agree on a record's length.
-    std::vector<std::vector<float>*>& travels = travels_;
+    std::vector<ParticleFloats*>& travels = travels_;
     travels.clear();
-    for (std::vector<float>* a : carried) {
+    for (ParticleFloats* a : carried) {
         if (a->size() == fluid.size())
             travels.push_back(a);
         else if (!first)

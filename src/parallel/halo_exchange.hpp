@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "parallel/cell_partition.hpp"
 #include "parallel/mpi_processes.hpp"
 #include "sim/fluid_exchange.hpp"
@@ -39,14 +40,14 @@ class HaloExchange final : public FluidExchange {
 
     void exchange(const GridGeometry& grid, FluidState& fluid,
                   const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                  const std::vector<std::vector<float>*>& carried) override;
+                  const std::vector<ParticleFloats*>& carried) override;
     void plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
                             const std::vector<uint8_t>& ghost) override;
     void update_ghosts(std::initializer_list<float*> arrays) override;
     double max_over_parts(double value) override;
     bool all_parts(bool value) override;
     double sum_over_parts(double value) override;
-    void sum_over_parts(std::vector<float>& values) override;
+    void sum_over_parts(ParticleFloats& values) override;
     void gather_all(const std::vector<double>& mine, std::vector<double>& all) override;
     bool owns(const GridGeometry& grid, float x, float y, float z) const override;
 
@@ -79,8 +80,8 @@ class HaloExchange final : public FluidExchange {
     size_t stride_ = sizeof(Record);
     std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
     FluidState staged_;          // the merged arrays, swapped into the fluid's
-    std::vector<float> staged_carried_[kMaxCarried];  // likewise, the carried arrays
-    std::vector<std::vector<float>*> travels_;        // the carried arrays that travel
+    ParticleFloats staged_carried_[kMaxCarried];  // likewise, the carried arrays
+    std::vector<ParticleFloats*> travels_;        // the carried arrays that travel
     std::vector<double> sum_terms_;
     std::vector<int> destinations_;     // of the cell at hand
     std::vector<size_t> heads_, ends_;  // of each sender's records in incoming_
@@ -89,7 +90,7 @@ class HaloExchange final : public FluidExchange {
     // here that each process owns, in the sorted order (the same relative order on both
     // sides: a cell's particles are in the order a single process gives them everywhere).
     std::vector<std::vector<uint32_t>> ghosts_sent_, ghosts_received_;
-    std::vector<float> update_send_, update_receive_;
+    ParticleFloats update_send_, update_receive_;
     std::vector<int> update_send_counts_, update_receive_counts_, update_send_offsets_,
         update_receive_offsets_;
 };

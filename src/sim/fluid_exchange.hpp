@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
 
@@ -37,7 +38,7 @@ class FluidExchange {
     static constexpr uint32_t kNotSorted = 0xFFFFFFFFu;
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
                           const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                          const std::vector<std::vector<float>*>& carried) = 0;
+                          const std::vector<ParticleFloats*>& carried) = 0;
 
     // Between exchanges, for solvers that iterate within a step (DFSPH): plan_ghost_updates,
     // after the re-sort that follows exchange(), learns from the particles' cells (`fluid` and
@@ -55,7 +56,7 @@ class FluidExchange {
     // The same on every part, and the same for the same values on the same parts.
     virtual double sum_over_parts(double value) = 0;
     // Element by element, in place (exact where at most one part has a value other than 0).
-    virtual void sum_over_parts(std::vector<float>& values) = 0;
+    virtual void sum_over_parts(ParticleFloats& values) = 0;
     // Every part's values, one after the other in the order of the parts, on every part.
     virtual void gather_all(const std::vector<double>& mine, std::vector<double>& all) = 0;
     // Whether this part owns the cell of a point (a point outside the grid: part 0 does).

@@ -308,7 +308,7 @@ void Simulation::set_exchange(FluidExchange* exchange) {
             exchange_->update_ghosts({f.vx.data(), f.vy.data(), f.vz.data()});
         };
         dfsph_split_.sum_over_parts = [this](double v) { return exchange_->sum_over_parts(v); };
-        dfsph_split_.walls_from_owners = [this](std::vector<float>& values) {
+        dfsph_split_.walls_from_owners = [this](ParticleFloats& values) {
             const BoundaryParticles& walls = boundary_;
             for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
                 if (!exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b])) values[b] = 0.0f;
@@ -318,8 +318,8 @@ void Simulation::set_exchange(FluidExchange* exchange) {
     }
     // The bodies' share of the fluid's force from the process that owns each body particle's
     // cell, where all of its fluid neighbours are (sim/fluid_exchange.hpp).
-    bodies_->set_particle_force_reduction([this](const BoundaryParticles& q, std::vector<float>& fx,
-                                                 std::vector<float>& fy, std::vector<float>& fz) {
+    bodies_->set_particle_force_reduction([this](const BoundaryParticles& q, ParticleFloats& fx,
+                                                 ParticleFloats& fy, ParticleFloats& fz) {
         for (size_t i = 0; i < q.size(); ++i)
             if (!exchange_->owns(grid_, q.x[i], q.y[i], q.z[i])) fx[i] = fy[i] = fz[i] = 0.0f;
         for (auto* f : {&fx, &fy, &fz}) exchange_->sum_over_parts(*f);
@@ -348,13 +348,13 @@ void Simulation::move_particle(size_t from, size_t to) {
         (*a)[to] = (*a)[from];
     f.id[to] = f.id[from];
     f.neighbours[to] = f.neighbours[from];
-    for (std::vector<float>* a : {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
-                                  &dfsph_.kappa_divergence, &dfsph_.applied})
+    for (ParticleFloats* a : {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
+                              &dfsph_.kappa_divergence, &dfsph_.applied})
         if (from < a->size()) (*a)[to] = (*a)[from];
 }
 
-std::vector<std::vector<float>*> Simulation::carried_arrays() {
-    std::vector<std::vector<float>*> carried;
+std::vector<ParticleFloats*> Simulation::carried_arrays() {
+    std::vector<ParticleFloats*> carried;
     if (params_.continuity) carried.push_back(&carried_density_);
     if (params_.viscosity_switch) carried.push_back(&switch_alpha_);
     if (def_.solver.is_dfsph())
@@ -363,10 +363,9 @@ std::vector<std::vector<float>*> Simulation::carried_arrays() {
     return carried;
 }
 
-std::vector<const std::vector<float>*> Simulation::carried_arrays() const {
-    std::vector<const std::vector<float>*> carried;
-    for (std::vector<float>* a : const_cast<Simulation*>(this)->carried_arrays())
-        carried.push_back(a);
+std::vector<const ParticleFloats*> Simulation::carried_arrays() const {
+    std::vector<const ParticleFloats*> carried;
+    for (ParticleFloats* a : const_cast<Simulation*>(this)->carried_arrays()) carried.push_back(a);
     return carried;
 }
 
@@ -388,7 +387,7 @@ void Simulation::drop_ghosts() {
         move_particle(i, kept++);
     }
     f.resize(kept);
-    for (std::vector<float>* a : {&carried_density_, &switch_alpha_})
+    for (ParticleFloats* a : {&carried_density_, &switch_alpha_})
         if (a->size() == n) a->resize(kept);  // (those made)
     if (def_.solver.is_dfsph()) dfsph_.resize(kept);
     last_cells_.resize(kept);
@@ -442,8 +441,9 @@ void Simulation::sort_fluid() {
         // CSF's and Akinci's surface tension the ghosts' densities and normals.
         if (def_.solver.is_dfsph() || params_.csf_tension() || params_.akinci_tension())
             exchange_->plan_ghost_updates(grid_, fluid_, ghost_);
+        fluid_cells_.first_index = first_index_over_parts();
     }
-    for (std::vector<float>* carried : {&carried_density_, &switch_alpha_}) {
+    for (ParticleFloats* carried : {&carried_density_, &switch_alpha_}) {
         if (carried->empty()) continue;  // (not used, or not made yet)
         gather(order, gather_pair(*carried, scratch_.density));
         std::swap(*carried, scratch_.density);
@@ -460,6 +460,25 @@ void Simulation::sort_fluid() {
         dfsph_.resize(order.size());
     }
     stats_.particles_lost += long(plan_.removed);
+}
+
+uint32_t Simulation::first_index_over_parts() {
+    // The keys of every part's first owned particles, as many as the widest vector holds:
+    // those before this part's first cell are all one process holds before it, unless they
+    // fill a vector, which is all the SIMD sums ask (CellRanges::first_index).
+    constexpr size_t kWidest = kFrontPadBytes / sizeof(float);
+    std::vector<double>& keys = first_keys_;
+    keys.clear();
+    uint32_t key = 0;
+    for (size_t i = 0; i < fluid_.size() && keys.size() < kWidest; ++i)
+        if (!ghost_[i] && grid_.key_of(fluid_.x[i], fluid_.y[i], fluid_.z[i], key))
+            keys.push_back(double(key));
+    exchange_->gather_all(keys, all_first_keys_);
+    uint32_t first = 0;
+    if (fluid_.size() == 0 || !grid_.key_of(fluid_.x[0], fluid_.y[0], fluid_.z[0], first)) return 0;
+    const size_t before = size_t(std::count_if(all_first_keys_.begin(), all_first_keys_.end(),
+                                               [&](double k) { return k < double(first); }));
+    return uint32_t(std::min(before, kWidest));
 }
 
 // The particles moved (or came, went, were replaced): density and pressure are to be redone,
@@ -771,7 +790,7 @@ glm::dvec3 Simulation::fluid_momentum() const {
     const double m = f.mass;
     if (exchange_) {
         // The owned particles' share, summed over all parts.
-        auto owned = [&](const std::vector<float>& v) {
+        auto owned = [&](const ParticleFloats& v) {
             return exchange_->sum_over_parts(
                 deterministic_sum(n, [&](size_t i) { return is_ghost(i) ? 0.0 : double(v[i]); }));
         };

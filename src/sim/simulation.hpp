@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "bodies/rigid_bodies.hpp"
 #include "buoy/scene.hpp"
 #include "sph/dfsph_stages.hpp"
@@ -129,16 +130,16 @@ class Simulation {
     long emitted_particles() const;
     // The particle sets the neighbour sums run over, as of the last refresh().
     NeighbourSets neighbour_sets() const;
-    const std::vector<float>& wall_share() const { return wall_share_; }
+    const ParticleFloats& wall_share() const { return wall_share_; }
     // Morris & Monaghan's alpha of each fluid particle, in the fluid's order (after a refresh);
     // empty without the switch (solver.artificial_viscosity's model "morris_monaghan1997").
-    const std::vector<float>& switch_alpha() const { return switch_alpha_; }
+    const ParticleFloats& switch_alpha() const { return switch_alpha_; }
     // The continuity density of each fluid particle, likewise; empty with summation density.
-    const std::vector<float>& carried_density() const { return carried_density_; }
+    const ParticleFloats& carried_density() const { return carried_density_; }
     // The per-particle arrays this world carries from step to step beside the fluid's, in a
     // fixed order: the continuity density, the switch's alphas, DFSPH's warm starts
     // (kappa_density, kappa_divergence) and pressures (applied), those the scene uses.
-    std::vector<const std::vector<float>*> carried_arrays() const;
+    std::vector<const ParticleFloats*> carried_arrays() const;
 
     // Everything that carries from one step to the next (io/checkpoint.hpp): the fluid's
     // positions, velocities and identities in their order, the solvers' warm starts, the
@@ -154,13 +155,13 @@ class Simulation {
     // can restore it: each keeps its own share at its first exchange (restore before it).
     // The carried arrays (carried_arrays(), in its order) gathered likewise.
     std::string save_state(const FluidState& whole_fluid,
-                           const std::vector<std::vector<float>>& whole_carried,
+                           const std::vector<ParticleFloats>& whole_carried,
                            const RunStatistics& stats) const;
     // A saved state (save_state) with its fluid and carried arrays replaced by these, the
     // rest as saved: a checkpoint written in pieces, its particles gathered again. Throws
     // std::runtime_error on bytes that are not a state.
     std::string state_with_fluid(const std::string& state, const FluidState& whole_fluid,
-                                 const std::vector<std::vector<float>>& whole_carried) const;
+                                 const std::vector<ParticleFloats>& whole_carried) const;
 
     // On: the re-sort copies the sorted particles back into the fluid's arrays instead of
     // swapping them with scratch buffers, so that views of the arrays taken before a step see
@@ -243,30 +244,30 @@ class Simulation {
     // step to step (the rest is recomputed after the sort). Between two sorts their float
     // arrays are idle, and neighbour_sets() lends them to the SIMD sums as scratch: mutable.
     mutable struct ResortBuffers {
-        std::vector<float> x, y, z, vx, vy, vz;
+        ParticleFloats x, y, z, vx, vy, vz;
         std::vector<uint32_t> id;
-        std::vector<float> kappa_density, kappa_divergence, applied;  // DFSPH only
-        std::vector<float> spare;    // with surface tension: the force sums' 7th array
-        std::vector<float> density;  // continuity density and the viscosity switch only
+        ParticleFloats kappa_density, kappa_divergence, applied;  // DFSPH only
+        ParticleFloats spare;    // with surface tension: the force sums' 7th array
+        ParticleFloats density;  // continuity density and the viscosity switch only
         // Continuity density and the viscosity switch: the density rate, from the density pass
         // (lent through neighbour_sets()).
-        std::vector<float> density_rate;
+        ParticleFloats density_rate;
     } scratch_;
     // The continuity density (solver.density "continuity"), in the fluid's order: the state
     // that fluid_.density is set to after each refresh (which sums the walls' and bodies'
     // densities, and the fluid's in passing). Empty with summation density.
-    std::vector<float> carried_density_;
+    ParticleFloats carried_density_;
     float density_step_ = 0.0f;  // the step it is still to be advanced over, at the next refresh
     // Morris & Monaghan's alpha of each particle (solver.artificial_viscosity's switch), in the
     // fluid's order, and the step it is still to be advanced over. Empty without the switch.
-    std::vector<float> switch_alpha_;
+    ParticleFloats switch_alpha_;
     float switch_step_ = 0.0f;
-    DfsphState dfsph_;                  // DFSPH only
-    DfsphSplit dfsph_split_;            // DFSPH split over processes (set_exchange)
-    SurfaceNormals normals_;            // CSF's and Akinci's surface tension only
-    std::vector<float> body_adhesion_;  // Akinci's beta per body (akinci2013 only)
+    DfsphState dfsph_;              // DFSPH only
+    DfsphSplit dfsph_split_;        // DFSPH split over processes (set_exchange)
+    SurfaceNormals normals_;        // CSF's and Akinci's surface tension only
+    ParticleFloats body_adhesion_;  // Akinci's beta per body (akinci2013 only)
     BoundaryParticles boundary_;
-    std::vector<float> wall_share_;  // the walls' own share of their density (constant)
+    ParticleFloats wall_share_;  // the walls' own share of their density (constant)
     CellRanges fluid_cells_, boundary_cells_;
     SortPlan plan_;
     std::vector<Emitter> emitters_;
@@ -285,17 +286,19 @@ class Simulation {
     glm::dvec3 momentum_at_step_start_{0.0};
     FluidExchange* exchange_ = nullptr;
     std::vector<uint8_t> ghost_, ghost_scratch_;  // with an exchange: 1 per ghost
-    std::vector<std::vector<float>*> carried_arrays();
-    std::string save_state(const FluidState& fluid, const std::vector<float>& carried_density,
-                           const std::vector<float>& switch_alpha,
-                           const std::vector<float>& kappa_density,
-                           const std::vector<float>& kappa_divergence,
-                           const std::vector<float>& applied, const RunStatistics& stats) const;
+    // With an exchange: CellRanges::first_index of the fluid after a re-sort (collective).
+    uint32_t first_index_over_parts();
+    std::vector<double> first_keys_, all_first_keys_;
+    std::vector<ParticleFloats*> carried_arrays();
+    std::string save_state(const FluidState& fluid, const ParticleFloats& carried_density,
+                           const ParticleFloats& switch_alpha, const ParticleFloats& kappa_density,
+                           const ParticleFloats& kappa_divergence, const ParticleFloats& applied,
+                           const RunStatistics& stats) const;
     // The five places of carried arrays in the state (carried density, alphas, kappas,
     // applied), filled from whole_carried (carried_arrays()'s order), `none` elsewhere.
-    void place_carried(const std::vector<std::vector<float>>& whole_carried,
-                       const std::vector<float>& none, const std::vector<float>* places[5]) const;
-    std::vector<std::vector<float>*> carried_arrays_;  // what the exchange carries
+    void place_carried(const std::vector<ParticleFloats>& whole_carried, const ParticleFloats& none,
+                       const ParticleFloats* places[5]) const;
+    std::vector<ParticleFloats*> carried_arrays_;  // what the exchange carries
     // Impulse coupling split over processes (sim/split_contact_sums.cpp): the contacts' sums as
     // one process's deterministic_sum gives them; the first id a nozzle gave this step.
     void split_contact_sums(const ImpulseScratch& scratch, glm::dvec3& j_sum,

@@ -13,16 +13,14 @@ std::string Simulation::save_state() const {
                       dfsph_.kappa_divergence, dfsph_.applied, stats_);
 }
 
-void Simulation::place_carried(const std::vector<std::vector<float>>& whole_carried,
-                               const std::vector<float>& none,
-                               const std::vector<float>* places[5]) const {
+void Simulation::place_carried(const std::vector<ParticleFloats>& whole_carried,
+                               const ParticleFloats& none, const ParticleFloats* places[5]) const {
     // Back in the places of carried_arrays()'s order; those the scene does not use are empty.
-    const std::vector<const std::vector<float>*> own = carried_arrays();
+    const std::vector<const ParticleFloats*> own = carried_arrays();
     if (own.size() != whole_carried.size())
         throw std::logic_error("save_state: another number of carried arrays than the world's");
-    const std::vector<float>* const mine[] = {&carried_density_, &switch_alpha_,
-                                              &dfsph_.kappa_density, &dfsph_.kappa_divergence,
-                                              &dfsph_.applied};
+    const ParticleFloats* const mine[] = {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
+                                          &dfsph_.kappa_divergence, &dfsph_.applied};
     for (size_t p = 0; p < 5; ++p) places[p] = &none;
     for (size_t k = 0; k < own.size(); ++k)
         for (size_t p = 0; p < 5; ++p)
@@ -30,10 +28,10 @@ void Simulation::place_carried(const std::vector<std::vector<float>>& whole_carr
 }
 
 std::string Simulation::save_state(const FluidState& whole_fluid,
-                                   const std::vector<std::vector<float>>& whole_carried,
+                                   const std::vector<ParticleFloats>& whole_carried,
                                    const RunStatistics& stats) const {
-    const std::vector<float> none;
-    const std::vector<float>* places[5];
+    const ParticleFloats none;
+    const ParticleFloats* places[5];
     place_carried(whole_carried, none, places);
     return save_state(whole_fluid, *places[0], *places[1], *places[2], *places[3], *places[4],
                       stats);
@@ -48,13 +46,13 @@ struct StateFields {
     RunStatistics stats;
     uint64_t initial_particles = 0;
     uint32_t next_id = 0;
-    std::vector<float> walls_kappa_density, walls_kappa_divergence;
+    ParticleFloats walls_kappa_density, walls_kappa_divergence;
 };
 
 void write_state(StateWriter& out, const StateFields& f, const FluidState& fluid,
-                 const std::vector<float>& carried_density, const std::vector<float>& switch_alpha,
-                 const std::vector<float>& kappa_density,
-                 const std::vector<float>& kappa_divergence, const std::vector<float>& applied) {
+                 const ParticleFloats& carried_density, const ParticleFloats& switch_alpha,
+                 const ParticleFloats& kappa_density, const ParticleFloats& kappa_divergence,
+                 const ParticleFloats& applied) {
     out.value(f.time), out.value(f.last_dt), out.value(f.stats), out.value(f.initial_particles);
     out.array(fluid.x), out.array(fluid.y), out.array(fluid.z);
     out.array(fluid.vx), out.array(fluid.vy), out.array(fluid.vz);
@@ -67,12 +65,11 @@ void write_state(StateWriter& out, const StateFields& f, const FluidState& fluid
 
 }  // namespace
 
-std::string Simulation::save_state(const FluidState& fluid,
-                                   const std::vector<float>& carried_density,
-                                   const std::vector<float>& switch_alpha,
-                                   const std::vector<float>& kappa_density,
-                                   const std::vector<float>& kappa_divergence,
-                                   const std::vector<float>& applied,
+std::string Simulation::save_state(const FluidState& fluid, const ParticleFloats& carried_density,
+                                   const ParticleFloats& switch_alpha,
+                                   const ParticleFloats& kappa_density,
+                                   const ParticleFloats& kappa_divergence,
+                                   const ParticleFloats& applied,
                                    const RunStatistics& stats) const {
     StateFields fields{time_,
                        last_dt_,
@@ -90,21 +87,20 @@ std::string Simulation::save_state(const FluidState& fluid,
     return out.bytes();
 }
 
-std::string Simulation::state_with_fluid(
-    const std::string& state, const FluidState& whole_fluid,
-    const std::vector<std::vector<float>>& whole_carried) const {
+std::string Simulation::state_with_fluid(const std::string& state, const FluidState& whole_fluid,
+                                         const std::vector<ParticleFloats>& whole_carried) const {
     StateReader in(state);
     StateFields f;
     in.value(f.time), in.value(f.last_dt), in.value(f.stats), in.value(f.initial_particles);
-    std::vector<float> skipped;
+    ParticleFloats skipped;
     std::vector<uint32_t> skipped_ids;
     for (int a = 0; a < 6; ++a) in.array(skipped);  // x, y, z, vx, vy, vz
     in.array(skipped_ids), in.value(f.next_id);
     for (int a = 0; a < 3; ++a) in.array(skipped);  // kappa_density, kappa_divergence, applied
     in.array(f.walls_kappa_density), in.array(f.walls_kappa_divergence);
     in.array(skipped), in.array(skipped);  // carried density, switch alphas
-    const std::vector<float> none;
-    const std::vector<float>* places[5];
+    const ParticleFloats none;
+    const ParticleFloats* places[5];
     place_carried(whole_carried, none, places);
     StateWriter out;
     write_state(out, f, whole_fluid, *places[0], *places[1], *places[2], *places[3], *places[4]);

@@ -28,12 +28,12 @@ void Simulation::split_contact_sums(const ImpulseScratch& scratch, glm::dvec3& j
     const std::vector<uint32_t>& cells = last_cells_;
     const auto sorted_end =
         std::lower_bound(cells.begin(), cells.begin() + long(n), FluidExchange::kNotSorted);
-    const std::vector<float>* values[6] = {&scratch.jx, &scratch.jy, &scratch.jz,
-                                           &scratch.lx, &scratch.ly, &scratch.lz};
+    const ParticleFloats* values[6] = {&scratch.jx, &scratch.jy, &scratch.jz,
+                                       &scratch.lx, &scratch.ly, &scratch.lz};
     std::vector<double> mine;
     for (size_t i = 0; i < n; ++i) {
         bool contact = false;
-        for (const std::vector<float>* v : values) contact = contact || (*v)[i] != 0.0f;
+        for (const ParticleFloats* v : values) contact = contact || (*v)[i] != 0.0f;
         if (!contact) continue;
         const uint32_t cell = cells[i];
         mine.push_back(double(cell));
@@ -42,7 +42,7 @@ void Simulation::split_contact_sums(const ImpulseScratch& scratch, glm::dvec3& j
         else
             mine.push_back(double(
                 i - size_t(std::lower_bound(cells.begin(), sorted_end, cell) - cells.begin())));
-        for (const std::vector<float>* v : values) mine.push_back(double((*v)[i]));
+        for (const ParticleFloats* v : values) mine.push_back(double((*v)[i]));
     }
     std::vector<double> all;
     exchange_->gather_all(mine, all);

@@ -199,7 +199,7 @@ void pack_record_range(const float* a, const float* b, const float* c, const flo
 
 // pack_record_range over all n particles, on all threads.
 void pack_records(size_t n, const float* a, const float* b, const float* c, const float* w,
-                  std::vector<float>& out) {
+                  ParticleFloats& out) {
     out.resize(4 * n);  // no allocation: DfsphState::resize sized it
     float* r = out.data();
     for_each_particle_block(
@@ -211,7 +211,7 @@ void pack_records(size_t n, const float* a, const float* b, const float* c, cons
 // for the rate pass that follows, in the same pass: one loop over the particles fewer per
 // iteration. Returns whether velocity4 now holds the velocities.
 bool impulses(const SimdChoice& simd, const PairGradients& pairs, float dt, const float* kappa,
-              const float* kappa_wall, FluidState& fluid, std::vector<float>* velocity4 = nullptr) {
+              const float* kappa_wall, FluidState& fluid, ParticleFloats* velocity4 = nullptr) {
     if (simd.scalar) {
         apply_impulses(pairs, dt, kappa, kappa_wall, fluid);
         return false;
@@ -230,13 +230,13 @@ bool impulses(const SimdChoice& simd, const PairGradients& pairs, float dt, cons
 }
 
 // The rate passes' velocities (x, y, z, 0), packed after the last impulses.
-void pack_velocities(const FluidState& fluid, std::vector<float>& velocity4) {
+void pack_velocities(const FluidState& fluid, ParticleFloats& velocity4) {
     pack_records(fluid.size(), fluid.vx.data(), fluid.vy.data(), fluid.vz.data(), nullptr,
                  velocity4);
 }
 
 // The non-pressure accelerations' positions and densities (x, y, z, rho).
-void pack_positions(const FluidState& fluid, std::vector<float>& position4) {
+void pack_positions(const FluidState& fluid, ParticleFloats& position4) {
     pack_records(fluid.size(), fluid.x.data(), fluid.y.data(), fluid.z.data(), fluid.density.data(),
                  position4);
 }
@@ -312,7 +312,7 @@ void find_active_walls(const PairGradients& pairs, DfsphState::Walls& walls) {
 // total_wall; nothing reads a wall's pressure after the step). The error is the fluid's mean.
 template <class Measure>
 SolveStats iterate(const FluidParams& params, float dt, float tolerance, int min_iterations,
-                   int max_iterations, std::vector<float>& total, std::vector<float>& total_wall,
+                   int max_iterations, ParticleFloats& total, ParticleFloats& total_wall,
                    FluidState& fluid, DfsphState& state, Measure&& measure) {
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
@@ -403,7 +403,7 @@ float lattice_alpha(const FluidParams& params) {
 
 DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
                                         FluidState& fluid, DfsphState& state,
-                                        const std::vector<float>* wall_share) {
+                                        const ParticleFloats* wall_share) {
     state.resize(fluid.size());
     state.pairs.resize(fluid.size());
     const bool walls = state.pressure_walls && wall_share != nullptr;
@@ -466,8 +466,8 @@ SolveStats solve_divergence(const FluidParams& params, float dt, const DfsphDef&
     const long n = long(fluid.size());
     DfsphState::Walls& w = state.walls;
     const long nw = long(w.active.size());
-    std::vector<float>& total = state.kappa_divergence;
-    std::vector<float>& total_wall = w.kappa_divergence;
+    ParticleFloats& total = state.kappa_divergence;
+    ParticleFloats& total_wall = w.kappa_divergence;
     // The divergence solve opens the step: what it applies starts the step's pressure.
     if (settings.warm_start) {
         // Half of last step's kappa, as in Bender & Koschier's implementation: the full one
@@ -513,8 +513,8 @@ SolveStats solve_density(const FluidParams& params, float dt, const DfsphDef& se
     DfsphState::Walls& w = state.walls;
     const long nw = long(w.active.size());
     const float rho0 = params.rest_density;
-    std::vector<float>& total = state.kappa_density;
-    std::vector<float>& total_wall = w.kappa_density;
+    ParticleFloats& total = state.kappa_density;
+    ParticleFloats& total_wall = w.kappa_density;
     if (settings.warm_start) {
         impulses(params.simd, state.pairs, dt, total.data(), total_wall.data(), fluid);
 #pragma omp parallel for schedule(static)

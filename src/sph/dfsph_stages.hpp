@@ -13,6 +13,7 @@
 #include <functional>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/pair_gradients.hpp"
@@ -31,24 +32,24 @@ struct DfsphSplit {
     std::function<void(FluidState&)> update_ghost_velocities;
     std::function<double(double)> sum_over_parts;
     // Each value, a wall particle's, set to the one of the part that owns the wall's cell.
-    std::function<void(std::vector<float>&)> walls_from_owners;
+    std::function<void(ParticleFloats&)> walls_from_owners;
 };
 
 // Per-particle arrays of the solvers, kept in the fluid's (cell-sorted) order.
 struct DfsphState {
-    std::vector<float> alpha;  // 1 / (|sum m grad W|^2 + sum |m grad W|^2) [m^8/kg^2]
+    ParticleFloats alpha;  // 1 / (|sum m grad W|^2 + sum |m grad W|^2) [m^8/kg^2]
     // p / rho^2 that each solver's iterations added this step [m^5/(kg s^2)]: the next step's
     // warm start (as in Bender & Koschier's implementation, the warm start itself is not
     // carried on, so a kappa that overshot is not applied again and again).
-    std::vector<float> kappa_density;
-    std::vector<float> kappa_divergence;
-    std::vector<float> applied;  // p / rho^2 of all the impulses of the step, warm start included
-    std::vector<float> source;   // scratch: excess density or density rate, then kappa
+    ParticleFloats kappa_density;
+    ParticleFloats kappa_divergence;
+    ParticleFloats applied;  // p / rho^2 of all the impulses of the step, warm start included
+    ParticleFloats source;   // scratch: excess density or density rate, then kappa
     // Scratch of the SIMD density rates: the fluid's velocities as (x, y, z, 0), one 4-lane
     // load per neighbour (sph/pair_gradients.hpp), packed before each rate pass.
-    std::vector<float> velocity4;
+    ParticleFloats velocity4;
     // Scratch of the SIMD non-pressure accelerations: (x, y, z, rho) per particle, likewise.
-    std::vector<float> position4;
+    ParticleFloats position4;
     // Largest alpha allowed (0: none): kAlphaCapFactor times the alpha of a particle inside
     // a full lattice (lattice_alpha). A particle whose gradients nearly cancel, as one pushed
     // in among wall particles does, would otherwise get an alpha a thousand times the usual
@@ -74,7 +75,7 @@ struct DfsphState {
         std::vector<uint32_t> active;
         std::vector<uint8_t> reached;  // scratch of the active list
         PairGradients pairs;
-        std::vector<float> alpha, density, kappa_density, kappa_divergence, source;
+        ParticleFloats alpha, density, kappa_density, kappa_divergence, source;
         float alpha_cap = 0.0f;  // as DfsphState::alpha_cap
         void resize(size_t n) {
             alpha.resize(n), density.resize(n), kappa_density.resize(n, 0.0f);
@@ -114,7 +115,7 @@ constexpr float kAlphaCapFactor = 5.0f;
 // (compute_wall_share).
 DensityStats compute_density_and_factor(const NeighbourSets& sets, const FluidParams& params,
                                         FluidState& fluid, DfsphState& state,
-                                        const std::vector<float>* wall_share = nullptr);
+                                        const ParticleFloats* wall_share = nullptr);
 
 // The step's non-pressure accelerations (viscosity, artificial viscosity, surface tension,
 // gravity), every fluid pressure set to 0: compute_accelerations(sets, params, fluid, false).

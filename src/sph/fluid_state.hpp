@@ -4,14 +4,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/padded_vector.hpp"
+
 namespace buoy {
 
 struct FluidState {
-    std::vector<float> x, y, z;        // position [m]
-    std::vector<float> vx, vy, vz;     // velocity [m/s]
-    std::vector<float> ax, ay, az;     // acceleration [m/s^2]
-    std::vector<float> density;        // [kg/m^3]
-    std::vector<float> pressure;       // [Pa]
+    ParticleFloats x, y, z;            // position [m]
+    ParticleFloats vx, vy, vz;         // velocity [m/s]
+    ParticleFloats ax, ay, az;         // acceleration [m/s^2]
+    ParticleFloats density;            // [kg/m^3]
+    ParticleFloats pressure;           // [Pa]
     std::vector<uint32_t> id;          // stable identity across the re-sorting
     std::vector<uint16_t> neighbours;  // fluid + boundary neighbours within h (self excluded)
     float mass = 0.0f;                 // uniform particle mass [kg]
@@ -51,10 +53,10 @@ struct FluidState {
 // eq. 5), sorted by cell once. Their density and pressure are summed and derived each step
 // like the fluid's (dynamic boundary particles, Crespo et al. 2007).
 struct BoundaryParticles {
-    std::vector<float> x, y, z;
-    std::vector<float> psi;       // rho0 * V_b [kg]
-    std::vector<float> density;   // [kg/m^3]
-    std::vector<float> pressure;  // [Pa]
+    ParticleFloats x, y, z;
+    ParticleFloats psi;       // rho0 * V_b [kg]
+    ParticleFloats density;   // [kg/m^3]
+    ParticleFloats pressure;  // [Pa]
 
     size_t size() const { return x.size(); }
 };
@@ -64,8 +66,8 @@ struct BoundaryParticles {
 // Re-sorted by cell every step, as the bodies move.
 struct BodyBoundary {
     BoundaryParticles particles;
-    std::vector<float> vx, vy, vz;  // [m/s]
-    std::vector<uint32_t> body;     // index into WorldDef::bodies
+    ParticleFloats vx, vy, vz;   // [m/s]
+    std::vector<uint32_t> body;  // index into WorldDef::bodies
 
     size_t size() const { return particles.size(); }
 };

@@ -35,9 +35,9 @@ constexpr size_t kSmallSet = 2048;
 
 // plan_cell_sort for a small set, on one thread: the counts over the occupied cells
 // [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
-void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
-                     const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                     CellRanges& ranges, const SimdChoice& simd) {
+void plan_small_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                     const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
+                     const SimdChoice& simd) {
     const size_t n = x.size();
     const size_t cells = grid.cell_count();
     plan.keys.resize(n);
@@ -82,9 +82,9 @@ void plan_small_sort(const GridGeometry& grid, const std::vector<float>& x,
 
 }  // namespace
 
-void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
-                    const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                    CellRanges& ranges, const SimdChoice& simd) {
+void plan_cell_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                    const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
+                    const SimdChoice& simd) {
     if (x.size() <= kSmallSet) return plan_small_sort(grid, x, y, z, plan, ranges, simd);
     const size_t n = x.size();
     const size_t cells = grid.cell_count();

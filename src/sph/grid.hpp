@@ -12,6 +12,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "base/padded_vector.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -63,6 +64,11 @@ struct CellRanges {
     // as many particles rewrites only what lies between (see plan_cell_sort).
     bool window = false;
     uint32_t lo = 0, hi = 0, total = 0;
+    // Where one process's arrays hold this set's first particle, up to the widest SIMD vector
+    // (16): 0 but for a split run's fluid, whose first cell one process holds later in its
+    // arrays. The SIMD sums lay out a run that ends within the arrays' first vector as one
+    // process does (for_each_candidate_vector_in), so that their lanes round alike.
+    uint32_t first_index = 0;
 };
 
 // Result of sorting one particle set: which old index lands at each new index.
@@ -92,18 +98,18 @@ struct SortPlan {
 // (a body's particles: a few hundred among tens of thousands of cells) is sorted on one
 // thread: the same order and ranges, in O(n + extent).
 // The cell keys run on the target `simd` names (cell_keys.hpp).
-void plan_cell_sort(const GridGeometry& grid, const std::vector<float>& x,
-                    const std::vector<float>& y, const std::vector<float>& z, SortPlan& plan,
-                    CellRanges& ranges, const SimdChoice& simd);
+void plan_cell_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                    const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
+                    const SimdChoice& simd);
 
-// One array to gather: out[i] = in[new_to_old[i]].
-template <class T>
+// One array to gather: out[i] = in[new_to_old[i]] (Array: a std::vector of any allocator).
+template <class Array>
 struct GatherPair {
-    const std::vector<T>* in;
-    std::vector<T>* out;
+    const Array* in;
+    Array* out;
 };
-template <class T>
-GatherPair<T> gather_pair(const std::vector<T>& in, std::vector<T>& out) {
+template <class Array>
+GatherPair<Array> gather_pair(const Array& in, Array& out) {
     return {&in, &out};
 }
 
@@ -137,6 +143,7 @@ struct NeighbourRuns {
     uint32_t begin[9];
     uint32_t end[9];
     int count = 0;
+    uint32_t first_index = 0;  // CellRanges::first_index of the set
 };
 
 // The clamped cell coordinates of a query point: equal coordinates give equal runs.
@@ -170,6 +177,7 @@ __attribute__((always_inline)) inline NeighbourRuns neighbour_runs(const GridGeo
     const int j0 = std::max(cj - 1, 0), j1 = std::min(cj + 1, g.ny - 1);
     const int k0 = std::max(ck - g.z_split, 0), k1 = std::min(ck + g.z_split, g.nz - 1);
     NeighbourRuns runs;
+    runs.first_index = ranges.first_index;
     // A small set (a body) knows the keys it occupies: none of them between the lowest and the
     // highest key around the point, no run (most of the fluid is far from the bodies).
     if (ranges.window && (g.key(i1, j1, k1) < ranges.lo || g.key(i0, j0, k0) >= ranges.hi))

@@ -29,6 +29,7 @@
 #include <cstring>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/simd/particle_blocks.hpp"
 
 namespace buoy {
@@ -37,7 +38,7 @@ struct PairGradients {
     struct Block {
         // pair p: m grad W_ij [kg/m^4] in g[4p ... 4p + 2]; g[4p + 3] holds the bits of j, the
         // neighbour's index in the sorted arrays (or the wall's, for the wall pairs)
-        std::vector<float> g;
+        ParticleFloats g;
         size_t used = 0;
 
         int32_t neighbour(size_t p) const {
@@ -73,8 +74,8 @@ struct PairGradients {
     // particles (their indices into the walls' arrays) [split[i], last[i]) when the walls
     // carry their own pressure (DfsphState::walls).
     std::vector<uint32_t> first, split, last;
-    std::vector<float> wall_x, wall_y, wall_z;  // sum_b psi_b grad W_ib over walls and bodies
-    std::vector<float> wall_flux;               // sum_b psi_b u_b . grad W_ib (moving bodies)
+    ParticleFloats wall_x, wall_y, wall_z;  // sum_b psi_b grad W_ib over walls and bodies
+    ParticleFloats wall_flux;               // sum_b psi_b u_b . grad W_ib (moving bodies)
 
     size_t size() const { return first.size(); }
     void resize(size_t n) {

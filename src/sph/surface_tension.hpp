@@ -40,6 +40,7 @@
 #include <span>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/fluid_params.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/wcsph_stages.hpp"
@@ -58,10 +59,10 @@ constexpr float kCsfMinMoment = 0.1f;
 // where undefined) and the curvature before its smoothing. Akinci's model uses the first four
 // arrays only and leaves the others empty.
 struct SurfaceNormals {
-    std::vector<float> gx, gy, gz;       // grad c [1/m]
-    std::vector<float> colour_gradient;  // |grad c| [1/m]
-    std::vector<float> nx, ny, nz;
-    std::vector<float> curvature;  // kappa [1/m], before its smoothing
+    ParticleFloats gx, gy, gz;       // grad c [1/m]
+    ParticleFloats colour_gradient;  // |grad c| [1/m]
+    ParticleFloats nx, ny, nz;
+    ParticleFloats curvature;  // kappa [1/m], before its smoothing
     // CSF: 1 where |g| is within a hair of the normal's threshold or above it, else 0.
     std::vector<uint8_t> steep;
     // CSF: 1 where a fluid neighbour (or the particle) is steep: the surface band, the only
@@ -83,7 +84,7 @@ struct SurfaceNormals {
     }
 
   private:
-    std::vector<std::vector<float>*> arrays(bool with_normals) {
+    std::vector<ParticleFloats*> arrays(bool with_normals) {
         if (!with_normals) return {&gx, &gy, &gz, &colour_gradient};
         return {&gx, &gy, &gz, &colour_gradient, &nx, &ny, &nz, &curvature};
     }

@@ -126,7 +126,7 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
 
 DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
                                             FluidState& fluid, BoundaryParticles& walls,
-                                            const std::vector<float>* wall_share,
+                                            const ParticleFloats* wall_share,
                                             BoundaryParticles* bodies) {
     if (params.simd.scalar) {
         const DensityStats stats = compute_density(sets, params, fluid);
@@ -243,7 +243,7 @@ void sum_boundary_density(const NeighbourSets& sets, const FluidParams& params,
 
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, BoundaryParticles& target,
-                              const std::vector<float>* wall_share) {
+                              const ParticleFloats* wall_share) {
     const float* share = wall_share ? wall_share->data() : nullptr;
     with_kernel_pair(params.kernel_pair, [&](auto kernels) {
         sum_boundary_density<decltype(kernels)>(sets, params, fluid, target, share);
@@ -251,7 +251,7 @@ void compute_boundary_density(const NeighbourSets& sets, const FluidParams& para
 }
 
 void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
-                        std::vector<float>& share) {
+                        ParticleFloats& share) {
     const BoundaryParticles& walls = sets.boundary;
     const KernelConstants& k = params.kernel;
     const long n = long(walls.size());
@@ -269,8 +269,8 @@ void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
     });
 }
 
-void compute_pressure(const FluidParams& params, const std::vector<float>& density,
-                      std::vector<float>& pressure) {
+void compute_pressure(const FluidParams& params, const ParticleFloats& density,
+                      ParticleFloats& pressure) {
     // In blocks, so that each thread's loop vectorizes over a contiguous range.
     constexpr long kBlock = 1024;
     const long n = long(density.size()), blocks = (n + kBlock - 1) / kBlock;
@@ -282,7 +282,7 @@ void compute_pressure(const FluidParams& params, const std::vector<float>& densi
 
 DensityStats compute_density_and_pressure(const NeighbourSets& sets, const FluidParams& params,
                                           FluidState& fluid, BoundaryParticles& walls,
-                                          const std::vector<float>* wall_share,
+                                          const ParticleFloats* wall_share,
                                           BoundaryParticles* bodies) {
     if (params.simd.scalar) {
         const DensityStats stats =
@@ -588,7 +588,7 @@ void add_accelerations(float dt, FluidState& fluid) {
     for (long i = 0; i < n; ++i) vx[i] += dt * ax[i], vy[i] += dt * ay[i], vz[i] += dt * az[i];
 }
 
-void advance_density(float dt, const float* rate, float floor, std::vector<float>& density) {
+void advance_density(float dt, const float* rate, float floor, ParticleFloats& density) {
     float* __restrict rho = density.data();
     const float* __restrict r = rate;
     const long n = long(density.size());

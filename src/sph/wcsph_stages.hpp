@@ -9,6 +9,8 @@
 #include <array>
 #include <vector>
 
+#include "base/padded_vector.hpp"
+
 namespace buoy {
 
 // The continuity density's rate, which the density pass gives along with the sums
@@ -78,7 +80,7 @@ DensityStats compute_density(const NeighbourSets& sets, const FluidParams& param
 // compute_boundary_density(sets, params, fluid, *bodies), each fluid-body pair likewise once.
 DensityStats compute_fluid_and_wall_density(const NeighbourSets& sets, const FluidParams& params,
                                             FluidState& fluid, BoundaryParticles& walls,
-                                            const std::vector<float>* wall_share,
+                                            const ParticleFloats* wall_share,
                                             BoundaryParticles* bodies = nullptr);
 // The statistics of densities and neighbour counts already computed.
 DensityStats density_stats(const FluidParams& params, const FluidState& fluid);
@@ -105,16 +107,16 @@ DensityStats density_stats_of(const DensityTally* tallies, size_t blocks, size_t
 // inside compute_fluid_and_wall_density, each fluid-boundary pair once for both sides.
 void compute_boundary_density(const NeighbourSets& sets, const FluidParams& params,
                               const FluidState& fluid, BoundaryParticles& target,
-                              const std::vector<float>* wall_share = nullptr);
+                              const ParticleFloats* wall_share = nullptr);
 
 // share[b] = sum_k psi_k W(x_bk) over the walls, for every wall particle b.
 void compute_wall_share(const NeighbourSets& sets, const FluidParams& params,
-                        std::vector<float>& share);
+                        ParticleFloats& share);
 
 // Equation of state, negative pressures clamped to zero (no tensile instability at the free
 // surface). Tait: p = B ((rho/rho0)^gamma - 1); linear: p = k (rho - rho0).
-void compute_pressure(const FluidParams& params, const std::vector<float>& density,
-                      std::vector<float>& pressure);
+void compute_pressure(const FluidParams& params, const ParticleFloats& density,
+                      ParticleFloats& pressure);
 
 // compute_fluid_and_wall_density, then compute_pressure for the fluid, the walls and the
 // bodies (where given). The SIMD path applies the equation of state inside the density passes,
@@ -122,7 +124,7 @@ void compute_pressure(const FluidParams& params, const std::vector<float>& densi
 // the pressures are written by the thread that wrote the densities, with no pass of their own.
 DensityStats compute_density_and_pressure(const NeighbourSets& sets, const FluidParams& params,
                                           FluidState& fluid, BoundaryParticles& walls,
-                                          const std::vector<float>* wall_share,
+                                          const ParticleFloats* wall_share,
                                           BoundaryParticles* bodies = nullptr);
 
 struct MotionStats {
@@ -173,7 +175,7 @@ MotionStats integrate(float dt, FluidState& fluid);
 
 // rho = max(floor, rho + dt rate), for the continuity density (its rate from the density
 // pass; the floor is rho0, below).
-void advance_density(float dt, const float* rate, float floor, std::vector<float>& density);
+void advance_density(float dt, const float* rate, float floor, ParticleFloats& density);
 
 // Its two halves, for solvers that correct the velocities in between (DFSPH): v += dt a, and
 // x += dt v with the same report as integrate.

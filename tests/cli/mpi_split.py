@@ -6,9 +6,9 @@ a floating ball).
 - The scalar reference path: N = 2, 3 and 4 write the same frames, probes, loads and body
   poses as one process, byte for byte (rank 0 gathers the fluid in the order one process holds it), and
   every particle (matched by id) has the same position, velocity, density and pressure.
-- The SIMD path the machine picks: N = 2 within the spread between one process's AVX2 and
-  scalar runs (the SIMD sums' rounding depends on where a process's arrays begin: see
-  docs/parallel.md), and the same N twice writes the same files.
+- The SIMD path the machine picks: N = 2 and 3 (WCSPH) and 2 (DFSPH) write the same files,
+  byte for byte, as one process (a candidate's lane in the SIMD sums depends on its cell's
+  run alone: docs/parallel.md).
 - Particles crossed between regions and the regions were rebalanced; no particle was lost or
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
@@ -106,10 +106,6 @@ def frames(out):
 def same_bytes(a, b):
     with open(a, "rb") as fa, open(b, "rb") as fb:
         return fa.read() == fb.read()
-
-
-def largest_distance(a, b):
-    return float(np.sqrt(((a["x"].astype(np.float64) - b["x"]) ** 2).sum(axis=1)).max())
 
 
 def same_ids(a, b):
@@ -272,20 +268,18 @@ def main():
               f"--render on 2 processes: {count} frames, {len(drawn)} of {len(pictures)} the "
               f"same bytes as one process's")
 
-        best1 = run(buoy, 1, f"{tmp}/best1")
-        avx2 = run(buoy, 1, f"{tmp}/avx2", "avx2")
-        best2 = run(buoy, 2, f"{tmp}/best2")
-        again = run(buoy, 2, f"{tmp}/best2_again")
-        last = lambda out: frame(frames(out)[-1])
-        spread = largest_distance(last(avx2), last(single))
-        distance = largest_distance(last(best1), last(best2))
-        check(same_ids(last(best1), last(best2)) and distance <= spread,
-              f"2 processes, best SIMD: largest distance by id {distance:.3g} m after the run, "
-              f"within one process's AVX2-to-scalar spread {spread:.3g} m")
-        names = [os.path.basename(f) for f in frames(best2)] + [
-            "particles.pvd", "probes.csv", "bodies.csv"]
-        identical = all(same_bytes(f"{best2}/{f}", f"{again}/{f}") for f in names)
-        check(identical, f"2 processes twice: {len(names)} files the same bit for bit")
+        # The SIMD path the machine picks: a candidate's lane depends on its run alone (the
+        # arrays' front padding), so the sums round as one process's, WCSPH and DFSPH.
+        for name, path in (("WCSPH", SCENE), ("DFSPH", dfsph)):
+            best1 = run(buoy, 1, f"{tmp}/{name}best1", scene=path)
+            names = [os.path.basename(f) for f in frames(best1)] + [
+                "particles.pvd", "probes.csv", "loads.csv", "bodies.csv"]
+            for n in ((2, 3) if name == "WCSPH" else (2,)):
+                best = run(buoy, n, f"{tmp}/{name}best{n}", scene=path)
+                equal = [f for f in names if same_bytes(f"{best1}/{f}", f"{best}/{f}")]
+                check(len(equal) == len(names),
+                      f"{name}, {n} processes, best SIMD: {len(equal)} of {len(names)} files "
+                      f"byte for byte as one process's")
 
         # Bad input: what cannot run split yet is refused by every process, with one message.
         bench = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", "2", buoy, "bench",

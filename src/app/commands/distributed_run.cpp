@@ -59,7 +59,7 @@ struct FrameParticle {
 // the world has none).
 struct GatheredFluid {
     FluidState fluid;
-    std::vector<std::vector<float> > carried;  // Simulation::carried_arrays(), in its order
+    std::vector<ParticleFloats> carried;  // Simulation::carried_arrays(), in its order
 };
 
 // This process's owned particles, in its order (that of its cells), each with its cell; with
@@ -68,7 +68,7 @@ struct GatheredFluid {
 std::vector<FrameParticle> owned_frame_particles(const Simulation& world, uint32_t& made,
                                                  const std::vector<Aabb>* within = nullptr) {
     const FluidState& f = world.fluid();
-    const std::vector<const std::vector<float>*> carried = world.carried_arrays();
+    const std::vector<const ParticleFloats*> carried = world.carried_arrays();
     if (carried.size() > FluidExchange::kMaxCarried)
         throw std::logic_error("owned_frame_particles: more carried arrays than a particle holds");
     made = 0;
@@ -611,7 +611,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 none.mass = world->fluid().mass;
                 const Simulation& sim = *world;
                 c.world = world->save_state(
-                    none, std::vector<std::vector<float> >(sim.carried_arrays().size()), stats);
+                    none, std::vector<ParticleFloats>(sim.carried_arrays().size()), stats);
                 c.pieces = uint32_t(size), c.piece_set = uint32_t(frame_times.size() % 2);
             } else {
                 c.world = world->save_state(all, gathered.carried, stats);

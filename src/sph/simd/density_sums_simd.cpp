@@ -48,7 +48,7 @@ HWY_INLINE void add_density_over_set(const GridGeometry& g, const CellRanges& ce
         for (int q = 0; q < G; ++q) acc[q] = hn::Zero(d), found[q] = 0;
         for_each_near_vector_of_group<G>(
             d, k, g, cells, x, y, z, px, py, pz,
-            [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+            [&](ptrdiff_t j, const M* near, const V*, const V*, const V*, const V* r2)
                 BUOY_LAMBDA_INLINE {
                     const V wj = weight ? hn::LoadU(d, weight + j) : k.one;
                     for (int q = 0; q < G; ++q) {
@@ -73,7 +73,7 @@ template <class Kernels, int G, class D>
 HWY_INLINE void add_density_both_ways(D d, const KernelVectors<D>& k, const hn::Mask<D>* near,
                                       const hn::Vec<D>* r2, const hn::Vec<D>* weight,
                                       hn::Vec<D>* acc, size_t* found, float* sum, float* count,
-                                      size_t j, const OwnedRange& owned) {
+                                      ptrdiff_t j, const OwnedRange& owned) {
     using V = hn::Vec<D>;
     using M = hn::Mask<D>;
     V wj = hn::Zero(d), cj = hn::Zero(d);
@@ -134,7 +134,7 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
                     volume_i[q] = hn::Set(d, carried ? m / carried[i] : 0.0f);
                 }
             // The rate's terms of one candidate vector's pairs (pair_visit: no coincident ones).
-            auto rate_terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+            auto rate_terms = [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                                   const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                 const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
                 const V vzj = hn::LoadU(d, vz + j);
@@ -168,7 +168,7 @@ void pair_density_column(const NeighbourSets& sets, const FluidParams& params,
             auto rate_pairs = pair_visit<G>(d, 1e-12f * kc.h2, rate_terms);
             for_each_forward_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
+                [&](ptrdiff_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, nullptr, acc, found, sum,
                                                           count, j, owned);
@@ -322,7 +322,7 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
             }
             // The rate's terms of one candidate vector's pairs (pair_visit: no coincident ones).
             // (dx, dy, dz) = x_b - x_j: psi_b W'/r (u_j - u_b) . (x_j - x_b).
-            auto rate_terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+            auto rate_terms = [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                                   const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                 const V vxj = hn::LoadU(d, vx + j), vyj = hn::LoadU(d, vy + j);
                 const V vzj = hn::LoadU(d, vz + j);
@@ -343,7 +343,7 @@ void boundary_density_column(const NeighbourSets& sets, const FluidParams& param
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b,
-                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
+                [&](ptrdiff_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         add_density_both_ways<Kernels, G>(d, k, near, r2, psi, acc, reached,
                                                           wall_sum, count, j, owned);

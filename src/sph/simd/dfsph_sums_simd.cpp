@@ -119,7 +119,7 @@ HWY_INLINE auto compress_permutation(D d, hn::Mask<D> mask) {
 // (PairGradients::Block::make_room), which is stored whole, the lanes past the pairs to be
 // overwritten by the next.
 template <class D, class P>
-HWY_INLINE void append_pairs(D d, PairGradients::Block& block, size_t j, const P& g) {
+HWY_INLINE void append_pairs(D d, PairGradients::Block& block, ptrdiff_t j, const P& g) {
     const hn::RebindToSigned<D> di;
     // Iota(di, 0) is a constant; Iota(di, j) would fill the lanes through the stack, and the
     // vector load after 16 scalar stores stalls on store forwarding.
@@ -179,7 +179,7 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
             V sx = hn::Zero(d), sy = sx, sz = sx, sq = sx, rho = sx;
             for_each_near_vector_in(
                 d, k, fluid_runs, x, y, z, px, py, pz,
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                [&](ptrdiff_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                     count += hn::CountTrue(d, near);
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);
@@ -205,7 +205,7 @@ void gather_block(const NeighbourSets& sets, const FluidParams& params, bool wal
                 V sx = hn::Zero(d), sy = sx, sz = sx, sf = sx, rho = sx;
                 for_each_near_vector_in(
                     d, k, runs, set.x, set.y, set.z, px, py, pz,
-                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                    [&](ptrdiff_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                         const V psi = hn::LoadU(d, set.psi + j);
                         count += hn::CountTrue(d, near);
                         const PairGradient<Kernels, decltype(d), decltype(near)> g(
@@ -332,7 +332,7 @@ void RateBlock(const PairGradients& pairs, const float* velocity4, float* rate, 
         const QuadV vi = load_quad(velocity4 + kQuad * i);
         const QuadV sum =
             sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
-                      [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
+                      [&](ptrdiff_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                           return mul_add(sub(vi, load_quad(velocity4 + kQuad * j)), g, acc);
                       });
         float v[4];
@@ -349,7 +349,7 @@ void ImpulseBlock(const PairGradients& pairs, float dt, const float* kappa, cons
         const float ki = kappa[i];
         const QuadV vki = splat_quad(ki);
         QuadV sum = sum_pairs(pairs, i, pairs.first[i], pairs.split[i], zero_quad(),
-                              [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
+                              [&](ptrdiff_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                                   return mul_add(add(vki, splat_quad(kappa[j])), g, acc);
                               });
         // The pressure walls' own kappa_b (sph/dfsph_stages.hpp).
@@ -407,7 +407,7 @@ void gather_wall_block(const NeighbourSets& sets, const FluidParams& params, con
             V sq = hn::Zero(d), rho = sq;
             for_each_near_vector_in(
                 d, k, runs, x, y, z, px, py, pz,
-                [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                [&](ptrdiff_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                     const PairGradient<Kernels, decltype(d), decltype(near)> g(d, k, near, vmin, vm,
                                                                                dx, dy, dz, r2);
                     rho = hn::Add(rho, g.density(k, near, r2));
@@ -435,7 +435,7 @@ void WallRateBlock(const PairGradients& pairs, const uint32_t* active, const flo
                    float* rate, size_t begin, size_t end) {
     for (size_t a = begin; a < end; ++a) {
         const QuadV sum = sum_pairs(pairs, a, pairs.first[a], pairs.last[a], zero_quad(),
-                                    [&](size_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
+                                    [&](ptrdiff_t j, QuadV g, QuadV acc) BUOY_LAMBDA_INLINE {
                                         return mul_add(load_quad(velocity4 + kQuad * j), g, acc);
                                     });
         rate[active[a]] = -quad_sum(sum);

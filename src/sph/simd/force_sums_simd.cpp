@@ -174,7 +174,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         struct Neighbours {
             V rhoj, inv_rhoj, pj_over_rho2, vxj, vyj, vzj, alphaj;
         };
-        auto load_neighbours = [&](size_t j) BUOY_LAMBDA_INLINE {
+        auto load_neighbours = [&](ptrdiff_t j) BUOY_LAMBDA_INLINE {
             Neighbours nj;
             nj.rhoj = hn::LoadU(d, rho + j);
             nj.inv_rhoj = reciprocal(d, nj.rhoj);
@@ -232,7 +232,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
                 s[q].lap = hn::MulAdd(vj, lap, s[q].lap), sj.lap = hn::MulAdd(vi, lap, sj.lap);
             }
         };
-        auto add_neighbour_shares = [&](size_t j, M any, const ForceSums<decltype(d)>& sj)
+        auto add_neighbour_shares = [&](ptrdiff_t j, M any, const ForceSums<decltype(d)>& sj)
                                         BUOY_LAMBDA_INLINE {
                                             add_to_lanes(d, any, sj.ax, out.ax, j, out.owned);
                                             add_to_lanes(d, any, sj.ay, out.ay, j, out.owned);
@@ -251,7 +251,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
             // The density pass's walk replayed: the distances only where there are pairs.
             for_each_logged_forward_vector_of_group<G>(
                 d, sets.grid, sets.fluid_cells, x, y, z, i0, *log,
-                [&](size_t j, unsigned holding, const M* lanes, V xj, V yj, V zj)
+                [&](ptrdiff_t j, unsigned holding, const M* lanes, V xj, V yj, V zj)
                     BUOY_LAMBDA_INLINE {
                         const Neighbours nj = load_neighbours(j);
                         ForceSums<decltype(d)> sj;  // the neighbours' shares
@@ -273,7 +273,7 @@ HWY_INLINE void add_fluid_pair_forces(const NeighbourSets& sets, const KernelCon
         } else {
             for_each_forward_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, i0,
-                [&](size_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
+                [&](ptrdiff_t j, const M* near, const V* dx, const V* dy, const V* dz, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         const Neighbours nj = load_neighbours(j);
                         ForceSums<decltype(d)> sj;  // the neighbours' shares
@@ -389,7 +389,7 @@ void boundary_forces_column(const NeighbourSets& sets, const FluidParams& params
             for_each_pair_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b, c.r2_min,
-                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
                     const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                     // (dx, dy, dz) = x_b - x_j = -(x_j - x_b): the pressure term is
                     // a_j += psi_b (p_j/rho_j^2 + p_b/rho_b^2) (W'(r) / r) (x_b - x_j).

@@ -236,7 +236,10 @@ void for_each_column_with_boundary(const GridGeometry& g, bool walls, bool bodie
 struct OwnedRange {
     size_t lo = 0, hi = 0;  // empty: no vector lies in it
     bool empty() const { return lo >= hi; }
-    bool holds(size_t first, size_t lanes) const { return first >= lo && first + lanes <= hi; }
+    // (A vector that starts in the arrays' front padding, first < 0, lies in no range.)
+    bool holds(ptrdiff_t first, size_t lanes) const {
+        return first >= ptrdiff_t(lo) && size_t(first) + lanes <= hi;
+    }
 };
 
 inline OwnedRange owned_columns(const GridGeometry& g, const CellRanges& cells, long first,

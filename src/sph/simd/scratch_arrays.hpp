@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "base/padded_vector.hpp"
 #include "sph/wcsph_stages.hpp"
 
 namespace buoy {
@@ -28,7 +29,7 @@ class Scratch {
 
   private:
     std::array<float*, 7> arrays_{};
-    std::array<std::vector<float>, 7> own_;
+    std::array<ParticleFloats, 7> own_;
 };
 
 // a[i] = 0 for i < n in each of the arrays given (null ones skipped, at most 12), in one

@@ -182,19 +182,30 @@ HWY_INLINE void with_simd_kernels(KernelPair pair, F&& f) {
     f(CubicSimd{});
 }
 
+// The first candidate of a run's last vector, which ends at the run's end, so that no load
+// passes the arrays' end (the set must hold at least Lanes(d) particles); where that is
+// within the first vector of one process's arrays, it starts at their first particle. A
+// split run's fluid holds its first cell later than one process does (runs.first_index) or
+// earlier: such a vector starts where one process's would, before this process's arrays if
+// need be, in their front padding (base/padded_vector.hpp). Every candidate then has the lane
+// it has on one process, and the lanes' sums round alike.
+HWY_INLINE ptrdiff_t last_vector_start(ptrdiff_t end, ptrdiff_t lanes, ptrdiff_t first_index) {
+    return end + first_index >= lanes ? end - lanes : -first_index;
+}
+
 // Calls visit(start, lanes) for vectors of candidates [start, start + Lanes(d)) covering runs
-// (neighbour_runs around a point); `lanes` masks off the lanes outside the current run. A
-// run's last vector ends at the run's end (or starts at 0 when the run ends before one
-// vector), so no load leaves the arrays; the set must hold at least Lanes(d) particles. One
-// call site of visit, so that it is inlined and the sums stay in registers.
+// (neighbour_runs around a point); `lanes` masks off the lanes outside the current run. Each
+// run's last vector ends at its end (last_vector_start). One call site of visit, so that it
+// is inlined and the sums stay in registers.
 template <class D, class Visit>
 HWY_INLINE void for_each_candidate_vector_in(D d, const NeighbourRuns& runs, Visit&& visit) {
-    const size_t n = hn::Lanes(d);
+    const ptrdiff_t n = ptrdiff_t(hn::Lanes(d)), first_index = ptrdiff_t(runs.first_index);
     for (int r = 0; r < runs.count; ++r) {
-        const size_t end = runs.end[r];
-        for (size_t j = runs.begin[r]; j < end; j += n) {
-            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
-            visit(start, hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, end - start)));
+        const ptrdiff_t end = ptrdiff_t(runs.end[r]);
+        for (ptrdiff_t j = ptrdiff_t(runs.begin[r]); j < end; j += n) {
+            const ptrdiff_t start = j + n <= end ? j : last_vector_start(end, n, first_index);
+            visit(start,
+                  hn::AndNot(hn::FirstN(d, size_t(j - start)), hn::FirstN(d, size_t(end - start))));
         }
     }
 }
@@ -216,7 +227,7 @@ HWY_INLINE void for_each_near_vector_in(D d, const KernelVectors<D>& k, const Ne
                                         float py, float pz, Visit&& visit) {
     using V = hn::Vec<D>;
     const V vx = hn::Set(d, px), vy = hn::Set(d, py), vz = hn::Set(d, pz);
-    for_each_candidate_vector_in(d, runs, [&](size_t j, auto lanes) BUOY_LAMBDA_INLINE {
+    for_each_candidate_vector_in(d, runs, [&](ptrdiff_t j, auto lanes) BUOY_LAMBDA_INLINE {
         const V dx = hn::Sub(vx, hn::LoadU(d, x + j));
         const V dy = hn::Sub(vy, hn::LoadU(d, y + j));
         const V dz = hn::Sub(vz, hn::LoadU(d, z + j));
@@ -292,7 +303,7 @@ HWY_INLINE void for_each_near_vector_of_group(D d, const KernelVectors<D>& k, co
     for (int q = 0; q < G; ++q)
         vx[q] = hn::Set(d, px[q]), vy[q] = hn::Set(d, py[q]), vz[q] = hn::Set(d, pz[q]);
     for_each_candidate_vector(
-        d, g, cells, px[0], py[0], pz[0], [&](size_t j, auto lanes) BUOY_LAMBDA_INLINE {
+        d, g, cells, px[0], py[0], pz[0], [&](ptrdiff_t j, auto lanes) BUOY_LAMBDA_INLINE {
             const V xj = hn::LoadU(d, x + j), yj = hn::LoadU(d, y + j), zj = hn::LoadU(d, z + j);
             V dx[G], dy[G], dz[G], r2[G];
             M near[G];
@@ -315,18 +326,19 @@ template <int G, class D, class Visit>
 HWY_INLINE auto pair_visit(D d, float r2_min, Visit& visit) {
     using V = hn::Vec<D>;
     using M = hn::Mask<D>;
-    return [d, &visit, vmin = hn::Set(d, r2_min)](size_t j, const M* near, const V* dx, const V* dy,
-                                                  const V* dz, const V* r2) BUOY_LAMBDA_INLINE {
-        M pair[G];
-        V r[G], inv_r[G];
-        for (int q = 0; q < G; ++q) {
-            pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
-            const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
-            inv_r[q] = reciprocal_sqrt(d, safe_r2);
-            r[q] = hn::Mul(safe_r2, inv_r[q]);
-        }
-        visit(j, pair, dx, dy, dz, r2, r, inv_r);
-    };
+    return [d, &visit, vmin = hn::Set(d, r2_min)](ptrdiff_t j, const M* near, const V* dx,
+                                                  const V* dy, const V* dz, const V* r2)
+               BUOY_LAMBDA_INLINE {
+                   M pair[G];
+                   V r[G], inv_r[G];
+                   for (int q = 0; q < G; ++q) {
+                       pair[q] = hn::And(near[q], hn::Ge(r2[q], vmin));
+                       const V safe_r2 = hn::Max(r2[q], vmin);  // the same in the lanes of `pair`
+                       inv_r[q] = reciprocal_sqrt(d, safe_r2);
+                       r[q] = hn::Mul(safe_r2, inv_r[q]);
+                   }
+                   visit(j, pair, dx, dy, dz, r2, r, inv_r);
+               };
 }
 
 // Calls visit(j, pair, dx, dy, dz, r2, r, inv_r) for the candidate vectors of one set that hold
@@ -378,25 +390,26 @@ template <int G, class D, class Candidate>
 HWY_INLINE void for_each_forward_candidate_of_group(D d, const NeighbourRuns& runs, size_t i0,
                                                     Candidate&& candidate) {
     using M = hn::Mask<D>;
-    const size_t n = hn::Lanes(d);
+    const ptrdiff_t n = ptrdiff_t(hn::Lanes(d)), first_index = ptrdiff_t(runs.first_index);
     // The runs from i0 + 1 on. In the group's own run (the one holding i0) particle q takes
     // only the lanes above i0 + q: that drops the group's pairs among itself already visited.
-    const size_t after = i0 + G;
+    const ptrdiff_t first = ptrdiff_t(i0), after = first + G;
     for (int r = 0; r < runs.count; ++r) {
-        const size_t begin = runs.begin[r], end = runs.end[r];
-        if (end <= i0 + 1) continue;
-        const bool own = begin <= i0;
-        for (size_t j = std::max<size_t>(begin, i0 + 1); j < end; j += n) {
-            const size_t start = j + n <= end ? j : (end >= n ? end - n : 0);
-            const size_t stop = std::min(end - start, n);
+        const ptrdiff_t begin = ptrdiff_t(runs.begin[r]), end = ptrdiff_t(runs.end[r]);
+        if (end <= first + 1) continue;
+        const bool own = begin <= first;
+        for (ptrdiff_t j = std::max(begin, first + 1); j < end; j += n) {
+            const ptrdiff_t start = j + n <= end ? j : last_vector_start(end, n, first_index);
+            const size_t stop = std::min(size_t(end - start), size_t(n));
             M lanes[G];
             if (own && j < after) {
                 for (int q = 0; q < G; ++q) {
-                    const size_t from = std::max(i0 + q + 1, j) - start;
-                    lanes[q] = hn::AndNot(hn::FirstN(d, std::min(from, n)), hn::FirstN(d, stop));
+                    const ptrdiff_t from = std::max(first + q + 1, j) - start;
+                    lanes[q] =
+                        hn::AndNot(hn::FirstN(d, size_t(std::min(from, n))), hn::FirstN(d, stop));
                 }
             } else {
-                const M lane = hn::AndNot(hn::FirstN(d, j - start), hn::FirstN(d, stop));
+                const M lane = hn::AndNot(hn::FirstN(d, size_t(j - start)), hn::FirstN(d, stop));
                 for (int q = 0; q < G; ++q) lanes[q] = lane;
             }
             candidate(start, lanes);
@@ -442,7 +455,7 @@ HWY_INLINE void for_each_forward_near_vector_of_group(
     uint8_t* out = log ? log->room(forward_candidate_count(d, runs, i0)) : nullptr;
     uint8_t* const out_begin = out;
     for_each_forward_candidate_of_group<G>(
-        d, runs, i0, [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
+        d, runs, i0, [&](ptrdiff_t start, const M* lanes) BUOY_LAMBDA_INLINE {
             const V xj = hn::LoadU(d, x + start), yj = hn::LoadU(d, y + start),
                     zj = hn::LoadU(d, z + start);
             V dx[G], dy[G], dz[G], r2[G];
@@ -480,7 +493,7 @@ HWY_INLINE void for_each_logged_forward_vector_of_group(D d, const GridGeometry&
     const NeighbourRuns runs = neighbour_runs(g, cells, x[i0], y[i0], z[i0]);
     const uint8_t* in = log;
     for_each_forward_candidate_of_group<G>(
-        d, runs, i0, [&](size_t start, const M* lanes) BUOY_LAMBDA_INLINE {
+        d, runs, i0, [&](ptrdiff_t start, const M* lanes) BUOY_LAMBDA_INLINE {
             const unsigned holding = *in++;
             if (holding == 0) return;
             visit(start, holding, lanes, hn::LoadU(d, x + start), hn::LoadU(d, y + start),
@@ -507,7 +520,7 @@ HWY_INLINE hn::Vec<D> load_lanes(D d, hn::Mask<D> m, const float* p) {
 // make one per candidate vector and sum. The stored values are the same either way. AVX-512
 // stores by a mask register at full speed, and keeps the masked store everywhere.
 template <class D>
-HWY_INLINE void add_to_lanes(D d, hn::Mask<D> m, hn::Vec<D> v, float* sum, size_t j,
+HWY_INLINE void add_to_lanes(D d, hn::Mask<D> m, hn::Vec<D> v, float* sum, ptrdiff_t j,
                              const OwnedRange& owned) {
 #if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
     if constexpr (hn::MaxLanes(D()) >= 4) {

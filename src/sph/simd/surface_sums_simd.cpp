@@ -45,13 +45,13 @@ struct FluidRunsAround {
 
 // m / rho_j for the lanes at j.
 template <class D>
-HWY_INLINE hn::Vec<D> fluid_volumes(D d, hn::Vec<D> m, const float* rho, size_t j) {
+HWY_INLINE hn::Vec<D> fluid_volumes(D d, hn::Vec<D> m, const float* rho, ptrdiff_t j) {
     return hn::Mul(m, reciprocal(d, hn::LoadU(d, rho + j)));
 }
 
 // The lanes at j whose particle has a normal (any component non-zero).
 template <class D>
-HWY_INLINE hn::Mask<D> with_normal(D d, const SurfaceNormals& s, size_t j) {
+HWY_INLINE hn::Mask<D> with_normal(D d, const SurfaceNormals& s, ptrdiff_t j) {
     const hn::Vec<D> zero = hn::Zero(d);
     return hn::Or(hn::Or(hn::Ne(hn::LoadU(d, s.nx.data() + j), zero),
                          hn::Ne(hn::LoadU(d, s.ny.data() + j), zero)),
@@ -81,7 +81,7 @@ void colour_pairs_column(const NeighbourSets& sets, const FluidParams& params,
                 ax[q] = ay[q] = az[q] = hn::Zero(d);
                 volume_i[q] = hn::Set(d, m / rho[i0 + size_t(q)]);
             }
-            auto terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+            auto terms = [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                              const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                 const V volume_j = fluid_volumes(d, vm, rho, j);
                 V jx = hn::Zero(d), jy = jx, jz = jx;
@@ -132,7 +132,7 @@ void colour_boundary_column(const NeighbourSets& sets, const FluidParams& params
             for_each_pair_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b, r2_min,
-                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
                     const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                     // (dx, dy, dz) = x_b - x_j, so grad W_jb = -W'/r (dx, dy, dz).
                     V jx = hn::Zero(d), jy = jx, jz = jx;
@@ -203,7 +203,7 @@ void normals_block(const NeighbourSets& sets, const FluidParams& params, const F
             for (int q = 0; q < G; ++q) weights[q] = sx[q] = sy[q] = sz[q] = hn::Zero(d);
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, x + first, y + first, z + first,
-                [&](size_t j, const M* near, const V*, const V*, const V*, const V* r2)
+                [&](ptrdiff_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
                         const V volume = fluid_volumes(d, m, rho, j);
                         const V gxj = hn::LoadU(d, out.gx.data() + j);
@@ -258,7 +258,7 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
                 V div = hn::Zero(d), mom = div;
                 for_each_near_vector_in(
                     d, k, runs, x, y, z, x[i], y[i], z[i],
-                    [&](size_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
+                    [&](ptrdiff_t j, auto near, V dx, V dy, V dz, V r2) BUOY_LAMBDA_INLINE {
                         const auto pair =
                             hn::And(hn::And(near, hn::Ge(r2, vmin)), with_normal(d, s, j));
                         if (hn::AllFalse(d, pair)) return;
@@ -307,7 +307,7 @@ void csf_force_block(const NeighbourSets& sets, const FluidParams& params, const
                 V w_sum = hn::Zero(d), c_sum = w_sum;
                 for_each_near_vector_in(
                     d, k, runs, x, y, z, x[i], y[i], z[i],
-                    [&](size_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
+                    [&](ptrdiff_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
                         const auto take = hn::And(near, with_normal(d, s, j));
                         const V w = hn::IfThenElseZero(
                             take, hn::Mul(fluid_volumes(d, m, rho, j), Kernels::density(k, r2)));
@@ -356,7 +356,7 @@ void akinci_pairs_column(const NeighbourSets& sets, const FluidParams& params,
                 rhoi[q] = hn::Set(d, rho[i]);
                 gxi[q] = hn::Set(d, gx[i]), gyi[q] = hn::Set(d, gy[i]), gzi[q] = hn::Set(d, gz[i]);
             }
-            auto terms = [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz,
+            auto terms = [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                              const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                 const V rhoj = hn::LoadU(d, rho + j);
                 const V gxj = hn::LoadU(d, gx + j), gyj = hn::LoadU(d, gy + j);
@@ -436,7 +436,7 @@ void adhesion_column(const NeighbourSets& sets, const FluidParams& params, const
             for_each_pair_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, fluid.x.data(), fluid.y.data(), fluid.z.data(),
                 tx + b, ty + b, tz + b, 1e-12f * kc.h2,
-                [&](size_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
+                [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz, const V*,
                     const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
                     // (dx, dy, dz) = x_b - x_j = -x_jb: the fluid is pulled towards b.
                     V jx = hn::Zero(d), jy = jx, jz = jx;
