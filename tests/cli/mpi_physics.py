@@ -21,17 +21,10 @@ import subprocess
 import sys
 import tempfile
 
+from mpi_checks import check, finish
+
 TIMEOUT = 600
 G, RHO0 = 9.81, 1000.0
-failures = []
-
-
-def check(condition, what):
-    print(("ok:   " if condition else "FAIL: ") + what)
-    if not condition:
-        failures.append(what)
-
-
 def run_split(buoy, scene, out, processes=2):
     # (Root in CI; and a process waiting for a message gives its core away, as the suite's
     # other tests run beside it.)
@@ -141,11 +134,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         hydrostatic(buoy, tmp)
         archimedes(buoy, tmp)
-    if failures:
-        print(f"{len(failures)} checks failed")
-        return 1
-    print("all checks passed")
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":

@@ -24,34 +24,17 @@ import tempfile
 
 import numpy as np
 import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+from mpi_checks import bitwise, check, command, environment, finish, frame_fields, same_bytes
 
 SCENE = "tests/scenes/split_dam.json"
 TIMEOUT = 300
-failures = []
-
-
-def check(condition, what):
-    print(("ok:   " if condition else "FAIL: ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def environment():
-    env = dict(os.environ)
-    env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"  # CI runs as root; Open MPI refuses that unless told
-    env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
-    env["OMPI_MCA_mpi_yield_when_idle"] = "1"  # more processes than cores: waiting gives way
-    env["BUOY_SIMD"] = "scalar"  # the reference path, the same sums on any number of processes
-    return env
 
 
 def launch(buoy, processes, scene, out, extra=()):
-    cmd = [buoy, "run", scene, "--out", out, "--quiet", "--threads", "1"] + list(extra)
-    if processes > 1:
-        cmd = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(processes),
-               "-x", "BUOY_SIMD"] + cmd
-    return subprocess.run(cmd, env=environment(), capture_output=True, text=True,
+    # The scalar reference path: the same sums on any number of processes.
+    return subprocess.run(command(buoy, processes, [scene, "--out", out] + list(extra), "scalar"),
+                          env=environment("scalar"), capture_output=True, text=True,
                           timeout=TIMEOUT)
 
 
@@ -63,20 +46,11 @@ def run(buoy, processes, scene, out, extra=()):
     return out
 
 
-def fields(grid):
-    ids = vtk_to_numpy(grid.GetPointData().GetArray("id"))
-    order = np.argsort(ids, kind="stable")
-    out = {"id": ids[order], "x": vtk_to_numpy(grid.GetPoints().GetData())[order]}
-    for name in ("velocity", "density", "pressure"):
-        out[name] = vtk_to_numpy(grid.GetPointData().GetArray(name))[order]
-    return out
-
-
 def vtu(path):
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
-    return fields(r.GetOutput())
+    return frame_fields(r.GetOutput())
 
 
 def pvtu(path):
@@ -84,17 +58,7 @@ def pvtu(path):
     r = vtk.vtkXMLPUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
-    return fields(r.GetOutput()), r.GetNumberOfPieces()
-
-
-def bitwise(a, b):
-    return len(a["id"]) == len(b["id"]) and all(
-        np.array_equal(a[k], b[k]) for k in ("id", "x", "velocity", "density", "pressure"))
-
-
-def same_bytes(a, b):
-    with open(a, "rb") as fa, open(b, "rb") as fb:
-        return fa.read() == fb.read()
+    return frame_fields(r.GetOutput()), r.GetNumberOfPieces()
 
 
 def frames_as_one(out, reference):
@@ -182,11 +146,7 @@ def main():
               "checksum" in messages[0],
               f"--resume with a damaged piece: exit {p.returncode}, messages {messages}")
 
-    if failures:
-        print(f"{len(failures)} checks failed")
-        return 1
-    print("all checks passed")
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":

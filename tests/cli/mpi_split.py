@@ -39,43 +39,11 @@ import time
 
 import numpy as np
 import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+from mpi_checks import bitwise, check, command, environment, finish, frame_fields, same_bytes
 
 SCENE = "tests/scenes/split_dam.json"
 TIMEOUT = 300
-failures = []
-
-
-def check(condition, what):
-    print(("ok:   " if condition else "FAIL: ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def environment(simd=None):
-    env = dict(os.environ)
-    # CI runs as root; Open MPI refuses that unless told twice.
-    env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
-    env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
-    # More processes than cores (and the suite's other tests beside them): a process waiting
-    # for a message gives its core away instead of spinning.
-    env["OMPI_MCA_mpi_yield_when_idle"] = "1"
-    env.pop("BUOY_SIMD", None)
-    if simd:
-        env["BUOY_SIMD"] = simd
-    return env
-
-
-def command(buoy, processes, args, simd=None):
-    cmd = [buoy, "run"] + args + ["--quiet", "--threads", "1"]
-    if processes > 1:
-        launcher = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(processes)]
-        if simd:
-            launcher += ["-x", "BUOY_SIMD"]
-        cmd = launcher + cmd
-    return cmd
-
-
 def run(buoy, processes, out, simd=None, scene=SCENE, extra=()):
     p = subprocess.run(command(buoy, processes, [scene, "--out", out] + list(extra), simd),
                        env=environment(simd), capture_output=True, text=True, timeout=TIMEOUT)
@@ -90,31 +58,11 @@ def frame(path):
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
-    g = r.GetOutput()
-    ids = vtk_to_numpy(g.GetPointData().GetArray("id"))
-    order = np.argsort(ids, kind="stable")
-    fields = {"id": ids[order], "x": vtk_to_numpy(g.GetPoints().GetData())[order]}
-    for name in ("velocity", "density", "pressure"):
-        fields[name] = vtk_to_numpy(g.GetPointData().GetArray(name))[order]
-    return fields
+    return frame_fields(r.GetOutput())
 
 
 def frames(out):
     return sorted(glob.glob(os.path.join(out, "particles_*.vtu")))
-
-
-def same_bytes(a, b):
-    with open(a, "rb") as fa, open(b, "rb") as fb:
-        return fa.read() == fb.read()
-
-
-def same_ids(a, b):
-    return len(a["id"]) == len(b["id"]) and bool((a["id"] == b["id"]).all())
-
-
-def bitwise(a, b):
-    return same_ids(a, b) and all(np.array_equal(a[k], b[k]) for k in
-                                  ("x", "velocity", "density", "pressure"))
 
 
 def expect_split_as_one(buoy, tmp, name, scene, files_of, resume_at):
@@ -365,11 +313,7 @@ def main():
             os.killpg(job.pid, signal.SIGKILL)
             check(False, f"the two processes of the long run were not found ({ranks})")
 
-    if failures:
-        print(f"{len(failures)} checks failed")
-        return 1
-    print("all checks passed")
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":
