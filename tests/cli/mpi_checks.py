@@ -63,6 +63,15 @@ def frame_fields(grid):
     return fields
 
 
+def read_frame(path):
+    """A .vtu frame's particles (frame_fields), read by VTK's reader."""
+    import vtk
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    return frame_fields(r.GetOutput())
+
+
 def bitwise(a, b):
     """Whether two frames (frame_fields) hold the same particles, bit for bit."""
     import numpy as np

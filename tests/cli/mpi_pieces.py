@@ -25,7 +25,8 @@ import tempfile
 import numpy as np
 import vtk
 
-from mpi_checks import bitwise, check, command, environment, finish, frame_fields, same_bytes
+from mpi_checks import (bitwise, check, command, environment, finish, frame_fields, read_frame,
+                        same_bytes)
 
 SCENE = "tests/scenes/split_dam.json"
 TIMEOUT = 300
@@ -44,13 +45,6 @@ def run(buoy, processes, scene, out, extra=()):
         print(p.stdout, p.stderr)
         raise SystemExit(f"FAIL: {processes} processes exited {p.returncode}")
     return out
-
-
-def vtu(path):
-    r = vtk.vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    return frame_fields(r.GetOutput())
 
 
 def pvtu(path):
@@ -76,7 +70,7 @@ def main():
         json.dump(scene, open(pieces_scene, "w"))
 
         one = run(buoy, 1, SCENE, f"{tmp}/one")
-        reference = [vtu(f) for f in sorted(glob.glob(f"{one}/particles_*.vtu"))]
+        reference = [read_frame(f) for f in sorted(glob.glob(f"{one}/particles_*.vtu"))]
         particles = len(reference[0]["id"])
         csvs = ["probes.csv", "loads.csv", "bodies.csv"]
 

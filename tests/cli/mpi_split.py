@@ -38,9 +38,8 @@ import tempfile
 import time
 
 import numpy as np
-import vtk
 
-from mpi_checks import bitwise, check, command, environment, finish, frame_fields, same_bytes
+from mpi_checks import bitwise, check, command, environment, finish, read_frame, same_bytes
 
 SCENE = "tests/scenes/split_dam.json"
 TIMEOUT = 300
@@ -52,13 +51,6 @@ def run(buoy, processes, out, simd=None, scene=SCENE, extra=()):
         raise SystemExit(f"FAIL: {processes} processes ({simd or 'best'} SIMD) exited "
                          f"{p.returncode}")
     return out
-
-
-def frame(path):
-    r = vtk.vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    return frame_fields(r.GetOutput())
 
 
 def frames(out):
@@ -88,14 +80,14 @@ def main():
     buoy = sys.argv[1]
     with tempfile.TemporaryDirectory() as tmp:
         single = run(buoy, 1, f"{tmp}/scalar1", "scalar")
-        reference = [frame(f) for f in frames(single)]
+        reference = [read_frame(f) for f in frames(single)]
         particles = len(reference[0]["id"])
         check(len(reference) >= 10 and particles > 1000,
               f"one process: {len(reference)} frames of {particles} particles")
 
         for n in (2, 3, 4):
             out = run(buoy, n, f"{tmp}/scalar{n}", "scalar")
-            split = [frame(f) for f in frames(out)]
+            split = [read_frame(f) for f in frames(out)]
             unique = all(len(np.unique(f["id"])) == len(f["id"]) == particles for f in split)
             check(len(split) == len(reference) and unique,
                   f"{n} processes: {len(split)} frames, each particle once in each")
@@ -171,7 +163,7 @@ def main():
         names = [os.path.basename(f) for f in frames(one)] + ["particles.pvd", "bodies.csv"]
         equal = [f for f in names if same_bytes(f"{one}/{f}", f"{two}/{f}")]
         fallen = 0.25 - float(open(f"{one}/bodies.csv").read().splitlines()[-1].split(",")[3])
-        check(len(frame(frames(one)[0])["id"]) > 2048 and fallen > 0.05 and
+        check(len(read_frame(frames(one)[0])["id"]) > 2048 and fallen > 0.05 and
               len(equal) == len(names),
               f"the sinking ball (impulse coupling) on 2 processes: fell {fallen:.3f} m, "
               f"{len(equal)} of {len(names)} files byte for byte as one process's")
@@ -179,7 +171,8 @@ def main():
         # A nozzle (tests/scenes/small_dam.json, 300 particles poured over an obstacle): every
         # process makes its particles alike and keeps those in its own cells.
         def nozzle_files(one):
-            poured = len(frame(frames(one)[-1])["id"]) - len(frame(frames(one)[0])["id"])
+            written = frames(one)
+            poured = len(read_frame(written[-1])["id"]) - len(read_frame(written[0])["id"])
             check(poured > 0, f"a nozzle, one process: {poured} particles poured")
             return [os.path.basename(f) for f in frames(one)] + [
                 "particles.pvd", "probes.csv", "container.vtu"]
@@ -271,7 +264,7 @@ def main():
             err = ""
         summary = json.load(open(f"{tmp}/stopped/summary.json"))
         written = frames(f"{tmp}/stopped")
-        last_frame = frame(written[-1])
+        last_frame = read_frame(written[-1])
         check(job.returncode not in (None, 0) and summary["status"] == "interrupted" and
               len(last_frame["id"]) == particles,
               f"Ctrl-C to mpirun: exit {job.returncode}, status {summary['status']}, "

@@ -374,16 +374,6 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
     return c;
 }
 
-// The checkpoint pieces (checkpoint_piece_name) an earlier run left in `folder`.
-void remove_checkpoint_pieces(const std::string& folder) {
-    std::error_code ec;
-    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind("checkpoint_p", 0) == 0 && entry.path().extension() == ".bin")
-            std::filesystem::remove(entry.path(), ec);
-    }
-}
-
 }  // namespace
 
 int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, int* argc,
@@ -450,7 +440,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             remove_frame_files(out, "bodies_", ".vtu", kept);
             if (!resumed) {
                 std::filesystem::remove(checkpoint_path, ec);
-                remove_checkpoint_pieces(out);
+                remove_frame_files(out, "checkpoint_p", ".bin");  // (checkpoint_piece_name)
             }
         }
     }
@@ -546,7 +536,9 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
             stats.wall_corrections = sum_over(comm, stats.wall_corrections);
             if (!bodies.empty()) check_bodies_agree(bodies, comm);
             const size_t frame = frames;  // this frame's number
-            GatheredFluid gathered;       // rank 0's whole fluid, where it is gathered
+            // The set of checkpoint pieces this frame writes: the other set stays whole.
+            const uint32_t piece_set = uint32_t((frame + 1) % 2);
+            GatheredFluid gathered;  // rank 0's whole fluid, where it is gathered
             std::vector<double> probe_values;
             if (per_process) {
                 // Every process writes its pieces, and rank 0 lists them once all are written.
@@ -557,7 +549,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                                           fluid_to_vtu(owned_fluid(*world, mine)));
                 if (def.output.checkpoint)
                     write_file_atomically(
-                        out + "/" + checkpoint_piece_name(uint32_t(rank), (frame + 1) % 2),
+                        out + "/" + checkpoint_piece_name(uint32_t(rank), piece_set),
                         encode_checkpoint_piece({fingerprint, frame + 1, uint32_t(rank),
                                                  uint32_t(size),
                                                  piece_particles(mine, carried_made)}));
@@ -612,7 +604,7 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
                 const Simulation& sim = *world;
                 c.world = world->save_state(
                     none, std::vector<ParticleFloats>(sim.carried_arrays().size()), stats);
-                c.pieces = uint32_t(size), c.piece_set = uint32_t(frame_times.size() % 2);
+                c.pieces = uint32_t(size), c.piece_set = piece_set;
             } else {
                 c.world = world->save_state(all, gathered.carried, stats);
             }
