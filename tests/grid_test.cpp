@@ -269,6 +269,95 @@ TEST(Grid, CellKeysAreKeyOfsOnEverySimdTarget) {
     }
 }
 
+// A window of a grid (a split world's part holds one): a point's cell in the window is its
+// cell in the whole grid, moved by the window's first cell, on every SIMD target, points on
+// the window's faces and outside it included; the window covers the box asked for, its first
+// x-column a multiple of the cycle asked for.
+TEST(Grid, WindowsFindTheWholeGridsCells) {
+    const auto whole = GridGeometry::covering({-0.1f, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    const GridGeometry w = whole.window({0.23, 0.31, 0.1}, {0.61, 0.77, 0.33}, 6);
+    EXPECT_EQ(w.i0 % 6, 0);
+    EXPECT_LE(w.lower().x, 0.23f);
+    EXPECT_LE(w.lower().y, 0.31f);
+    EXPECT_GE(w.upper().x, 0.61f);
+    EXPECT_GE(w.upper().z, 0.33f);
+    EXPECT_LT(w.cell_count(), whole.cell_count() / 4);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+    Cloud c;
+    for (int i = 0; i < 2000; ++i) c.add(u(rng), u(rng), 0.5f * u(rng));
+    const glm::vec3 lo = w.lower(), hi = w.upper();
+    for (const glm::vec3 p : {lo, hi, glm::vec3(std::nextafter(hi.x, 0.0f), lo.y, lo.z),
+                              glm::vec3(std::nextafter(lo.x, 0.0f), lo.y, lo.z)})
+        c.add(p.x, p.y, p.z);
+    size_t inside = 0;
+    for (size_t i = 0; i < c.x.size(); ++i) {
+        uint32_t wk = 0, gk = 0;
+        const bool in_window = w.key_of(c.x[i], c.y[i], c.z[i], wk);
+        const bool in_whole = whole.key_of(c.x[i], c.y[i], c.z[i], gk);
+        const CellCoords q = query_cell(w, c.x[i], c.y[i], c.z[i]);
+        if (!in_window) continue;
+        ++inside;
+        ASSERT_TRUE(in_whole);
+        const uint32_t nz = uint32_t(whole.nz), ny = uint32_t(whole.ny);
+        EXPECT_EQ(int(gk / nz / ny), w.i0 + q.i) << "point " << i;
+        EXPECT_EQ(int(gk / nz % ny), w.j0 + q.j) << "point " << i;
+        EXPECT_EQ(int(gk % nz), w.k0 + q.k) << "point " << i;
+        EXPECT_EQ(wk, w.key(q.i, q.j, q.k));
+    }
+    EXPECT_GT(inside, 50u);
+    for (int64_t target : simd_targets()) {
+        SCOPED_TRACE(simd_target_name(target));
+        std::vector<uint32_t> keys(c.x.size());
+        assign_cell_keys(w, c.x.data(), c.y.data(), c.z.data(), 0, c.x.size(), keys.data(),
+                         SimdChoice::on_target(target));
+        for (size_t i = 0; i < c.x.size(); ++i) {
+            uint32_t k = kOutsideKey;
+            w.key_of(c.x[i], c.y[i], c.z[i], k);
+            ASSERT_EQ(keys[i], k) << "point " << i;
+        }
+    }
+}
+
+// A set sorted on the whole grid, its ranges drawn over a window: a query well inside the
+// window finds the runs that the whole grid's ranges give, at the same places.
+TEST(Grid, WindowRangesOfAWholeGridsSetMatchItsRuns) {
+    const auto whole = GridGeometry::covering({0, 0, 0}, {1, 1, 0.5f}, 0.05f, 2);
+    const GridGeometry w = whole.window({0.3, 0.2, 0.1}, {0.7, 0.8, 0.4}, 6);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (const float spread : {1.0f, 0.1f}) {  // a set all over the grid, and a small one
+        Cloud c;
+        for (int i = 0; i < 3000; ++i)
+            c.add(0.5f + spread * (u(rng) - 0.5f), 0.5f + spread * (u(rng) - 0.5f),
+                  0.25f + 0.5f * spread * (u(rng) - 0.5f));
+        SortPlan plan;
+        CellRanges whole_cells, window_cells;
+        plan_cell_sort(whole, c.x, c.y, c.z, plan, whole_cells, SimdChoice::best());
+        std::vector<uint32_t> keys(plan.new_to_old.size());
+        for (size_t i = 0; i < keys.size(); ++i) keys[i] = plan.keys[plan.new_to_old[i]];
+        for (int pass = 0; pass < 2; ++pass) {  // again: only the changed cells rewritten
+            plan_sorted_window_ranges(whole, w, keys, window_cells);
+            for (int q = 0; q < 400; ++q) {
+                // Two cells in from the window's faces along x and y, three z-cells along z.
+                const float px =
+                    w.lower().x + 2.0f * w.cell + u(rng) * (float(w.nx) - 4.0f) * w.cell;
+                const float py =
+                    w.lower().y + 2.0f * w.cell + u(rng) * (float(w.ny) - 4.0f) * w.cell;
+                const float pz =
+                    w.lower().z + 3.0f * w.cell_z() + u(rng) * (float(w.nz) - 6.0f) * w.cell_z();
+                const NeighbourRuns a = neighbour_runs(whole, whole_cells, px, py, pz);
+                const NeighbourRuns b = neighbour_runs(w, window_cells, px, py, pz);
+                ASSERT_EQ(a.count, b.count) << "query " << q;
+                for (int r = 0; r < a.count; ++r) {
+                    EXPECT_EQ(a.begin[r], b.begin[r]);
+                    EXPECT_EQ(a.end[r], b.end[r]);
+                }
+            }
+        }
+    }
+}
+
 // A fluid's set as the solver sorts it: in the order of the last sort, each particle moved by
 // up to a third of a cell, so that nearly all of each thread's share lands in the run of cells
 // it takes and a few hundred particles go to another thread's (also some leave the domain and

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bodies/pressure_coupling.hpp"
+#include "sph/cell_keys.hpp"
 #include "sph/surface_tension.hpp"
 
 namespace buoy {
@@ -27,7 +28,8 @@ RigidBodies::RigidBodies(const WorldDef& def, const FluidParams& params, int lay
         a->reserve(n);
 }
 
-void RigidBodies::place_particles(const GridGeometry& grid, const SimdChoice& simd) {
+void RigidBodies::place_particles(const GridGeometry& grid, const SimdChoice& simd,
+                                  const GridGeometry* window) {
     const size_t n = local_.size();
     wx_.resize(n), wy_.resize(n), wz_.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -36,8 +38,16 @@ void RigidBodies::place_particles(const GridGeometry& grid, const SimdChoice& si
         wx_[i] = p.x, wy_[i] = p.y, wz_[i] = p.z;
     }
     // Particles outside the domain (a body above an open top's headroom) are left out.
-    plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_, simd);
+    if (window)
+        order_small_set(grid, wx_, wy_, wz_, plan_, simd);
+    else
+        plan_cell_sort(grid, wx_, wy_, wz_, plan_, cells_, simd);
     const auto& order = plan_.new_to_old;
+    if (window) {
+        sorted_keys_.resize(order.size());
+        for (size_t i = 0; i < order.size(); ++i) sorted_keys_[i] = plan_.keys[order[i]];
+        plan_sorted_window_ranges(grid, *window, sorted_keys_, cells_);
+    }
     BoundaryParticles& q = sorted_.particles;
     gather(order, gather_pair(wx_, q.x), gather_pair(wy_, q.y), gather_pair(wz_, q.z),
            gather_pair(local_psi_, q.psi), gather_pair(owner_, sorted_.body));

@@ -42,8 +42,12 @@ class RigidBodies {
     // The same particles, for the density and pressure stages to fill in.
     BoundaryParticles& particles_to_update() { return sorted_.particles; }
     size_t sampled_particles() const { return local_.size(); }
-    // Moves the particles to the bodies' current poses and sorts them into the grid.
-    void place_particles(const GridGeometry& grid, const SimdChoice& simd);
+    // Moves the particles to the bodies' current poses and sorts them into the grid. With a
+    // `window` of the grid (a split world's part, Simulation::fit_to_region), cells() are drawn
+    // over the window (plan_sorted_window_ranges), the particles still sorted on the grid, so
+    // that every part holds them alike.
+    void place_particles(const GridGeometry& grid, const SimdChoice& simd,
+                         const GridGeometry* window = nullptr);
 
     // Pressure coupling: arrays for the force stage to fill in with the fluid's force on each
     // body particle (compute_accelerations), or null under other couplings.
@@ -98,6 +102,7 @@ class RigidBodies {
     BodyBoundary sorted_;
     CellRanges cells_;
     SortPlan plan_;
+    std::vector<uint32_t> sorted_keys_;   // with a window: the grid's key of each sorted particle
     ParticleFloats fx_, fy_, fz_;         // fluid force on each sorted particle
     BodyParticleForces particle_forces_;  // fx_, fy_, fz_ lent to the force stage
     std::vector<glm::dvec3> force_, torque_;

@@ -132,6 +132,16 @@ glm::dvec3 HaloExchange::ghost_reach(const GridGeometry& grid) {
             (2.0 * double(grid.z_split) + widen) * double(grid.cell_z())};
 }
 
+void HaloExchange::held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const {
+    // A held particle's last cell has its point within the ghosts' reach of the region; the
+    // particle lies within 0.7 of a cell of that point (kJitter), and has moved since by less
+    // than the CFL bound lets a step move it: one more cell covers both.
+    const PartBox& box = partition_.boxes().at(size_t(rank_));
+    const glm::dvec3 widen = ghost_reach(grid) + glm::dvec3(1.5 * double(grid.cell));
+    lo = box.lo - widen;
+    hi = box.hi + widen;
+}
+
 void HaloExchange::plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
                                       const std::vector<uint8_t>& ghost) {
     ghosts_sent_.resize(size_t(size_));

@@ -50,6 +50,8 @@ class HaloExchange final : public FluidExchange {
     void sum_over_parts(ParticleFloats& values) override;
     void gather_all(const std::vector<double>& mine, std::vector<double>& all) override;
     bool owns(const GridGeometry& grid, float x, float y, float z) const override;
+    long regions_version() const override { return first_ ? 0 : 1 + stats_.rebalances; }
+    void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const override;
 
     const ExchangeStatistics& stats() const { return stats_; }
     const CellPartition& partition() const { return partition_; }

@@ -9,6 +9,8 @@
 #include <initializer_list>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "base/padded_vector.hpp"
 #include "sph/fluid_state.hpp"
 #include "sph/grid.hpp"
@@ -61,6 +63,13 @@ class FluidExchange {
     virtual void gather_all(const std::vector<double>& mine, std::vector<double>& all) = 0;
     // Whether this part owns the cell of a point (a point outside the grid: part 0 does).
     virtual bool owns(const GridGeometry& grid, float x, float y, float z) const = 0;
+
+    // The regions: a number that changes whenever they do (0 before the first exchange), and
+    // after an exchange the box outside which this part holds no particle, owned or ghost:
+    // its region widened by the ghosts' reach, the cells' jitter and a step's motion. The
+    // walls a part keeps follow it (Simulation::keep_walls_near_region).
+    virtual long regions_version() const = 0;
+    virtual void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const = 0;
 };
 
 }  // namespace buoy

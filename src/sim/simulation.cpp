@@ -16,6 +16,7 @@
 #include "sim/scene_limits.hpp"
 #include "sim/stage_timer.hpp"
 #include "sim/thread_count_scope.hpp"
+#include "sph/cell_keys.hpp"
 #include "sph/kernel_pairs.hpp"
 #include "sph/reduce.hpp"
 #include "sph/time_step.hpp"
@@ -130,22 +131,14 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     glm::vec3 lo = def.container.box.min - pad, hi = def.container.box.max + pad;
     if (def.container.open_top) hi.y += def.container.box.extent().y;
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
+    cells_grid_ = grid_;
     check_scene_size(def, grid_, layers,
                      options_.memory_budget_bytes.value_or(physical_memory_bytes()));
     check_float_range(def, params_);
 
-    // Boundary particles, sorted once.
-    sample_container_walls(def.container, s, layers, params_.mass, boundary_);
-    for (const auto& o : def.obstacles)
-        sample_box_obstacle(o.box, s, layers, params_.mass, boundary_);
-    sort_boundary(grid_, boundary_, boundary_cells_, params_.simd);
+    build_walls();
     bodies_ = std::make_unique<RigidBodies>(def, params_, layers);
     bodies_->place_particles(grid_, params_.simd);
-    {
-        const CellRanges none;
-        const NeighbourSets walls_only{grid_, none, boundary_, boundary_cells_};
-        compute_wall_share(walls_only, params_, wall_share_);
-    }
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
@@ -259,7 +252,7 @@ long Simulation::emitted_particles() const {
 }
 
 NeighbourSets Simulation::neighbour_sets() const {
-    NeighbourSets sets{grid_,
+    NeighbourSets sets{cells_grid_,
                        fluid_cells_,
                        boundary_,
                        boundary_cells_,
@@ -292,6 +285,13 @@ NeighbourSets Simulation::neighbour_sets() const {
 void Simulation::set_exchange(FluidExchange* exchange) {
     exchange_ = exchange;
     mark_stale();
+    // The walls and the grid of other regions, or of a world no longer split: the whole again.
+    if (walls_trimmed_) build_walls();
+    walls_version_ = 0;
+    if (cells_grid_.cell_count() != grid_.cell_count()) {
+        cells_grid_ = grid_;
+        fluid_cells_ = CellRanges{};
+    }
     dfsph_.split = nullptr;
     if (!exchange_) {
         bodies_->set_contact_sums(nullptr);
@@ -409,10 +409,12 @@ void Simulation::sort_fluid() {
         // ghosts of the first go before the next exchange.
         if (ghosts_held_) drop_ghosts();
         exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_);
+        fit_to_region();
         last_cells_.clear();
         ghosts_held_ = true;
     }
-    plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
+    plan_cell_sort(cells_grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
+    if (plan_.removed > 0 && windowed()) check_none_left_window();
     const auto& order = plan_.new_to_old;
     gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
            gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
@@ -462,6 +464,112 @@ void Simulation::sort_fluid() {
     stats_.particles_lost += long(plan_.removed);
 }
 
+// The scene's boundary particles (its container's walls and its obstacles), sorted by cell
+// once, and their own share of their density.
+void Simulation::build_walls() {
+    const float s = params_.spacing;
+    const int layers = boundary_layers(s, params_.kernel.h);
+    boundary_ = BoundaryParticles{};
+    sample_container_walls(def_.container, s, layers, params_.mass, boundary_);
+    for (const auto& o : def_.obstacles)
+        sample_box_obstacle(o.box, s, layers, params_.mass, boundary_);
+    sort_boundary(grid_, boundary_, boundary_cells_, params_.simd);
+    const CellRanges none;
+    const NeighbourSets walls_only{grid_, none, boundary_, boundary_cells_};
+    compute_wall_share(walls_only, params_, wall_share_);
+    walls_in_scene_ = boundary_.size();
+    walls_trimmed_ = false;
+}
+
+bool Simulation::keeps_walls_near_region() const {
+    // DFSPH's walls that solve for their own pressure take their warm starts from the part
+    // owning each wall's cell, by a sum over all parts of every wall's value: each part
+    // holds them all.
+    return !(def_.solver.is_dfsph() && dfsph_.pressure_walls);
+}
+
+// After an exchange that drew new regions: only the walls that a particle this part holds
+// can reach, and the cell ranges of a window of the grid around them, so that a part's memory
+// for the walls and the grid follows its region. Every part holds the particles of cells
+// within the box held_box() gives; a neighbour run from such a particle covers cells up to
+// two support radii away, and each wall kept has the neighbours it has on one process, in
+// the same order. Trimmed walls are sampled again for the next regions. The rigid bodies'
+// particles stay sorted on the whole grid, in one order on every part for the sums over the
+// parts; only their cell ranges are drawn over the window (RigidBodies::place_particles).
+void Simulation::fit_to_region() {
+    const long version = exchange_->regions_version();
+    if (version == walls_version_ || !keeps_walls_near_region()) return;
+    walls_version_ = version;
+    if (walls_trimmed_) build_walls();
+    glm::dvec3 lo, hi;
+    exchange_->held_box(grid_, lo, hi);
+    const glm::dvec3 runs(2.0 * double(grid_.cell));
+    lo -= runs, hi += runs;
+    const glm::dvec3 cell(grid_.cell, grid_.cell, grid_.cell_z());
+    auto near_region = [&](size_t b) {
+        const double x = boundary_.x[b], y = boundary_.y[b], z = boundary_.z[b];
+        return x >= lo.x && x <= hi.x && y >= lo.y && y <= hi.y && z >= lo.z && z <= hi.z;
+    };
+    size_t near_count = 0, first_near = boundary_.size();
+    for (size_t b = 0; b < boundary_.size(); ++b)
+        if (near_region(b)) first_near = std::min(first_near, b), ++near_count;
+    const GridGeometry window = grid_.window(lo - cell, hi + cell, kColumnPhaseCycle);
+    // The SIMD sums' vectors as one process lays them out (CellRanges::first_index): a run's
+    // last vector ends at the run's end, but starts at the set's first particle where one
+    // process's would start before it, and a set smaller than a vector takes one lane. So a
+    // part whose walls would begin within the first vector of the whole set, or would be fewer
+    // than a vector where the whole set is not, keeps the whole set's first vector of walls too
+    // (walls no held particle reaches change no sum): then its sets start alike. Where those
+    // lie outside the window, the grid stays whole. Otherwise every run's last vector ends at
+    // its end (first_index a whole vector).
+    constexpr size_t kWidest = kFrontPadBytes / sizeof(float);
+    const bool with_first =
+        near_count > 0 &&
+        (first_near < kWidest || (near_count < kWidest && boundary_.size() >= kWidest));
+    uint32_t key = 0;
+    bool first_in_window = true;
+    for (size_t b = 0; with_first && b < std::min(kWidest, boundary_.size()); ++b)
+        first_in_window =
+            first_in_window && window.key_of(boundary_.x[b], boundary_.y[b], boundary_.z[b], key);
+    const bool whole = with_first && !first_in_window;
+    std::vector<uint32_t> kept;
+    kept.reserve(near_count + (with_first ? kWidest : 0));
+    for (size_t b = 0; b < boundary_.size(); ++b)
+        if ((with_first && b < kWidest) || near_region(b)) kept.push_back(uint32_t(b));
+    BoundaryParticles near;
+    ParticleFloats share;
+    gather(kept, gather_pair(boundary_.x, near.x), gather_pair(boundary_.y, near.y),
+           gather_pair(boundary_.z, near.z), gather_pair(boundary_.psi, near.psi),
+           gather_pair(boundary_.density, near.density),
+           gather_pair(boundary_.pressure, near.pressure), gather_pair(wall_share_, share));
+    boundary_ = std::move(near);
+    wall_share_ = std::move(share);
+    walls_trimmed_ = true;
+    // The window: the box again and one more cell on every side, so it holds every wall kept.
+    cells_grid_ = whole ? grid_ : window;
+    fluid_cells_ = CellRanges{};
+    plan_.cursor = {};  // sized for the whole grid until now
+    // Already in cell order: the sort keeps it and draws the subset's cell ranges.
+    SortPlan plan;
+    CellRanges cells;
+    plan_cell_sort(cells_grid_, boundary_.x, boundary_.y, boundary_.z, plan, cells, params_.simd);
+    if (plan.removed != 0 || plan.new_to_old.size() != boundary_.size())
+        throw std::logic_error("fit_to_region: a kept wall lies outside the window");
+    cells.first_index = with_first || kept.empty() ? 0 : uint32_t(kWidest);
+    boundary_cells_ = std::move(cells);
+}
+
+// A particle that the sort on this part's window dropped though the whole grid holds it: it
+// lay beyond the box the exchange said, which is a fault, not a particle lost.
+void Simulation::check_none_left_window() const {
+    for (size_t i = 0; i < plan_.keys.size(); ++i) {
+        uint32_t key = 0;
+        if (plan_.keys[i] == kOutsideKey &&
+            grid_.key_of(fluid_.x[i], fluid_.y[i], fluid_.z[i], key))
+            throw std::logic_error("a particle left its part's window of the grid");
+    }
+}
+
 uint32_t Simulation::first_index_over_parts() {
     // The keys of every part's first owned particles, as many as the widest vector holds:
     // those before this part's first cell are all one process holds before it, unless they
@@ -491,7 +599,9 @@ void Simulation::mark_stale() {
 void Simulation::update_density_and_pressure() {
     StageSeconds& t = stats_.stage_seconds;
     timed(t.grid, [&] { sort_fluid(); });
-    timed(t.coupling, [&] { bodies_->place_particles(grid_, params_.simd); });
+    timed(t.coupling, [&] {
+        bodies_->place_particles(grid_, params_.simd, windowed() ? &cells_grid_ : nullptr);
+    });
     const NeighbourSets sets = neighbour_sets();
     BoundaryParticles& body_particles = bodies_->particles_to_update();
     DensityStats d;
@@ -827,12 +937,12 @@ void Simulation::add_container_impulse(float dt) {
 
 std::vector<double> Simulation::probe_values() {
     refresh();
-    return read_probes(def_, params_, grid_, fluid_cells_, fluid_);
+    return read_probes(def_, params_, cells_grid_, fluid_cells_, fluid_);
 }
 
 double Simulation::surface_height_at(float x, float z, HeightMode mode) {
     refresh();
-    return read_surface_height(def_, params_, grid_, fluid_cells_, fluid_, x, z, mode);
+    return read_surface_height(def_, params_, cells_grid_, fluid_cells_, fluid_, x, z, mode);
 }
 
 }  // namespace buoy

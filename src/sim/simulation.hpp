@@ -115,12 +115,22 @@ class Simulation {
     double time() const { return time_; }
     float last_time_step() const { return last_dt_; }
     const FluidState& fluid() const { return fluid_; }
+    // The walls this world holds: a split world's part holds those near its region
+    // (keep_walls_near_region).
     const BoundaryParticles& boundary() const { return boundary_; }
+    // The scene's boundary particles, all of them.
+    size_t walls_in_scene() const { return walls_in_scene_; }
+    // Bytes this world holds for its particles, walls and grid (src/sim/bytes_held.cpp).
+    double bytes_held() const;
     const RigidBodies& bodies() const { return *bodies_; }
     const FluidParams& params() const { return params_; }
     const WorldDef& def() const { return def_; }
     const ExecutionOptions& options() const { return options_; }
+    // The whole grid; its cells' keys are the same on every part of a split world.
     const GridGeometry& grid() const { return grid_; }
+    // The grid of fluid_cells() and boundary_cells(): the whole grid, or the window of it that
+    // a split world's part holds.
+    const GridGeometry& cells_grid() const { return cells_grid_; }
     const CellRanges& fluid_cells() const { return fluid_cells_; }
     const PairVisitLog& visit_log() const { return visit_log_; }
     const CellRanges& boundary_cells() const { return boundary_cells_; }
@@ -268,6 +278,16 @@ class Simulation {
     ParticleFloats body_adhesion_;  // Akinci's beta per body (akinci2013 only)
     BoundaryParticles boundary_;
     ParticleFloats wall_share_;  // the walls' own share of their density (constant)
+    size_t walls_in_scene_ = 0;
+    void build_walls();
+    bool keeps_walls_near_region() const;
+    void fit_to_region();
+    void check_none_left_window() const;
+    // The grid of the cell ranges: grid_, or a split part's window of it (fit_to_region).
+    GridGeometry cells_grid_;
+    bool windowed() const { return cells_grid_.cell_count() != grid_.cell_count(); }
+    long walls_version_ = 0;      // the exchange's regions_version() the walls were kept for
+    bool walls_trimmed_ = false;  // boundary_ holds the walls near this part's region only
     CellRanges fluid_cells_, boundary_cells_;
     SortPlan plan_;
     std::vector<Emitter> emitters_;

@@ -1,6 +1,7 @@
 #include "sph/grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <omp.h>
@@ -28,35 +29,39 @@ GridGeometry GridGeometry::covering(glm::vec3 lo, glm::vec3 hi, float support, i
     return g;
 }
 
-namespace {
+GridGeometry GridGeometry::window(glm::dvec3 lo, glm::dvec3 hi, int x_multiple) const {
+    GridGeometry w = *this;
+    const double size[3] = {double(cell), double(cell), double(cell_z())};
+    const int first[3] = {i0, j0, k0}, count[3] = {nx, ny, nz};
+    int from[3], to[3];
+    for (int a = 0; a < 3; ++a) {
+        const double o = double(origin[a]);
+        const double f = std::floor((lo[a] - o) / size[a]), t = std::floor((hi[a] - o) / size[a]);
+        // (Within int: the box is clipped to this grid's cells before the conversion.)
+        from[a] = int(std::clamp(f, double(first[a]), double(first[a] + count[a] - 1)));
+        to[a] = int(std::clamp(t, double(from[a]), double(first[a] + count[a] - 1)));
+    }
+    // (Counted from this grid's first x-cell, so that a window of a window keeps it.)
+    from[0] = first[0] + (from[0] - first[0]) / x_multiple * x_multiple;
+    w.i0 = from[0], w.j0 = from[1], w.k0 = from[2];
+    w.nx = to[0] - from[0] + 1, w.ny = to[1] - from[1] + 1, w.nz = to[2] - from[2] + 1;
+    return w;
+}
 
 // Sets up to this size take the small-set sort.
 constexpr size_t kSmallSet = 2048;
 
-// plan_cell_sort for a small set, on one thread: the counts over the occupied cells
-// [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
-void plan_small_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
-                     const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
-                     const SimdChoice& simd) {
+// The stable order by cell of a small set, on one thread, counting over the occupied cells
+// [span.lo, span.hi] only: plan.keys, new_to_old and removed; plan.cursor[c - span.lo] holds
+// the end of cell c afterwards.
+KeySpan order_small_set(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                        const ParticleFloats& z, SortPlan& plan, const SimdChoice& simd) {
     const size_t n = x.size();
-    const size_t cells = grid.cell_count();
     plan.keys.resize(n);
     const KeySpan span =
         assign_cell_keys(grid, x.data(), y.data(), z.data(), 0, n, plan.keys.data(), simd);
-    const uint32_t k_min = span.lo, k_max = span.hi, kept = span.kept;
-    // The window of cells whose start is neither 0 nor the total: (k_min, k_max]. Empty set:
-    // all 0.
-    const uint32_t lo = kept ? k_min : 0, hi = kept ? k_max + 1 : 0;
-    // What this call must write: all of it the first time or when the total changed, else
-    // the union of the last window and this one.
-    uint32_t from = 0, to = uint32_t(cells);
-    if (ranges.window && ranges.start.size() == cells + 1 && ranges.total == kept)
-        from = std::min(lo, ranges.lo), to = std::max(hi, ranges.hi);
-    ranges.start.resize(cells + 1);
-    uint32_t* start = ranges.start.data();
-    std::fill(start + from, start + std::max(from, std::min(lo, to)) + 1, 0u);
-    // Counts of the occupied cells, then their starts.
-    const size_t extent = kept ? size_t(k_max - k_min) + 1 : 0;
+    const uint32_t k_min = span.lo, kept = span.kept;
+    const size_t extent = kept ? size_t(span.hi - k_min) + 1 : 0;
     plan.cursor.resize(std::max(plan.cursor.size(), extent));
     uint32_t* count = plan.cursor.data();
     std::fill(count, count + extent, 0u);
@@ -67,17 +72,53 @@ void plan_small_sort(const GridGeometry& grid, const ParticleFloats& x, const Pa
         const uint32_t share = count[c];
         count[c] = at;  // now the cell's insertion point
         at += share;
-        start[k_min + c + 1] = at;
     }
-    if (hi < to) std::fill(start + std::max(hi, from) + 1, start + to + 1, kept);
-    start[cells] = kept;
-    ranges.window = true, ranges.lo = lo, ranges.hi = hi, ranges.total = kept;
     plan.new_to_old.resize(kept);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t k = plan.keys[i];
         if (k != kOutsideKey) plan.new_to_old[count[k - k_min]++] = uint32_t(i);
     }
     plan.removed = n - kept;
+    return span;
+}
+
+namespace {
+
+// Writes ranges.start over the cells of `grid`: `start_of(c)` for the cells in (lo, hi],
+// `below` up to lo and `total` from hi on, rewriting only what the last such call left
+// otherwise.
+template <class StartOf>
+void write_window_ranges(const GridGeometry& grid, uint32_t lo, uint32_t hi, uint32_t below,
+                         uint32_t total, CellRanges& ranges, StartOf&& start_of) {
+    const size_t cells = grid.cell_count();
+    // What this call must write: all of it the first time or when the values outside the
+    // window changed, else the union of the last window and this one.
+    uint32_t from = 0, to = uint32_t(cells);
+    if (ranges.window && ranges.start.size() == cells + 1 && ranges.total == total &&
+        ranges.below == below)
+        from = std::min(lo, ranges.lo), to = std::max(hi, ranges.hi);
+    ranges.start.resize(cells + 1);
+    uint32_t* start = ranges.start.data();
+    std::fill(start + from, start + std::max(from, std::min(lo, to)) + 1, below);
+    for (uint32_t c = lo + 1; c <= hi; ++c) start[c] = start_of(c);
+    if (hi < to) std::fill(start + std::max(hi, from) + 1, start + to + 1, total);
+    start[cells] = total;
+    ranges.window = true, ranges.lo = lo, ranges.hi = hi, ranges.total = total;
+    ranges.below = below;
+}
+
+// plan_cell_sort for a small set, on one thread: the counts over the occupied cells
+// [k_min, k_max] only, and the ranges rewritten only between the last window and this one.
+void plan_small_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                     const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
+                     const SimdChoice& simd) {
+    const KeySpan span = order_small_set(grid, x, y, z, plan, simd);
+    // The window of cells whose start is neither 0 nor the total: (k_min, k_max]. Empty set:
+    // all 0.
+    const uint32_t lo = span.kept ? span.lo : 0, hi = span.kept ? span.hi + 1 : 0;
+    const uint32_t* end_of = plan.cursor.data();  // of cell lo + c, after the scatter
+    write_window_ranges(grid, lo, hi, 0, span.kept, ranges,
+                        [&](uint32_t c) { return end_of[c - 1 - lo]; });
 }
 
 }  // namespace
@@ -90,7 +131,7 @@ void plan_cell_sort(const GridGeometry& grid, const ParticleFloats& x, const Par
     const size_t cells = grid.cell_count();
     // Outside the last window the starts still hold 0 before it and its total after it
     // (CellRanges::window): only what lies between that and the new window is rewritten.
-    const bool had_window = ranges.window && ranges.start.size() == cells + 1;
+    const bool had_window = ranges.window && ranges.start.size() == cells + 1 && ranges.below == 0;
     const uint32_t last_lo = ranges.lo, last_hi = ranges.hi, last_total = ranges.total;
     plan.keys.resize(n);
     ranges.start.resize(cells + 1);
@@ -209,7 +250,49 @@ void plan_cell_sort(const GridGeometry& grid, const ParticleFloats& x, const Par
         for (size_t u = t + 1; u < team; ++u) for_each_arrival(u, place);
     }
     ranges.window = true, ranges.lo = k_lo, ranges.hi = k_hi, ranges.total = kept;
+    ranges.below = 0;
     plan.removed = n - kept;
+}
+
+void plan_sorted_window_ranges(const GridGeometry& whole, const GridGeometry& window,
+                               const std::vector<uint32_t>& whole_keys, CellRanges& ranges) {
+    // The window's cells in key order lie in the whole grid in key order (the window is a box
+    // of its cells, keyed alike): walking both, start[c] counts the particles whose whole
+    // grid's keys lie below that of the window's cell c. Between the window's first and last
+    // occupied cells that is every start; before the first it is the first's start and after
+    // the last its end, so that a run in the window holds the particles of its cells only.
+    auto whole_key = [&](uint32_t c) {
+        const uint32_t nz = uint32_t(window.nz), ny = uint32_t(window.ny);
+        return whole.key(window.i0 - whole.i0 + int(c / nz / ny),
+                         window.j0 - whole.j0 + int(c / nz % ny),
+                         window.k0 - whole.k0 + int(c % nz));
+    };
+    const size_t n = whole_keys.size();
+    uint32_t lo = 0, hi = 0;
+    bool any = false;
+    for (size_t p = 0; p < n; ++p) {
+        const uint32_t g = whole_keys[p], nz = uint32_t(whole.nz), ny = uint32_t(whole.ny);
+        const int i = int(g / nz / ny) + whole.i0 - window.i0,
+                  j = int(g / nz % ny) + whole.j0 - window.j0,
+                  k = int(g % nz) + whole.k0 - window.k0;
+        if (i < 0 || j < 0 || k < 0 || i >= window.nx || j >= window.ny || k >= window.nz) continue;
+        const uint32_t c = window.key(i, j, k);
+        lo = any ? std::min(lo, c) : c, hi = any ? std::max(hi, c + 1) : c + 1;
+        any = true;
+    }
+    // (The keys are sorted: the counts are where each key would go, and the cells of (lo, hi]
+    // are walked in order.)
+    auto count_below = [&](uint32_t c) {
+        return uint32_t(std::lower_bound(whole_keys.begin(), whole_keys.end(), whole_key(c)) -
+                        whole_keys.begin());
+    };
+    const uint32_t below = any ? count_below(lo) : 0, after = any ? count_below(hi) : 0;
+    size_t at = below;
+    write_window_ranges(window, lo, hi, below, after, ranges, [&](uint32_t c) {
+        const uint32_t g = whole_key(c);
+        while (at < n && whole_keys[at] < g) ++at;
+        return uint32_t(at);
+    });
 }
 
 }  // namespace buoy

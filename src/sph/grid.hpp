@@ -24,18 +24,26 @@ struct GridGeometry {
     int z_split = 1;  // z-cells per support radius
     float inv_cell_z = 1.0f;
     int nx = 1, ny = 1, nz = 1;
+    // A window of a larger grid (window()) holds that grid's cells [i0, i0 + nx) x [j0, j0 +
+    // ny) x [k0, k0 + nz), keyed from 0 as a grid of its own: a point's cell is found from the
+    // larger grid's origin, so that it is the same cell, exactly, in both. 0 for a whole grid.
+    int i0 = 0, j0 = 0, k0 = 0;
 
     static GridGeometry covering(glm::vec3 lo, glm::vec3 hi, float support, int z_split = 1);
+    // The window of this grid's cells that covers the box [lo, hi], clipped to the grid, its
+    // first x-cell a multiple of `x_multiple` (kColumnPhaseCycle).
+    GridGeometry window(glm::dvec3 lo, glm::dvec3 hi, int x_multiple = 1) const;
 
     size_t cell_count() const { return size_t(nx) * size_t(ny) * size_t(nz); }
     uint32_t key(int i, int j, int k) const { return uint32_t((i * ny + j) * nz + k); }
     float cell_z() const { return cell / float(z_split); }
-    // Cell coordinate along one axis, clamped into the grid (for queries); NaN gives 0.
-    // (Truncation is the floor here: negative values have returned already.)
-    static int clamped_coord(float v, float o, float inv, int n) {
+    // Cell coordinate along one axis, of the cells [first, first + n), clamped into them (for
+    // queries), from 0; NaN gives 0. (Truncation is the floor here: values below `first`, which
+    // is at least 0, have returned already.)
+    static int clamped_coord(float v, float o, float inv, int first, int n) {
         const float c = (v - o) * inv;
-        if (!(c >= 0.0f)) return 0;
-        return c >= float(n) ? n - 1 : int(c);
+        if (!(c >= float(first))) return 0;
+        return c >= float(first + n) ? n - 1 : int(c) - first;
     }
     // True and the key when the point lies inside the domain (NaN is outside): the definition,
     // which the sort's assign_keys (sph/grid.cpp) computes without branches and the grid tests
@@ -45,17 +53,27 @@ struct GridGeometry {
         const float fy = (y - origin.y) * inv_cell;
         const float fz = (z - origin.z) * inv_cell_z;
         // Written so that NaN fails every comparison and is reported as outside.
-        if (!(fx >= 0.0f && fy >= 0.0f && fz >= 0.0f)) return false;
-        if (!(fx < float(nx) && fy < float(ny) && fz < float(nz))) return false;
-        const int i = std::min(int(fx), nx - 1), j = std::min(int(fy), ny - 1),
-                  k = std::min(int(fz), nz - 1);
+        if (!(fx >= float(i0) && fy >= float(j0) && fz >= float(k0))) return false;
+        if (!(fx < float(i0 + nx) && fy < float(j0 + ny) && fz < float(k0 + nz))) return false;
+        const int i = std::min(int(fx), i0 + nx - 1) - i0, j = std::min(int(fy), j0 + ny - 1) - j0,
+                  k = std::min(int(fz), k0 + nz - 1) - k0;
         out = key(i, j, k);
         return true;
     }
+    glm::vec3 lower() const {
+        return origin + glm::vec3(cell * float(i0), cell * float(j0), cell_z() * float(k0));
+    }
     glm::vec3 upper() const {
-        return origin + glm::vec3(cell * float(nx), cell * float(ny), cell_z() * float(nz));
+        return origin +
+               glm::vec3(cell * float(i0 + nx), cell * float(j0 + ny), cell_z() * float(k0 + nz));
     }
 };
+
+// The SIMD passes take a set's x-columns in 2 or 3 phases, column c in phase c mod 2 or 3
+// (particle_blocks.hpp), and the phases fix the order in which a particle's pair sums are
+// added: a window of a grid whose first x-column is a multiple of 6 adds them as the whole
+// grid does.
+constexpr int kColumnPhaseCycle = 6;
 
 // Prefix array over cells: cell c holds sorted indices [start[c], start[c + 1]).
 struct CellRanges {
@@ -66,9 +84,12 @@ struct CellRanges {
     uint32_t lo = 0, hi = 0, total = 0;
     // Where one process's arrays hold this set's first particle, up to the widest SIMD vector
     // (16): 0 but for a split run's fluid, whose first cell one process holds later in its
-    // arrays. The SIMD sums lay out a run that ends within the arrays' first vector as one
-    // process does (for_each_candidate_vector_in), so that their lanes round alike.
+    // arrays, and a split run's walls near its region (Simulation::fit_to_region). The SIMD
+    // sums lay out a run that ends within the arrays' first vector as one process does
+    // (for_each_candidate_vector_in), so that their lanes round alike.
     uint32_t first_index = 0;
+    // With a window: start[c] for c <= lo (0 but for plan_sorted_window_ranges).
+    uint32_t below = 0;
 };
 
 // Result of sorting one particle set: which old index lands at each new index.
@@ -101,6 +122,21 @@ struct SortPlan {
 void plan_cell_sort(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
                     const ParticleFloats& z, SortPlan& plan, CellRanges& ranges,
                     const SimdChoice& simd);
+
+// The stable order by cell of a set, on one thread, counting over its occupied cells only
+// (a body's particles): plan.keys, new_to_old and removed, as plan_cell_sort orders them,
+// without the cell ranges.
+struct KeySpan;
+KeySpan order_small_set(const GridGeometry& grid, const ParticleFloats& x, const ParticleFloats& y,
+                        const ParticleFloats& z, SortPlan& plan, const SimdChoice& simd);
+
+// The cell ranges over `window` (a window of `whole`) of a set sorted by the whole grid's
+// keys (`whole_keys`, ascending, one per particle; the set may hold particles outside the
+// window): each run of a window's column that lies inside the window holds the particles of
+// its cells, at their places in the whole set. A run that reaches the window's last z-cell
+// may hold particles beyond it too, which lie outside the window.
+void plan_sorted_window_ranges(const GridGeometry& whole, const GridGeometry& window,
+                               const std::vector<uint32_t>& whole_keys, CellRanges& ranges);
 
 // One array to gather: out[i] = in[new_to_old[i]] (Array: a std::vector of any allocator).
 template <class Array>
@@ -152,9 +188,9 @@ struct CellCoords {
     bool operator==(const CellCoords&) const = default;
 };
 inline CellCoords query_cell(const GridGeometry& g, float px, float py, float pz) {
-    return {GridGeometry::clamped_coord(px, g.origin.x, g.inv_cell, g.nx),
-            GridGeometry::clamped_coord(py, g.origin.y, g.inv_cell, g.ny),
-            GridGeometry::clamped_coord(pz, g.origin.z, g.inv_cell_z, g.nz)};
+    return {GridGeometry::clamped_coord(px, g.origin.x, g.inv_cell, g.i0, g.nx),
+            GridGeometry::clamped_coord(py, g.origin.y, g.inv_cell, g.j0, g.ny),
+            GridGeometry::clamped_coord(pz, g.origin.z, g.inv_cell_z, g.k0, g.nz)};
 }
 
 // How many of the points [first, end) from first on lie in first's query cell before one

@@ -105,6 +105,11 @@ def main():
             check(summary["processes"] == n and len(part["particles_per_process"]) == n and
                   sum(part["particles_per_process"]) == particles,
                   f"{n} processes: the summary counts {part['particles_per_process']}")
+            # Each process holds the walls near its region only (WCSPH), every wall somewhere.
+            walls = part["boundary_particles_per_process"]
+            check(min(walls) < summary["boundary_particles"] <= sum(walls),
+                  f"{n} processes: {walls} of the scene's {summary['boundary_particles']} "
+                  "boundary particles held")
             check(part["migrated_particles"] > 0 and part["rebalances"] > 0,
                   f"{n} processes: {part['migrated_particles']} particles crossed regions, "
                   f"{part['rebalances']} rebalances")
@@ -135,6 +140,23 @@ def main():
             path = f"{tmp}/{name}.json"
             json.dump(scene, open(path, "w"))
             expect_split_as_one(buoy, tmp, name, path, lambda one: files_of_run, 0.1)
+
+        # Without bodies, in a longer tank: a process holds the walls near its region and the
+        # cell ranges of a window of the grid around it.
+        scene = json.load(open(SCENE))
+        del scene["bodies"]
+        scene["container"]["max"][0] = 1.2
+        scene["probes"][2]["position"][0] = 1.19
+        windowed = f"{tmp}/windowed.json"
+        json.dump(scene, open(windowed, "w"))
+        expect_split_as_one(buoy, tmp, "windowed", windowed,
+                            lambda one: [n for n in files_of_run if not n.startswith("bodies")],
+                            0.1)
+        for n in (2, 3):
+            part = json.load(open(f"{tmp}/windowed{n}/summary.json"))["partition"]
+            check(min(part["grid_cells_per_process"]) < part["grid_cells"],
+                  f"windowed: {n} processes hold {part['grid_cells_per_process']} of the grid's "
+                  f"{part['grid_cells']} cells")
 
         # DFSPH (its walls solving for their own pressure, the default): the ghosts' velocities
         # are set from their owners' before every rate pass of the solvers, and the warm starts
@@ -211,11 +233,12 @@ def main():
 
         # The SIMD path the machine picks: a candidate's lane depends on its run alone (the
         # arrays' front padding), so the sums round as one process's, WCSPH and DFSPH.
-        for name, path in (("WCSPH", SCENE), ("DFSPH", dfsph)):
+        for name, path in (("WCSPH", SCENE), ("DFSPH", dfsph), ("windowed", windowed)):
             best1 = run(buoy, 1, f"{tmp}/{name}best1", scene=path)
             names = [os.path.basename(f) for f in frames(best1)] + [
-                "particles.pvd", "probes.csv", "loads.csv", "bodies.csv"]
-            for n in ((2, 3) if name == "WCSPH" else (2,)):
+                "particles.pvd", "probes.csv", "loads.csv"] + (
+                    ["bodies.csv"] if name != "windowed" else [])
+            for n in ((2, 3) if name != "DFSPH" else (2,)):
                 best = run(buoy, n, f"{tmp}/{name}best{n}", scene=path)
                 equal = [f for f in names if same_bytes(f"{best1}/{f}", f"{best}/{f}")]
                 check(len(equal) == len(names),

@@ -180,26 +180,7 @@ int bench_command(const BenchOptions& o) {
         const double mean_density_error =
             (after.sum_mean_density_error - before.sum_mean_density_error) / evals;
         const size_t fluid = world->fluid().size(), wall = world->boundary().size();
-        // A fluid particle's own bytes plus its share of the walls' and of the grid's (the
-        // cell ranges and the sort's cursors).
-        const double grid_bytes = 8.0 * double(world->grid().cell_count());
-        // DFSPH adds its solver arrays (sorted with the particles: 3 carried) and the step's
-        // pairs, as held.
-        double dfsph_bytes = 0.0;
-        if (def.solver.is_dfsph()) {
-            const DfsphState& state = world->dfsph();
-            dfsph_bytes = double(DfsphState::bytes_per_particle + 3 * sizeof(float)) +
-                          double(state.pairs.bytes()) / double(fluid);
-            if (state.pressure_walls)
-                dfsph_bytes += double(DfsphState::Walls::bytes_per_particle * wall +
-                                      state.walls.pairs.bytes()) /
-                               double(fluid);
-        }
-        // WCSPH's record of the pair walk, from the density pass to the force pass.
-        const double log_bytes = double(world->visit_log().bytes_held()) / double(fluid);
-        const double bytes_per_particle =
-            double(bytes_per_fluid_particle(def.solver)) + dfsph_bytes + log_bytes +
-            (double(kBytesPerWallParticle) * double(wall) + grid_bytes) / double(fluid);
+        const double bytes_per_particle = world->bytes_held() / double(fluid);
 
         nlohmann::ordered_json j;
         j["scene"] = o.scene;

@@ -110,12 +110,10 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
             gathered(comm, (after.bytes_sent - before.bytes_sent) / exchanges, MPI_DOUBLE, size);
         const auto wait_all = gathered(
             comm, (after.seconds_waiting - before.seconds_waiting) / steps, MPI_DOUBLE, size);
-        // A process's bytes per owned particle: its fluid arrays (ghosts included), its share
-        // of the walls and the grid (every process holds the whole grid and all walls).
-        const double process_bytes =
-            double(bytes_per_fluid_particle(def.solver)) * double(held) +
-            double(kBytesPerWallParticle) * double(world->boundary().size()) +
-            8.0 * double(world->grid().cell_count());
+        // A process's bytes, counted as one process's bench counts them: its fluid arrays
+        // (ghosts included), the walls it holds (those near its region) and the grid (every
+        // process holds the whole grid).
+        const double process_bytes = world->bytes_held();
         const auto process_bytes_all = gathered(comm, process_bytes, MPI_DOUBLE, size);
         if (rank != 0) return kExitOk;
         long particles = 0, ghosts = 0;
@@ -171,7 +169,7 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
             ghosts, 100.0 * double(j["halo_fraction"]), bytes,
             100.0 * double(j["largest_share_waiting"]));
         std::printf(
-            "  memory: %.0f bytes per particle, halos and every process's walls and grid "
+            "  memory: %.0f bytes per particle, halos, walls and every process's grid "
             "included\n",
             double(j["bytes_per_particle"]));
         std::printf(

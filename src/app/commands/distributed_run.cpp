@@ -268,6 +268,12 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     const long owned = long(world.owned_particles());
     std::vector<long> per_process(static_cast<size_t>(size));
     MPI_Gather(&owned, 1, MPI_LONG, per_process.data(), 1, MPI_LONG, 0, comm);
+    const long walls = long(world.boundary().size());
+    std::vector<long> walls_per_process(size_t(size), 0);
+    MPI_Gather(&walls, 1, MPI_LONG, walls_per_process.data(), 1, MPI_LONG, 0, comm);
+    const long cells = long(world.cells_grid().cell_count());
+    std::vector<long> cells_per_process(size_t(size), 0);
+    MPI_Gather(&cells, 1, MPI_LONG, cells_per_process.data(), 1, MPI_LONG, 0, comm);
     const RunStatistics& s = world.stats();
     const ExchangeStatistics& e = exchange.stats();
     const long lost = sum_over(comm, s.particles_lost);
@@ -291,7 +297,7 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
     j["initial_particles"] = world.initial_particles();
     j["emitted_particles"] = world.emitted_particles();  // (the nozzles run alike everywhere)
     j["particles_lost"] = lost;
-    j["boundary_particles"] = world.boundary().size();
+    j["boundary_particles"] = world.walls_in_scene();
     add_run_figures(j, world, frames, wall_seconds, threads);
     add_solver_figures(j, world);
     add_step_figures(j, world, corrections);
@@ -317,6 +323,9 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
         {"particles_per_process", per_process},
         {"imbalance", mean > 0.0 ? double(most) / mean : 1.0},
         {"halo_particles", ghosts},
+        {"boundary_particles_per_process", walls_per_process},
+        {"grid_cells", world.grid().cell_count()},
+        {"grid_cells_per_process", cells_per_process},
         {"halo_particles_per_step", ghosts_total / exchanges},
         {"bytes_sent_per_step", bytes / exchanges},
         {"migrated_particles", migrated},

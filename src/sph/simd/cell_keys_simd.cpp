@@ -34,15 +34,22 @@ KeySpan AssignCellKeys(const GridGeometry& grid, const float* HWY_RESTRICT x,
     const size_t lanes = hn::Lanes(df);
     const float ox = grid.origin.x, oy = grid.origin.y, oz = grid.origin.z;
     const float inv = grid.inv_cell, inv_z = grid.inv_cell_z;
-    const float fnx = float(grid.nx), fny = float(grid.ny), fnz = float(grid.nz);
-    const float last_x = float(grid.nx - 1), last_y = float(grid.ny - 1),
-                last_z = float(grid.nz - 1);
+    // A window of a larger grid (GridGeometry::i0): its cells [first, first + n) along each
+    // axis, whole numbers in float, the coordinates clamped into them and converted, then
+    // counted from the window's first.
+    const int i0 = grid.i0, j0 = grid.j0, k0 = grid.k0;
+    const float first_x = float(i0), first_y = float(j0), first_z = float(k0);
+    const float fnx = float(i0 + grid.nx), fny = float(j0 + grid.ny), fnz = float(k0 + grid.nz);
+    const float last_x = float(i0 + grid.nx - 1), last_y = float(j0 + grid.ny - 1),
+                last_z = float(k0 + grid.nz - 1);
     const int ny = grid.ny, nz = grid.nz;
     const VF vox = hn::Set(df, ox), voy = hn::Set(df, oy), voz = hn::Set(df, oz);
-    const VF vinv = hn::Set(df, inv), vinv_z = hn::Set(df, inv_z), zero = hn::Zero(df);
+    const VF vinv = hn::Set(df, inv), vinv_z = hn::Set(df, inv_z);
+    const VF vfx = hn::Set(df, first_x), vfy = hn::Set(df, first_y), vfz = hn::Set(df, first_z);
     const VF vnx = hn::Set(df, fnx), vny = hn::Set(df, fny), vnz = hn::Set(df, fnz);
     const VF vlx = hn::Set(df, last_x), vly = hn::Set(df, last_y), vlz = hn::Set(df, last_z);
     const VI vny_i = hn::Set(di, ny), vnz_i = hn::Set(di, nz);
+    const VI vi0 = hn::Set(di, i0), vj0 = hn::Set(di, j0), vk0 = hn::Set(di, k0);
     const VI all_ones = hn::Set(di, -1), int_max = hn::Set(di, std::numeric_limits<int>::max());
     VI lo_v = int_max, hi_v = all_ones;
     size_t kept = 0;
@@ -51,16 +58,17 @@ KeySpan AssignCellKeys(const GridGeometry& grid, const float* HWY_RESTRICT x,
         const VF fx = hn::Mul(hn::Sub(hn::LoadU(df, x + i), vox), vinv);
         const VF fy = hn::Mul(hn::Sub(hn::LoadU(df, y + i), voy), vinv);
         const VF fz = hn::Mul(hn::Sub(hn::LoadU(df, z + i), voz), vinv_z);
-        const auto inside_f = hn::And(hn::And(hn::And(hn::Ge(fx, zero), hn::Ge(fy, zero)),
-                                              hn::And(hn::Ge(fz, zero), hn::Lt(fx, vnx))),
+        const auto inside_f = hn::And(hn::And(hn::And(hn::Ge(fx, vfx), hn::Ge(fy, vfy)),
+                                              hn::And(hn::Ge(fz, vfz), hn::Lt(fx, vnx))),
                                       hn::And(hn::Lt(fy, vny), hn::Lt(fz, vnz)));
-        // fx > 0 ? min(fx, last) : 0, as the scalar steps (NaN to 0).
-        const VF cx = hn::IfThenElseZero(hn::Gt(fx, zero), hn::Min(fx, vlx));
-        const VF cy = hn::IfThenElseZero(hn::Gt(fy, zero), hn::Min(fy, vly));
-        const VF cz = hn::IfThenElseZero(hn::Gt(fz, zero), hn::Min(fz, vlz));
-        const VI k = hn::Add(
-            hn::Mul(hn::Add(hn::Mul(hn::ConvertTo(di, cx), vny_i), hn::ConvertTo(di, cy)), vnz_i),
-            hn::ConvertTo(di, cz));
+        // fx > first ? min(fx, last) : first, as the scalar steps (NaN to first).
+        const VF cx = hn::IfThenElse(hn::Gt(fx, vfx), hn::Min(fx, vlx), vfx);
+        const VF cy = hn::IfThenElse(hn::Gt(fy, vfy), hn::Min(fy, vly), vfy);
+        const VF cz = hn::IfThenElse(hn::Gt(fz, vfz), hn::Min(fz, vlz), vfz);
+        const VI ix = hn::Sub(hn::ConvertTo(di, cx), vi0);
+        const VI iy = hn::Sub(hn::ConvertTo(di, cy), vj0);
+        const VI iz = hn::Sub(hn::ConvertTo(di, cz), vk0);
+        const VI k = hn::Add(hn::Mul(hn::Add(hn::Mul(ix, vny_i), iy), vnz_i), iz);
         const auto inside = hn::RebindMask(di, inside_f);
         hn::StoreU(hn::IfThenElse(inside, k, all_ones), di, reinterpret_cast<int32_t*>(keys + i));
         lo_v = hn::Min(lo_v, hn::IfThenElse(inside, k, int_max));
@@ -75,12 +83,12 @@ KeySpan AssignCellKeys(const GridGeometry& grid, const float* HWY_RESTRICT x,
         lo = std::min(lo, lo_lanes[q]), hi = std::max(hi, hi_lanes[q]);
     for (; i < end; ++i) {
         const float fx = (x[i] - ox) * inv, fy = (y[i] - oy) * inv, fz = (z[i] - oz) * inv_z;
-        const int inside =
-            (fx >= 0.0f) & (fy >= 0.0f) & (fz >= 0.0f) & (fx < fnx) & (fy < fny) & (fz < fnz);
-        const float cx = fx > 0.0f ? (fx < last_x ? fx : last_x) : 0.0f;
-        const float cy = fy > 0.0f ? (fy < last_y ? fy : last_y) : 0.0f;
-        const float cz = fz > 0.0f ? (fz < last_z ? fz : last_z) : 0.0f;
-        const int k = (int(cx) * ny + int(cy)) * nz + int(cz);
+        const int inside = (fx >= first_x) & (fy >= first_y) & (fz >= first_z) & (fx < fnx) &
+                           (fy < fny) & (fz < fnz);
+        const float cx = fx > first_x ? (fx < last_x ? fx : last_x) : first_x;
+        const float cy = fy > first_y ? (fy < last_y ? fy : last_y) : first_y;
+        const float cz = fz > first_z ? (fz < last_z ? fz : last_z) : first_z;
+        const int k = ((int(cx) - i0) * ny + (int(cy) - j0)) * nz + (int(cz) - k0);
         keys[i] = inside ? uint32_t(k) : kOutsideKey;
         if (inside) lo = std::min(lo, k), hi = std::max(hi, k), ++kept;
     }
