@@ -235,16 +235,32 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                             const std::vector<ParticleFloats*>& carried) {
     if (carried.size() > kMaxCarried)
         throw std::logic_error("HaloExchange: more carried arrays than a record holds");
-    const bool first = first_;
+    // The first call: every process holds the whole world, and keeps its own share; or, from
+    // parts (begin_from_parts), each holds its own particles, which go where they belong.
+    const bool first = first_ && !from_parts_;
+    const bool partition_now = first_;
     // The arrays that travel: those of the fluid's length. At the first call one may not be
     // made yet (nothing is sent then); after it every process has made each, so that all
     // agree on a record's length.
     std::vector<ParticleFloats*>& travels = travels_;
     travels.clear();
-    for (ParticleFloats* a : carried) {
-        if (a->size() == fluid.size())
+    // From parts, an array travels where every part with particles has made it (a part
+    // without cannot tell), so that all agree on a record's length.
+    uint32_t made_everywhere = ~0u;
+    if (first_ && from_parts_) {
+        uint32_t made_here = 0;
+        for (size_t k = 0; k < carried.size(); ++k)
+            if (fluid.size() == 0 || (carried[k]->size() == fluid.size())) made_here |= 1u << k;
+        timed_wait(stats_.seconds_waiting, [&] {
+            check(MPI_Allreduce(&made_here, &made_everywhere, 1, MPI_UINT32_T, MPI_BAND, comm_),
+                  "MPI_Allreduce");
+        });
+    }
+    for (size_t k = 0; k < carried.size(); ++k) {
+        ParticleFloats* a = carried[k];
+        if (a->size() == fluid.size() && (made_everywhere >> k & 1u))
             travels.push_back(a);
-        else if (!first)
+        else if (!first && !(first_ && from_parts_))
             throw std::logic_error(
                 "HaloExchange: a carried array of another length than the "
                 "fluid's");
@@ -253,8 +269,9 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     if (!first) stride_ = sizeof(Record) + k_travel * sizeof(float);
     const size_t stride = stride_;
     first_ = false;
-    if (first) {
-        balance(grid, fluid, true);
+    if (partition_now) {
+        balance(grid, fluid, !from_parts_);
+        from_parts_ = false;
     } else if (needs_rebalance(fluid.size())) {
         balance(grid, fluid, false);
         ++stats_.rebalances;
@@ -421,6 +438,13 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     fluid.resize(m);  // the derived arrays
     stats_.ghosts = ghosts;
     stats_.ghosts_total += ghosts;
+    if (partition_now && !first) {
+        // From parts, most particles moved at once: the wire's buffers go back to what the
+        // steps after need, a halo's worth.
+        for (auto& wire : outgoing_) wire.clear(), wire.shrink_to_fit();
+        send_.clear(), send_.shrink_to_fit();
+        incoming_.clear(), incoming_.shrink_to_fit();
+    }
 }
 
 }  // namespace buoy

@@ -51,6 +51,7 @@ class HaloExchange final : public FluidExchange {
     void gather_all(const std::vector<double>& mine, std::vector<double>& all) override;
     bool owns(const GridGeometry& grid, float x, float y, float z) const override;
     long regions_version() const override { return first_ ? 0 : 1 + stats_.rebalances; }
+    void begin_from_parts() override { from_parts_ = first_; }
     void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const override;
 
     const ExchangeStatistics& stats() const { return stats_; }
@@ -75,6 +76,7 @@ class HaloExchange final : public FluidExchange {
     CellPartition partition_;
     ExchangeStatistics stats_;
     bool first_ = true;
+    bool from_parts_ = false;  // begin_from_parts() before the first exchange
     long since_check_ = 0;
     // Kept between steps: no allocation once warm.
     std::vector<std::vector<unsigned char>> outgoing_;  // records of stride_ bytes

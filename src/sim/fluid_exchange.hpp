@@ -69,6 +69,10 @@ class FluidExchange {
     // its region widened by the ghosts' reach, the cells' jitter and a step's motion. The
     // walls a part keeps follow it (Simulation::keep_walls_near_region).
     virtual long regions_version() const = 0;
+    // Before the first exchange: each part holds its own particles (a checkpoint's piece),
+    // sorted by cell with their `last_cells`, each particle on one part only, instead of the
+    // whole world; they go to the parts whose regions then hold them.
+    virtual void begin_from_parts() = 0;
     virtual void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const = 0;
 };
 

@@ -142,7 +142,11 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
 
     // Fluid blocks on the lattice, none inside (or within half a spacing of) an obstacle and
     // none twice where blocks overlap.
-    const size_t capacity = size_t(fluid_particle_bound(def).total());  // within 2e9 (checked)
+    // A part of a split world reserves nothing: it holds a share, known after its first
+    // exchange.
+    const int parts = std::max(1, options_.parts);
+    const size_t capacity =
+        parts > 1 ? 0 : size_t(fluid_particle_bound(def).total());  // within 2e9 (checked)
     fluid_.mass = params_.mass;
     particle_capacity_ = capacity;
     fluid_.reserve(particle_capacity_);
@@ -170,10 +174,17 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
                     bool earlier = false;
                     for (size_t e = 0; e < bi; ++e) earlier = earlier || def.fluid[e].contains(p);
                     if (earlier) continue;
+                    uint32_t key = 0;
+                    if (parts > 1 && grid_.key_of(p.x, p.y, p.z, key) &&
+                        long(key) % parts != options_.part) {
+                        ++fluid_.next_id;  // another part's particle, with this id
+                        continue;
+                    }
                     fluid_.add(p.x, p.y, p.z, block.velocity.x, block.velocity.y, block.velocity.z);
                 }
     }
-    initial_particles_ = fluid_.size();
+    initial_particles_ = fluid_.next_id;  // (every part's: the ids are the whole world's)
+    pending_part_start_ = parts > 1;
     for (auto* a :
          {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy, &scratch_.vz})
         a->reserve(capacity);
@@ -408,6 +419,7 @@ void Simulation::sort_fluid() {
         // A second re-sort without a step between (a refresh after a live change): the
         // ghosts of the first go before the next exchange.
         if (ghosts_held_) drop_ghosts();
+        if (pending_part_start_) start_from_own_part();
         exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_);
         fit_to_region();
         last_cells_.clear();
@@ -568,6 +580,27 @@ void Simulation::check_none_left_window() const {
             grid_.key_of(fluid_.x[i], fluid_.y[i], fluid_.z[i], key))
             throw std::logic_error("a particle left its part's window of the grid");
     }
+}
+
+// A part's own particles as made (ExecutionOptions::parts), sorted by cell as one process
+// sorts the whole world (a cell's particles in the order of their ids), for the first
+// exchange to start from.
+void Simulation::start_from_own_part() {
+    pending_part_start_ = false;
+    plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
+    const auto& order = plan_.new_to_old;
+    gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
+           gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
+           gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
+           gather_pair(fluid_.id, scratch_.id));
+    std::swap(fluid_.x, scratch_.x), std::swap(fluid_.y, scratch_.y);
+    std::swap(fluid_.z, scratch_.z), std::swap(fluid_.vx, scratch_.vx);
+    std::swap(fluid_.vy, scratch_.vy), std::swap(fluid_.vz, scratch_.vz);
+    std::swap(fluid_.id, scratch_.id);
+    fluid_.resize(order.size());
+    last_cells_.resize(order.size());
+    for (size_t i = 0; i < order.size(); ++i) last_cells_[i] = plan_.keys[order[i]];
+    exchange_->begin_from_parts();
 }
 
 uint32_t Simulation::first_index_over_parts() {

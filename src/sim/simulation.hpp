@@ -87,6 +87,11 @@ struct ExecutionOptions {
     // machine's physical memory. The command passes the memory available when it starts
     // (available_memory_bytes).
     std::optional<double> memory_budget_bytes;
+    // A split world's part `part` of `parts` (sim/fluid_exchange.hpp): it makes only the
+    // fluid of the cells whose key mod `parts` is `part` (each particle on one part, with the
+    // id it has in the whole world), and its first exchange sends them where they belong.
+    // 1 part: the whole world.
+    int part = 0, parts = 1;
 };
 
 class Simulation {
@@ -158,7 +163,10 @@ class Simulation {
     // same scene continues the run: bit for bit where no body touches anything (Bullet's
     // contact caches are not saved). Throws std::runtime_error on bytes of another scene.
     std::string save_state() const;
-    void restore_state(const std::string& bytes);
+    // With `own_part`, a split world's part restores its own particles only (its piece of a
+    // checkpoint, sorted by cell): the first exchange then sends them where they belong
+    // (FluidExchange::begin_from_parts).
+    void restore_state(const std::string& bytes, bool own_part = false);
     // The same for a world split over processes (set_exchange), from rank 0: the whole fluid,
     // gathered in the order one process holds it, and the statistics summed over the
     // processes, with this world's clock, bodies and ids. Any number of processes, or one,
@@ -325,7 +333,11 @@ class Simulation {
                             glm::dvec3& l_sum) const;
     uint32_t first_new_id_ = 0;
     std::vector<uint32_t> last_cells_;  // the owned particles' cells at the last sort
-    bool ghosts_held_ = false;          // since the last exchange
+    // Made as a part (ExecutionOptions::parts): the first re-sort sorts its own particles and
+    // starts the exchange from them (start_from_own_part).
+    bool pending_part_start_ = false;
+    void start_from_own_part();
+    bool ghosts_held_ = false;  // since the last exchange
 };
 
 // Mass that makes a particle on a cubic lattice of the given spacing have the rest density

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "base/state_stream.hpp"
+#include "sim/fluid_exchange.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {
@@ -107,7 +108,7 @@ std::string Simulation::state_with_fluid(const std::string& state, const FluidSt
     return out.bytes() + std::string(in.rest());  // the nozzles and the bodies, as saved
 }
 
-void Simulation::restore_state(const std::string& bytes) {
+void Simulation::restore_state(const std::string& bytes, bool own_part) {
     StateReader in(bytes);
     in.value(time_), in.value(last_dt_), in.value(stats_);
     initial_particles_ = size_t(in.value<uint64_t>());
@@ -146,6 +147,16 @@ void Simulation::restore_state(const std::string& bytes) {
     // The state was saved after a refresh (a written frame): redo it for these arrays (a sort
     // of sorted particles keeps their order), and keep the statistics as saved, which count it.
     const RunStatistics saved = stats_;
+    pending_part_start_ = false;  // the state holds the whole world, or this part's piece
+    if (own_part) {
+        if (!exchange_) throw std::logic_error("restore_state: a part's state without an exchange");
+        // Saved after a refresh: each particle lies in the cell it was last sorted into.
+        last_cells_.resize(n);
+        for (size_t i = 0; i < n; ++i)
+            if (!grid_.key_of(fluid_.x[i], fluid_.y[i], fluid_.z[i], last_cells_[i]))
+                throw std::runtime_error("a particle outside the domain");
+        exchange_->begin_from_parts();
+    }
     mark_stale();
     refresh();
     stats_ = saved;

@@ -287,6 +287,11 @@ void plan_sorted_window_ranges(const GridGeometry& whole, const GridGeometry& wi
                         whole_keys.begin());
     };
     const uint32_t below = any ? count_below(lo) : 0, after = any ? count_below(hi) : 0;
+    // (Ranges drawn over the whole grid before: its cells' worth of memory goes.)
+    if (ranges.start.capacity() > 2 * (window.cell_count() + 1)) {
+        ranges.start.clear(), ranges.start.shrink_to_fit();
+        ranges.window = false;
+    }
     size_t at = below;
     write_window_ranges(window, lo, hi, below, after, ranges, [&](uint32_t c) {
         const uint32_t g = whole_key(c);

@@ -7,8 +7,8 @@ tests/scenes/split_dam.json (1,800 particles over an obstacle onto a floating ba
 - The .pvtu frames read back with VTK's reader: every particle once, one piece per process,
   and on the scalar path the same particles, bit for bit (matched by id), as one process's
   frames; the probes, loads and bodies byte for byte as one process's.
-- --resume from the pieces: 3 processes to t = 0.1 s, then 2, and 2 then 2: every frame as one
-  uninterrupted process's. The pieces alternate between two sets, so a set damaged after its
+- --resume from the pieces: 3 processes to t = 0.1 s, then 2 (rank 0 merges the pieces), and
+  2 then 2 (each process reads its own): every frame as one uninterrupted process's. The pieces alternate between two sets, so a set damaged after its
   checkpoint was superseded (a run stopped while writing the next) does not matter, and a
   damaged piece of the current set is refused with one message naming it (exit 2). A single
   process is told to resume such a checkpoint with mpirun (exit 2).

@@ -67,7 +67,10 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
     std::optional<Simulation> world;
     std::optional<HaloExchange> exchange;
     try {
-        world.emplace(def, command_execution_options(threads, o.simd));
+        // Each process makes only its share of the fluid (ExecutionOptions::parts).
+        ExecutionOptions execution = command_execution_options(threads, o.simd);
+        execution.part = processes->rank(), execution.parts = processes->size();
+        world.emplace(def, execution);
         exchange.emplace(
             *processes, world->params().kernel.h,
             ExchangeOptions{def.parallel.rebalance_imbalance, def.parallel.rebalance_interval});

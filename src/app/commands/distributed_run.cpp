@@ -161,30 +161,38 @@ std::string piece_particles(const std::vector<FrameParticle>& mine, uint32_t mad
     return out.bytes();
 }
 
-// The pieces of the checkpoint `c` (parallel.output "per_process") gathered again: its world
-// with the particles of every piece, merged by cell as gather_fluid merges them. Throws
-// std::runtime_error (what is wrong, with the piece's path) where a piece is missing, damaged
-// or of another checkpoint.
+// Piece k of the checkpoint `c` (parallel.output "per_process"): its particles, and which
+// carried arrays it holds. Throws std::runtime_error (what is wrong, with the piece's path)
+// where it is missing, damaged or of another checkpoint.
+std::vector<FrameParticle> read_piece(const Checkpoint& c, const std::string& folder, uint32_t k,
+                                      uint64_t fingerprint, uint32_t& made) {
+    const std::string path = folder + "/" + checkpoint_piece_name(k, c.piece_set);
+    std::vector<FrameParticle> part;
+    try {
+        const CheckpointPiece piece = read_checkpoint_piece_file(path);
+        if (piece.scene_fingerprint != fingerprint || piece.frames != c.frame_times.size() ||
+            piece.piece != k || piece.pieces != c.pieces)
+            throw std::runtime_error("a piece of another checkpoint (its frame or its run)");
+        StateReader in(piece.particles);
+        in.value(made), in.array(part);
+        if (!in.at_end()) throw std::runtime_error("bytes after its particles");
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
+    return part;
+}
+
+// The pieces of the checkpoint `c` gathered again: its world with the particles of every
+// piece, merged by cell as gather_fluid merges them (a resume on another number of
+// processes). Throws std::runtime_error as read_piece does.
 std::string world_from_pieces(const Checkpoint& c, const std::string& folder, uint64_t fingerprint,
                               const Simulation& world) {
     std::vector<FrameParticle> all;
     std::vector<size_t> begins{0};
     uint32_t made = ~0u;  // where a piece has particles, it knows which arrays are made
     for (uint32_t k = 0; k < c.pieces; ++k) {
-        const std::string path = folder + "/" + checkpoint_piece_name(k, c.piece_set);
-        std::vector<FrameParticle> part;
         uint32_t made_here = 0;
-        try {
-            const CheckpointPiece piece = read_checkpoint_piece_file(path);
-            if (piece.scene_fingerprint != fingerprint || piece.frames != c.frame_times.size() ||
-                piece.piece != k || piece.pieces != c.pieces)
-                throw std::runtime_error("a piece of another checkpoint (its frame or its run)");
-            StateReader in(piece.particles);
-            in.value(made_here), in.array(part);
-            if (!in.at_end()) throw std::runtime_error("bytes after its particles");
-        } catch (const std::runtime_error& e) {
-            throw std::runtime_error(path + ": " + e.what());
-        }
+        const std::vector<FrameParticle> part = read_piece(c, folder, k, fingerprint, made_here);
         if (!part.empty()) made &= made_here;
         all.insert(all.end(), part.begin(), part.end());
         begins.push_back(all.size());
@@ -247,6 +255,53 @@ void check_bodies_agree(const RigidBodies& bodies, MPI_Comm comm) {
 int bad_input(int rank, const std::string& message) {
     if (rank == 0) std::fprintf(stderr, "buoy: %s\n", message.c_str());
     return kExitBadInput;
+}
+
+// On rank 0, the first of the processes' messages that is not empty ("" elsewhere).
+std::string first_problem(MPI_Comm comm, int rank, int size, const std::string& mine) {
+    const int length = int(mine.size());
+    std::vector<int> lengths(size_t(size), 0), offsets(size_t(size), 0);
+    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
+    int total = 0;
+    for (int q = 0; q < size; ++q) offsets[size_t(q)] = total, total += lengths[size_t(q)];
+    std::string all(size_t(rank == 0 ? total : 0), ' ');
+    MPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR,
+                0, comm);
+    for (int q = 0; rank == 0 && q < size; ++q)
+        if (lengths[size_t(q)] > 0)
+            return all.substr(size_t(offsets[size_t(q)]), size_t(lengths[size_t(q)]));
+    return "";
+}
+
+// A resume on as many processes as wrote the pieces of `c`: each process's own piece, as its
+// part's state (Simulation::restore_state with own_part), so that no process reads the whole
+// fluid. nullopt on every process where a piece is missing or damaged, after rank 0 has named
+// the first.
+std::optional<std::string> own_piece_state(const Checkpoint& c, const std::string& checkpoint_path,
+                                           uint64_t fingerprint, const Simulation& world,
+                                           MPI_Comm comm, int rank, int size) {
+    std::vector<FrameParticle> part;
+    uint32_t made_here = 0;
+    std::string problem;
+    try {
+        part = read_piece(c, std::filesystem::path(checkpoint_path).parent_path().string(),
+                          uint32_t(rank), fingerprint, made_here);
+    } catch (const std::runtime_error& e) {
+        problem = e.what();
+    }
+    const std::string first = first_problem(comm, rank, size, problem);
+    int ok = problem.empty() ? 1 : 0, all_ok = 0;
+    MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, comm);
+    if (!all_ok) {
+        bad_input(rank, "--resume: " + checkpoint_path + ": cannot continue from it: " + first);
+        return std::nullopt;
+    }
+    // Which carried arrays are made: what every piece with particles says.
+    uint32_t mine = part.empty() ? ~0u : made_here, made = 0;
+    MPI_Allreduce(&mine, &made, 1, MPI_UINT32_T, MPI_BAND, comm);
+    const GatheredFluid own = merge_by_cell(part, {0, part.size()}, world.fluid().mass,
+                                            world.carried_arrays().size(), made);
+    return world.state_with_fluid(c.world, own.fluid, own.carried);
 }
 
 long sum_over(MPI_Comm comm, long value) {
@@ -340,6 +395,8 @@ void write_summary(const std::string& path, const Simulation& world, const HaloE
 std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const std::string& scene,
                                                  uint64_t fingerprint, const WorldDef& def,
                                                  const Simulation& world, MPI_Comm comm, int rank) {
+    int size = 1;
+    MPI_Comm_size(comm, &size);
     Checkpoint c;
     std::string problem;
     if (rank == 0) {
@@ -359,7 +416,9 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
                               " is at t = " + std::to_string(c.frame_times.back()) +
                               " s, and the run ends at " + std::to_string(def.duration) +
                               " s: give a longer --duration";
-                else if (c.pieces > 0)  // parallel.output "per_process": the pieces' particles
+                else if (c.pieces > 0 && c.pieces != uint32_t(size))
+                    // parallel.output "per_process" on another number of processes: the
+                    // pieces' particles, merged here (on as many, each reads its own)
                     c.world = world_from_pieces(
                         c, std::filesystem::path(path).parent_path().string(), fingerprint, world);
             } catch (const std::runtime_error& e) {
@@ -375,6 +434,9 @@ std::optional<Checkpoint> read_shared_checkpoint(const std::string& path, const 
     }
     c.world.resize(size_t(length));
     MPI_Bcast(c.world.data(), int(length), MPI_BYTE, 0, comm);
+    uint32_t pieces[2] = {c.pieces, c.piece_set};
+    MPI_Bcast(pieces, 2, MPI_UINT32_T, 0, comm);
+    c.pieces = pieces[0], c.piece_set = pieces[1];
     // Every process counts the frames written (the run goes on from the next).
     long frames = long(c.frame_times.size());
     MPI_Bcast(&frames, 1, MPI_LONG, 0, comm);
@@ -405,7 +467,10 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
     std::optional<Simulation> world;
     std::optional<HaloExchange> exchange;
     try {
-        world.emplace(def, command_execution_options(threads, options.simd));
+        // Each process makes only its share of the fluid (ExecutionOptions::parts).
+        ExecutionOptions execution = command_execution_options(threads, options.simd);
+        execution.part = processes->rank(), execution.parts = processes->size();
+        world.emplace(def, execution);
         exchange.emplace(
             *processes, world->params().kernel.h,
             ExchangeOptions{def.parallel.rebalance_imbalance, def.parallel.rebalance_interval});
@@ -423,10 +488,18 @@ int distributed_run_command(const RunOptions& options, const MpiLaunch& launch, 
         resumed = read_shared_checkpoint(checkpoint_path, options.scene, fingerprint, def, *world,
                                          comm, rank);
         if (!resumed) return kExitBadInput;
+        const bool own_piece = resumed->pieces == uint32_t(size);
+        if (own_piece) {
+            std::optional<std::string> state =
+                own_piece_state(*resumed, checkpoint_path, fingerprint, *world, comm, rank, size);
+            if (!state) return kExitBadInput;
+            resumed->world = std::move(*state);
+        }
         int restored = 1;
         std::string problem;
         try {
-            world->restore_state(resumed->world);  // before the first exchange: any count
+            // Before the first exchange: the whole world on every process, or its own piece.
+            world->restore_state(resumed->world, own_piece);
         } catch (const std::runtime_error& e) {
             restored = 0, problem = e.what();
         }
