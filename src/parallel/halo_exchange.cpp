@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "base/resize_with_headroom.hpp"
+
 namespace buoy {
 namespace {
 
@@ -142,6 +144,17 @@ void HaloExchange::held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3
     hi = box.hi + widen;
 }
 
+double HaloExchange::bytes_held() const {
+    auto held = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
+    double bytes =
+        held(keep_) + held(send_) + held(incoming_) + held(update_send_) + held(update_receive_);
+    for (const ParticleFloats& a : staged_carried_) bytes += held(a);
+    for (const auto& wire : outgoing_) bytes += held(wire);
+    for (const auto& list : ghosts_sent_) bytes += held(list);
+    for (const auto& list : ghosts_received_) bytes += held(list);
+    return bytes;
+}
+
 void HaloExchange::plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
                                       const std::vector<uint8_t>& ghost) {
     ghosts_sent_.resize(size_t(size_));
@@ -232,7 +245,7 @@ bool HaloExchange::needs_rebalance(size_t owned) {
 
 void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                             const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                            const std::vector<ParticleFloats*>& carried) {
+                            const std::vector<ParticleFloats*>& carried, const Staging& staging) {
     if (carried.size() > kMaxCarried)
         throw std::logic_error("HaloExchange: more carried arrays than a record holds");
     // The first call: every process holds the whole world, and keeps its own share; or, from
@@ -367,11 +380,15 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         head[size_t(q)] = first ? 0 : size_t(receive_offsets_[size_t(q)]) / stride;
         end[size_t(q)] = first ? 0 : head[size_t(q)] + size_t(receive_bytes_[size_t(q)]) / stride;
     }
-    FluidState& out = staged_;
+    // The merged arrays, written into the staging arrays and swapped into the fluid's.
+    struct Out {
+        ParticleFloats &x, &y, &z, &vx, &vy, &vz;
+        std::vector<uint32_t>& id;
+    } out{*staging.x, *staging.y, *staging.z, *staging.vx, *staging.vy, *staging.vz, *staging.id};
     const size_t kept = n - size_t(std::count(keep_.begin(), keep_.end(), uint8_t(0)));
     const size_t m = kept + total;
-    for (auto* a : {&out.x, &out.y, &out.z, &out.vx, &out.vy, &out.vz}) a->resize(m);
-    out.id.resize(m);
+    for (auto* a : {&out.x, &out.y, &out.z, &out.vx, &out.vy, &out.vz}) resize_with_headroom(*a, m);
+    resize_with_headroom(out.id, m);
     // Received record i, and its carried value k.
     auto record = [&](size_t i) {
         Record r;
@@ -383,8 +400,8 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         std::memcpy(&v, &incoming_[i * stride + sizeof(Record) + k * sizeof(float)], sizeof v);
         return v;
     };
-    for (size_t k = 0; k < k_travel; ++k) staged_carried_[k].resize(m);
-    ghost.resize(m);
+    for (size_t k = 0; k < k_travel; ++k) resize_with_headroom(staged_carried_[k], m);
+    resize_with_headroom(ghost, m);
     long ghosts = 0;
     size_t local = 0;
     size_t o = 0;

@@ -40,7 +40,7 @@ class HaloExchange final : public FluidExchange {
 
     void exchange(const GridGeometry& grid, FluidState& fluid,
                   const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                  const std::vector<ParticleFloats*>& carried) override;
+                  const std::vector<ParticleFloats*>& carried, const Staging& staging) override;
     void plan_ghost_updates(const GridGeometry& grid, const FluidState& fluid,
                             const std::vector<uint8_t>& ghost) override;
     void update_ghosts(std::initializer_list<float*> arrays) override;
@@ -54,6 +54,7 @@ class HaloExchange final : public FluidExchange {
     void begin_from_parts() override { from_parts_ = first_; }
     void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const override;
 
+    double bytes_held() const override;
     const ExchangeStatistics& stats() const { return stats_; }
     const CellPartition& partition() const { return partition_; }
 
@@ -83,7 +84,6 @@ class HaloExchange final : public FluidExchange {
     std::vector<unsigned char> send_, incoming_;
     size_t stride_ = sizeof(Record);
     std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
-    FluidState staged_;          // the merged arrays, swapped into the fluid's
     ParticleFloats staged_carried_[kMaxCarried];  // likewise, the carried arrays
     std::vector<ParticleFloats*> travels_;        // the carried arrays that travel
     std::vector<double> sum_terms_;

@@ -1,3 +1,4 @@
+#include "sim/fluid_exchange.hpp"
 #include "sim/simulation.hpp"
 
 namespace buoy {
@@ -5,15 +6,18 @@ namespace buoy {
 // What `buoy bench` reports as bytes per particle, over the fluid particles this world holds:
 // each fluid particle's own bytes, DFSPH's solver arrays (3 of them carried through the
 // re-sort) and the step's pairs as held, the record of WCSPH's pair walk, the walls this world
-// holds, and the arrays over the grid's cells: the fluid's, the walls' and the bodies' cell
-// ranges and the sort's cursors.
+// holds, the arrays over the grid's cells (the fluid's, the walls' and the bodies' cell
+// ranges and the sort's cursors) and, split over processes, the exchange's buffers.
 double Simulation::bytes_held() const {
     const double fluid = double(fluid_.size()), walls = double(boundary_.size());
     const double cell_arrays = double(fluid_cells_.start.size() + plan_.cursor.size() +
                                       boundary_cells_.start.size() + bodies_->cells().start.size());
     double bytes = double(bytes_per_fluid_particle(def_.solver)) * fluid +
                    double(visit_log_.bytes_held()) + double(kBytesPerWallParticle) * walls +
-                   double(sizeof(uint32_t)) * cell_arrays;
+                   double(sizeof(uint32_t)) * cell_arrays +
+                   (exchange_ ? exchange_->bytes_held() + double(ghost_.capacity()) +
+                                    double(last_cells_.capacity() * sizeof(uint32_t))
+                              : 0.0);
     if (def_.solver.is_dfsph()) {
         bytes += double(DfsphState::bytes_per_particle + 3 * sizeof(float)) * fluid +
                  double(dfsph_.pairs.bytes());

@@ -38,9 +38,15 @@ class FluidExchange {
     // The `last_cells` entry of a particle made since the last re-sort (a nozzle's): it is
     // merged after all the sorted ones, in the order of the ids.
     static constexpr uint32_t kNotSorted = 0xFFFFFFFFu;
+    // `staging`: arrays idle during the call (the world's re-sort buffers) that the merge
+    // writes into and swaps with the fluid's, which it then leaves there.
+    struct Staging {
+        ParticleFloats *x, *y, *z, *vx, *vy, *vz;
+        std::vector<uint32_t>* id;
+    };
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
                           const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
-                          const std::vector<ParticleFloats*>& carried) = 0;
+                          const std::vector<ParticleFloats*>& carried, const Staging& staging) = 0;
 
     // Between exchanges, for solvers that iterate within a step (DFSPH): plan_ghost_updates,
     // after the re-sort that follows exchange(), learns from the particles' cells (`fluid` and
@@ -73,6 +79,8 @@ class FluidExchange {
     // sorted by cell with their `last_cells`, each particle on one part only, instead of the
     // whole world; they go to the parts whose regions then hold them.
     virtual void begin_from_parts() = 0;
+    // The bytes of the buffers it keeps between exchanges (for `buoy bench`).
+    virtual double bytes_held() const = 0;
     virtual void held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3& hi) const = 0;
 };
 

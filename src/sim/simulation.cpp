@@ -420,7 +420,10 @@ void Simulation::sort_fluid() {
         // ghosts of the first go before the next exchange.
         if (ghosts_held_) drop_ghosts();
         if (pending_part_start_) start_from_own_part();
-        exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_);
+        // The re-sort's buffers are idle until the gather below: the merge's staging.
+        exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_,
+                            {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy,
+                             &scratch_.vz, &scratch_.id});
         fit_to_region();
         last_cells_.clear();
         ghosts_held_ = true;

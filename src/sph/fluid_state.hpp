@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "base/padded_vector.hpp"
+#include "base/resize_with_headroom.hpp"
 
 namespace buoy {
 
@@ -39,9 +40,9 @@ struct FluidState {
 
     void resize(size_t n) {
         for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &density, &pressure})
-            a->resize(n);
-        id.resize(n);
-        neighbours.resize(n);
+            resize_with_headroom(*a, n);
+        resize_with_headroom(id, n);
+        resize_with_headroom(neighbours, n);
     }
 
     // Bytes held per particle by the arrays above (for reports).

@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "base/padded_vector.hpp"
+#include "base/resize_with_headroom.hpp"
 #include "sph/simd/simd_mode.hpp"
 
 namespace buoy {
@@ -154,7 +155,7 @@ GatherPair<Array> gather_pair(const Array& in, Array& out) {
 template <class... T>
 void gather(const std::vector<uint32_t>& new_to_old, GatherPair<T>... arrays) {
     const long n = long(new_to_old.size());
-    (arrays.out->resize(size_t(n)), ...);
+    (resize_with_headroom(*arrays.out, size_t(n)), ...);
     // A small set (a body's particles) on one thread: the team costs more than it saves.
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (long i = 0; i < n; ++i) {
@@ -167,7 +168,7 @@ void gather(const std::vector<uint32_t>& new_to_old, GatherPair<T>... arrays) {
 // arrays that must stay where they are.
 template <class... T>
 void copy_arrays(size_t n, GatherPair<T>... arrays) {
-    (arrays.out->resize(n), ...);
+    (resize_with_headroom(*arrays.out, n), ...);
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (long i = 0; i < long(n); ++i) (((*arrays.out)[size_t(i)] = (*arrays.in)[size_t(i)]), ...);
 }
