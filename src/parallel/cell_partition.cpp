@@ -1,6 +1,7 @@
 #include "parallel/cell_partition.hpp"
 
 #include <cfloat>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -117,6 +118,11 @@ void CellPartition::balance(const GridGeometry& grid, const std::vector<uint32_t
         if (Zoltan_RCB_Box(zoltan_, p, &dims, &b.lo.x, &b.lo.y, &b.lo.z, &b.hi.x, &b.hi.y,
                            &b.hi.z) != ZOLTAN_OK)
             throw std::runtime_error("Zoltan_RCB_Box failed for part " + std::to_string(p));
+    }
+    // One part: no cut, all of space (Zoltan leaves the box of a single part unset).
+    if (parts == 1) {
+        const double inf = std::numeric_limits<double>::infinity();
+        boxes_[0] = PartBox{glm::dvec3(-inf), glm::dvec3(inf)};
     }
 }
 
