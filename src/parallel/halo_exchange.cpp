@@ -273,7 +273,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         ParticleFloats* a = carried[k];
         if (a->size() == fluid.size() && (made_everywhere >> k & 1u))
             travels.push_back(a);
-        else if (!first && !(first_ && from_parts_))
+        else if (!first_)  // (after the first call every process has made each)
             throw std::logic_error(
                 "HaloExchange: a carried array of another length than the "
                 "fluid's");

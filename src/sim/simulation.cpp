@@ -431,26 +431,7 @@ void Simulation::sort_fluid() {
     plan_cell_sort(cells_grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
     if (plan_.removed > 0 && windowed()) check_none_left_window();
     const auto& order = plan_.new_to_old;
-    gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
-           gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
-           gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
-           gather_pair(fluid_.id, scratch_.id));
-    if (arrays_in_place_) {
-        // Views held across the step keep seeing the world's arrays: the sorted copy goes back.
-        copy_arrays(order.size(), gather_pair(scratch_.x, fluid_.x),
-                    gather_pair(scratch_.y, fluid_.y), gather_pair(scratch_.z, fluid_.z),
-                    gather_pair(scratch_.vx, fluid_.vx), gather_pair(scratch_.vy, fluid_.vy),
-                    gather_pair(scratch_.vz, fluid_.vz), gather_pair(scratch_.id, fluid_.id));
-    } else {
-        std::swap(fluid_.x, scratch_.x);
-        std::swap(fluid_.y, scratch_.y);
-        std::swap(fluid_.z, scratch_.z);
-        std::swap(fluid_.vx, scratch_.vx);
-        std::swap(fluid_.vy, scratch_.vy);
-        std::swap(fluid_.vz, scratch_.vz);
-        std::swap(fluid_.id, scratch_.id);
-    }
-    fluid_.resize(order.size());  // the derived arrays (a, rho, p) are recomputed
+    reorder_fluid(order);
     if (exchange_) {
         gather(order, gather_pair(ghost_, ghost_scratch_));
         std::swap(ghost_, ghost_scratch_);
@@ -585,6 +566,31 @@ void Simulation::check_none_left_window() const {
     }
 }
 
+// The fluid's carried arrays (positions, velocities, ids) in the order `order` gives, through
+// the re-sort buffers; the derived arrays (a, rho, p) are resized, to be recomputed.
+void Simulation::reorder_fluid(const std::vector<uint32_t>& order) {
+    gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
+           gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
+           gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
+           gather_pair(fluid_.id, scratch_.id));
+    if (arrays_in_place_) {
+        // Views held across the step keep seeing the world's arrays: the sorted copy goes back.
+        copy_arrays(order.size(), gather_pair(scratch_.x, fluid_.x),
+                    gather_pair(scratch_.y, fluid_.y), gather_pair(scratch_.z, fluid_.z),
+                    gather_pair(scratch_.vx, fluid_.vx), gather_pair(scratch_.vy, fluid_.vy),
+                    gather_pair(scratch_.vz, fluid_.vz), gather_pair(scratch_.id, fluid_.id));
+    } else {
+        std::swap(fluid_.x, scratch_.x);
+        std::swap(fluid_.y, scratch_.y);
+        std::swap(fluid_.z, scratch_.z);
+        std::swap(fluid_.vx, scratch_.vx);
+        std::swap(fluid_.vy, scratch_.vy);
+        std::swap(fluid_.vz, scratch_.vz);
+        std::swap(fluid_.id, scratch_.id);
+    }
+    fluid_.resize(order.size());
+}
+
 // A part's own particles as made (ExecutionOptions::parts), sorted by cell as one process
 // sorts the whole world (a cell's particles in the order of their ids), for the first
 // exchange to start from.
@@ -592,15 +598,7 @@ void Simulation::start_from_own_part() {
     pending_part_start_ = false;
     plan_cell_sort(grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
     const auto& order = plan_.new_to_old;
-    gather(order, gather_pair(fluid_.x, scratch_.x), gather_pair(fluid_.y, scratch_.y),
-           gather_pair(fluid_.z, scratch_.z), gather_pair(fluid_.vx, scratch_.vx),
-           gather_pair(fluid_.vy, scratch_.vy), gather_pair(fluid_.vz, scratch_.vz),
-           gather_pair(fluid_.id, scratch_.id));
-    std::swap(fluid_.x, scratch_.x), std::swap(fluid_.y, scratch_.y);
-    std::swap(fluid_.z, scratch_.z), std::swap(fluid_.vx, scratch_.vx);
-    std::swap(fluid_.vy, scratch_.vy), std::swap(fluid_.vz, scratch_.vz);
-    std::swap(fluid_.id, scratch_.id);
-    fluid_.resize(order.size());
+    reorder_fluid(order);
     last_cells_.resize(order.size());
     for (size_t i = 0; i < order.size(); ++i) last_cells_[i] = plan_.keys[order[i]];
     exchange_->begin_from_parts();

@@ -337,6 +337,7 @@ class Simulation {
     // starts the exchange from them (start_from_own_part).
     bool pending_part_start_ = false;
     void start_from_own_part();
+    void reorder_fluid(const std::vector<uint32_t>& order);
     bool ghosts_held_ = false;  // since the last exchange
 };
 
