@@ -34,7 +34,6 @@ HaloExchange::HaloExchange(MPI_Comm comm, float support_radius, const ExchangeOp
     : comm_(comm), support_radius_(support_radius), options_(options), partition_(comm) {
     check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
     check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
-    outgoing_.resize(size_t(size_));
     for (auto* v : {&send_bytes_, &receive_bytes_, &send_offsets_, &receive_offsets_})
         v->assign(size_t(size_), 0);
 }
@@ -149,7 +148,7 @@ double HaloExchange::bytes_held() const {
     double bytes =
         held(keep_) + held(send_) + held(incoming_) + held(update_send_) + held(update_receive_);
     for (const ParticleFloats& a : staged_carried_) bytes += held(a);
-    for (const auto& wire : outgoing_) bytes += held(wire);
+    bytes += held(send_runs_) + held(send_run_parts_);
     for (const auto& list : ghosts_sent_) bytes += held(list);
     for (const auto& list : ghosts_received_) bytes += held(list);
     return bytes;
@@ -291,63 +290,92 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     }
     ++stats_.exchanges;
     const glm::dvec3 reach = ghost_reach(grid);
-    for (auto& out : outgoing_) out.clear();
     const size_t n = fluid.size();
     // Where a cell's particles go, worked out once for each run of particles in one cell (the
     // particles are sorted by cell, and move less than a cell a step): its owner, then the
-    // parts that take it as a ghost. What stays here is only marked (keep_: 1 owned, 2 ghost).
+    // parts that take it as a ghost. What stays here is only marked (keep_: 1 owned, 2 ghost);
+    // the runs that go elsewhere too are noted (send_runs_), and their records written
+    // straight into the send buffer once its parts' lengths are known.
     keep_.assign(n, 0);
+    send_runs_.clear();
+    send_run_parts_.clear();
+    std::fill(send_bytes_.begin(), send_bytes_.end(), 0);
     uint32_t cached_key = kNoCell;
     std::vector<int>& destinations = destinations_;
+    uint8_t keep_here = 0;
+    bool sent = false;  // the run at hand goes elsewhere too
     for (size_t i = 0; i < n; ++i) {
-        const float x = fluid.x[i], y = fluid.y[i], z = fluid.z[i];
         uint32_t key = 0;
         // Outside the grid: kept here, for the re-sort to remove and count.
-        if (!grid.key_of(x, y, z, key)) key = kNoCell;
+        if (!grid.key_of(fluid.x[i], fluid.y[i], fluid.z[i], key)) key = kNoCell;
         if (key != cached_key || i == 0) {
             cached_key = key;
             if (key == kNoCell)
                 destinations.assign(1, rank_);
             else
                 partition_.destinations(grid, key, reach, destinations);
-        }
-        for (size_t d = 0; d < destinations.size(); ++d) {
-            const int q = destinations[d];
-            if (q == rank_) {
-                keep_[i] = d == 0 ? 1 : 2;
-                continue;
+            keep_here = 0;
+            sent = false;
+            for (size_t d = 0; d < destinations.size(); ++d) {
+                if (destinations[d] == rank_)
+                    keep_here = d == 0 ? 1 : 2;
+                else
+                    sent = true;
             }
             // At the start every process holds the whole world: it keeps its own share.
-            if (first) continue;
-            const Record r{x,
-                           y,
-                           z,
-                           fluid.vx[i],
-                           fluid.vy[i],
-                           fluid.vz[i],
-                           fluid.id[i],
-                           last_cells[i],
-                           d > 0 ? 1u : 0u};
-            std::vector<unsigned char>& wire = outgoing_[size_t(q)];
-            const size_t at = wire.size();
-            wire.resize(at + stride);
-            std::memcpy(&wire[at], &r, sizeof r);
-            for (size_t k = 0; k < k_travel; ++k)
-                std::memcpy(&wire[at + sizeof r + k * sizeof(float)], &(*travels[k])[i],
-                            sizeof(float));
-            if (d == 0) ++stats_.migrated;
+            sent = sent && !first;
+            // A run goes on into the next cell where that cell's particles go where its did.
+            const bool goes_on = sent && !send_runs_.empty() && send_runs_.back().end == i &&
+                                 std::equal(destinations.begin(), destinations.end(),
+                                            send_run_parts_.begin() + send_runs_.back().first_part,
+                                            send_run_parts_.begin() + send_runs_.back().first_part +
+                                                send_runs_.back().parts);
+            if (sent && !goes_on) {
+                send_runs_.push_back({uint32_t(i), uint32_t(i), uint32_t(send_run_parts_.size()),
+                                      uint32_t(destinations.size())});
+                send_run_parts_.insert(send_run_parts_.end(), destinations.begin(),
+                                       destinations.end());
+            }
         }
+        keep_[i] = keep_here;
+        if (sent) send_runs_.back().end = uint32_t(i + 1);
     }
 
     size_t total = 0;  // records received
     if (!first) {
-        send_.clear();
+        // Each part's records, in the order of this process's arrays.
+        for (const SendRun& run : send_runs_)
+            for (size_t d = 0; d < run.parts; ++d) {
+                const int q = send_run_parts_[run.first_part + d];
+                if (q == rank_) continue;
+                send_bytes_[size_t(q)] += int((run.end - run.begin) * stride);
+                if (d == 0) stats_.migrated += long(run.end - run.begin);
+            }
+        size_t bytes = 0;
         for (int q = 0; q < size_; ++q) {
-            send_offsets_[size_t(q)] = int(send_.size());
-            send_bytes_[size_t(q)] = int(outgoing_[size_t(q)].size());
-            send_.insert(send_.end(), outgoing_[size_t(q)].begin(), outgoing_[size_t(q)].end());
+            send_offsets_[size_t(q)] = int(bytes);
+            bytes += size_t(send_bytes_[size_t(q)]);
             stats_.bytes_sent += double(send_bytes_[size_t(q)]);
         }
+        resize_with_headroom(send_, bytes);
+        std::vector<size_t>& cursor = heads_;  // (scratch until the merge)
+        cursor.assign(send_offsets_.begin(), send_offsets_.end());
+        for (const SendRun& run : send_runs_)
+            for (size_t d = 0; d < run.parts; ++d) {
+                const int q = send_run_parts_[run.first_part + d];
+                if (q == rank_) continue;
+                for (size_t i = run.begin; i < run.end; ++i) {
+                    const Record r{fluid.x[i],  fluid.y[i],    fluid.z[i],
+                                   fluid.vx[i], fluid.vy[i],   fluid.vz[i],
+                                   fluid.id[i], last_cells[i], d > 0 ? 1u : 0u};
+                    unsigned char* at = &send_[cursor[size_t(q)]];
+                    std::memcpy(at, &r, sizeof r);
+                    for (size_t k = 0; k < k_travel; ++k)
+                        std::memcpy(at + sizeof r + k * sizeof(float), &(*travels[k])[i],
+                                    sizeof(float));
+                    cursor[size_t(q)] += stride;
+                }
+            }
         timed_wait(stats_.seconds_waiting, [&] {
             check(MPI_Alltoall(send_bytes_.data(), 1, MPI_INT, receive_bytes_.data(), 1, MPI_INT,
                                comm_),
@@ -421,21 +449,40 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
             if (head[size_t(q)] < end[size_t(q)] &&
                 (pick < 0 || received_key(head[size_t(q)]) < received_key(head[size_t(pick)])))
                 pick = q;
-        // This process's own particles up to the next received one, in one run.
+        // This process's own particles up to the next received one, in one run...
         const uint64_t next = pick < 0 ? 0 : received_key(head[size_t(pick)]);
-        while (local < n &&
-               (first || pick < 0 || merge_key(last_cells[local], fluid.id[local]) < next)) {
-            if (keep_[local] != 0) {
-                out.x[o] = fluid.x[local], out.y[o] = fluid.y[local], out.z[o] = fluid.z[local];
-                out.vx[o] = fluid.vx[local], out.vy[o] = fluid.vy[local],
-                out.vz[o] = fluid.vz[local];
-                out.id[o] = fluid.id[local];
-                for (size_t k = 0; k < k_travel; ++k) staged_carried_[k][o] = (*travels[k])[local];
-                ghost[o] = keep_[local] == 2 ? 1 : 0;
-                ghosts += ghost[o];
-                ++o;
+        size_t run_end = local;
+        if (first || pick < 0)
+            run_end = n;
+        else
+            while (run_end < n && merge_key(last_cells[run_end], fluid.id[run_end]) < next)
+                ++run_end;
+        // ...copied a stretch of kept particles at a time.
+        while (local < run_end) {
+            if (keep_[local] == 0) {
+                ++local;
+                continue;
             }
-            ++local;
+            size_t stretch_end = local + 1;
+            while (stretch_end < run_end && keep_[stretch_end] != 0) ++stretch_end;
+            const auto from = ptrdiff_t(local), to = ptrdiff_t(stretch_end);
+            for (auto [src, dst] : {std::pair{&fluid.x, &out.x},
+                                    {&fluid.y, &out.y},
+                                    {&fluid.z, &out.z},
+                                    {&fluid.vx, &out.vx},
+                                    {&fluid.vy, &out.vy},
+                                    {&fluid.vz, &out.vz}})
+                std::copy(src->begin() + from, src->begin() + to, dst->begin() + ptrdiff_t(o));
+            std::copy(fluid.id.begin() + from, fluid.id.begin() + to,
+                      out.id.begin() + ptrdiff_t(o));
+            for (size_t k = 0; k < k_travel; ++k)
+                std::copy(travels[k]->begin() + from, travels[k]->begin() + to,
+                          staged_carried_[k].begin() + ptrdiff_t(o));
+            for (size_t i = local; i < stretch_end; ++i, ++o) {
+                ghost[o] = keep_[i] == 2 ? 1 : 0;
+                ghosts += ghost[o];
+            }
+            local = stretch_end;
         }
         if (pick < 0) break;
         const size_t received = head[size_t(pick)]++;
@@ -458,7 +505,6 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     if (partition_now && !first) {
         // From parts, most particles moved at once: the wire's buffers go back to what the
         // steps after need, a halo's worth.
-        for (auto& wire : outgoing_) wire.clear(), wire.shrink_to_fit();
         send_.clear(), send_.shrink_to_fit();
         incoming_.clear(), incoming_.shrink_to_fit();
     }

@@ -79,9 +79,17 @@ class HaloExchange final : public FluidExchange {
     bool first_ = true;
     bool from_parts_ = false;  // begin_from_parts() before the first exchange
     long since_check_ = 0;
+    // A run of particles in cells that go to the same other parts: [begin, end) of this
+    // process's arrays, to the parts send_run_parts_[first_part, first_part + parts) (the
+    // cell's owner first, as CellPartition::destinations gives them; this process among them
+    // where it keeps the run too).
+    struct SendRun {
+        uint32_t begin, end, first_part, parts;
+    };
     // Kept between steps: no allocation once warm.
-    std::vector<std::vector<unsigned char>> outgoing_;  // records of stride_ bytes
-    std::vector<unsigned char> send_, incoming_;
+    std::vector<SendRun> send_runs_;
+    std::vector<int> send_run_parts_;
+    std::vector<unsigned char> send_, incoming_;  // records of stride_ bytes
     size_t stride_ = sizeof(Record);
     std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
     ParticleFloats staged_carried_[kMaxCarried];  // likewise, the carried arrays

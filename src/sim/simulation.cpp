@@ -344,24 +344,32 @@ void Simulation::keep_own_new_particles(size_t first_new) {
     FluidState& f = fluid_;
     size_t kept = first_new;
     for (size_t i = first_new; i < f.size(); ++i)
-        if (exchange_->owns(grid_, f.x[i], f.y[i], f.z[i])) move_particle(i, kept++);
+        if (exchange_->owns(grid_, f.x[i], f.y[i], f.z[i])) move_particles(i, i + 1, kept++);
     f.resize(kept);
     last_cells_.resize(kept, FluidExchange::kNotSorted);
     ghost_.resize(kept, 0);
 }
 
-// Fluid particle `from` into slot `to` (to <= from) of every per-particle array, the carried
-// ones included where they hold it (the nozzles' new particles are not in them yet).
-void Simulation::move_particle(size_t from, size_t to) {
+// Fluid particles [from, from_end) into the slots from `to` on (to <= from) of every
+// per-particle array, the carried ones included where they hold them (the nozzles' new
+// particles are not in them yet).
+void Simulation::move_particles(size_t from, size_t from_end, size_t to) {
+    if (to == from) return;
     FluidState& f = fluid_;
+    auto move = [&](auto& a) {
+        const size_t end = std::min(from_end, a.size());
+        if (from < end)
+            std::copy(a.begin() + ptrdiff_t(from), a.begin() + ptrdiff_t(end),
+                      a.begin() + ptrdiff_t(to));
+    };
     for (auto* a :
          {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz, &f.ax, &f.ay, &f.az, &f.density, &f.pressure})
-        (*a)[to] = (*a)[from];
-    f.id[to] = f.id[from];
-    f.neighbours[to] = f.neighbours[from];
+        move(*a);
+    move(f.id);
+    move(f.neighbours);
     for (ParticleFloats* a : {&carried_density_, &switch_alpha_, &dfsph_.kappa_density,
                               &dfsph_.kappa_divergence, &dfsph_.applied})
-        if (from < a->size()) (*a)[to] = (*a)[from];
+        move(*a);
 }
 
 std::vector<ParticleFloats*> Simulation::carried_arrays() {
@@ -390,13 +398,21 @@ void Simulation::drop_ghosts() {
     FluidState& f = fluid_;
     const size_t n = f.size();
     last_cells_.resize(n);
+    // A ghost cell comes whole: the owned particles lie in stretches, each moved at once.
     size_t kept = 0;
-    for (size_t i = 0; i < n; ++i) {
-        if (is_ghost(i)) continue;
-        // Sorted this step and not moved since: inside the domain.
-        grid_.key_of(f.x[i], f.y[i], f.z[i], last_cells_[kept]);
-        move_particle(i, kept++);
+    for (size_t i = 0; i < n;) {
+        if (is_ghost(i)) {
+            ++i;
+            continue;
+        }
+        size_t end = i + 1;
+        while (end < n && !is_ghost(end)) ++end;
+        move_particles(i, end, kept);
+        kept += end - i;
+        i = end;
     }
+    // Sorted this step and not moved since: inside the domain.
+    for (size_t i = 0; i < kept; ++i) grid_.key_of(f.x[i], f.y[i], f.z[i], last_cells_[i]);
     f.resize(kept);
     for (ParticleFloats* a : {&carried_density_, &switch_alpha_})
         if (a->size() == n) a->resize(kept);  // (those made)

@@ -236,7 +236,7 @@ class Simulation {
     void step_dfsph(double dt_limit);
     void finish_step(float dt);
     void keep_own_new_particles(size_t first_new);
-    void move_particle(size_t from, size_t to);
+    void move_particles(size_t from, size_t from_end, size_t to);
     // The fluid's load on the container (output.loads): its momentum after the step's
     // re-sort, then the balance once it has moved (before the nozzles add to it).
     void start_load_balance();
