@@ -145,8 +145,7 @@ void HaloExchange::held_box(const GridGeometry& grid, glm::dvec3& lo, glm::dvec3
 
 double HaloExchange::bytes_held() const {
     auto held = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
-    double bytes =
-        held(keep_) + held(send_) + held(incoming_) + held(update_send_) + held(update_receive_);
+    double bytes = held(send_) + held(incoming_) + held(update_send_) + held(update_receive_);
     for (const ParticleFloats& a : staged_carried_) bytes += held(a);
     bytes += held(send_runs_) + held(send_run_parts_);
     for (const auto& list : ghosts_sent_) bytes += held(list);
@@ -293,10 +292,11 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     const size_t n = fluid.size();
     // Where a cell's particles go, worked out once for each run of particles in one cell (the
     // particles are sorted by cell, and move less than a cell a step): its owner, then the
-    // parts that take it as a ghost. What stays here is only marked (keep_: 1 owned, 2 ghost);
+    // parts that take it as a ghost. What stays here is only marked (keep: 1 owned, 2 ghost);
     // the runs that go elsewhere too are noted (send_runs_), and their records written
     // straight into the send buffer once its parts' lengths are known.
-    keep_.assign(n, 0);
+    std::vector<uint8_t>& keep = *staging.marks;
+    keep.assign(n, 0);
     send_runs_.clear();
     send_run_parts_.clear();
     std::fill(send_bytes_.begin(), send_bytes_.end(), 0);
@@ -337,7 +337,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                                        destinations.end());
             }
         }
-        keep_[i] = keep_here;
+        keep[i] = keep_here;
         if (sent) send_runs_.back().end = uint32_t(i + 1);
     }
 
@@ -365,9 +365,9 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                 const int q = send_run_parts_[run.first_part + d];
                 if (q == rank_) continue;
                 for (size_t i = run.begin; i < run.end; ++i) {
-                    const Record r{fluid.x[i],  fluid.y[i],    fluid.z[i],
-                                   fluid.vx[i], fluid.vy[i],   fluid.vz[i],
-                                   fluid.id[i], last_cells[i], d > 0 ? 1u : 0u};
+                    const Record r{
+                        fluid.x[i],  fluid.y[i],  fluid.z[i],  fluid.vx[i],
+                        fluid.vy[i], fluid.vz[i], fluid.id[i], Record::pack(last_cells[i], d > 0)};
                     unsigned char* at = &send_[cursor[size_t(q)]];
                     std::memcpy(at, &r, sizeof r);
                     for (size_t k = 0; k < k_travel; ++k)
@@ -413,7 +413,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         ParticleFloats &x, &y, &z, &vx, &vy, &vz;
         std::vector<uint32_t>& id;
     } out{*staging.x, *staging.y, *staging.z, *staging.vx, *staging.vy, *staging.vz, *staging.id};
-    const size_t kept = n - size_t(std::count(keep_.begin(), keep_.end(), uint8_t(0)));
+    const size_t kept = n - size_t(std::count(keep.begin(), keep.end(), uint8_t(0)));
     const size_t m = kept + total;
     for (auto* a : {&out.x, &out.y, &out.z, &out.vx, &out.vy, &out.vz}) resize_with_headroom(*a, m);
     resize_with_headroom(out.id, m);
@@ -441,7 +441,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     };
     auto received_key = [&](size_t i) {
         const Record r = record(i);
-        return merge_key(r.last_cell, r.id);
+        return merge_key(r.last_cell(), r.id);
     };
     while (o < m) {
         int pick = -1;
@@ -459,12 +459,12 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                 ++run_end;
         // ...copied a stretch of kept particles at a time.
         while (local < run_end) {
-            if (keep_[local] == 0) {
+            if (keep[local] == 0) {
                 ++local;
                 continue;
             }
             size_t stretch_end = local + 1;
-            while (stretch_end < run_end && keep_[stretch_end] != 0) ++stretch_end;
+            while (stretch_end < run_end && keep[stretch_end] != 0) ++stretch_end;
             const auto from = ptrdiff_t(local), to = ptrdiff_t(stretch_end);
             for (auto [src, dst] : {std::pair{&fluid.x, &out.x},
                                     {&fluid.y, &out.y},
@@ -479,7 +479,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                 std::copy(travels[k]->begin() + from, travels[k]->begin() + to,
                           staged_carried_[k].begin() + ptrdiff_t(o));
             for (size_t i = local; i < stretch_end; ++i, ++o) {
-                ghost[o] = keep_[i] == 2 ? 1 : 0;
+                ghost[o] = keep[i] == 2 ? 1 : 0;
                 ghosts += ghost[o];
             }
             local = stretch_end;
@@ -491,7 +491,7 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
         out.vx[o] = r.vx, out.vy[o] = r.vy, out.vz[o] = r.vz;
         out.id[o] = r.id;
         for (size_t k = 0; k < k_travel; ++k) staged_carried_[k][o] = carried_value(received, k);
-        ghost[o] = uint8_t(r.ghost);
+        ghost[o] = r.ghost() ? 1 : 0;
         ghosts += ghost[o];
         ++o;
     }

@@ -59,11 +59,23 @@ class HaloExchange final : public FluidExchange {
     const CellPartition& partition() const { return partition_; }
 
   private:
-    // One particle on the wire: what a step carries, the cell it was last sorted into, and
-    // whether it comes as a ghost.
+    // One particle on the wire: what a step carries, and in one word the cell it was last
+    // sorted into (a grid has fewer than 2^31 cells: the scene's limits) and whether it comes
+    // as a ghost (the top bit).
     struct Record {
         float x, y, z, vx, vy, vz;
-        uint32_t id, last_cell, ghost;
+        uint32_t id, cell_and_ghost;
+        static constexpr uint32_t kGhostBit = 0x80000000u;
+        static constexpr uint32_t kNotSortedOnWire = 0x7FFFFFFFu;  // for kNotSorted
+        static uint32_t pack(uint32_t last_cell, bool ghost) {
+            return (last_cell == kNotSorted ? kNotSortedOnWire : last_cell) |
+                   (ghost ? kGhostBit : 0u);
+        }
+        uint32_t last_cell() const {
+            const uint32_t cell = cell_and_ghost & ~kGhostBit;
+            return cell == kNotSortedOnWire ? kNotSorted : cell;
+        }
+        bool ghost() const { return (cell_and_ghost & kGhostBit) != 0; }
     };  // followed on the wire by one float of each carried array that travels (stride_)
     void balance(const GridGeometry& grid, const FluidState& fluid, bool whole_world);
     // How far from its region a process takes ghosts, per axis.
@@ -91,7 +103,6 @@ class HaloExchange final : public FluidExchange {
     std::vector<int> send_run_parts_;
     std::vector<unsigned char> send_, incoming_;  // records of stride_ bytes
     size_t stride_ = sizeof(Record);
-    std::vector<uint8_t> keep_;  // of this process's particles: 0 leaves, 1 owned, 2 ghost
     ParticleFloats staged_carried_[kMaxCarried];  // likewise, the carried arrays
     std::vector<ParticleFloats*> travels_;        // the carried arrays that travel
     std::vector<double> sum_terms_;

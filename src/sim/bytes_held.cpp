@@ -7,7 +7,8 @@ namespace buoy {
 // each fluid particle's own bytes, DFSPH's solver arrays (3 of them carried through the
 // re-sort) and the step's pairs as held, the record of WCSPH's pair walk, the walls this world
 // holds, the arrays over the grid's cells (the fluid's, the walls' and the bodies' cell
-// ranges and the sort's cursors) and, split over processes, the exchange's buffers.
+// ranges and the sort's cursors) and, split over processes, the exchange's buffers, the ghost
+// flags and the walls' indices in the whole set (the last cells share the sort's keys).
 double Simulation::bytes_held() const {
     const double fluid = double(fluid_.size()), walls = double(boundary_.size());
     const double cell_arrays = double(fluid_cells_.start.size() + plan_.cursor.size() +
@@ -16,7 +17,9 @@ double Simulation::bytes_held() const {
                    double(visit_log_.bytes_held()) + double(kBytesPerWallParticle) * walls +
                    double(sizeof(uint32_t)) * cell_arrays +
                    (exchange_ ? exchange_->bytes_held() + double(ghost_.capacity()) +
-                                    double(last_cells_.capacity() * sizeof(uint32_t))
+                                    double(ghost_scratch_.capacity()) +
+                                    double(wall_whole_index_.capacity() * sizeof(uint32_t)) +
+                                    double(whole_walls_kappa_density_.capacity() * sizeof(float))
                               : 0.0);
     if (def_.solver.is_dfsph()) {
         bytes += double(DfsphState::bytes_per_particle + 3 * sizeof(float)) * fluid +

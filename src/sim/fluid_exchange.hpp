@@ -39,10 +39,12 @@ class FluidExchange {
     // merged after all the sorted ones, in the order of the ids.
     static constexpr uint32_t kNotSorted = 0xFFFFFFFFu;
     // `staging`: arrays idle during the call (the world's re-sort buffers) that the merge
-    // writes into and swaps with the fluid's, which it then leaves there.
+    // writes into and swaps with the fluid's, which it then leaves there; and `marks`, one
+    // byte per particle of `fluid` for the call's own use.
     struct Staging {
         ParticleFloats *x, *y, *z, *vx, *vy, *vz;
         std::vector<uint32_t>* id;
+        std::vector<uint8_t>* marks;
     };
     virtual void exchange(const GridGeometry& grid, FluidState& fluid,
                           const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,

@@ -321,9 +321,21 @@ void Simulation::set_exchange(FluidExchange* exchange) {
         dfsph_split_.sum_over_parts = [this](double v) { return exchange_->sum_over_parts(v); };
         dfsph_split_.walls_from_owners = [this](ParticleFloats& values) {
             const BoundaryParticles& walls = boundary_;
+            if (!walls_trimmed_) {
+                for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
+                    if (!exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b]))
+                        values[b] = 0.0f;
+                return exchange_->sum_over_parts(values);
+            }
+            // Each part holds some of the walls: the owners' values meet in the whole set's.
+            ParticleFloats& whole = whole_walls_kappa_density_;
+            std::fill(whole.begin(), whole.end(), 0.0f);
             for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
-                if (!exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b])) values[b] = 0.0f;
-            exchange_->sum_over_parts(values);
+                if (exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b]))
+                    whole[wall_whole_index_[b]] = values[b];
+            exchange_->sum_over_parts(whole);
+            for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
+                values[b] = whole[wall_whole_index_[b]];
         };
         dfsph_.split = &dfsph_split_;
     }
@@ -439,9 +451,12 @@ void Simulation::sort_fluid() {
         // The re-sort's buffers are idle until the gather below: the merge's staging.
         exchange_->exchange(grid_, fluid_, last_cells_, ghost_, carried_arrays_,
                             {&scratch_.x, &scratch_.y, &scratch_.z, &scratch_.vx, &scratch_.vy,
-                             &scratch_.vz, &scratch_.id});
+                             &scratch_.vz, &scratch_.id, &ghost_scratch_});
         fit_to_region();
-        last_cells_.clear();
+        // One buffer: the last cells' until the exchange, the sort's keys until the ghosts
+        // leave (drop_ghosts), when it holds the last cells again.
+        plan_.keys = std::move(last_cells_);
+        last_cells_ = {};
         ghosts_held_ = true;
     }
     plan_cell_sort(cells_grid_, fluid_.x, fluid_.y, fluid_.z, plan_, fluid_cells_, params_.simd);
@@ -474,11 +489,23 @@ void Simulation::sort_fluid() {
         dfsph_.resize(order.size());
     }
     stats_.particles_lost += long(plan_.removed);
+    if (exchange_) {
+        last_cells_ = std::move(plan_.keys);
+        plan_.keys = {};
+    }
 }
 
 // The scene's boundary particles (its container's walls and its obstacles), sorted by cell
 // once, and their own share of their density.
 void Simulation::build_walls() {
+    if (walls_trimmed_ && dfsph_pressure_walls()) {
+        // The whole set again: its warm starts with it.
+        DfsphState::Walls& w = dfsph_.walls;
+        w.kappa_density = whole_walls_kappa_density_;
+        w.kappa_divergence.assign(w.kappa_density.size(), 0.0f);
+        w.resize(w.kappa_density.size());
+    }
+    wall_whole_index_.clear();
     const float s = params_.spacing;
     const int layers = boundary_layers(s, params_.kernel.h);
     boundary_ = BoundaryParticles{};
@@ -493,11 +520,8 @@ void Simulation::build_walls() {
     walls_trimmed_ = false;
 }
 
-bool Simulation::keeps_walls_near_region() const {
-    // DFSPH's walls that solve for their own pressure take their warm starts from the part
-    // owning each wall's cell, by a sum over all parts of every wall's value: each part
-    // holds them all.
-    return !(def_.solver.is_dfsph() && dfsph_.pressure_walls);
+bool Simulation::dfsph_pressure_walls() const {
+    return def_.solver.is_dfsph() && dfsph_.pressure_walls;
 }
 
 // After an exchange that drew new regions: only the walls that a particle this part holds
@@ -510,8 +534,15 @@ bool Simulation::keeps_walls_near_region() const {
 // parts; only their cell ranges are drawn over the window (RigidBodies::place_particles).
 void Simulation::fit_to_region() {
     const long version = exchange_->regions_version();
-    if (version == walls_version_ || !keeps_walls_near_region()) return;
+    if (version == walls_version_) return;
     walls_version_ = version;
+    // DFSPH's walls that solve for their own pressure carry a warm start from step to step:
+    // it is kept for the whole set (whole_walls_kappa_density_), each part's walls reading
+    // their own from it.
+    if (dfsph_pressure_walls() && !walls_trimmed_) {
+        whole_walls_kappa_density_ = dfsph_.walls.kappa_density;
+        whole_walls_kappa_density_.resize(boundary_.size(), 0.0f);
+    }
     if (walls_trimmed_) build_walls();
     glm::dvec3 lo, hi;
     exchange_->held_box(grid_, lo, hi);
@@ -557,6 +588,11 @@ void Simulation::fit_to_region() {
     boundary_ = std::move(near);
     wall_share_ = std::move(share);
     walls_trimmed_ = true;
+    const bool none_kept = kept.empty();
+    if (dfsph_pressure_walls()) {
+        wall_whole_index_ = std::move(kept);
+        walls_warm_start_from_whole();
+    }
     // The window: the box again and one more cell on every side, so it holds every wall kept.
     cells_grid_ = whole ? grid_ : window;
     fluid_cells_ = CellRanges{};
@@ -567,8 +603,20 @@ void Simulation::fit_to_region() {
     plan_cell_sort(cells_grid_, boundary_.x, boundary_.y, boundary_.z, plan, cells, params_.simd);
     if (plan.removed != 0 || plan.new_to_old.size() != boundary_.size())
         throw std::logic_error("fit_to_region: a kept wall lies outside the window");
-    cells.first_index = with_first || kept.empty() ? 0 : uint32_t(kWidest);
+    cells.first_index = with_first || none_kept ? 0 : uint32_t(kWidest);
     boundary_cells_ = std::move(cells);
+}
+
+// The warm starts of this part's walls, from the whole set's (the walls take no part in the
+// divergence solve: their kappa there stays 0).
+void Simulation::walls_warm_start_from_whole() {
+    DfsphState::Walls& w = dfsph_.walls;
+    const size_t n = wall_whole_index_.size();
+    w.kappa_density.resize(n);
+    for (size_t b = 0; b < n; ++b)
+        w.kappa_density[b] = whole_walls_kappa_density_[wall_whole_index_[b]];
+    w.kappa_divergence.assign(n, 0.0f);
+    w.resize(n);
 }
 
 // A particle that the sort on this part's window dropped though the whole grid holds it: it

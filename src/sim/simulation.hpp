@@ -288,7 +288,8 @@ class Simulation {
     ParticleFloats wall_share_;  // the walls' own share of their density (constant)
     size_t walls_in_scene_ = 0;
     void build_walls();
-    bool keeps_walls_near_region() const;
+    bool dfsph_pressure_walls() const;
+    void walls_warm_start_from_whole();
     void fit_to_region();
     void check_none_left_window() const;
     // The grid of the cell ranges: grid_, or a split part's window of it (fit_to_region).
@@ -296,6 +297,10 @@ class Simulation {
     bool windowed() const { return cells_grid_.cell_count() != grid_.cell_count(); }
     long walls_version_ = 0;      // the exchange's regions_version() the walls were kept for
     bool walls_trimmed_ = false;  // boundary_ holds the walls near this part's region only
+    // Trimmed, with DFSPH's pressure walls: each wall's index in the whole set, and the whole
+    // set's warm starts as their owners last found them (what a checkpoint saves).
+    std::vector<uint32_t> wall_whole_index_;
+    ParticleFloats whole_walls_kappa_density_;
     CellRanges fluid_cells_, boundary_cells_;
     SortPlan plan_;
     std::vector<Emitter> emitters_;

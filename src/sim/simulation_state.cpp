@@ -79,6 +79,11 @@ std::string Simulation::save_state(const FluidState& fluid, const ParticleFloats
                        fluid_.next_id,
                        dfsph_.walls.kappa_density,
                        dfsph_.walls.kappa_divergence};
+    if (walls_trimmed_ && dfsph_pressure_walls()) {
+        // A part's walls are some of the whole set: the state holds the whole set's.
+        fields.walls_kappa_density = whole_walls_kappa_density_;
+        fields.walls_kappa_divergence.assign(whole_walls_kappa_density_.size(), 0.0f);
+    }
     StateWriter out;
     write_state(out, fields, fluid, carried_density, switch_alpha, kappa_density, kappa_divergence,
                 applied);
@@ -130,6 +135,12 @@ void Simulation::restore_state(const std::string& bytes, bool own_part) {
         if (dfsph_.walls.kappa_density.size() != dfsph_.walls.kappa_divergence.size())
             throw std::runtime_error("the walls' arrays differ in length");
         dfsph_.walls.resize(dfsph_.walls.kappa_density.size());
+        if (walls_trimmed_ && dfsph_.pressure_walls) {
+            if (dfsph_.walls.kappa_density.size() != walls_in_scene_)
+                throw std::runtime_error("the walls' arrays differ from the scene's walls");
+            whole_walls_kappa_density_ = dfsph_.walls.kappa_density;
+            walls_warm_start_from_whole();
+        }
     }
     in.array(carried_density_);
     if (carried_density_.size() != (params_.continuity ? n : 0))

@@ -105,7 +105,7 @@ def main():
             check(summary["processes"] == n and len(part["particles_per_process"]) == n and
                   sum(part["particles_per_process"]) == particles,
                   f"{n} processes: the summary counts {part['particles_per_process']}")
-            # Each process holds the walls near its region only (WCSPH), every wall somewhere.
+            # Each process holds the walls near its region only, every wall somewhere.
             walls = part["boundary_particles_per_process"]
             check(min(walls) < summary["boundary_particles"] <= sum(walls),
                   f"{n} processes: {walls} of the scene's {summary['boundary_particles']} "
@@ -167,10 +167,17 @@ def main():
         json.dump(scene, open(dfsph, "w"))
         expect_split_as_one(buoy, tmp, "DFSPH", dfsph, lambda one: files_of_run, 0.1)
         one = json.load(open(f"{tmp}/DFSPH1/summary.json"))["dfsph"]
-        three = json.load(open(f"{tmp}/DFSPH3/summary.json"))["dfsph"]
+        summary = json.load(open(f"{tmp}/DFSPH3/summary.json"))
+        three = summary["dfsph"]
         check(one == three and one["density_iterations_per_step"] > 1,
               f"DFSPH on 3 processes: the solvers' iterations per step and worst error as one "
               f"process's ({three} against {one})")
+        # Its walls' warm starts meet in the whole set's, each process holding the walls near
+        # its region only (and resumed above from the whole set's, as a checkpoint holds it).
+        walls = summary["partition"]["boundary_particles_per_process"]
+        check(max(walls) < summary["boundary_particles"] <= sum(walls),
+              f"DFSPH on 3 processes: {walls} of the scene's {summary['boundary_particles']} "
+              "boundary particles held")
 
         # Impulse coupling's contact sums over more than one of deterministic_sum's chunks of
         # particles: the sinking ball (scenes/sinking_ball.json) at a coarser spacing.
