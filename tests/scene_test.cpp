@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -9,6 +11,7 @@
 
 #include "buoy/scene.hpp"
 #include "scene/scene_loader.hpp"
+#include "sim/scene_limits.hpp"
 #include "sim/simulation.hpp"
 #include "test_options.hpp"
 
@@ -606,6 +609,59 @@ TEST(Scene, BodiesAndProbesCountInTheMemoryBudget) {
         << probed_refused;
     // With room for them, it is built.
     EXPECT_EQ(world_error_of(probed, 1.0e8), "");
+}
+
+// A world split over processes weighs one process's share against its budget (the fluid and
+// the grid's cells divided among them, with a halo and the rebalancing's slack; the walls
+// whole): a scene too large for one process's budget fits one of eight.
+TEST(Scene, SplitWorldsWeighAProcesssShare) {
+    EXPECT_EQ(split_share(1.0e6, 1), 1.0);
+    // The halo the share allows for, against the one measured at 1,005,536 particles
+    // (docs/parallel.md, "Speed and the halo"), within 25 %.
+    for (const auto& [parts, measured] : {std::pair{2, 0.075}, {4, 0.161}, {8, 0.334}}) {
+        const double halo = split_share(1.005536e6, size_t(parts)) * parts / 1.1 - 1.0;
+        EXPECT_NEAR(halo, measured, 0.25 * measured) << parts << " processes";
+    }
+    EXPECT_EQ(split_share(100.0, 64), 1.0);  // tiny parts: at most the whole
+    const WorldDef big = parse_scene(R"({"solver": {"particle_spacing": 0.01},
+        "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+        "fluid": [{"box": {"min": [0, 0, 0], "max": [1, 1, 0.5]}}]})",
+                                     "big.json");
+    const GridGeometry grid = GridGeometry::covering(glm::vec3(-0.06f), glm::vec3(1.06f), 0.02f, 2);
+    auto fits = [&](double budget, size_t parts) {
+        try {
+            check_scene_size(big, grid, 3, budget, parts);
+        } catch (const SceneError&) {
+            return false;
+        }
+        return true;
+    };
+    // The least budget each fits, to 0.1 %.
+    auto least_budget = [&](size_t parts) {
+        double lo = 1.0, hi = 1.0e12;
+        while (hi > 1.001 * lo) {
+            const double mid = std::sqrt(lo * hi);
+            (fits(mid, parts) ? hi : lo) = mid;
+        }
+        return hi;
+    };
+    const double one = least_budget(1), eight = least_budget(8);
+    std::printf("500,000 particles: one process needs %.3g bytes, one of 8 processes %.3g\n", one,
+                eight);
+    EXPECT_GT(one, 100.0 * 5.0e5);  // over 100 bytes a particle
+    EXPECT_LT(eight, 0.5 * one);
+    EXPECT_GT(eight, split_share(5.0e5, 8) * one);  // the walls whole
+    std::string refused;
+    try {
+        check_scene_size(big, grid, 3, 0.9 * eight, 8);
+    } catch (const SceneError& e) {
+        refused = e.what();
+    }
+    EXPECT_NE(refused.find("big.json: solver.particle_spacing: 0.01: the scene needs"),
+              std::string::npos)
+        << refused;
+    EXPECT_NE(refused.find("one of 8 processes about"), std::string::npos) << refused;
+    EXPECT_NE(refused.find("more than a process's memory budget of"), std::string::npos) << refused;
 }
 
 }  // namespace

@@ -17,10 +17,12 @@ class MpiProcesses {
 
     int rank() const { return rank_; }
     int size() const { return size_; }
+    // How many of them run on this machine (this one included), sharing its memory.
+    int on_this_machine() const { return on_this_machine_; }
     MPI_Comm comm() const { return MPI_COMM_WORLD; }
 
   private:
-    int rank_ = 0, size_ = 1;
+    int rank_ = 0, size_ = 1, on_this_machine_ = 1;
 };
 
 }  // namespace buoy

@@ -37,7 +37,17 @@ FluidParticleBound fluid_particle_bound(const WorldDef& def) {
     return bound;
 }
 
-void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget) {
+double split_share(double particles, size_t parts) {
+    if (parts <= 1) return 1.0;
+    const double n = std::max(1.0, particles / double(parts));
+    // k bisections cut a region on at most k faces (six at most).
+    const double faces = std::min(6.0, std::ceil(std::log2(double(parts))));
+    const double halo = std::pow(1.0 + 4.8 / std::cbrt(n), faces) - 1.0;
+    return std::min(1.0, 1.1 * (1.0 + halo) / double(parts));
+}
+
+void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers, double budget,
+                      size_t parts) {
     const float s = def.solver.particle_spacing;
     const FluidParticleBound bound = fluid_particle_bound(def);
     const double fluid = bound.total();
@@ -53,7 +63,6 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
         for (const auto& o : def.obstacles) boundary += lattice_count(o.box, s);
     }
     const double cells = double(grid.nx) * double(grid.ny) * double(grid.nz);
-    // Plus, per cell, the range array and the sort's cursors.
     // DFSPH: its arrays and the step's pairs (PairGradients), about the neighbours in a
     // sphere of the support radius, with room for the arrays' growth. WCSPH: the density
     // pass's record of the pair walk (PairVisitLog), a byte per candidate vector (about 5 bytes
@@ -89,7 +98,16 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
     const double wall_bytes = boundary * (double(kBytesPerWallParticle) + wall_dfsph_bytes);
     const double body_bytes = body_samples * (kBytesPerBodySample + wall_dfsph_bytes);
     const double probe_bytes = double(def.probes.size()) * kBytesPerProbe;
-    const double bytes = fluid_bytes + wall_bytes + body_bytes + probe_bytes + cells * 4.0 * 2.0;
+    // Per cell: the fluid's and the walls' cell ranges, the sort's cursors and, with bodies,
+    // theirs (4 bytes each). A split world's parts start on the whole grid, and trim it to a
+    // window after the first exchange, which moves nearly all of a part's particles (it made
+    // every parts-th cell's) as 32-byte records, sent and received.
+    const double cell_bytes = 4.0 * (def.bodies.empty() ? 3.0 : 4.0);
+    const double share = split_share(fluid, parts);
+    const double first_exchange =
+        parts > 1 ? 2.0 * 32.0 * share * fluid * double(parts - 1) / double(parts) : 0.0;
+    const double bytes = share * fluid_bytes + first_exchange + cells * cell_bytes + wall_bytes +
+                         body_bytes + probe_bytes;
     boundary += body_samples;
     char count[64];
     std::snprintf(count, sizeof count, "%.3g", fluid + boundary);
@@ -124,6 +142,11 @@ void check_scene_size(const WorldDef& def, const GridGeometry& grid, int layers,
         throw SceneError(where + " gives a grid of " + grid_cells +
                          " cells, beyond the 2e9 this build supports");
     }
+    if (bytes > budget && parts > 1)
+        throw SceneError(particles_where + ": the scene needs " + count +
+                         " particles, and one of " + std::to_string(parts) + " processes about " +
+                         human_bytes(bytes) + ", more than a process's memory budget of " +
+                         human_bytes(budget));
     if (bytes > budget)
         throw SceneError(particles_where + ": the scene needs " + count + " particles and about " +
                          human_bytes(bytes) + ", more than the memory budget of " +

@@ -133,7 +133,8 @@ Simulation::Simulation(const WorldDef& def, const ExecutionOptions& options)
     grid_ = GridGeometry::covering(lo, hi, h, kGridZSplit);
     cells_grid_ = grid_;
     check_scene_size(def, grid_, layers,
-                     options_.memory_budget_bytes.value_or(physical_memory_bytes()));
+                     options_.memory_budget_bytes.value_or(physical_memory_bytes()),
+                     size_t(std::max(1, options_.parts)));
     check_float_range(def, params_);
 
     build_walls();

@@ -70,6 +70,8 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
         // Each process makes only its share of the fluid (ExecutionOptions::parts).
         ExecutionOptions execution = command_execution_options(threads, o.simd);
         execution.part = processes->rank(), execution.parts = processes->size();
+        // The machine's memory is shared by the processes that run on it.
+        *execution.memory_budget_bytes /= double(processes->on_this_machine());
         world.emplace(def, execution);
         exchange.emplace(
             *processes, world->params().kernel.h,
