@@ -1,5 +1,6 @@
 #include "parallel/halo_exchange.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -147,7 +148,9 @@ double HaloExchange::bytes_held() const {
     auto held = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
     double bytes = held(send_) + held(incoming_) + held(update_send_) + held(update_receive_);
     for (const ParticleFloats& a : staged_carried_) bytes += held(a);
-    bytes += held(send_runs_) + held(send_run_parts_);
+    bytes += held(send_runs_) + held(send_run_parts_) + held(run_part_offsets_);
+    for (const ThreadRuns& t : thread_runs_)
+        bytes += held(t.runs) + held(t.parts) + held(t.destinations);
     for (const auto& list : ghosts_sent_) bytes += held(list);
     for (const auto& list : ghosts_received_) bytes += held(list);
     return bytes;
@@ -241,6 +244,54 @@ bool HaloExchange::needs_rebalance(size_t owned) {
     return most > options_.rebalance_imbalance * total / double(size_);
 }
 
+// The particles [begin, end) of `fluid`: keep[i] (0 leaves, 1 owned, 2 ghost) and, into
+// `out` (cleared first), the runs of cells that go to other parts, with their parts.
+void HaloExchange::classify(const GridGeometry& grid, const FluidState& fluid, glm::dvec3 reach,
+                            bool first, size_t begin, size_t end, std::vector<uint8_t>& keep,
+                            ThreadRuns& out) const {
+    out.runs.clear();
+    out.parts.clear();
+    std::vector<int>& destinations = out.destinations;
+    uint32_t cached_key = kNoCell;
+    uint8_t keep_here = 0;
+    bool sent = false;  // the run at hand goes elsewhere too
+    for (size_t i = begin; i < end; ++i) {
+        uint32_t key = 0;
+        // Outside the grid: kept here, for the re-sort to remove and count.
+        if (!grid.key_of(fluid.x[i], fluid.y[i], fluid.z[i], key)) key = kNoCell;
+        if (key != cached_key || i == begin) {
+            cached_key = key;
+            if (key == kNoCell)
+                destinations.assign(1, rank_);
+            else
+                partition_.destinations(grid, key, reach, destinations);
+            keep_here = 0;
+            sent = false;
+            for (size_t d = 0; d < destinations.size(); ++d) {
+                if (destinations[d] == rank_)
+                    keep_here = d == 0 ? 1 : 2;
+                else
+                    sent = true;
+            }
+            // At the start every process holds the whole world: it keeps its own share.
+            sent = sent && !first;
+            // A run goes on into the next cell where that cell's particles go where its did.
+            const bool goes_on =
+                sent && !out.runs.empty() && out.runs.back().end == i &&
+                std::equal(destinations.begin(), destinations.end(),
+                           out.parts.begin() + out.runs.back().first_part,
+                           out.parts.begin() + out.runs.back().first_part + out.runs.back().parts);
+            if (sent && !goes_on) {
+                out.runs.push_back({uint32_t(i), uint32_t(i), uint32_t(out.parts.size()),
+                                    uint32_t(destinations.size())});
+                out.parts.insert(out.parts.end(), destinations.begin(), destinations.end());
+            }
+        }
+        keep[i] = keep_here;
+        if (sent) out.runs.back().end = uint32_t(i + 1);
+    }
+}
+
 void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
                             const std::vector<uint32_t>& last_cells, std::vector<uint8_t>& ghost,
                             const std::vector<ParticleFloats*>& carried, const Staging& staging) {
@@ -294,52 +345,28 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
     // particles are sorted by cell, and move less than a cell a step): its owner, then the
     // parts that take it as a ghost. What stays here is only marked (keep: 1 owned, 2 ghost);
     // the runs that go elsewhere too are noted (send_runs_), and their records written
-    // straight into the send buffer once its parts' lengths are known.
+    // straight into the send buffer once its parts' lengths are known. On the world's threads,
+    // each over a fixed share of the particles, their runs joined in order after.
     std::vector<uint8_t>& keep = *staging.marks;
-    keep.assign(n, 0);
+    keep.resize(n);
+    const long shares = std::max(1, omp_get_max_threads());
+    if (thread_runs_.size() < size_t(shares)) thread_runs_.resize(size_t(shares));
+#pragma omp parallel for schedule(static)
+    for (long t = 0; t < shares; ++t)
+        classify(grid, fluid, reach, first, n * size_t(t) / size_t(shares),
+                 n * size_t(t + 1) / size_t(shares), keep, thread_runs_[size_t(t)]);
     send_runs_.clear();
     send_run_parts_.clear();
-    std::fill(send_bytes_.begin(), send_bytes_.end(), 0);
-    uint32_t cached_key = kNoCell;
-    std::vector<int>& destinations = destinations_;
-    uint8_t keep_here = 0;
-    bool sent = false;  // the run at hand goes elsewhere too
-    for (size_t i = 0; i < n; ++i) {
-        uint32_t key = 0;
-        // Outside the grid: kept here, for the re-sort to remove and count.
-        if (!grid.key_of(fluid.x[i], fluid.y[i], fluid.z[i], key)) key = kNoCell;
-        if (key != cached_key || i == 0) {
-            cached_key = key;
-            if (key == kNoCell)
-                destinations.assign(1, rank_);
-            else
-                partition_.destinations(grid, key, reach, destinations);
-            keep_here = 0;
-            sent = false;
-            for (size_t d = 0; d < destinations.size(); ++d) {
-                if (destinations[d] == rank_)
-                    keep_here = d == 0 ? 1 : 2;
-                else
-                    sent = true;
-            }
-            // At the start every process holds the whole world: it keeps its own share.
-            sent = sent && !first;
-            // A run goes on into the next cell where that cell's particles go where its did.
-            const bool goes_on = sent && !send_runs_.empty() && send_runs_.back().end == i &&
-                                 std::equal(destinations.begin(), destinations.end(),
-                                            send_run_parts_.begin() + send_runs_.back().first_part,
-                                            send_run_parts_.begin() + send_runs_.back().first_part +
-                                                send_runs_.back().parts);
-            if (sent && !goes_on) {
-                send_runs_.push_back({uint32_t(i), uint32_t(i), uint32_t(send_run_parts_.size()),
-                                      uint32_t(destinations.size())});
-                send_run_parts_.insert(send_run_parts_.end(), destinations.begin(),
-                                       destinations.end());
-            }
+    for (long t = 0; t < shares; ++t) {
+        const ThreadRuns& mine = thread_runs_[size_t(t)];
+        const auto offset = uint32_t(send_run_parts_.size());
+        for (SendRun run : mine.runs) {
+            run.first_part += offset;
+            send_runs_.push_back(run);
         }
-        keep[i] = keep_here;
-        if (sent) send_runs_.back().end = uint32_t(i + 1);
+        send_run_parts_.insert(send_run_parts_.end(), mine.parts.begin(), mine.parts.end());
     }
+    std::fill(send_bytes_.begin(), send_bytes_.end(), 0);
 
     size_t total = 0;  // records received
     if (!first) {
@@ -358,24 +385,34 @@ void HaloExchange::exchange(const GridGeometry& grid, FluidState& fluid,
             stats_.bytes_sent += double(send_bytes_[size_t(q)]);
         }
         resize_with_headroom(send_, bytes);
+        // Each run's place in each part's records, then the records, on the world's threads.
         std::vector<size_t>& cursor = heads_;  // (scratch until the merge)
         cursor.assign(send_offsets_.begin(), send_offsets_.end());
+        run_part_offsets_.resize(send_run_parts_.size());
         for (const SendRun& run : send_runs_)
             for (size_t d = 0; d < run.parts; ++d) {
                 const int q = send_run_parts_[run.first_part + d];
                 if (q == rank_) continue;
-                for (size_t i = run.begin; i < run.end; ++i) {
-                    const Record r{
+                run_part_offsets_[run.first_part + d] = cursor[size_t(q)];
+                cursor[size_t(q)] += (run.end - run.begin) * stride;
+            }
+#pragma omp parallel for schedule(dynamic, 16)
+        for (long r = 0; r < long(send_runs_.size()); ++r) {
+            const SendRun& run = send_runs_[size_t(r)];
+            for (size_t d = 0; d < run.parts; ++d) {
+                if (send_run_parts_[run.first_part + d] == rank_) continue;
+                unsigned char* at = &send_[run_part_offsets_[run.first_part + d]];
+                for (size_t i = run.begin; i < run.end; ++i, at += stride) {
+                    const Record rec{
                         fluid.x[i],  fluid.y[i],  fluid.z[i],  fluid.vx[i],
                         fluid.vy[i], fluid.vz[i], fluid.id[i], Record::pack(last_cells[i], d > 0)};
-                    unsigned char* at = &send_[cursor[size_t(q)]];
-                    std::memcpy(at, &r, sizeof r);
+                    std::memcpy(at, &rec, sizeof rec);
                     for (size_t k = 0; k < k_travel; ++k)
-                        std::memcpy(at + sizeof r + k * sizeof(float), &(*travels[k])[i],
+                        std::memcpy(at + sizeof rec + k * sizeof(float), &(*travels[k])[i],
                                     sizeof(float));
-                    cursor[size_t(q)] += stride;
                 }
             }
+        }
         timed_wait(stats_.seconds_waiting, [&] {
             check(MPI_Alltoall(send_bytes_.data(), 1, MPI_INT, receive_bytes_.data(), 1, MPI_INT,
                                comm_),

@@ -98,9 +98,18 @@ class HaloExchange final : public FluidExchange {
     struct SendRun {
         uint32_t begin, end, first_part, parts;
     };
+    // One thread's share of the runs, and its scratch.
+    struct ThreadRuns {
+        std::vector<SendRun> runs;
+        std::vector<int> parts, destinations;
+    };
+    void classify(const GridGeometry& grid, const FluidState& fluid, glm::dvec3 reach, bool first,
+                  size_t begin, size_t end, std::vector<uint8_t>& keep, ThreadRuns& out) const;
     // Kept between steps: no allocation once warm.
     std::vector<SendRun> send_runs_;
     std::vector<int> send_run_parts_;
+    std::vector<size_t> run_part_offsets_;  // each run's first byte in each part's records
+    std::vector<ThreadRuns> thread_runs_;
     std::vector<unsigned char> send_, incoming_;  // records of stride_ bytes
     size_t stride_ = sizeof(Record);
     ParticleFloats staged_carried_[kMaxCarried];  // likewise, the carried arrays

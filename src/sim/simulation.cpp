@@ -425,7 +425,9 @@ void Simulation::drop_ghosts() {
         i = end;
     }
     // Sorted this step and not moved since: inside the domain.
-    for (size_t i = 0; i < kept; ++i) grid_.key_of(f.x[i], f.y[i], f.z[i], last_cells_[i]);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < long(kept); ++i)
+        grid_.key_of(f.x[size_t(i)], f.y[size_t(i)], f.z[size_t(i)], last_cells_[size_t(i)]);
     f.resize(kept);
     for (ParticleFloats* a : {&carried_density_, &switch_alpha_})
         if (a->size() == n) a->resize(kept);  // (those made)

@@ -35,13 +35,16 @@ def environment(simd=None):
     return env
 
 
-def command(buoy, processes, args, simd=None):
-    """`buoy run ARGS` on one thread a process, under mpirun for more than one."""
-    cmd = [buoy, "run"] + list(args) + ["--quiet", "--threads", "1"]
+def command(buoy, processes, args, simd=None, threads=1):
+    """`buoy run ARGS` on `threads` threads a process, under mpirun for more than one."""
+    cmd = [buoy, "run"] + list(args) + ["--quiet", "--threads", str(threads)]
     if processes > 1:
         launcher = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(processes)]
         if simd:
             launcher += ["-x", "BUOY_SIMD"]
+        if threads > 1:
+            # More threads than cores: a thread waiting at a barrier sleeps instead of spinning.
+            launcher += ["-x", "OMP_WAIT_POLICY=passive"]
         cmd = launcher + cmd
     return cmd
 

@@ -12,7 +12,8 @@ a floating ball).
 - Particles crossed between regions and the regions were rebalanced; no particle was lost or
   doubled (ids, every frame); the frames read back with VTK's reader.
 - --resume with N = 2 from a checkpoint of N = 2 and of N = 3: the files byte for byte as
-  one uninterrupted process's (scalar path).
+  one uninterrupted process's (scalar path). 2 processes x 2 threads: the frames to t = 0.1 s
+  byte for byte as one process's.
 - The diffused continuity density and the viscosity switch (their per-particle state travels
   with the particles), Müller's, CSF and Akinci's surface tension (the ghosts' densities,
   gradients and normals set from their owners'), DFSPH (the same iterations), impulse
@@ -43,8 +44,8 @@ from mpi_checks import bitwise, check, command, environment, finish, read_frame,
 
 SCENE = "tests/scenes/split_dam.json"
 TIMEOUT = 300
-def run(buoy, processes, out, simd=None, scene=SCENE, extra=()):
-    p = subprocess.run(command(buoy, processes, [scene, "--out", out] + list(extra), simd),
+def run(buoy, processes, out, simd=None, scene=SCENE, extra=(), threads=1):
+    p = subprocess.run(command(buoy, processes, [scene, "--out", out] + list(extra), simd, threads),
                        env=environment(simd), capture_output=True, text=True, timeout=TIMEOUT)
     if p.returncode != 0:
         print(p.stdout, p.stderr)
@@ -116,6 +117,15 @@ def main():
 
             if n == 2:
                 files_of_run = names
+        # Threads within each process too (the exchange sorts out and packs its particles on
+        # them): 2 processes x 2 threads, to t = 0.1 s.
+        out = run(buoy, 2, f"{tmp}/threads2", "scalar", extra=["--duration", "0.1"], threads=2)
+        written = [os.path.basename(f) for f in frames(out)]
+        equal = [f for f in written if same_bytes(f"{single}/{f}", f"{out}/{f}")]
+        check(len(written) >= 3 and len(equal) == len(written),
+              f"2 processes x 2 threads to t = 0.1 s, scalar path: {len(equal)} of "
+              f"{len(written)} frames byte for byte as one process's")
+
         for first in (2, 3):
             out = run(buoy, first, f"{tmp}/resumed{first}", "scalar", extra=["--duration", "0.1"])
             run(buoy, 2, out, "scalar", extra=["--resume"])

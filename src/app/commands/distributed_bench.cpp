@@ -116,8 +116,8 @@ int distributed_bench_command(const BenchOptions& o, const MpiLaunch& launch, in
         const auto wait_all = gathered(
             comm, (after.seconds_waiting - before.seconds_waiting) / steps, MPI_DOUBLE, size);
         // A process's bytes, counted as one process's bench counts them: its fluid arrays
-        // (ghosts included), the walls it holds (those near its region) and the grid (every
-        // process holds the whole grid).
+        // (ghosts included), the walls it holds (those near its region), the cells of its
+        // window of the grid and the exchange's buffers.
         const double process_bytes = world->bytes_held();
         const auto process_bytes_all = gathered(comm, process_bytes, MPI_DOUBLE, size);
         if (rank != 0) return kExitOk;
