@@ -91,6 +91,47 @@ TEST(PublicApi, OptionsAreCheckedAndKept) {
     EXPECT_GT(buoy::available_memory_bytes(), 1e6);
 }
 
+// A world made as one part of a split (WorldOptions::part, parts) holds only its share of the
+// fluid, every particle in exactly one part; alone it refuses to step; bad parts are refused.
+TEST(PublicApi, APartOfASplitWorldHoldsItsShareAndStepsOnlySplit) {
+    const size_t whole = buoy::World(scene_in_code()).size();
+    std::vector<uint32_t> ids;
+    for (int part = 0; part < 3; ++part) {
+        buoy::WorldOptions options;
+        options.part = part, options.parts = 3;
+        buoy::World w(scene_in_code(), options);
+        EXPECT_GT(w.size(), whole / 6) << "part " << part;
+        EXPECT_LT(w.size(), whole / 2) << "part " << part;
+        ids.insert(ids.end(), w.ids().begin(), w.ids().end());
+        try {
+            w.step();
+            FAIL() << "part " << part << " stepped alone";
+        } catch (const buoy::SceneError& e) {
+            EXPECT_NE(std::string(e.what()).find("a world made as part " + std::to_string(part) +
+                                                 " of 3"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+    std::sort(ids.begin(), ids.end());
+    EXPECT_EQ(ids.size(), whole);
+    EXPECT_TRUE(std::adjacent_find(ids.begin(), ids.end()) == ids.end());  // each once
+    for (const auto& [part, parts] : {std::pair{3, 3}, {-1, 2}, {0, 0}}) {
+        buoy::WorldOptions bad;
+        bad.part = part, bad.parts = parts;
+        try {
+            buoy::World w(scene_in_code(), bad);
+            FAIL() << "part " << part << " of " << parts << " was accepted";
+        } catch (const buoy::SceneError& e) {
+            EXPECT_NE(
+                std::string(e.what()).find("WorldOptions.part, parts: " + std::to_string(part) +
+                                           " of " + std::to_string(parts)),
+                std::string::npos)
+                << e.what();
+        }
+    }
+}
+
 TEST(PublicApi, AdvanceReachesTheTimeAndTheCallbackMayStopIt) {
     buoy::World w(buoy::load_scene(kDam));
     EXPECT_TRUE(w.advance_to(0.02));

@@ -1,8 +1,8 @@
 // One scene split over the processes of an mpirun launch with Buoy::parallel: every process
-// builds the same World and splits it; each then steps its own part, and the processes
-// together take one process's steps. Rank 0 prints the whole fluid's particle count, each
-// body's pose and a checksum of the fluid's positions over all processes, which are the same
-// for any number of processes on the scalar path.
+// builds its part of the World (its share of the fluid) and splits it; each then steps its
+// own region, and the processes together take one process's steps. Rank 0 prints the whole
+// fluid's particle count, each body's pose and a checksum of the fluid's positions over all
+// processes, which are the same for any number of processes on the scalar path.
 // Usage: mpirun -np N embed_split SCENE.json [SECONDS]
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
         buoy::WorldOptions options;
         options.threads = 1;
         options.simd = "scalar";  // the reference path: the same bits on any process count
+        // Each process makes only its own share of the fluid.
+        MPI_Comm_rank(MPI_COMM_WORLD, &options.part);
+        MPI_Comm_size(MPI_COMM_WORLD, &options.parts);
         buoy::World world(buoy::load_scene(argv[1]), options);
         buoy::SplitWorld split(world, MPI_COMM_WORLD);
         world.advance_to(seconds);

@@ -14,6 +14,10 @@
 //   }
 //   MPI_Finalize();
 //
+// A process need not make the whole world first: made with WorldOptions::part = its rank and
+// parts = the processes, a World holds only that process's share of the fluid, and the split
+// sends each particle to its region at the first step (examples/embed_split).
+//
 // Calls that step or refresh the world are collective: every process makes them in the same
 // order (World::bodies() too, which refreshes to measure the drafts). Between steps the world's
 // arrays hold this process's own particles (refresh() adds the ghosts it reads from its neighbours'

@@ -41,6 +41,12 @@ struct WorldOptions {
     // solver.particle_spacing. Unset: the machine's physical memory (available_memory_bytes()
     // gives what is free now, as the `buoy` command uses).
     std::optional<double> memory_budget_bytes;
+    // Part `part` of a world split over `parts` processes (buoy/parallel.hpp): the world makes
+    // only its share of the fluid (the cells whose key mod `parts` is `part`, with the ids one
+    // process gives them) and weighs only a process's share against the memory budget; it is
+    // to be handed before its first step to a SplitWorld over `parts` processes whose rank is
+    // `part`, so that no process holds the whole world. The default, 0 of 1: the whole world.
+    int part = 0, parts = 1;
 };
 
 // The values WorldOptions::simd accepts on this machine: "scalar", "auto", then its SIMD

@@ -25,7 +25,12 @@ ExecutionOptions execution_options(const WorldOptions& options) {
     if (options.memory_budget_bytes && !(*options.memory_budget_bytes > 0.0))
         throw SceneError("WorldOptions.memory_budget_bytes: " +
                          std::to_string(*options.memory_budget_bytes) + " (must be above 0)");
+    if (options.parts < 1 || options.part < 0 || options.part >= options.parts)
+        throw SceneError("WorldOptions.part, parts: " + std::to_string(options.part) + " of " +
+                         std::to_string(options.parts) + " (parts at least 1, part from 0 to " +
+                         "parts - 1)");
     ExecutionOptions execution;
+    execution.part = options.part, execution.parts = options.parts;
     execution.threads = options.threads;
     execution.simd = *simd;
     execution.memory_budget_bytes = options.memory_budget_bytes;

@@ -13,6 +13,20 @@ struct SplitWorld::Exchange {
 };
 
 SplitWorld::SplitWorld(World& world, MPI_Comm comm) : world_(world) {
+    // A world made as a part (WorldOptions::part, parts) belongs to a split over as many
+    // processes, as the process of that rank; every process refuses alike if one does not.
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    const WorldOptions& made = world.options();
+    const int fits = made.parts == 1 || (made.parts == size && made.part == rank) ? 1 : 0;
+    int all_fit = 0;
+    MPI_Allreduce(&fits, &all_fit, 1, MPI_INT, MPI_MIN, comm);
+    if (!all_fit)
+        throw SceneError("SplitWorld: a world made as part " + std::to_string(made.part) + " of " +
+                         std::to_string(made.parts) + " split over " + std::to_string(size) +
+                         " processes (rank " + std::to_string(rank) +
+                         "; every process's world must be part <rank> of <processes>, or whole)");
     Simulation& sim = world.simulation();
     const ParallelDef& p = sim.def().parallel;
     exchange_ = std::make_unique<Exchange>(

@@ -446,6 +446,11 @@ MotionStats Simulation::over_all_parts(MotionStats motion) const {
 }
 
 void Simulation::sort_fluid() {
+    if (pending_part_start_ && !exchange_)
+        throw SceneError("a world made as part " + std::to_string(options_.part) + " of " +
+                         std::to_string(options_.parts) +
+                         " holds that share of the fluid only: it steps split over as many "
+                         "processes (SplitWorld), not alone");
     if (exchange_) {
         // A second re-sort without a step between (a refresh after a live change): the
         // ghosts of the first go before the next exchange.
