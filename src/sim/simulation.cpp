@@ -322,13 +322,10 @@ void Simulation::set_exchange(FluidExchange* exchange) {
         dfsph_split_.sum_over_parts = [this](double v) { return exchange_->sum_over_parts(v); };
         dfsph_split_.walls_from_owners = [this](ParticleFloats& values) {
             const BoundaryParticles& walls = boundary_;
-            if (!walls_trimmed_) {
-                for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
-                    if (!exchange_->owns(grid_, walls.x[b], walls.y[b], walls.z[b]))
-                        values[b] = 0.0f;
-                return exchange_->sum_over_parts(values);
-            }
-            // Each part holds some of the walls: the owners' values meet in the whole set's.
+            // After every exchange each part holds some of the walls (fit_to_region): the
+            // owners' values meet in the whole set's.
+            if (!walls_trimmed_)
+                throw std::logic_error("walls_from_owners: the walls are not fitted to a region");
             ParticleFloats& whole = whole_walls_kappa_density_;
             std::fill(whole.begin(), whole.end(), 0.0f);
             for (size_t b = 0; b < values.size() && b < walls.size(); ++b)
