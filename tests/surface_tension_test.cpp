@@ -67,7 +67,8 @@ TEST(SurfaceTension, RoundsAWeightlessCube) {
 // air's (0 here: the equation of state's zero, at the free surface). The drop: a ball of
 // lattice points, spacing s, at rest, with CSF surface tension and otherwise default settings
 // but for mu = 0.05 Pa s, which damps its first ringing. The pressure inside: the mean over the
-// particles within R / 2 of the centroid, sampled 20 times over a window after it has settled.
+// particles within R / 2 of the centroid, averaged over every step of a window after it has
+// settled.
 struct LaplaceDrop {
     size_t particles = 0;
     double radius = 0.0;           // from the particles' volume [m]
@@ -100,11 +101,13 @@ LaplaceDrop laplace_drop(const std::string& method, double sigma, double radius,
     const double volume = double(w.fluid().size()) * std::pow(spacing, 3);
     out.radius = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
     testing::run_until(w, settle);
+    // Every step of the window: DFSPH's pressure is the step's impulse, which varies from one
+    // step to the next by about half its mean, so only its average over many steps is the
+    // drop's pressure.
     double sum = 0.0, gmin = 1e30, gmax = 0.0, gsum = 0.0;
-    const int samples = 20;
-    for (int k = 1; k <= samples; ++k) {
-        testing::run_until(w, settle + window * k / samples);
-        const FluidState& f = w.fluid();
+    long samples = 0;
+    testing::run_until(w, settle + window, [&](const Simulation& s) {
+        const FluidState& f = s.fluid();
         const auto c = testing::centroid(f);
         double p = 0.0;
         long n = 0;
@@ -116,9 +119,10 @@ LaplaceDrop laplace_drop(const std::string& method, double sigma, double radius,
         sum += p / double(n);
         const double g = radius_of_gyration(f);
         gmin = std::min(gmin, g), gmax = std::max(gmax, g), gsum += g;
-    }
-    out.inside = sum / samples;
-    out.gyration_spread = (gmax - gmin) / (gsum / samples);
+        ++samples;
+    });
+    out.inside = sum / double(samples);
+    out.gyration_spread = (gmax - gmin) / (gsum / double(samples));
     return out;
 }
 
@@ -145,16 +149,18 @@ TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
         }
 }
 
-// Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2. Known gap: it reads
-// high (docs/validation.md, "Surface tension": the summed density's deficit at the free
-// surface), held between the 5 % of the test above and 30 %.
+// Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2, averaged over every
+// step of 0.1 s. Known gap: it reads high (docs/validation.md, "Surface tension": the summed
+// density's deficit at the free surface). The target is the 5 % of the test above; the band,
+// 8 to 27 %, holds what every SIMD path measures with a margin, so that a change past it in
+// either direction fails here and moves the figure into the docs.
 TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
-            const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.03, 0.03);
+            const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.05, 0.1);
             const double laplace = report("DFSPH", sigma, d);
-            EXPECT_GT(d.inside, 1.05 * laplace) << "sigma " << sigma << " R " << radius;
-            EXPECT_LT(d.inside, 1.3 * laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_GT(d.inside, 1.08 * laplace) << "sigma " << sigma << " R " << radius;
+            EXPECT_LT(d.inside, 1.27 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
         }
 }
