@@ -72,8 +72,8 @@ void read_density(const JsonReader& r, SolverDef& s, bool impulse_bodies) {
         }
     }
     // CSF's Laplace jump is right with the continuity density; the summed density's deficit
-    // at the free surface lowers the outer particles' pressure, and the drop's reads about
-    // 15 % high (docs/validation.md, "Surface tension").
+    // at the free surface lowers the outer particles' pressure, and the drop's reads high
+    // (docs/validation.md, "Surface tension", has the figures).
     const bool csf =
         s.surface_tension > 0.0f && s.surface_tension_model == SurfaceTensionModel::Csf;
     const bool continuity_default = diffusion.on() || (csf && !s.is_dfsph() && !impulse_bodies);
