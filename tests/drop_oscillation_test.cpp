@@ -109,11 +109,12 @@ TEST(DropOscillation, CsfPeriodWithinTenPercentOfRayleigh) {
 }
 
 // Known gap: under DFSPH (its pressure from the solvers, summed density) the same drop holds
-// together and swings, but fast: at sigma 0.3 its period is short of Rayleigh's by more than
-// the 10 % of the test above on every SIMD path; held within 10 to 15 % short, the drop within
-// 1.5 R (within 10 %, it belongs in the test above). At sigma 0.6 it is reported only: on some
-// paths the swing breaks up after two half periods (docs/validation.md has the figures).
+// together and swings, but fast: its period is 9.3 to 11.3 % short of Rayleigh's over the two
+// tensions and the SIMD paths, where the test above asks for 10 %; the band holds the shorter
+// of the two within 8 to 14 % short, the drop within 1.5 R (docs/validation.md has the
+// figures). Once every path is within 10 %, both tensions belong in the test above.
 TEST(DropOscillation, CsfUnderDfsphKnownGap) {
+    double most_short = 0.0;
     for (const double sigma : {0.3, 0.6}) {
         const DropResult r = oscillate(sigma, "dfsph");
         const double short_by = 1.0 - r.swing.period / r.rayleigh;
@@ -123,12 +124,12 @@ TEST(DropOscillation, CsfUnderDfsphKnownGap) {
             "R\n",
             sigma, r.swing.period, r.swing.half_periods, r.rayleigh, -100.0 * short_by,
             r.first_swing, r.last_swing, r.farthest / r.radius);
-        if (sigma != 0.3) continue;
-        EXPECT_GE(r.swing.half_periods, 6);
-        EXPECT_GT(short_by, 0.10);
-        EXPECT_LT(short_by, 0.15);
-        EXPECT_LT(r.farthest, 1.5 * r.radius);
+        most_short = std::max(most_short, short_by);
+        EXPECT_GE(r.swing.half_periods, 6) << "sigma = " << sigma;
+        EXPECT_LT(r.farthest, 1.5 * r.radius) << "sigma = " << sigma;
     }
+    EXPECT_GT(most_short, 0.08);
+    EXPECT_LT(most_short, 0.14);
 }
 
 }  // namespace

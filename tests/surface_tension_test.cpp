@@ -150,19 +150,25 @@ TEST(SurfaceTension, CsfDropHoldsLaplacesPressure) {
 }
 
 // Under DFSPH the pressure is the one its solvers apply, p = kappa rho^2, averaged over every
-// step of 0.1 s. Known gap: it reads high (docs/validation.md, "Surface tension": the summed
-// density's deficit at the free surface). The target is the 5 % of the test above; the band,
-// 8 to 27 %, holds what every SIMD path measures with a margin, so that a change past it in
-// either direction fails here and moves the figure into the docs.
+// step of 0.1 s. Known gap: it reads high (docs/validation.md, "Surface tension"), most of all
+// for the larger drop; the smaller drop at sigma 0.3 is within the 5 % of the test above. The
+// target is that 5 % for every drop; the band holds the largest excess of the four, 14.7 to
+// 15.1 % over the SIMD paths, between 10 and 20 %, so that a change past it in either
+// direction fails here and moves the figure into the docs. No drop reads below Laplace's by
+// more than 5 %.
 TEST(SurfaceTension, CsfDropUnderDfsphKnownGap) {
+    double worst = -1.0;
     for (const double sigma : {0.1, 0.3})
         for (const double radius : {0.012, 0.016}) {
             const LaplaceDrop d = laplace_drop("dfsph", sigma, radius, 0.001, 0.05, 0.1);
             const double laplace = report("DFSPH", sigma, d);
-            EXPECT_GT(d.inside, 1.08 * laplace) << "sigma " << sigma << " R " << radius;
-            EXPECT_LT(d.inside, 1.27 * laplace) << "sigma " << sigma << " R " << radius;
+            worst = std::max(worst, d.inside / laplace - 1.0);
+            EXPECT_GT(d.inside, 0.95 * laplace) << "sigma " << sigma << " R " << radius;
             EXPECT_LT(d.gyration_spread, 0.01) << "sigma " << sigma << " R " << radius;
         }
+    std::printf("DFSPH: the largest excess over Laplace %+.1f %% (target 5 %%)\n", 100.0 * worst);
+    EXPECT_GT(worst, 0.10);
+    EXPECT_LT(worst, 0.20);
 }
 
 // Akinci et al. 2013's pairwise forces pull a weightless cube into a ball: a 20 mm cube at

@@ -11,11 +11,11 @@ namespace buoy {
 
 namespace {
 
-// g_i = sum_j V_j grad W_ij over the fluid, and with `boundary` over the walls and bodies too
-// (V_b = psi_b / rho0).
+// g_i = sum_j V_j grad W_ij over the fluid with V_j = m / rho_j (Akinci's), or with `csf` with
+// V_j = m / rho0 and over the walls and bodies too (V_b = psi_b / rho0).
 template <class Kernels>
 void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
-                         const FluidState& fluid, bool boundary, SurfaceNormals& out) {
+                         const FluidState& fluid, bool csf, SurfaceNormals& out) {
     out.resize(fluid.size(), false);
     const KernelConstants& k = params.kernel;
     const long n = long(fluid.size());
@@ -36,7 +36,8 @@ void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
         for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, xi, yi, zi, k.h2,
                            [&](uint32_t j, float dx, float dy, float dz, float r2) {
                                if (r2 < r2_min) return;
-                               const float g = m / rho[j] * Kernels::grad_over_r(k, std::sqrt(r2));
+                               const float v = csf ? m * inv_rho0 : m / rho[j];
+                               const float g = v * Kernels::grad_over_r(k, std::sqrt(r2));
                                gx += g * dx, gy += g * dy, gz += g * dz;
                            });
         auto add_boundary = [&](const BoundaryParticles& set, const CellRanges& cells) {
@@ -49,31 +50,31 @@ void colour_gradients_of(const NeighbourSets& sets, const FluidParams& params,
                                    gx += g * dx, gy += g * dy, gz += g * dz;
                                });
         };
-        if (boundary) add_boundary(sets.boundary, sets.boundary_cells);
-        if (boundary && body) add_boundary(body->particles, *sets.body_cells);
+        if (csf) add_boundary(sets.boundary, sets.boundary_cells);
+        if (csf && body) add_boundary(body->particles, *sets.body_cells);
         out.gx[i] = gx, out.gy[i] = gy, out.gz[i] = gz;
         out.colour_gradient[i] = std::sqrt(gx * gx + gy * gy + gz * gz);
     }
 }
 
-// Visits particle i and each of its fluid neighbours j with the Shepard weight V_j W_ij, and
-// returns the sum of the weights of those `take(j, w)` takes (returns true for): the
-// denominator of the smoothed value sum_j w f_j / sum_j w.
+// Visits particle i and each of its fluid neighbours j with the Shepard weight V_j W_ij (V_j =
+// m / rho0, CSF's volumes), and returns the sum of the weights of those `take(j, w)` takes
+// (returns true for): the denominator of the smoothed value sum_j w f_j / sum_j w.
 template <class Kernels, class Take>
-float shepard_weights(const NeighbourSets& sets, const KernelConstants& k, const FluidState& fluid,
+float shepard_weights(const NeighbourSets& sets, const FluidParams& params, const FluidState& fluid,
                       size_t i, Take&& take) {
+    const KernelConstants& k = params.kernel;
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
-    const float* rho = fluid.density.data();
-    const float m = fluid.mass;
+    const float volume = fluid.mass / params.rest_density;
     float weights = 0.0f;
-    const float own = m / rho[i] * Kernels::density(k, 0.0f);
+    const float own = volume * Kernels::density(k, 0.0f);
     if (take(uint32_t(i), own)) weights += own;
     for_each_neighbour(sets.grid, sets.fluid_cells, x, y, z, x[i], y[i], z[i], k.h2,
                        [&](uint32_t j, float, float, float, float r2) {
                            if (j == i) return;
-                           const float w = m / rho[j] * Kernels::density(k, r2);
+                           const float w = volume * Kernels::density(k, r2);
                            if (take(j, w)) weights += w;
                        });
     return weights;
@@ -91,10 +92,11 @@ void band_normals_of(const NeighbourSets& sets, const FluidParams& params, const
     for (long b = 0; b < count; ++b) {
         const size_t i = out.band[size_t(b)];
         float gx = 0.0f, gy = 0.0f, gz = 0.0f;
-        const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
-            gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];
-            return true;
-        });
+        const float weights =
+            shepard_weights<Kernels>(sets, params, fluid, i, [&](uint32_t j, float w) {
+                gx += w * out.gx[j], gy += w * out.gy[j], gz += w * out.gz[j];
+                return true;
+            });
         gx /= weights, gy /= weights, gz /= weights;
         const float length = std::sqrt(gx * gx + gy * gy + gz * gz);
         const float to_unit = length > threshold ? -1.0f / length : 0.0f;
@@ -102,7 +104,7 @@ void band_normals_of(const NeighbourSets& sets, const FluidParams& params, const
     }
 }
 
-// kappa_i from the normals, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, over the band.
+// kappa_i from the normals, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho0, over the band.
 template <class Kernels>
 void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormals& normals,
              FluidState& fluid) {
@@ -116,7 +118,7 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
     const float* x = fluid.x.data();
     const float* y = fluid.y.data();
     const float* z = fluid.z.data();
-    const float* rho = fluid.density.data();
+    const float volume = m / params.rest_density;
     const float* nx = normals.nx.data();
     const float* ny = normals.ny.data();
     const float* nz = normals.nz.data();
@@ -134,7 +136,7 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
             [&](uint32_t j, float dx, float dy, float dz, float r2) {
                 if (r2 < r2_min) return;
                 if (nx[j] == 0.0f && ny[j] == 0.0f && nz[j] == 0.0f) return;
-                const float v_grad = m / rho[j] * Kernels::grad_over_r(k, std::sqrt(r2));
+                const float v_grad = volume * Kernels::grad_over_r(k, std::sqrt(r2));
                 // (dx, dy, dz) = x_i - x_j, so grad W_ij = W'/r (dx, dy, dz); its part in the
                 // tangent plane of i:
                 const float along = nxi * dx + nyi * dy + nzi * dz;
@@ -152,14 +154,15 @@ void add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormal
         const float nxi = nx[i], nyi = ny[i], nzi = nz[i];
         if (nxi == 0.0f && nyi == 0.0f && nzi == 0.0f) continue;  // no normal: no force
         float sum = 0.0f;
-        const float weights = shepard_weights<Kernels>(sets, k, fluid, i, [&](uint32_t j, float w) {
-            if (nx[j] == 0.0f && ny[j] == 0.0f && nz[j] == 0.0f) return false;
-            sum += w * curvature[j];
-            return true;
-        });
+        const float weights =
+            shepard_weights<Kernels>(sets, params, fluid, i, [&](uint32_t j, float w) {
+                if (nx[j] == 0.0f && ny[j] == 0.0f && nz[j] == 0.0f) return false;
+                sum += w * curvature[j];
+                return true;
+            });
         const float smooth = sum / weights;
         // grad c_i = -|grad c_i| n_i
-        const float s = -two_sigma * smooth * normals.colour_gradient[i] / rho[i];
+        const float s = -two_sigma * smooth * normals.colour_gradient[i] / params.rest_density;
         fluid.ax[i] += s * nxi, fluid.ay[i] += s * nyi, fluid.az[i] += s * nzi;
     }
 }

@@ -7,18 +7,23 @@
 //   f = sigma kappa grad c,
 // with c the colour (1 in the fluid, 0 outside), so that its integral across the interface is
 // sigma kappa, Laplace's pressure jump. In SPH (Morris 2000's colour gradient, normal and
-// curvature; Adami, Hu & Adams 2010), with V_j = m / rho_j and the walls and bodies filled with
-// colour (V_b = psi_b / rho0), so that only the surface towards the air pulls:
+// curvature; Adami, Hu & Adams 2010), with each fluid particle's rest volume V_j = m / rho0
+// and the walls and bodies filled with colour (V_b = psi_b / rho0), so that only the surface
+// towards the air pulls:
 //   g_i = sum_j V_j grad W_ij + sum_b V_b grad W_ib          (grad c_i, pointing into the fluid)
 //   n_i = -<g>_i / |<g>_i|,  <g>_i = sum_j V_j W_ij g_j / sum_j V_j W_ij   (j over the fluid,
 //         i included; the outward normal, defined where |<g>_i| h > kCsfNormalThreshold)
 //   kappa_i = 2 sum_j V_j (n_j - n_i) . P_i grad W_ij / sum_j V_j (-W'_ij / r_ij) |P_i x_ij|^2
-//   a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i
+//   a_i -= 2 sigma <kappa>_i |g_i| n_i / rho0
 //   <kappa>_i = sum_j V_j W_ij kappa_j / sum_j V_j W_ij             (j over the fluid, i included)
 // with P_i = I - n_i n_i the projection on i's tangent plane, and the sums of kappa and
 // <kappa> over the neighbours with a normal (as Morris 2000 does: elsewhere its direction is
-// noise). Three corrections to the published forms, each measured on the Laplace drop
+// noise). Four corrections to the published forms, each measured on the Laplace drop
 // (docs/validation.md, "Surface tension"; docs/notes/2026-12-24-csf-surface-tension.md):
+// - The rest volume m / rho0, not m / rho_j: a summed density (DFSPH's, or WCSPH's
+//   "summation") falls short at the free surface for want of neighbours, not because the
+//   fluid there has expanded, and m / rho_j would weigh the surface's particles, where the
+//   force acts, as if they were larger than they are.
 // - The normal is taken from the gradient smoothed over the neighbours: from the raw g_i the
 //   normals of a particle-scale rough surface make the curvature several times too large.
 // - kappa is the surface divergence of n: the derivative of n along the surface (P_i), over the
@@ -129,7 +134,7 @@ void compute_surface_normals(const NeighbourSets& sets, const FluidParams& param
                              const FluidState& fluid, SurfaceNormals& normals,
                              const GhostUpdate* update_ghosts = nullptr);
 
-// kappa_i from the normals, and a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i.
+// kappa_i from the normals, and a_i -= 2 sigma <kappa>_i |g_i| n_i / rho0.
 void add_csf_accelerations(const NeighbourSets& sets, const FluidParams& params,
                            SurfaceNormals& normals, FluidState& fluid);
 

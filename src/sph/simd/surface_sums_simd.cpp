@@ -59,31 +59,31 @@ HWY_INLINE hn::Mask<D> with_normal(D d, const SurfaceNormals& s, ptrdiff_t j) {
 }
 
 // The fluid pairs of the x-column [begin, end), each once: g_i += V_j grad W_ij and g_j +=
-// V_i grad W_ji = -V_i grad W_ij (V = m / rho), into gx, gy, gz (the neighbours' shares into
-// the owned columns, add_to_lanes).
-template <class Kernels>
+// V_i grad W_ji = -V_i grad W_ij (V = m / rho, or with RestVolumes m / rho0), into gx, gy, gz
+// (the neighbours' shares into the owned columns, add_to_lanes).
+template <class Kernels, bool RestVolumes>
 void colour_pairs_column(const NeighbourSets& sets, const FluidParams& params,
                          const FluidState& fluid, float* gx, float* gy, float* gz, size_t begin,
                          size_t end, OwnedRange owned) {
     const KernelConstants& kc = params.kernel;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
     const float* rho = fluid.density.data();
-    const float m = fluid.mass;
+    const float m = fluid.mass, rest_volume = m / params.rest_density;
     for_each_cell_group(sets.grid, x, y, z, begin, end, kMaxGroup, [&](size_t i0, auto size) {
         constexpr int G = decltype(size)::value;
         with_lanes_for(fluid.size(), [&](auto d) {
             using V = hn::Vec<decltype(d)>;
             using M = hn::Mask<decltype(d)>;
             const KernelVectors<decltype(d)> k(d, kc);
-            const V vm = hn::Set(d, m);
+            const V vm = hn::Set(d, m), rest = hn::Set(d, rest_volume);
             V ax[G], ay[G], az[G], volume_i[G];
             for (int q = 0; q < G; ++q) {
                 ax[q] = ay[q] = az[q] = hn::Zero(d);
-                volume_i[q] = hn::Set(d, m / rho[i0 + size_t(q)]);
+                volume_i[q] = RestVolumes ? rest : hn::Set(d, m / rho[i0 + size_t(q)]);
             }
             auto terms = [&](ptrdiff_t j, const M* pair, const V* dx, const V* dy, const V* dz,
                              const V*, const V* r, const V* inv_r) BUOY_LAMBDA_INLINE {
-                const V volume_j = fluid_volumes(d, vm, rho, j);
+                const V volume_j = RestVolumes ? rest : fluid_volumes(d, vm, rho, j);
                 V jx = hn::Zero(d), jy = jx, jz = jx;
                 M any = pair[0];
                 for (int q = 0; q < G; ++q) {
@@ -190,7 +190,6 @@ void normals_block(const NeighbourSets& sets, const FluidParams& params, const F
     const KernelConstants& kc = params.kernel;
     const float threshold = kCsfNormalThreshold / kc.h;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    const float* rho = fluid.density.data();
     for_each_band_group(sets, fluid, out.band.data(), begin, end, [&](size_t first, auto size) {
         constexpr int G = decltype(size)::value;
         float sums[G][4];  // the weights, then the weighted gradient
@@ -198,14 +197,13 @@ void normals_block(const NeighbourSets& sets, const FluidParams& params, const F
             using V = hn::Vec<decltype(d)>;
             using M = hn::Mask<decltype(d)>;
             const KernelVectors<decltype(d)> k(d, kc);
-            const V m = hn::Set(d, fluid.mass);
+            const V volume = hn::Set(d, fluid.mass / params.rest_density);
             V weights[G], sx[G], sy[G], sz[G];
             for (int q = 0; q < G; ++q) weights[q] = sx[q] = sy[q] = sz[q] = hn::Zero(d);
             for_each_near_vector_of_group<G>(
                 d, k, sets.grid, sets.fluid_cells, x, y, z, x + first, y + first, z + first,
                 [&](ptrdiff_t j, const M* near, const V*, const V*, const V*, const V* r2)
                     BUOY_LAMBDA_INLINE {
-                        const V volume = fluid_volumes(d, m, rho, j);
                         const V gxj = hn::LoadU(d, out.gx.data() + j);
                         const V gyj = hn::LoadU(d, out.gy.data() + j);
                         const V gzj = hn::LoadU(d, out.gz.data() + j);
@@ -243,7 +241,6 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
     const KernelConstants& kc = params.kernel;
     const float r2_min = 1e-12f * kc.h2;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    const float* rho = fluid.density.data();
     const float *nx = s.nx.data(), *ny = s.ny.data(), *nz = s.nz.data();
     for_each_band_particle(
         sets, fluid, s.band.data(), begin, end, [&](size_t i, const NeighbourRuns& runs) {
@@ -253,7 +250,8 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
             with_lanes_for(fluid.size(), [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
                 const KernelVectors<decltype(d)> k(d, kc);
-                const V m = hn::Set(d, fluid.mass), vmin = hn::Set(d, r2_min);
+                const V volume = hn::Set(d, fluid.mass / params.rest_density);
+                const V vmin = hn::Set(d, r2_min);
                 const V nxi = hn::Set(d, nx[i]), nyi = hn::Set(d, ny[i]), nzi = hn::Set(d, nz[i]);
                 V div = hn::Zero(d), mom = div;
                 for_each_near_vector_in(
@@ -265,7 +263,7 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
                         const V safe_r2 = hn::Max(r2, vmin);
                         const V inv_r = reciprocal_sqrt(d, safe_r2);
                         const V v_grad = hn::IfThenElseZero(
-                            pair, hn::Mul(fluid_volumes(d, m, rho, j),
+                            pair, hn::Mul(volume,
                                           Kernels::grad_over_r(k, hn::Mul(safe_r2, inv_r), inv_r)));
                         // (dx, dy, dz) = x_i - x_j; its part in i's tangent plane:
                         const V along = hn::MulAdd(nxi, dx, hn::MulAdd(nyi, dy, hn::Mul(nzi, dz)));
@@ -285,7 +283,7 @@ void curvature_block(const NeighbourSets& sets, const FluidParams& params, const
         });
 }
 
-// a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, with <kappa>_i the Shepard mean of the
+// a_i -= 2 sigma <kappa>_i |g_i| n_i / rho0, with <kappa>_i the Shepard mean of the
 // curvature over the fluid neighbours with a normal (i included), for the band's particles
 // band[begin, end) with a normal.
 template <class Kernels>
@@ -294,7 +292,7 @@ void csf_force_block(const NeighbourSets& sets, const FluidParams& params, const
     const KernelConstants& kc = params.kernel;
     const float two_sigma = 2.0f * params.surface_tension;
     const float *x = fluid.x.data(), *y = fluid.y.data(), *z = fluid.z.data();
-    const float* rho = fluid.density.data();
+    const float inv_rho0 = 1.0f / params.rest_density;
     for_each_band_particle(
         sets, fluid, s.band.data(), begin, end, [&](size_t i, const NeighbourRuns& runs) {
             const float nxi = s.nx[i], nyi = s.ny[i], nzi = s.nz[i];
@@ -303,21 +301,21 @@ void csf_force_block(const NeighbourSets& sets, const FluidParams& params, const
             with_lanes_for(fluid.size(), [&](auto d) {
                 using V = hn::Vec<decltype(d)>;
                 const KernelVectors<decltype(d)> k(d, kc);
-                const V m = hn::Set(d, fluid.mass);
+                const V volume = hn::Set(d, fluid.mass * inv_rho0);
                 V w_sum = hn::Zero(d), c_sum = w_sum;
                 for_each_near_vector_in(
                     d, k, runs, x, y, z, x[i], y[i], z[i],
                     [&](ptrdiff_t j, auto near, V, V, V, V r2) BUOY_LAMBDA_INLINE {
                         const auto take = hn::And(near, with_normal(d, s, j));
-                        const V w = hn::IfThenElseZero(
-                            take, hn::Mul(fluid_volumes(d, m, rho, j), Kernels::density(k, r2)));
+                        const V w =
+                            hn::IfThenElseZero(take, hn::Mul(volume, Kernels::density(k, r2)));
                         w_sum = hn::Add(w_sum, w);
                         c_sum = hn::MulAdd(w, hn::LoadU(d, s.curvature.data() + j), c_sum);
                     });
                 weights = sum_lanes(d, w_sum), sum = sum_lanes(d, c_sum);
             });
             // grad c_i = -|grad c_i| n_i
-            const float f = -two_sigma * (sum / weights) * s.colour_gradient[i] / rho[i];
+            const float f = -two_sigma * (sum / weights) * s.colour_gradient[i] * inv_rho0;
             fluid.ax[i] += f * nxi, fluid.ay[i] += f * nyi, fluid.az[i] += f * nzi;
         });
 }
@@ -466,10 +464,15 @@ void adhesion_column(const NeighbourSets& sets, const FluidParams& params, const
 }
 
 void ColourPairsColumn(const NeighbourSets& sets, const FluidParams& params,
-                       const FluidState& fluid, float* gx, float* gy, float* gz, size_t begin,
-                       size_t end, OwnedRange owned) {
+                       const FluidState& fluid, bool rest_volumes, float* gx, float* gy, float* gz,
+                       size_t begin, size_t end, OwnedRange owned) {
     with_simd_kernels(params.kernel_pair, [&](auto kernels) {
-        colour_pairs_column<decltype(kernels)>(sets, params, fluid, gx, gy, gz, begin, end, owned);
+        if (rest_volumes)
+            colour_pairs_column<decltype(kernels), true>(sets, params, fluid, gx, gy, gz, begin,
+                                                         end, owned);
+        else
+            colour_pairs_column<decltype(kernels), false>(sets, params, fluid, gx, gy, gz, begin,
+                                                          end, owned);
     });
 }
 
@@ -563,24 +566,24 @@ void run_with_boundary_pairs(const NeighbourSets& sets, ColumnPass<Pairs> fluid_
 }  // namespace
 
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
-                           const FluidState& fluid, bool boundary, SurfaceNormals& out) {
+                           const FluidState& fluid, bool csf, SurfaceNormals& out) {
     const size_t n = fluid.size();
     out.resize(n, false);
     float *gx = out.gx.data(), *gy = out.gy.data(), *gz = out.gz.data();
     // The walls' and bodies' shares sum apart, so that their passes run beside the fluid
     // pairs'.
-    const Scratch scratch(sets, n, boundary ? 3 : 0);
+    const Scratch scratch(sets, n, csf ? 3 : 0);
     float *bx = scratch[0], *by = scratch[1], *bz = scratch[2];
     fill_zero({gx, gy, gz, bx, by, bz}, n);
     // The fluid pairs once each, column by column in two phases; the walls' and bodies' pairs
     // from their side; then per particle the sum and its length.
     auto fluid_pairs = column_pass(sets.fluid_cells, 2, [&](size_t begin, size_t end, long c) {
         BUOY_DISPATCH(ColourPairsColumn, params.simd)
-        (sets, params, fluid, gx, gy, gz, begin, end,
+        (sets, params, fluid, csf, gx, gy, gz, begin, end,
          owned_columns(sets.grid, sets.fluid_cells, c, c + 2));
     });
-    run_with_boundary_pairs(sets, fluid_pairs, boundary && sets.boundary.size() > 0,
-                            boundary && sets.has_bodies(),
+    run_with_boundary_pairs(sets, fluid_pairs, csf && sets.boundary.size() > 0,
+                            csf && sets.has_bodies(),
                             [&](bool bodies, size_t begin, size_t end, OwnedRange near) {
                                 BUOY_DISPATCH(ColourBoundaryColumn, params.simd)
                                 (sets, params, fluid, bodies, bx, by, bz, begin, end, near);
@@ -588,7 +591,7 @@ void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
     float* length = out.colour_gradient.data();
     for_each_particle_block(n, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            if (boundary) gx[i] += bx[i], gy[i] += by[i], gz[i] += bz[i];
+            if (csf) gx[i] += bx[i], gy[i] += by[i], gz[i] += bz[i];
             length[i] = std::sqrt(gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i]);
         }
     });

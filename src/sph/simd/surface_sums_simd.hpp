@@ -10,13 +10,14 @@
 
 namespace buoy {
 
-// g_i, |g_i| (over the fluid, and with `boundary` over the walls and bodies too).
+// g_i, |g_i| over the fluid with V_j = m / rho_j (Akinci's), or with `csf` over the walls and
+// bodies too and with the fluid's rest volumes V_j = m / rho0 (CSF's).
 void simd_colour_gradients(const NeighbourSets& sets, const FluidParams& params,
-                           const FluidState& fluid, bool boundary, SurfaceNormals& out);
+                           const FluidState& fluid, bool csf, SurfaceNormals& out);
 // n_i for the particles of out.band (the others' normals are left as they are).
 void simd_band_normals(const NeighbourSets& sets, const FluidParams& params,
                        const FluidState& fluid, SurfaceNormals& out);
-// kappa_i, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho_i, for the particles of
+// kappa_i, then a_i -= 2 sigma <kappa>_i |g_i| n_i / rho0, for the particles of
 // normals.band with a normal.
 void simd_add_csf(const NeighbourSets& sets, const FluidParams& params, SurfaceNormals& normals,
                   FluidState& fluid);
