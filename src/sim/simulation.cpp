@@ -935,20 +935,21 @@ void Simulation::set_adhesion(float beta) {
 }
 
 bool Simulation::add_surface_tension(const NeighbourSets& sets) {
-    // Split over processes: a ghost's density lacks what lies beyond the halo unless it is
-    // within a support radius of an owned particle; CSF's and Akinci's passes read the
-    // densities of the neighbours' neighbours, so every ghost takes its owner's first.
-    const bool split = exchange_ && (params_.csf_tension() || params_.akinci_tension());
-    if (split) exchange_->update_ghosts({fluid_.density.data()});
+    // Split over processes: a ghost's values lack what lies beyond the halo unless it is
+    // within a support radius of an owned particle, and these passes read the neighbours'
+    // neighbours. CSF weighs them by their rest volumes and reads no density: its ghosts take
+    // their owners' gradients and normals as they are found.
     if (params_.csf_tension()) {
         const GhostUpdate update = [this](std::initializer_list<float*> arrays) {
             exchange_->update_ghosts(arrays);
         };
-        compute_surface_normals(sets, params_, fluid_, normals_, split ? &update : nullptr);
+        compute_surface_normals(sets, params_, fluid_, normals_, exchange_ ? &update : nullptr);
         add_csf_accelerations(sets, params_, normals_, fluid_);
         return true;
     }
     if (params_.akinci_tension()) {
+        // Akinci's volumes and K_ij read densities: every ghost takes its owner's first.
+        if (exchange_) exchange_->update_ghosts({fluid_.density.data()});
         // The colour gradient feeds the curvature term only, which gamma scales.
         if (params_.surface_tension > 0.0f)
             compute_colour_gradients(sets, params_, fluid_, normals_);

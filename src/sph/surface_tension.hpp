@@ -126,10 +126,9 @@ void find_surface_band(const NeighbourSets& sets, const KernelConstants& k, cons
 // given arrays (each of the fluid's length) to its owner's.
 using GhostUpdate = std::function<void(std::initializer_list<float*>)>;
 
-// g_i and n_i for every fluid particle (the fluid's densities must be current). Split over
-// processes, with every ghost's density its owner's: the ghosts' g and n are then set to their
-// owners' as each is found, so that those within a support radius of an owned particle have
-// the curvature their owners find.
+// g_i and n_i for every fluid particle, from the positions alone (rest volumes). Split over
+// processes, the ghosts' g and n are set to their owners' as each is found, so that those
+// within a support radius of an owned particle have the curvature their owners find.
 void compute_surface_normals(const NeighbourSets& sets, const FluidParams& params,
                              const FluidState& fluid, SurfaceNormals& normals,
                              const GhostUpdate* update_ghosts = nullptr);
